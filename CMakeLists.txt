@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(flatchute LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# -ffp-contract=off: no fused multiply-add, so the bytes do not depend on the machine's FMA.
+# No -march=native and no -ffast-math: results must be the same on every x86-64.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3")
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+find_package(NLopt REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Catch2 2 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+# The code version (git commit + dirty flag) is regenerated at every build, so
+# every output file names the code that made it.
+add_custom_target(flatchute_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/version.cpp
+          -DFLAGS=${CMAKE_CXX_FLAGS_RELEASE}\ -Wall\ -Wextra\ -Wpedantic\ -ffp-contract=off
+          -DCOMPILER=${CMAKE_CXX_COMPILER_ID}-${CMAKE_CXX_COMPILER_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.cpp
+  COMMENT "Stamping code version")
+
+add_subdirectory(sim)
+add_subdirectory(analysis)
+
+enable_testing()
+add_subdirectory(tests)

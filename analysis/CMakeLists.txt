@@ -1,0 +1,1 @@
+# analysis tools come with issue 3

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs the Debian packages flatchute builds with, when they are missing. Needs root (or sudo).
+set -euo pipefail
+packages=(cmake g++ make pkg-config git libeigen3-dev libhdf5-dev libgsl-dev libnlopt-dev libnlopt-cxx-dev
+          libfmt-dev catch2 libtomlplusplus-dev libcli11-dev librandom123-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "installing: ${missing[*]}"
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

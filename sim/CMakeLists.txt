@@ -1,0 +1,26 @@
+add_library(flatchute_sim STATIC
+  core/config.cpp
+  core/initial.cpp
+  neighbor/verlet_list.cpp
+  contact/pair_forces.cpp
+  walls/flat_walls.cpp
+  walls/wall_force_profile.cpp
+  integrate/simulation.cpp
+  io/hdf5_file.cpp
+  io/provenance.cpp
+  io/grain_file.cpp
+  io/snapshot.cpp
+  io/series.cpp
+  io/checkpoint.cpp
+  io/xdmf.cpp
+  app/run.cpp
+  ${CMAKE_BINARY_DIR}/generated/version.cpp)
+add_dependencies(flatchute_sim flatchute_version)
+set_source_files_properties(${CMAKE_BINARY_DIR}/generated/version.cpp PROPERTIES GENERATED TRUE)
+target_include_directories(flatchute_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
+target_include_directories(flatchute_sim SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(flatchute_sim PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
+                      ${HDF5_C_LIBRARIES})
+
+add_executable(flatchute-sim app/main.cpp)
+target_link_libraries(flatchute-sim PRIVATE flatchute_sim CLI11::CLI11)

@@ -1,0 +1,68 @@
+// flatchute-sim: the DEM engine's command line.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "app/run.hpp"
+#include "core/config.hpp"
+#include "io/hdf5_file.hpp"
+
+int main(int argc, char** argv) {
+  using namespace flatchute;
+  CLI::App app{
+      "flatchute-sim: DEM simulation of a granular flow down a flat frictional channel (Brodu, Richard & Delannay).\n"
+      "Reduced units: D (mean diameter), m (mass of a grain of diameter D), g; time in sqrt(D/g).\n"
+      "Writes DIR/config.toml, DIR/series.csv, DIR/snapshots/snap_NNNNNN.h5 (+ snapshots.xdmf for ParaView)\n"
+      "and DIR/checkpoint.h5. Every config key is listed in docs/config.md (or --config-docs).\n"
+      "Example: flatchute-sim --config data/presets/channel.toml --set geometry.angle_deg=21 --out runs/a21"};
+  std::string config_path, out_dir;
+  std::vector<std::string> overrides;
+  RunOptions options;
+  int threads = 0;
+  bool quiet = false, print_config = false, config_docs = false;
+  app.add_option("--config", config_path, "TOML run description (default: the paper's defaults)");
+  app.add_option("--set", overrides, "override one key, e.g. --set geometry.angle_deg=21 (repeatable)");
+  app.add_option("--out", out_dir, "run directory (created; must not hold a run unless --resume)");
+  app.add_flag("--resume", options.resume, "continue the run in --out from its latest checkpoint");
+  app.add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS); results do not depend on it")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--quiet", quiet, "no progress lines on stderr");
+  app.add_flag("--print-config", print_config, "print the resolved configuration as TOML and exit");
+  app.add_flag("--config-docs", config_docs, "print every config key with default, units and allowed values (Markdown)");
+  app.add_option("--stop-after-step", options.stop_after_step, "stop at this step as if killed (restart tests)")
+      ->group("");
+  CLI11_PARSE(app, argc, argv);
+
+  if (config_docs) {
+    fmt::print("| key | default | units | allowed | meaning |\n|---|---|---|---|---|\n");
+    for (const auto& k : config_key_docs())
+      fmt::print("| `{}` | `{}` | {} | {} | {} |\n", k.key, k.default_value, k.units.empty() ? "–" : k.units,
+                 k.allowed, k.meaning);
+    return 0;
+  }
+  try {
+    Config c = config_path.empty() ? parse_config("", overrides, "<defaults>") : load_config(config_path, overrides);
+    if (print_config) {
+      fmt::print("{}", to_toml(c));
+      return 0;
+    }
+    if (out_dir.empty()) {
+      fmt::print(stderr, "error: --out DIR is required (see --help)\n");
+      return 2;
+    }
+    if (threads > 0) omp_set_num_threads(threads);
+    options.progress = !quiet;
+    run_simulation(c, out_dir, options);
+  } catch (const ConfigError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,132 @@
+#include "app/run.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "core/initial.hpp"
+#include "integrate/simulation.hpp"
+#include "io/checkpoint.hpp"
+#include "io/hdf5_file.hpp"
+#include "io/provenance.hpp"
+#include "io/series.hpp"
+#include "io/snapshot.hpp"
+#include "io/xdmf.hpp"
+#include "walls/wall_force_profile.hpp"
+
+namespace fs = std::filesystem;
+
+namespace flatchute {
+namespace {
+
+std::string snapshot_name(std::int64_t index) { return fmt::format("snapshots/snap_{:06d}.h5", index); }
+
+void write_text_atomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush()) throw h5::Error(fmt::format("cannot write '{}'", tmp.string()));
+  }
+  fs::rename(tmp, path);
+}
+
+//! The XDMF sidecar lists every snapshot up to `step`: it follows from the schedule alone.
+void update_xdmf(const fs::path& dir, const Config& c, std::int64_t step, std::size_t grains) {
+  const std::int64_t every = c.steps_per(c.snapshot_every, "output.snapshot_every");
+  std::vector<XdmfEntry> entries;
+  for (std::int64_t k = 0; k * every <= step; ++k)
+    entries.push_back({snapshot_name(k), static_cast<double>(k * every) * c.dt, grains});
+  write_xdmf((dir / "snapshots.xdmf").string(), entries);
+}
+
+std::string duration_text(double seconds) {
+  if (!(seconds >= 0) || seconds > 1e8) return "?";
+  const auto s = static_cast<long>(seconds);
+  if (s >= 3600) return fmt::format("{}h{:02d}m", s / 3600, (s / 60) % 60);
+  if (s >= 60) return fmt::format("{}m{:02d}s", s / 60, s % 60);
+  return fmt::format("{}s", s);
+}
+
+}  // namespace
+
+std::int64_t run_simulation(const Config& c, const std::string& out_dir, const RunOptions& options) {
+  const fs::path dir(out_dir);
+  fs::create_directories(dir / "snapshots");
+  const fs::path checkpoint = dir / "checkpoint.h5", series_path = dir / "series.csv";
+  const bool has_run = fs::exists(checkpoint) || fs::exists(series_path);
+  if (has_run && !options.resume)
+    throw ConfigError(fmt::format("'{}' already holds a run; use --resume to continue it, or choose another --out",
+                                  out_dir));
+
+  std::unique_ptr<Simulation> sim;
+  const std::int64_t total = c.total_steps();
+  const std::int64_t series_every = c.steps_per(c.series_every, "output.series_every");
+  const std::int64_t snapshot_every = c.steps_per(c.snapshot_every, "output.snapshot_every");
+  const std::int64_t checkpoint_every = c.steps_per(c.checkpoint_every, "output.checkpoint_every");
+  if (total % snapshot_every != 0)
+    throw ConfigError(fmt::format("config key 'run.duration' = {} is not allowed: it must be a multiple of "
+                                  "output.snapshot_every = {}", c.duration, c.snapshot_every));
+  WallForceProfile profile(c.width, c.wall_bin_width, c.wall_bin_height);
+
+  std::ofstream series;
+  if (options.resume && fs::exists(checkpoint)) {
+    Restart r = read_checkpoint(checkpoint.string(), c);
+    sim = std::move(r.simulation);
+    // Rows written after the checkpoint are dropped: the resumed run writes them again, identically.
+    if (!fs::exists(series_path) || static_cast<std::int64_t>(fs::file_size(series_path)) < r.series_bytes)
+      throw h5::Error(fmt::format("'{}' is shorter than the checkpoint says; the run directory is damaged",
+                                  series_path.string()));
+    fs::resize_file(series_path, static_cast<std::uintmax_t>(r.series_bytes));
+    series.open(series_path, std::ios::binary | std::ios::app);
+    if (options.progress)
+      fmt::print(stderr, "resuming {} at step {} (t = {})\n", out_dir, sim->step_index(), sim->time());
+  } else {
+    if (has_run) throw ConfigError(fmt::format("'{}' holds a series but no checkpoint; nothing to resume", out_dir));
+    sim = std::make_unique<Simulation>(c, initial_grains(c));
+    write_text_atomically(dir / "config.toml", to_toml(c));
+    series.open(series_path, std::ios::binary | std::ios::trunc);
+    series << provenance_comment("flatchute-series", c) << series_header() << format_series_row(measure_series(*sim));
+    write_snapshot((dir / snapshot_name(0)).string(), make_snapshot(*sim, profile), c);
+    update_xdmf(dir, c, 0, sim->grains().mobile_count);
+  }
+
+  using clock = std::chrono::steady_clock;
+  const auto started = clock::now();
+  auto last_report = started;
+  const std::int64_t first = sim->step_index();
+  while (sim->step_index() < total) {
+    sim->step();
+    profile.record(*sim);
+    const std::int64_t step = sim->step_index();
+    if (step % series_every == 0) series << format_series_row(measure_series(*sim));
+    if (step % snapshot_every == 0) {
+      write_snapshot((dir / snapshot_name(step / snapshot_every)).string(), make_snapshot(*sim, profile), c);
+      profile.reset();
+      update_xdmf(dir, c, step, sim->grains().mobile_count);
+      if (step % checkpoint_every == 0 || step == total) {
+        series.flush();
+        if (!series) throw h5::Error(fmt::format("cannot write '{}'", series_path.string()));
+        write_checkpoint(checkpoint.string(), *sim, static_cast<std::int64_t>(fs::file_size(series_path)));
+      }
+    }
+    if (step == options.stop_after_step) return step - first;
+    const auto now = clock::now();
+    if (options.progress && (now - last_report > std::chrono::seconds(5) || step == total)) {
+      last_report = now;
+      const double wall = std::chrono::duration<double>(now - started).count();
+      const double rate = static_cast<double>(step - first) / std::max(wall, 1e-9);
+      const SeriesRow row = measure_series(*sim);
+      fmt::print(stderr, "step {}/{} t={:.2f} ({:.1f}%) {:.0f} steps/s ETA {} KE={:.4g} mgD contacts={}\n", step, total,
+                 sim->time(), 100.0 * static_cast<double>(step) / static_cast<double>(total), rate,
+                 duration_text(static_cast<double>(total - step) / rate), row.kinetic_energy, row.pair_contacts);
+    }
+  }
+  series.flush();
+  return sim->step_index() - first;
+}
+
+}  // namespace flatchute

@@ -1,0 +1,21 @@
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "core/config.hpp"
+
+namespace flatchute {
+
+//! \brief How to drive a run (not part of the physics: none of it changes a trajectory).
+struct RunOptions {
+  bool resume = false;                //!< continue from DIR/checkpoint.h5
+  bool progress = true;               //!< progress lines on stderr
+  std::int64_t stop_after_step = -1;  //!< stop there as if killed (tests of restart); -1: never
+};
+
+//! \brief Runs a simulation into `out_dir`: config.toml, series.csv, snapshots/snap_NNNNNN.h5 with
+//! snapshots.xdmf, checkpoint.h5 (docs/snapshot-format.md). Refuses a directory that already holds
+//! a run unless resuming. Returns the number of steps done in this call.
+std::int64_t run_simulation(const Config& c, const std::string& out_dir, const RunOptions& options);
+
+}  // namespace flatchute

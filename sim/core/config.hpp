@@ -1,0 +1,81 @@
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace flatchute {
+
+//! \brief Raised for any invalid configuration; the message names the key, the value and what is allowed.
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+//! \brief Physical inputs of one pair type (grain–grain or grain–wall), as in the paper's Table I.
+struct ContactInputs {
+  double stiffness_normal;        //!< k_n (mg/D)
+  double restitution_normal;      //!< e_n, in (0, 1]
+  double restitution_tangential;  //!< e_t, in (0, 1]
+  double friction;                //!< μ (Coulomb), ≥ 0
+};
+
+enum class BaseKind { flat, bumpy };
+enum class InitialKind { drop, file };
+
+//! \brief The fully resolved run description. Every field has a key in the TOML file (docs/config.md).
+struct Config {
+  // [run]
+  std::uint64_t seed = 1;
+  double duration = 100.0;  //!< simulated time of the whole run, sqrt(D/g)
+  // [geometry]
+  double length = 20.0;     //!< period L along x (D)
+  double width = 68.0;      //!< gap W between the side walls, or period along y (D)
+  double angle_deg = 21.0;  //!< inclination θ (degrees)
+  bool side_walls = true;   //!< false: periodic along y (the paper's "PBC along y" runs)
+  BaseKind base = BaseKind::flat;
+  double gravity = 1.0;     //!< |g| in units of g (0 only for collision tests)
+  // [grains]
+  double mass_holdup = 4.0;      //!< H̃: grain volume per unit base area (D)
+  double polydispersity = 0.10;  //!< p: diameters uniform in [D(1-p), D(1+p)]
+  // [contact.grain_grain], [contact.grain_wall]
+  ContactInputs grain_grain{2e5, 0.972, 0.25, 0.33};
+  ContactInputs grain_wall{2e5, 0.8, 0.35, 0.596};
+  // [integration]
+  double dt = 1e-4;   //!< time step, sqrt(D/g)
+  double skin = 0.3;  //!< Verlet-list skin (D)
+  // [initial]
+  InitialKind initial = InitialKind::drop;
+  std::string initial_file;        //!< CSV or HDF5 grain file when initial = "file"
+  double drop_height = 2.0;        //!< height of the lowest grain centres above the base (D)
+  double drop_velocity = 0.1;      //!< amplitude of the random initial velocity components, sqrt(gD)
+  double drop_jitter = 0.1;        //!< amplitude of the random position jitter (D)
+  // [output]
+  double snapshot_every = 10.0;    //!< sqrt(D/g)
+  double series_every = 0.1;       //!< sqrt(D/g)
+  double checkpoint_every = 50.0;  //!< sqrt(D/g); a multiple of snapshot_every
+  double wall_bin_width = 0.25;    //!< bin width of the wall-force profiles (D)
+  double wall_bin_height = 40.0;   //!< side-wall force profiles cover 0 ≤ z < this (D)
+
+  //! Steps between two events of period `every` (time units); throws unless `every` is a whole number of steps.
+  std::int64_t steps_per(double every, const char* key) const;
+  std::int64_t total_steps() const { return steps_per(duration, "run.duration"); }
+};
+
+//! One documented key of the configuration file.
+struct ConfigKeyDoc {
+  std::string key, type, default_value, units, allowed, meaning;
+};
+
+//! Reads a TOML file, applies `--set key=value` overrides, validates everything.
+Config load_config(const std::string& toml_path, const std::vector<std::string>& overrides);
+//! The same, from TOML text (tests, and the resolved config stored in checkpoints).
+Config parse_config(const std::string& toml_text, const std::vector<std::string>& overrides,
+                    const std::string& origin = "<string>");
+//! The resolved configuration as TOML text, every key present; parse_config(to_toml(c)) == c.
+std::string to_toml(const Config& c);
+//! Every key with its default, units and allowed values, in file order (docs/config.md is made from this).
+std::vector<ConfigKeyDoc> config_key_docs();
+//! Checks relations between keys (time step against the contact duration, periods against the grain size).
+void validate(const Config& c);
+
+}  // namespace flatchute

@@ -1,0 +1,39 @@
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace flatchute {
+
+//! \brief All grains, one flat array per quantity (structure of arrays), in reduced units.
+//!
+//! Grains [0, mobile_count) move; the rest are the fixed grains of a bumpy base, which take
+//! part in contacts but are never integrated. Positions are kept inside the periodic cell;
+//! image_x/image_y count the wraps so that unwrapped positions (distance travelled) stay exact.
+struct Grains {
+  std::vector<std::int64_t> id;
+  std::vector<double> diameter, mass, inertia;  // D, m (= d³), m D² (= m d²/10)
+  std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz;
+  std::vector<double> fx, fy, fz, tx, ty, tz;   // force (mg) and torque (mgD) of the last evaluation
+  std::vector<std::int64_t> image_x, image_y;
+  std::vector<double> x_start;                  // unwrapped x at release, for the distance travelled
+  std::size_t mobile_count = 0;
+
+  std::size_t size() const { return id.size(); }
+  //! Appends a grain; mass and moment of inertia follow from the diameter (uniform density, m(D) = 1).
+  void add(std::int64_t grain_id, double d, double px, double py, double pz, double pvx = 0, double pvy = 0,
+           double pvz = 0, double pwx = 0, double pwy = 0, double pwz = 0) {
+    id.push_back(grain_id);
+    diameter.push_back(d);
+    mass.push_back(d * d * d);
+    inertia.push_back(0.1 * d * d * d * d * d);  // 2/5 m r² with r = d/2
+    x.push_back(px), y.push_back(py), z.push_back(pz);
+    vx.push_back(pvx), vy.push_back(pvy), vz.push_back(pvz);
+    wx.push_back(pwx), wy.push_back(pwy), wz.push_back(pwz);
+    for (auto* f : {&fx, &fy, &fz, &tx, &ty, &tz}) f->push_back(0.0);
+    image_x.push_back(0), image_y.push_back(0);
+    x_start.push_back(px);
+  }
+};
+
+}  // namespace flatchute

@@ -1,0 +1,58 @@
+#pragma once
+#include <cstdint>
+
+#include "contact/pair_forces.hpp"
+#include "contact/pair_law.hpp"
+#include "core/channel.hpp"
+#include "core/config.hpp"
+#include "core/grains.hpp"
+#include "integrate/velocity_verlet.hpp"
+#include "neighbor/verlet_list.hpp"
+#include "walls/flat_walls.hpp"
+
+namespace flatchute {
+
+//! \brief The state of a run and its time step. Observers read it through the const accessors.
+class Simulation {
+ public:
+  //! Starts from `grains` at step 0: builds the neighbour list and evaluates the first forces.
+  Simulation(const Config& config, Grains grains);
+  //! Continues from a checkpointed state: forces, springs and step are taken as given.
+  struct Restored {};
+  Simulation(const Config& config, Grains grains, std::int64_t step, Restored);
+
+  //! One velocity-Verlet step of dt.
+  void step();
+
+  std::int64_t step_index() const { return step_; }
+  double time() const { return static_cast<double>(step_) * config_.dt; }
+  const Config& config() const { return config_; }
+  const Channel& channel() const { return box_; }
+  const Grains& grains() const { return grains_; }
+  const VerletList& neighbours() const { return list_; }
+  const PairForces& pair_forces() const { return pairs_; }
+  const FlatWalls& walls() const { return walls_; }
+  std::int64_t rebuild_count() const { return rebuilds_; }
+
+  //! For restoring a checkpoint: the springs of pairs and walls (set before the first step).
+  VerletList& neighbours_for_restore() { return list_; }
+  FlatWalls& walls_for_restore() { return walls_; }
+
+ private:
+  //! Gravity, pair contacts, wall contacts at the current positions; `step_dt` is the time since the
+  //! last evaluation, over which the tangential springs grow (0 for the very first one).
+  void compute_forces(double step_dt);
+
+  Config config_;
+  Channel box_;
+  PairLaw grain_grain_, grain_wall_;
+  Vec3 gravity_;
+  Grains grains_;
+  PredictedVelocities predicted_;
+  VerletList list_;
+  PairForces pairs_;
+  FlatWalls walls_;
+  std::int64_t step_ = 0, rebuilds_ = 0;
+};
+
+}  // namespace flatchute

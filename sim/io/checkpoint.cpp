@@ -1,0 +1,128 @@
+#include "io/checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include "integrate/simulation.hpp"
+#include "io/hdf5_file.hpp"
+#include "io/provenance.hpp"
+#include "io/snapshot.hpp"
+
+namespace flatchute {
+namespace {
+
+std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
+  std::vector<double> out;
+  out.reserve(3 * a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) out.insert(out.end(), {a[i], b[i], c[i]});
+  return out;
+}
+
+void split(const std::vector<double>& in, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c) {
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] = in[3 * i], b[i] = in[3 * i + 1], c[i] = in[3 * i + 2];
+}
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const Simulation& sim, std::int64_t series_bytes) {
+  const Grains& g = sim.grains();
+  auto f = h5::File::create(path);
+  write_provenance(f, "flatchute-checkpoint", sim.config());
+  f.attribute("/", "step", sim.step_index());
+  f.attribute("/", "series_bytes", series_bytes);
+  f.attribute("/", "mobile_count", static_cast<std::int64_t>(g.mobile_count));
+  f.create_group("/grains");
+  f.write("/grains/id", g.id);
+  f.write("/grains/diameter", g.diameter);
+  f.write("/grains/position", interleave(g.x, g.y, g.z), 3);
+  f.write("/grains/velocity", interleave(g.vx, g.vy, g.vz), 3);
+  f.write("/grains/angular_velocity", interleave(g.wx, g.wy, g.wz), 3);
+  f.write("/grains/force", interleave(g.fx, g.fy, g.fz), 3);
+  f.write("/grains/torque", interleave(g.tx, g.ty, g.tz), 3);
+  std::vector<std::int64_t> images;
+  for (std::size_t i = 0; i < g.size(); ++i) images.insert(images.end(), {g.image_x[i], g.image_y[i]});
+  f.write("/grains/image", images, 2);
+  f.write("/grains/x_start", g.x_start);
+
+  // Only the springs that are not zero: a pair or wall contact that is not touching has none.
+  const VerletList& list = sim.neighbours();
+  std::vector<std::int64_t> pairs;
+  std::vector<double> springs;
+  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
+      if (list.spring_x[k] != 0 || list.spring_y[k] != 0 || list.spring_z[k] != 0) {
+        pairs.insert(pairs.end(), {i, list.partner[k]});
+        springs.insert(springs.end(), {list.spring_x[k], list.spring_y[k], list.spring_z[k]});
+      }
+  f.create_group("/contacts");
+  f.write("/contacts/pairs", pairs, 2);
+  f.write("/contacts/spring", springs, 3);
+  for (int w = 0; w < wall_count; ++w) {
+    std::vector<std::int64_t> grains;
+    std::vector<double> s;
+    for (std::size_t i = 0; i < g.mobile_count; ++i)
+      if (sim.walls().spring[w][i].squaredNorm() > 0) {
+        grains.push_back(static_cast<std::int64_t>(i));
+        s.insert(s.end(), {sim.walls().spring[w][i].x(), sim.walls().spring[w][i].y(), sim.walls().spring[w][i].z()});
+      }
+    const std::string group = std::string("/contacts/") + wall_name(w);
+    f.create_group(group);
+    f.write(group + "/grain", grains);
+    f.write(group + "/spring", s, 3);
+  }
+  f.commit();
+}
+
+Restart read_checkpoint(const std::string& path, const Config& config) {
+  auto f = h5::File::open(path);
+  if (!f.has_attribute("/", "format") || f.attribute_string("/", "format") != "flatchute-checkpoint")
+    throw h5::Error(fmt::format("{}: not a flatchute checkpoint", path));
+  Restart r;
+  r.config_toml = f.attribute_string("/", "config");
+  Config stored = parse_config(r.config_toml, {}, path);
+  stored.duration = config.duration;  // a run may be extended; anything else would change the physics
+  if (to_toml(stored) != to_toml(config))
+    throw ConfigError(fmt::format(
+        "{}: the checkpoint was written with another configuration; --resume needs the same config "
+        "(only run.duration may change).\n--- checkpoint ---\n{}--- requested ---\n{}",
+        path, r.config_toml, to_toml(config)));
+  const std::int64_t step = f.attribute_int("/", "step");
+  r.series_bytes = f.attribute_int("/", "series_bytes");
+
+  Grains g;
+  auto id = f.read_ints("/grains/id");
+  auto d = f.read_doubles("/grains/diameter");
+  const std::size_t n = id.size();
+  for (std::size_t i = 0; i < n; ++i) g.add(id[i], d[i], 0, 0, 0);
+  g.mobile_count = static_cast<std::size_t>(f.attribute_int("/", "mobile_count"));
+  split(f.read_doubles("/grains/position", 3), g.x, g.y, g.z);
+  split(f.read_doubles("/grains/velocity", 3), g.vx, g.vy, g.vz);
+  split(f.read_doubles("/grains/angular_velocity", 3), g.wx, g.wy, g.wz);
+  split(f.read_doubles("/grains/force", 3), g.fx, g.fy, g.fz);
+  split(f.read_doubles("/grains/torque", 3), g.tx, g.ty, g.tz);
+  auto images = f.read_ints("/grains/image", 2);
+  for (std::size_t i = 0; i < n; ++i) g.image_x[i] = images[2 * i], g.image_y[i] = images[2 * i + 1];
+  g.x_start = f.read_doubles("/grains/x_start");
+
+  r.simulation = std::make_unique<Simulation>(config, std::move(g), step, Simulation::Restored{});
+  VerletList& list = r.simulation->neighbours_for_restore();
+  auto pairs = f.read_ints("/contacts/pairs", 2);
+  auto springs = f.read_doubles("/contacts/spring", 3);
+  for (std::size_t p = 0; p < pairs.size() / 2; ++p) {
+    auto k = list.find(static_cast<std::uint32_t>(pairs[2 * p]), static_cast<std::uint32_t>(pairs[2 * p + 1]));
+    if (k < 0)
+      throw h5::Error(fmt::format("{}: contact ({}, {}) has a spring but the grains are not neighbours", path,
+                                  pairs[2 * p], pairs[2 * p + 1]));
+    list.spring_x[k] = springs[3 * p], list.spring_y[k] = springs[3 * p + 1], list.spring_z[k] = springs[3 * p + 2];
+  }
+  FlatWalls& walls = r.simulation->walls_for_restore();
+  for (int w = 0; w < wall_count; ++w) {
+    const std::string group = std::string("/contacts/") + wall_name(w);
+    auto grains = f.read_ints(group + "/grain");
+    auto s = f.read_doubles(group + "/spring", 3);
+    for (std::size_t q = 0; q < grains.size(); ++q)
+      walls.spring[w][grains[q]] = Vec3(s[3 * q], s[3 * q + 1], s[3 * q + 2]);
+  }
+  return r;
+}
+
+}  // namespace flatchute

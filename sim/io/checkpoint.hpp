@@ -1,0 +1,25 @@
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "core/config.hpp"
+
+namespace flatchute {
+
+class Simulation;
+
+//! \brief Everything an exact restart needs: grains (with forces, wrap counts, start positions),
+//! step, the tangential springs of every pair and wall contact, and how far the time series had got.
+//! Written through a temporary file and a rename, so a crash never leaves a corrupt checkpoint.
+void write_checkpoint(const std::string& path, const Simulation& sim, std::int64_t series_bytes);
+
+struct Restart {
+  std::unique_ptr<Simulation> simulation;
+  std::int64_t series_bytes = 0;
+  std::string config_toml;  //!< the configuration the checkpoint was written with
+};
+//! Restores a checkpoint under `config`, which must equal the stored one except for run.duration.
+Restart read_checkpoint(const std::string& path, const Config& config);
+
+}  // namespace flatchute

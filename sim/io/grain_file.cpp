@@ -1,0 +1,127 @@
+#include "io/grain_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "io/hdf5_file.hpp"
+
+namespace flatchute {
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    auto b = cell.find_first_not_of(" \t\r"), e = cell.find_last_not_of(" \t\r");
+    out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+  }
+  return out;
+}
+
+Grains read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(fmt::format("cannot read grain file '{}'", path));
+  std::string line;
+  std::vector<std::string> header;
+  int line_no = 0;
+  while (header.empty() && std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    header = split_csv(line);
+  }
+  static const std::vector<std::string> known = {"id", "diameter", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
+  std::map<std::string, std::size_t> column;
+  for (std::size_t k = 0; k < header.size(); ++k) {
+    if (std::find(known.begin(), known.end(), header[k]) == known.end())
+      throw ConfigError(fmt::format("{}:{}: unknown column '{}'; allowed: id, diameter, x, y, z, vx, vy, vz, wx, wy, wz",
+                                    path, line_no, header[k]));
+    column[header[k]] = k;
+  }
+  for (const char* required : {"diameter", "x", "y", "z"})
+    if (!column.count(required))
+      throw ConfigError(fmt::format("{}: the header must name the column '{}' (diameter, x, y, z are required)", path,
+                                    required));
+  Grains g;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    auto cells = split_csv(line);
+    if (cells.size() != header.size())
+      throw ConfigError(fmt::format("{}:{}: {} values, the header has {} columns", path, line_no, cells.size(),
+                                    header.size()));
+    auto value = [&](const char* name, double fallback) {
+      auto it = column.find(name);
+      if (it == column.end()) return fallback;
+      const std::string& text = cells[it->second];
+      std::size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != text.size() || text.empty() || !std::isfinite(v))
+        throw ConfigError(fmt::format("{}:{}: column '{}' = '{}' is not a finite number", path, line_no, name, text));
+      return v;
+    };
+    const double id = value("id", static_cast<double>(g.size()));
+    g.add(static_cast<std::int64_t>(id), value("diameter", 0), value("x", 0), value("y", 0), value("z", 0),
+          value("vx", 0), value("vy", 0), value("vz", 0), value("wx", 0), value("wy", 0), value("wz", 0));
+  }
+  g.mobile_count = g.size();
+  return g;
+}
+
+Grains read_hdf5(const std::string& path) {
+  try {
+    auto f = h5::File::open(path);
+    auto id = f.read_ints("/grains/id");
+    auto d = f.read_doubles("/grains/diameter");
+    auto p = f.read_doubles("/grains/position", 3);
+    auto v = f.read_doubles("/grains/velocity", 3);
+    auto w = f.read_doubles("/grains/angular_velocity", 3);
+    const std::size_t n = id.size();
+    if (d.size() != n || p.size() != 3 * n || v.size() != 3 * n || w.size() != 3 * n)
+      throw ConfigError(fmt::format("{}: /grains datasets have different lengths", path));
+    Grains g;
+    for (std::size_t i = 0; i < n; ++i)
+      g.add(id[i], d[i], p[3 * i], p[3 * i + 1], p[3 * i + 2], v[3 * i], v[3 * i + 1], v[3 * i + 2], w[3 * i],
+            w[3 * i + 1], w[3 * i + 2]);
+    g.mobile_count = n;
+    return g;
+  } catch (const h5::Error& e) {
+    throw ConfigError(fmt::format("grain file: {}", e.what()));
+  }
+}
+
+}  // namespace
+
+Grains read_grain_file(const std::string& path, const Config& c) {
+  Grains g = ends_with(path, ".h5") || ends_with(path, ".hdf5") ? read_hdf5(path) : read_csv(path);
+  if (g.size() == 0) throw ConfigError(fmt::format("grain file '{}' holds no grains", path));
+  std::map<std::int64_t, std::size_t> seen;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    auto where = [&] { return fmt::format("grain file '{}', grain {} (id {})", path, i, g.id[i]); };
+    if (!seen.emplace(g.id[i], i).second) throw ConfigError(fmt::format("{}: the id is used twice", where()));
+    if (!(g.diameter[i] > 0)) throw ConfigError(fmt::format("{}: diameter {} must be > 0", where(), g.diameter[i]));
+    if (g.z[i] < 0) throw ConfigError(fmt::format("{}: z = {} is below the base z = 0", where(), g.z[i]));
+    if (c.side_walls && (g.y[i] < 0 || g.y[i] > c.width))
+      throw ConfigError(fmt::format("{}: y = {} is outside the walls, 0 <= y <= {}", where(), g.y[i], c.width));
+    g.x[i] = std::fmod(std::fmod(g.x[i], c.length) + c.length, c.length);
+    if (!c.side_walls) g.y[i] = std::fmod(std::fmod(g.y[i], c.width) + c.width, c.width);
+    g.x_start[i] = g.x[i];
+  }
+  return g;
+}
+
+}  // namespace flatchute

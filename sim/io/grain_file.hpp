@@ -1,0 +1,15 @@
+#pragma once
+#include <string>
+
+#include "core/config.hpp"
+#include "core/grains.hpp"
+
+namespace flatchute {
+
+//! \brief Reads a user's grains: CSV (columns by header name: diameter, x, y, z required; id, vx, vy,
+//! vz, wx, wy, wz optional, default 0 / row order) or HDF5 with the snapshot layout (/grains/...,
+//! so any snapshot is a valid start). Positions are checked against the channel of `c`; x (and y
+//! when periodic) are wrapped into the cell. Throws ConfigError naming the file, line and column.
+Grains read_grain_file(const std::string& path, const Config& c);
+
+}  // namespace flatchute

@@ -1,0 +1,23 @@
+#pragma once
+#include <string>
+
+#include "core/config.hpp"
+#include "io/hdf5_file.hpp"
+
+namespace flatchute {
+
+//! The units of every number flatchute writes (reduced units of the paper).
+inline const char* units_text() {
+  return "reduced units: length D (mean grain diameter); mass m (mass of a grain of diameter D); "
+         "time sqrt(D/g); velocity sqrt(g D); angular velocity sqrt(g/D); force m g; torque m g D; "
+         "energy m g D; stress m g / D^2";
+}
+
+//! Root attributes shared by every HDF5 file: format, units, resolved config, seed, code version.
+//! No wall-clock time, so that identical runs give identical bytes.
+void write_provenance(h5::File& f, const std::string& format, const Config& c);
+
+//! The same facts as comment lines ("# key: value") for the head of CSV files.
+std::string provenance_comment(const std::string& format, const Config& c);
+
+}  // namespace flatchute

@@ -1,0 +1,150 @@
+#include "neighbor/verlet_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flatchute {
+namespace {
+
+// Cells above this many rows share the top row: the dilute ballistic layer can climb
+// arbitrarily high without the grid (and memory) following it.
+constexpr int max_cell_rows_z = 64;
+
+bool listed(const Grains& g, const Channel& box, std::uint32_t i, std::uint32_t j, double skin) {
+  if (i >= g.mobile_count && j >= g.mobile_count) return false;  // two fixed base grains never interact
+  const double dx = box.dx(g.x[j] - g.x[i]), dy = box.dy(g.y[j] - g.y[i]), dz = g.z[j] - g.z[i];
+  const double reach = 0.5 * (g.diameter[i] + g.diameter[j]) + skin;
+  return dx * dx + dy * dy + dz * dz < reach * reach;
+}
+
+//! The distinct cells next to cell i along one axis (itself included); fewer than 3 when the axis is short.
+struct Adjacent {
+  int index[3];
+  int count = 0;
+};
+Adjacent adjacent(int i, int n, bool periodic) {
+  Adjacent a;
+  for (int d = -1; d <= 1; ++d) {
+    int j = i + d;
+    if (periodic) j = (j + n) % n;
+    else if (j < 0 || j >= n) continue;
+    if (std::find(a.index, a.index + a.count, j) == a.index + a.count) a.index[a.count++] = j;
+  }
+  return a;
+}
+
+}  // namespace
+
+void VerletList::build(const Grains& g, const Channel& box, double skin) {
+  const std::uint32_t n = static_cast<std::uint32_t>(g.size());
+  skin_ = skin;
+  double d_max = 0, z_max = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    d_max = std::max(d_max, g.diameter[i]);
+    z_max = std::max(z_max, g.z[i]);
+  }
+  const double cut = d_max + skin;
+  const int nx = std::max(1, static_cast<int>(box.length / cut));
+  const int ny = std::max(1, static_cast<int>(box.width / cut));
+  const int nz = std::clamp(static_cast<int>(z_max / cut) + 1, 1, max_cell_rows_z);
+  const double cx = box.length / nx, cy = box.width / ny;
+  auto index = [](double v, double size, int count) { return std::clamp(static_cast<int>(std::floor(v / size)), 0, count - 1); };
+
+  // Counting sort of the grains by cell: cell_grains_ holds each cell's grains in ascending index.
+  const std::size_t cells = static_cast<std::size_t>(nx) * ny * nz;
+  cell_of_.resize(n);
+  cell_start_.assign(cells + 1, 0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    cell_of_[i] = (index(g.z[i], cut, nz) * ny + index(g.y[i], cy, ny)) * nx + index(g.x[i], cx, nx);
+    ++cell_start_[cell_of_[i] + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_grains_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::uint32_t i = 0; i < n; ++i) cell_grains_[fill[cell_of_[i]]++] = i;
+  }
+
+  new_row_start_.assign(n + 1, 0);
+  new_partner_.clear();
+  std::vector<std::uint32_t> row;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    row.clear();
+    const int ix = cell_of_[i] % nx, iy = (cell_of_[i] / nx) % ny, iz = cell_of_[i] / (nx * ny);
+    const Adjacent ax = adjacent(ix, nx, true), ay = adjacent(iy, ny, box.periodic_y), az = adjacent(iz, nz, false);
+    for (int a = 0; a < az.count; ++a)
+      for (int b = 0; b < ay.count; ++b)
+        for (int e = 0; e < ax.count; ++e) {
+          const std::size_t c = (static_cast<std::size_t>(az.index[a]) * ny + ay.index[b]) * nx + ax.index[e];
+          for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+            const std::uint32_t j = cell_grains_[k];
+            if (j > i && listed(g, box, i, j, skin)) row.push_back(j);
+          }
+        }
+    std::sort(row.begin(), row.end());
+    new_partner_.insert(new_partner_.end(), row.begin(), row.end());
+    new_row_start_[i + 1] = static_cast<std::uint32_t>(new_partner_.size());
+  }
+
+  // Carry the tangential springs over: both lists are sorted by (i, j), so a merge finds them.
+  const std::size_t pairs = new_partner_.size();
+  new_sx_.assign(pairs, 0.0), new_sy_.assign(pairs, 0.0), new_sz_.assign(pairs, 0.0);
+  if (row_start.size() == n + 1) {
+    for (std::uint32_t i = 0; i < n; ++i) {
+      std::uint32_t o = row_start[i];
+      for (std::uint32_t k = new_row_start_[i]; k < new_row_start_[i + 1]; ++k) {
+        while (o < row_start[i + 1] && partner[o] < new_partner_[k]) ++o;
+        if (o < row_start[i + 1] && partner[o] == new_partner_[k]) {
+          new_sx_[k] = spring_x[o], new_sy_[k] = spring_y[o], new_sz_[k] = spring_z[o];
+        }
+      }
+    }
+  }
+  row_start.swap(new_row_start_);
+  partner.swap(new_partner_);
+  spring_x.swap(new_sx_), spring_y.swap(new_sy_), spring_z.swap(new_sz_);
+
+  col_start.assign(n + 1, 0);
+  for (std::uint32_t j : partner) ++col_start[j + 1];
+  for (std::uint32_t i = 0; i < n; ++i) col_start[i + 1] += col_start[i];
+  col_pair.resize(pairs);
+  {
+    std::vector<std::uint32_t> fill(col_start.begin(), col_start.end() - 1);
+    for (std::uint32_t k = 0; k < pairs; ++k) col_pair[fill[partner[k]]++] = k;
+  }
+
+  x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;
+}
+
+bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {
+  if (x_ref_.size() != g.size()) return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  for (std::size_t i = 0; i < g.mobile_count; ++i) {
+    const double dx = box.dx(g.x[i] - x_ref_[i]), dy = box.dy(g.y[i] - y_ref_[i]), dz = g.z[i] - z_ref_[i];
+    if (dx * dx + dy * dy + dz * dz > limit2) return true;
+  }
+  return false;
+}
+
+std::uint32_t VerletList::first_of(std::uint32_t pair) const {
+  auto it = std::upper_bound(row_start.begin(), row_start.end(), pair);
+  return static_cast<std::uint32_t>(it - row_start.begin() - 1);
+}
+
+std::int64_t VerletList::find(std::uint32_t i, std::uint32_t j) const {
+  auto begin = partner.begin() + row_start[i], end = partner.begin() + row_start[i + 1];
+  auto it = std::lower_bound(begin, end, j);
+  return it != end && *it == j ? it - partner.begin() : -1;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Grains& g, const Channel& box,
+                                                                       double skin) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  const auto n = static_cast<std::uint32_t>(g.size());
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t j = i + 1; j < n; ++j)
+      if (listed(g, box, i, j, skin)) out.emplace_back(i, j);
+  return out;
+}
+
+}  // namespace flatchute

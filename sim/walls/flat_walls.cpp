@@ -1,0 +1,55 @@
+#include "walls/flat_walls.hpp"
+
+#include <cmath>
+
+#include "contact/spring_dashpot.hpp"
+
+namespace flatchute {
+
+void FlatWalls::resize(std::size_t grains) {
+  for (int w = 0; w < wall_count; ++w) {
+    spring[w].resize(grains, Vec3::Zero());
+    force_on_wall[w].resize(grains, Vec3::Zero());
+  }
+}
+
+void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
+                           double step_dt) {
+  const long n = static_cast<long>(g.mobile_count);
+  const int walls = side_walls ? wall_count : 1;
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const double r = 0.5 * g.diameter[i];
+    // Signed distance from the centre to each plane, and the unit normal pointing into the wall.
+    const double distance[wall_count] = {g.z[i], g.y[i], box.width - g.y[i]};
+    static const Vec3 into_wall[wall_count] = {Vec3(0, 0, -1), Vec3(0, -1, 0), Vec3(0, 1, 0)};
+    for (int w = 0; w < walls; ++w) {
+      const double overlap = r - distance[w];
+      if (overlap <= 0) {
+        spring[w][i].setZero();
+        force_on_wall[w][i].setZero();
+        continue;
+      }
+      const Vec3& n_w = into_wall[w];
+      // The wall does not move: the contact point's velocity is the grain's, v + ω × (r n).
+      const Vec3 v_now = Vec3(now.vx[i], now.vy[i], now.vz[i]) + (r * Vec3(now.wx[i], now.wy[i], now.wz[i])).cross(n_w);
+      const Vec3 v_half = Vec3(g.vx[i], g.vy[i], g.vz[i]) + (r * Vec3(g.wx[i], g.wy[i], g.wz[i])).cross(n_w);
+      const ContactGeometry geo{n_w, overlap, v_now, v_half * step_dt};
+      const ContactForce f = linear_spring_dashpot(coefficients(law, std::sqrt(g.mass[i])), geo, spring[w][i]);
+      g.fx[i] += f.force_on_i.x(), g.fy[i] += f.force_on_i.y(), g.fz[i] += f.force_on_i.z();
+      g.tx[i] += r * f.torque_per_radius.x(), g.ty[i] += r * f.torque_per_radius.y(),
+          g.tz[i] += r * f.torque_per_radius.z();
+      force_on_wall[w][i] = -f.force_on_i;
+    }
+  }
+}
+
+std::size_t FlatWalls::contact_count(const Grains& g) const {
+  std::size_t count = 0;
+  for (int w = 0; w < wall_count; ++w)
+    for (std::size_t i = 0; i < g.mobile_count; ++i)
+      if (force_on_wall[w][i].squaredNorm() > 0) ++count;
+  return count;
+}
+
+}  // namespace flatchute

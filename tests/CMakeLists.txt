@@ -1,0 +1,18 @@
+include(Catch)
+add_executable(flatchute_tests
+  unit/main.cpp
+  unit/test_contact_law.cpp
+  unit/test_collisions.cpp
+  unit/test_incline.cpp
+  unit/test_energy.cpp
+  unit/test_neighbors.cpp
+  unit/test_config.cpp
+  unit/test_io.cpp
+  unit/test_determinism.cpp
+  regression/test_channel_flow.cpp)
+target_include_directories(flatchute_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flatchute_tests PRIVATE flatchute_sim Catch2::Catch2)
+target_compile_definitions(flatchute_tests PRIVATE FLATCHUTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           FLATCHUTE_SIM_BINARY="$<TARGET_FILE:flatchute-sim>")
+add_dependencies(flatchute_tests flatchute-sim)
+catch_discover_tests(flatchute_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,62 @@
+#pragma once
+#include <array>
+#include <filesystem>
+#include <map>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <omp.h>
+
+#include "core/config.hpp"
+#include "core/grains.hpp"
+
+namespace flatchute::test {
+
+//! Defaults of the paper with `overrides` applied.
+inline Config config_with(const std::vector<std::string>& overrides) { return parse_config("", overrides, "<test>"); }
+
+//! A box for collision tests: no gravity, room enough that the walls stay far away.
+inline Config free_space(std::vector<std::string> extra = {}) {
+  std::vector<std::string> o = {"geometry.gravity=0", "geometry.length=10", "geometry.width=10",
+                                "run.duration=1", "output.snapshot_every=1", "output.checkpoint_every=1"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return config_with(o);
+}
+
+inline Grains grains_of(std::initializer_list<std::array<double, 7>> rows) {  // d, x, y, z, vx, vy, vz
+  Grains g;
+  std::int64_t id = 0;
+  for (const auto& r : rows) g.add(id++, r[0], r[1], r[2], r[3], r[4], r[5], r[6]);
+  g.mobile_count = g.size();
+  return g;
+}
+
+inline std::string file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+//! A fresh, empty directory under the build tree.
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  auto dir = std::filesystem::current_path() / "test-scratch" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+//! Every regular file under `dir`, relative path → bytes.
+inline std::map<std::string, std::string> tree_bytes(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> out;
+  for (auto& e : std::filesystem::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[std::filesystem::relative(e.path(), dir).string()] = file_bytes(e.path());
+  return out;
+}
+
+struct ThreadCount {  // sets the OpenMP thread count for one scope
+  int saved;
+  explicit ThreadCount(int n) : saved(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~ThreadCount() { omp_set_num_threads(saved); }
+};
+
+}  // namespace flatchute::test

@@ -1,0 +1,94 @@
+// Config: every bad input is rejected before anything is written, with the key and what is allowed.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "app/run.hpp"
+#include "core/initial.hpp"
+#include "helpers.hpp"
+
+using namespace flatchute;
+using Catch::Matchers::Contains;
+
+TEST_CASE("defaults are the paper's table", "[config]") {
+  const Config c = test::config_with({});
+  CHECK(c.grain_grain.stiffness_normal == 2e5);
+  CHECK(c.grain_wall.stiffness_normal == 2e5);
+  CHECK(c.grain_grain.restitution_normal == 0.972);
+  CHECK(c.grain_grain.restitution_tangential == 0.25);
+  CHECK(c.grain_wall.restitution_normal == 0.8);
+  CHECK(c.grain_wall.restitution_tangential == 0.35);
+  CHECK(c.grain_grain.friction == 0.33);
+  CHECK(c.grain_wall.friction == 0.596);
+  CHECK(c.dt == 1e-4);
+  CHECK(c.length == 20);
+  CHECK(c.width == 68);
+  CHECK(c.mass_holdup == 4);
+  CHECK(c.polydispersity == 0.1);
+  // H̃ = 4 over 20 x 68 D² with 10 % polydispersity: about 10,300 grains (docs/model.md).
+  const auto n = grain_count_for_holdup(c);
+  CHECK(n > 10000);
+  CHECK(n < 10500);
+}
+
+TEST_CASE("bad configurations are rejected with the key and the allowed values", "[config]") {
+  using V = std::vector<std::string>;
+  auto rejects = [](V overrides, const std::string& text) {
+    INFO(overrides[0]);
+    CHECK_THROWS_WITH(test::config_with(overrides), Contains(text));
+  };
+  rejects(V{"contact.grain_grain.stiffness_normal=-5"}, "contact.grain_grain.stiffness_normal");
+  rejects(V{"contact.grain_grain.stiffness_normal=-5"}, "(0, inf)");
+  rejects(V{"contact.grain_wall.restitution_normal=1.2"}, "(0, 1]");
+  rejects(V{"contact.grain_wall.restitution_tangential=0"}, "(0, 1]");
+  rejects(V{"contact.grain_grain.friction=-0.1"}, "[0, inf)");
+  rejects(V{"geometry.angle_deg=\"steep\""}, "a number is required");
+  rejects(V{"geometry.side_walls=3"}, "true or false");
+  rejects(V{"geometry.base=\"rough\""}, "\"flat\" or \"bumpy\"");
+  rejects(V{"integration.dt=1e-3"}, "must be at most t_c/20");
+  rejects(V{"integration.dt=1e-3"}, "integration.dt");
+  rejects(V{"output.checkpoint_every=15"}, "multiple of output.snapshot_every");
+  rejects(V{"output.series_every=0.00015"}, "whole number");
+  rejects(V{"geometry.length=2"}, "geometry.length");
+  rejects(V{"initial.kind=\"file\""}, "initial.file");
+  CHECK_THROWS_WITH(test::config_with({"geometry.tilt=3"}), Contains("unknown config key 'geometry.tilt'"));
+  CHECK_THROWS_WITH(parse_config("[geometry]\nangel_deg = 3\n", {}), Contains("unknown config key 'geometry.angel_deg'"));
+  CHECK_THROWS_WITH(parse_config("[geometry\n", {}), Contains("not valid TOML"));
+  CHECK_THROWS_WITH(test::config_with({"noequals"}), Contains("key=value"));
+}
+
+TEST_CASE("the resolved config round-trips through TOML", "[config]") {
+  const Config c = test::config_with({"geometry.angle_deg=17.5", "geometry.base=bumpy", "run.seed=42",
+                                      "geometry.side_walls=false", "initial.file=\"a b.csv\""});
+  const std::string text = to_toml(c);
+  CHECK(to_toml(parse_config(text, {})) == text);
+  CHECK(parse_config(text, {}).angle_deg == 17.5);
+  CHECK(parse_config(text, {}).base == BaseKind::bumpy);
+  CHECK(parse_config(text, {}).initial_file == "a b.csv");
+}
+
+TEST_CASE("a rejected run writes nothing; an existing run is not overwritten", "[config]") {
+  const auto dir = test::scratch_dir("config_reject");
+  Config c = test::config_with({"geometry.length=5", "geometry.width=5", "run.duration=0.01",
+                                "output.snapshot_every=0.01", "output.checkpoint_every=0.01",
+                                "initial.kind=\"file\"", "initial.file=\"/nonexistent/grains.csv\""});
+  CHECK_THROWS_WITH(run_simulation(c, (dir / "run").string(), {.progress = false}), Contains("/nonexistent/grains.csv"));
+  CHECK(!std::filesystem::exists(dir / "run" / "series.csv"));
+  c = test::config_with({"geometry.length=5", "geometry.width=5", "run.duration=0.01", "output.snapshot_every=0.01",
+                         "output.checkpoint_every=0.01"});
+  run_simulation(c, (dir / "run").string(), {.progress = false});
+  const auto before = test::tree_bytes(dir / "run");
+  CHECK_THROWS_WITH(run_simulation(c, (dir / "run").string(), {.progress = false}), Contains("already holds a run"));
+  CHECK(test::tree_bytes(dir / "run") == before);
+}
+
+TEST_CASE("docs/config.md documents every key with its default", "[config]") {
+  std::ifstream in(std::string(FLATCHUTE_SOURCE_DIR) + "/docs/config.md");
+  REQUIRE(in);
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const auto& k : config_key_docs()) {
+    INFO(k.key);
+    CHECK_THAT(doc, Contains("`" + k.key + "`"));
+    CHECK_THAT(doc, Contains("`" + k.default_value + "`"));
+  }
+}

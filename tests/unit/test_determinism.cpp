@@ -1,0 +1,91 @@
+// Same config + same seed => same bytes, whatever the thread count; a resumed run => the same bytes.
+#include <catch2/catch.hpp>
+
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "app/run.hpp"
+#include "io/snapshot.hpp"
+#include "helpers.hpp"
+
+using namespace flatchute;
+
+namespace {
+Config channel(std::vector<std::string> extra) {
+  std::vector<std::string> o = {"geometry.length=6", "geometry.width=8", "geometry.angle_deg=21",
+                                "run.duration=0.6", "output.snapshot_every=0.1", "output.checkpoint_every=0.2",
+                                "output.series_every=0.01", "initial.drop_height=0.8"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return test::config_with(o);
+}
+}  // namespace
+
+TEST_CASE("byte-identical output for 1 and 2 threads", "[determinism]") {
+  for (const char* base : {"geometry.base=flat", "geometry.base=bumpy"}) {
+    const Config c = channel({base});
+    const auto one = test::scratch_dir("threads_1"), two = test::scratch_dir("threads_2");
+    {
+      test::ThreadCount t(1);
+      run_simulation(c, one.string(), {.progress = false});
+    }
+    {
+      test::ThreadCount t(2);
+      run_simulation(c, two.string(), {.progress = false});
+    }
+    const auto a = test::tree_bytes(one), b = test::tree_bytes(two);
+    INFO(base);
+    CHECK(a.size() == 11);  // config, series, checkpoint, xdmf, 7 snapshots
+    CHECK(a == b);
+  }
+}
+
+TEST_CASE("a run resumed from a checkpoint gives the bytes of one that never stopped", "[determinism]") {
+  for (const char* walls : {"geometry.side_walls=true", "geometry.side_walls=false"}) {
+    const Config c = channel({walls});
+    const auto straight = test::scratch_dir("straight"), resumed = test::scratch_dir("resumed");
+    run_simulation(c, straight.string(), {.progress = false});
+    // Killed at step 3500, between checkpoints (t = 0.2, 0.4): resume goes back to t = 0.2... then 0.4.
+    run_simulation(c, resumed.string(), {.progress = false, .stop_after_step = 3500});
+    CHECK(test::tree_bytes(straight) != test::tree_bytes(resumed));
+    {
+      test::ThreadCount t(2);  // and a resumed run may use another thread count
+      run_simulation(c, resumed.string(), {.resume = true, .progress = false});
+    }
+    INFO(walls);
+    CHECK(test::tree_bytes(straight) == test::tree_bytes(resumed));
+  }
+}
+
+TEST_CASE("a finished run can be extended with --resume and a longer duration", "[determinism]") {
+  Config c = channel({});
+  const auto straight = test::scratch_dir("long"), extended = test::scratch_dir("extended");
+  run_simulation(c, straight.string(), {.progress = false});
+  Config shorter = c;
+  shorter.duration = 0.4;
+  run_simulation(shorter, extended.string(), {.progress = false});
+  // The metadata records the duration each part ran with; the physics written is the same.
+  run_simulation(c, extended.string(), {.resume = true, .progress = false});
+  for (int k = 0; k <= 6; ++k) {
+    const auto name = fmt::format("snapshots/snap_{:06d}.h5", k);
+    INFO(name);
+    const Snapshot a = read_snapshot((straight / name).string()), b = read_snapshot((extended / name).string());
+    CHECK(a.position == b.position);
+    CHECK(a.velocity == b.velocity);
+    CHECK(a.angular_velocity == b.angular_velocity);
+    CHECK(a.wall_tangential[left_wall] == b.wall_tangential[left_wall]);
+  }
+  auto data_rows = [](const std::string& text) {
+    std::string rows;
+    std::stringstream ss(text);
+    for (std::string line; std::getline(ss, line);)
+      if (!line.empty() && line[0] != '#') rows += line + "\n";
+    return rows;
+  };
+  CHECK(data_rows(test::file_bytes(straight / "series.csv")) == data_rows(test::file_bytes(extended / "series.csv")));
+  // A resume under another physics is refused.
+  Config other = c;
+  other.angle_deg = 22;
+  CHECK_THROWS_WITH(run_simulation(other, extended.string(), {.resume = true, .progress = false}),
+                    Catch::Matchers::Contains("another configuration"));
+}

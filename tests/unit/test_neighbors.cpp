@@ -1,0 +1,83 @@
+// The cell-list Verlet build against an O(N^2) search, and the carrying-over of contact history.
+#include <catch2/catch.hpp>
+
+#include "core/random.hpp"
+#include "helpers.hpp"
+#include "neighbor/verlet_list.hpp"
+
+using namespace flatchute;
+
+namespace {
+
+Grains random_grains(std::size_t n, const Channel& box, double height, std::uint64_t seed) {
+  Grains g;
+  for (std::size_t i = 0; i < n; ++i) {
+    double u[4];
+    uniform4(seed, RandomPurpose::position, i, 0, u);
+    g.add(static_cast<std::int64_t>(i), 0.8 + 0.4 * u[3], u[0] * box.length, u[1] * box.width, u[2] * height);
+  }
+  g.mobile_count = n;
+  return g;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> listed_pairs(const VerletList& list) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+    for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k) out.emplace_back(i, list.partner[k]);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Verlet list equals brute force on random configurations", "[neighbor]") {
+  for (bool periodic_y : {false, true})
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      const Channel box{7.5, 9.0, periodic_y};
+      Grains g = random_grains(600, box, 6.0, seed);
+      VerletList list;
+      list.build(g, box, 0.3);
+      INFO("periodic_y " << periodic_y << " seed " << seed);
+      const auto expected = brute_force_pairs(g, box, 0.3);
+      CHECK(expected.size() > 1000);
+      CHECK(listed_pairs(list) == expected);
+      // The transposed index lists the same pairs from the second member's side.
+      for (std::uint32_t j = 0; j < g.size(); ++j)
+        for (auto q = list.col_start[j]; q < list.col_start[j + 1]; ++q) CHECK(list.partner[list.col_pair[q]] == j);
+    }
+}
+
+TEST_CASE("grains far above the flow keep the search exact and the grid small", "[neighbor]") {
+  const Channel box{6.0, 6.0, false};
+  Grains g = random_grains(200, box, 4.0, 7);
+  g.add(1000, 1.0, 3.0, 3.0, 5000.0);  // a ballistic grain, far above
+  g.add(1001, 1.0, 3.3, 3.2, 5000.5);  // and its close neighbour up there
+  g.add(1002, 1.0, 1.0, 1.0, 250.0);
+  g.mobile_count = g.size();
+  VerletList list;
+  list.build(g, box, 0.3);
+  CHECK(listed_pairs(list) == brute_force_pairs(g, box, 0.3));
+  CHECK(list.find(200, 201) >= 0);
+}
+
+TEST_CASE("springs survive a rebuild; pairs of fixed grains are never listed", "[neighbor]") {
+  const Channel box{6.0, 6.0, true};
+  Grains g = random_grains(150, box, 3.0, 11);
+  g.mobile_count = 100;  // the last 50 play the fixed grains of a bumpy base
+  VerletList list;
+  list.build(g, box, 0.3);
+  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+    for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+      CHECK((i < 100 || list.partner[k] < 100));
+      list.spring_x[k] = i + 0.001 * list.partner[k];
+    }
+  g.x[0] += 0.01;  // a small move: the same pairs
+  list.build(g, box, 0.3);
+  bool all_kept = true;
+  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+    for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
+      all_kept = all_kept && list.spring_x[k] == i + 0.001 * list.partner[k];
+  CHECK(all_kept);
+  CHECK(!list.needs_rebuild(g, box));
+  g.x[5] += 0.16;
+  CHECK(list.needs_rebuild(g, box));
+}
