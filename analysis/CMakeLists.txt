@@ -1,1 +1,14 @@
-# analysis tools come with issue 3
+add_library(flatchute_analysis STATIC
+  io/table.cpp
+  io/run_data.cpp
+  cg/sphere_weights.cpp
+  cg/fields.cpp
+  profiles/window.cpp
+  profiles/flow_profiles.cpp
+  profiles/regime.cpp
+  app/analyze.cpp)
+target_include_directories(flatchute_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flatchute_analysis PUBLIC flatchute_sim PkgConfig::GSL)
+
+add_executable(flatchute-analyze app/analyze_main.cpp)
+target_link_libraries(flatchute-analyze PRIVATE flatchute_analysis CLI11::CLI11)

@@ -1,0 +1,132 @@
+#include "app/analyze.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "io/provenance.hpp"
+#include "io/run_data.hpp"
+#include "io/snapshot.hpp"
+
+namespace flatchute::analysis {
+namespace {
+
+double block_error(const std::vector<FlowProfiles>& blocks, const std::string& name) {
+  std::vector<double> v;
+  for (const auto& b : blocks)
+    if (std::isfinite(b.scalars.at(name))) v.push_back(b.scalars.at(name));
+  if (v.size() < 2) return std::nan("");
+  double mean = 0, var = 0;
+  for (double x : v) mean += x / v.size();
+  for (double x : v) var += (x - mean) * (x - mean) / (v.size() - 1);
+  return std::sqrt(var / v.size());
+}
+
+}  // namespace
+
+RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
+  const RunData run = open_run(run_dir);
+  const Config& c = run.config;
+  const TimeWindow window = choose_window(run, opt.window, opt.from);
+  const GridYZ grid(c.width, opt.profiles.height, opt.profiles.cell, !c.side_walls);
+
+  // One pass over the snapshots: each goes into its block; the window is the blocks merged.
+  const int n_blocks = std::max(1, std::min<int>(opt.blocks, static_cast<int>(window.snapshots.size())));
+  std::vector<WindowSums> block_sums(n_blocks, WindowSums(grid, c.length));
+  for (std::size_t q = 0; q < window.snapshots.size(); ++q) {
+    const Snapshot s = read_snapshot(run.snapshots[window.snapshots[q]]);
+    if (s.grain_count() == 0) throw std::runtime_error(fmt::format("{}: no grains", run.snapshots[window.snapshots[q]]));
+    block_sums[q * n_blocks / window.snapshots.size()].add(s, opt.profiles.z_basal);
+  }
+  WindowSums total(grid, c.length);
+  std::vector<FlowProfiles> blocks;
+  for (const auto& b : block_sums) {
+    total.merge(b);
+    blocks.push_back(derive_profiles(b, c, opt.profiles));
+  }
+  const FlowProfiles p = derive_profiles(total, c, opt.profiles);
+  const Regime regime = classify(window, p, blocks, c, opt.profiles, opt.criteria);
+
+  RunAnalysis a;
+  a.provenance = provenance_comment("flatchute-analysis", c) +
+                 fmt::format("# analysis: window [{}, {}] sqrt(D/g), {} snapshots in {} blocks, cell {} D, z0 {} D\n",
+                             window.start, window.end, window.snapshots.size(), n_blocks, opt.profiles.cell,
+                             opt.profiles.z0);
+  a.profile_z.add("z", "D", p.z)
+      .add("packing_fraction", "", p.nu_z)
+      .add("packing_fraction_smoothed", "", p.nu_z_smooth)
+      .add("vx", "sqrt(gD)", p.vx_z)
+      .add("vx_centre", "sqrt(gD)", p.vx_z_centre)
+      .add("temperature", "gD", p.temperature_z)
+      .add("pressure", "mg/D^2", p.pressure)
+      .add("pressure_normalised", "D", p.pressure_normalised)
+      .add("strain_rate", "sqrt(g/D)", p.strain_rate)
+      .add("strain_rate_deviator", "sqrt(g/D)", p.strain_rate_deviator)
+      .add("inertial_number", "", p.inertial_number);
+  a.profile_y.add("y", "D", p.y).add("vx", "sqrt(gD)", p.vx_y).add("temperature_base", "gD", p.temperature_base_y);
+  {
+    std::vector<double> yy, zz;
+    for (double z : p.z)
+      for (double y : p.y) yy.push_back(y), zz.push_back(z);
+    a.map_yz.add("y", "D", yy).add("z", "D", zz).add("packing_fraction", "", p.map_nu).add("vx", "sqrt(gD)", p.map_vx)
+        .add("vy", "sqrt(gD)", p.map_vy).add("vz", "sqrt(gD)", p.map_vz).add("temperature", "gD", p.map_temperature);
+  }
+  a.wall_z.add("z", "D", p.wall_z).add("wall_friction", "", p.wall_friction)
+      .add("normal_stress", "mg/D^2", p.wall_normal_stress).add("tangential_stress", "mg/D^2", p.wall_tangential_stress);
+  Table base;
+  std::vector<double> t, d, ke;
+  for (std::size_t k = 0; k < run.series.time.size(); ++k)
+    t.push_back(run.series.time[k]), d.push_back(run.series.distance[k]), ke.push_back(run.series.kinetic_energy[k]);
+  a.energy.add("time", "sqrt(D/g)", t).add("distance", "D", d).add("kinetic_energy", "mgD", ke);
+  a.profile_y.add("base_y", "D", p.base_y.size() == p.y.size() ? p.base_y : std::vector<double>(p.y.size(), std::nan("")));
+  a.profile_y.add("base_pressure", "D", p.base_pressure.size() == p.y.size() ? p.base_pressure : std::vector<double>(p.y.size(), std::nan("")));
+
+  auto& s = a.summary;
+  auto scalar = [&](const std::string& name, const std::string& units, const std::string& note) {
+    s.add(name, p.scalars.at(name), block_error(blocks, name), units, note);
+  };
+  s.add("angle_deg", c.angle_deg, 0, "degree", "inclination θ");
+  s.add("tan_theta", std::tan(c.angle_deg * M_PI / 180), 0, "", "");
+  s.add("mass_holdup", c.mass_holdup, 0, "D", "H̃");
+  s.add("width", c.width, 0, "D", "W");
+  s.add("side_walls", c.side_walls ? 1 : 0, 0, "", "1: flat side walls, 0: periodic y");
+  s.add("window_start", window.start, 0, "sqrt(D/g)", "");
+  s.add("window_end", window.end, 0, "sqrt(D/g)", "");
+  s.add("snapshots", static_cast<double>(window.snapshots.size()), 0, "", "in the window");
+  s.add("steady", window.steady ? 1 : 0, 0, "", fmt::format("drift {:.4g} mgD over the window", window.drift));
+  s.add("kinetic_energy", window.kinetic_energy, window.kinetic_energy_error, "mgD", "mean per grain over the window");
+  s.add("kinetic_energy_cv", window.kinetic_energy_cv, 0, "", "standard deviation / mean over the window");
+  scalar("sliding_velocity", "sqrt(gD)", "V_s = v_x(z0)");
+  scalar("hydrostatic_height", "D", "H_p");
+  scalar("velocity_max_height", "D", "H_v");
+  scalar("bulk_packing_fraction", "", "ν̄ over the H_p fit window");
+  scalar("hydrostatic_packing_fraction", "", "−slope of the P(z) fit");
+  scalar("wall_friction", "", "μ̂_W = |F_t|/|F_n|");
+  scalar("wall_friction_ratio", "", "μ̂_W H_p / W");
+  scalar("mean_inertial_number", "", "⟨I⟩ over z0 < z < 6.5 D");
+  scalar("effective_friction", "", "μ = tan θ − μ̂_W (H_p − z0)/W");
+  scalar("basal_temperature", "gD", "T of the grains with centres below z_basal");
+  scalar("deviator_relative_difference", "", "max over the bulk of (|⟨γ̇⟩| − |dev ⟨γ̇⟩|)/|⟨γ̇⟩|");
+  s.add("regime", 0, 0, "", regime.label);
+  s.add("roll_strength", regime.roll_strength, regime.roll_noise, "sqrt(gD)", "mean |(v_y, v_z)| in the bulk; error = noise");
+  s.add("roll_ratio", regime.roll_noise > 0 ? regime.roll_strength / regime.roll_noise : std::nan(""), 0, "", "");
+  s.add("vorticity_left", regime.vorticity_left, 0, "sqrt(g/D)", "");
+  s.add("vorticity_right", regime.vorticity_right, 0, "sqrt(g/D)", "");
+  s.add("counter_rotating", regime.counter_rotating ? 1 : 0, 0, "", "");
+  s.add("layering", regime.layering, 0, "", "ν(z) amplitude about its ±1D mean in the bulk");
+  return a;
+}
+
+void write_run_analysis(const std::string& out_dir, const RunAnalysis& a) {
+  std::filesystem::create_directories(out_dir);
+  const std::filesystem::path d(out_dir);
+  write_table((d / "profile_z.csv").string(), a.profile_z, a.provenance);
+  write_table((d / "profile_y.csv").string(), a.profile_y, a.provenance);
+  write_table((d / "map_yz.csv").string(), a.map_yz, a.provenance);
+  write_table((d / "wall_z.csv").string(), a.wall_z, a.provenance);
+  write_table((d / "energy.csv").string(), a.energy, a.provenance);
+  write_summary((d / "summary.csv").string(), a.summary, a.provenance);
+}
+
+}  // namespace flatchute::analysis

@@ -1,0 +1,29 @@
+#pragma once
+#include <string>
+
+#include "io/table.hpp"
+#include "profiles/flow_profiles.hpp"
+#include "profiles/regime.hpp"
+
+namespace flatchute::analysis {
+
+struct AnalyzeOptions {
+  AnalysisOptions profiles;
+  RegimeCriteria criteria;
+  double window = 500;  //!< length of the averaging window at the end of the run (sqrt(D/g))
+  double from = -1;     //!< start of the window instead (sqrt(D/g)); -1: use `window`
+  int blocks = 5;       //!< blocks of snapshots for the error bars
+};
+
+//! \brief Everything flatchute-analyze writes for one run (docs/analysis.md).
+struct RunAnalysis {
+  Table profile_z, profile_y, map_yz, wall_z, energy;
+  Summary summary;
+  std::string provenance;
+};
+
+RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& options);
+//! Writes profile_z.csv, profile_y.csv, map_yz.csv, wall_z.csv, energy.csv and summary.csv into `out_dir`.
+void write_run_analysis(const std::string& out_dir, const RunAnalysis& a);
+
+}  // namespace flatchute::analysis
