@@ -9,9 +9,10 @@ add_executable(flatchute_tests
   unit/test_config.cpp
   unit/test_io.cpp
   unit/test_determinism.cpp
+  unit/test_analysis.cpp
   regression/test_channel_flow.cpp)
 target_include_directories(flatchute_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flatchute_tests PRIVATE flatchute_sim Catch2::Catch2)
+target_link_libraries(flatchute_tests PRIVATE flatchute_sim flatchute_analysis Catch2::Catch2)
 target_compile_definitions(flatchute_tests PRIVATE FLATCHUTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            FLATCHUTE_SIM_BINARY="$<TARGET_FILE:flatchute-sim>")
 add_dependencies(flatchute_tests flatchute-sim)

@@ -217,14 +217,15 @@ FlowProfiles derive_profiles(const WindowSums& sums, const Config& c, const Anal
   if (sums.wall_steps > 0) {
     const std::size_t bins = sums.wall_bins(base_wall);
     std::vector<double> f;
-    double mean = 0;
     for (std::size_t k = 0; k < bins; ++k) {
       f.push_back(-sums.wall_mean(true, base_wall, k, 2));  // the grains push the base down
       p.base_y.push_back((k + 0.5) * sums.wall_bin_width);
-      mean += f.back() / bins;
     }
     // Paper, Fig. "Pbase": smoothed over ±1D, normalised so that its mean is the mass holdup.
-    for (double v : smooth(f, sums.wall_bin_width, 1.0, grid.periodic_y)) p.base_pressure.push_back(mean > 0 ? v * c.mass_holdup / mean : nan);
+    const std::vector<double> smoothed = smooth(f, sums.wall_bin_width, 1.0, grid.periodic_y);
+    double mean = 0;
+    for (double v : smoothed) mean += v / bins;
+    for (double v : smoothed) p.base_pressure.push_back(mean > 0 ? v * c.mass_holdup / mean : nan);
   }
 
   auto& s = p.scalars;

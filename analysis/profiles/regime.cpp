@@ -40,7 +40,11 @@ double mean_vorticity(const FlowProfiles& p, const std::vector<std::size_t>& cel
   return n ? sum / n : std::nan("");
 }
 
-double standard_error(const std::vector<double>& v) {
+//! Standard error of the mean of the finite entries (a block may have left a cell empty).
+double standard_error(const std::vector<double>& all) {
+  std::vector<double> v;
+  for (double x : all)
+    if (std::isfinite(x)) v.push_back(x);
   if (v.size() < 2) return std::nan("");
   double mean = 0, var = 0;
   for (double x : v) mean += x / v.size();
@@ -59,14 +63,16 @@ Regime classify(const TimeWindow& window, const FlowProfiles& all, const std::ve
 
   // Transverse circulation and its noise, from the spread of the blocks' fields.
   double strength = 0, noise = 0;
+  int noisy = 0;
   for (auto cell : cells) {
     strength += std::hypot(all.map_vy[cell], all.map_vz[cell]) / cells.size();
     std::vector<double> vy, vz;
     for (const auto& b : blocks) vy.push_back(b.map_vy[cell]), vz.push_back(b.map_vz[cell]);
-    noise += std::hypot(standard_error(vy), standard_error(vz)) / cells.size();
+    const double se = std::hypot(standard_error(vy), standard_error(vz));
+    if (std::isfinite(se)) noise += se, ++noisy;
   }
   r.roll_strength = strength;
-  r.roll_noise = noise;
+  r.roll_noise = noisy ? noise / noisy : std::nan("");
   r.vorticity_left = mean_vorticity(all, cells, true);
   r.vorticity_right = mean_vorticity(all, cells, false);
   std::vector<double> left, right;

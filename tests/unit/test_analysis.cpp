@@ -1,0 +1,205 @@
+// The analysis on synthetic runs with closed-form answers.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "app/analyze.hpp"
+#include "io/run_data.hpp"
+#include "unit/synthetic_run.hpp"
+
+using namespace flatchute;
+using namespace flatchute::analysis;
+using Catch::Matchers::Contains;
+
+namespace {
+
+constexpr double pi6 = std::numbers::pi / 6;
+
+Config synthetic_config(bool side_walls, int layers, double width = 10) {
+  return test::config_with({"geometry.length=6", fmt::format("geometry.width={}", width), "geometry.angle_deg=20",
+                            fmt::format("geometry.side_walls={}", side_walls ? "true" : "false"),
+                            "grains.polydispersity=0", fmt::format("grains.mass_holdup={}", layers * pi6),
+                            "output.snapshot_every=10", "output.checkpoint_every=10", "output.wall_bin_height=20"});
+}
+
+//! Mean layer offset of the synthetic lattice over the snapshots in the window (k = 1..n).
+double mean_offset(int snapshots) {
+  double s = 0;
+  for (int k = 1; k <= snapshots; ++k) s += 0.5 + (k + 0.5) / snapshots;
+  return s / snapshots;
+}
+
+double at(const Table& t, const std::string& column, double z) {
+  const auto& zs = t.column("z");
+  const auto& v = t.column(column);
+  for (std::size_t k = 0; k < zs.size(); ++k)
+    if (std::abs(zs[k] - z) < 1e-9) return v[k];
+  FAIL("no row at z = " << z);
+  return 0;
+}
+
+AnalyzeOptions options() {
+  AnalyzeOptions o;
+  o.window = 160;
+  o.profiles.height = 20;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("linear shear on a lattice: nu, v, strain rate, P, H_p and I", "[analysis]") {
+  const auto dir = test::scratch_dir("analysis_shear");
+  test::SyntheticRun run;
+  run.config = synthetic_config(false, 10);
+  run.layers = 10;
+  run.velocity = [](double, double z, std::uint64_t, int) { return test::Velocity{2 + 0.5 * z, 0, 0}; };
+  run.write(dir);
+  const RunAnalysis a = analyse_run(dir.string(), options());
+  const double h_p = mean_offset(16) + 9 + 0.5, cos_t = std::cos(20 * M_PI / 180);
+  for (double z : {3.125, 5.125, 7.875}) {
+    INFO("z = " << z);
+    CHECK(at(a.profile_z, "packing_fraction_smoothed", z) == Approx(pi6).epsilon(0.01));
+    CHECK(at(a.profile_z, "vx", z) == Approx(2 + 0.5 * z).epsilon(0.002));
+    CHECK(at(a.profile_z, "strain_rate", z) == Approx(0.5).epsilon(0.01));
+    CHECK(at(a.profile_z, "strain_rate_deviator", z) == Approx(0.5).epsilon(0.01));
+    CHECK(at(a.profile_z, "pressure_normalised", z) == Approx(pi6 * (h_p - z)).epsilon(0.01));
+    // I = γ̇ / sqrt(P/ρ_g) with P = ρ_g g cos θ ν (H_p − z)
+    CHECK(at(a.profile_z, "inertial_number", z) == Approx(0.5 / std::sqrt(cos_t * pi6 * (h_p - z))).epsilon(0.02));
+  }
+  const Summary& s = a.summary;
+  CHECK(s.get("hydrostatic_height").value == Approx(h_p).margin(0.05));
+  CHECK(s.get("hydrostatic_packing_fraction").value == Approx(pi6).epsilon(0.01));
+  CHECK(s.get("bulk_packing_fraction").value == Approx(pi6).epsilon(0.02));
+  CHECK(s.get("sliding_velocity").value == Approx(2 + 0.5 * 1.5).epsilon(0.005));
+  CHECK(s.get("deviator_relative_difference").value < 1e-3);
+  CHECK(s.get("steady").value == 1);
+  CHECK(s.get("kinetic_energy").value == Approx(1.0));
+  CHECK(s.get("regime").note != "convective");
+}
+
+TEST_CASE("random thermal velocities give T = a^2/2", "[analysis]") {
+  const auto dir = test::scratch_dir("analysis_thermal");
+  test::SyntheticRun run;
+  run.config = synthetic_config(false, 8, 20);
+  const double a = 0.4;  // components uniform in [-a, a]: variance a²/3 each, T = ½ · 3 a²/3
+  run.velocity = [a](double, double, std::uint64_t id, int k) {
+    return test::Velocity{a * test::noise(id, k, 0), a * test::noise(id, k, 1), a * test::noise(id, k, 2)};
+  };
+  run.write(dir);
+  const RunAnalysis r = analyse_run(dir.string(), options());
+  for (double z : {2.125, 4.125, 6.125}) {
+    INFO("z = " << z);
+    CHECK(at(r.profile_z, "temperature", z) == Approx(a * a / 2).epsilon(0.05));  // ~2000 samples a cell row
+    CHECK(std::abs(at(r.profile_z, "vx", z)) < 0.02);
+  }
+  CHECK(std::isnan(at(r.profile_z, "temperature", 1.125)));  // not computed below z0 (paper)
+  CHECK(r.summary.get("basal_temperature").value == Approx(a * a / 2).epsilon(0.06));
+}
+
+TEST_CASE("a prescribed pair of rolls is convective; fixed layers are layered", "[analysis]") {
+  const double W = 12, H = 8.5;
+  auto rolls = [W, H](double amplitude) {
+    return [=](double y, double z, std::uint64_t id, int k) {
+      // Stream function ψ = A sin(2π y/W) sin(π z/H): two counter-rotating rolls across the width.
+      const double vy = amplitude * std::sin(2 * M_PI * y / W) * std::cos(M_PI * z / H) * M_PI / H;
+      const double vz = -amplitude * std::cos(2 * M_PI * y / W) * std::sin(M_PI * z / H) * 2 * M_PI / W;
+      return test::Velocity{3 + 0.2 * test::noise(id, k, 0), vy + 0.2 * test::noise(id, k, 1), vz + 0.2 * test::noise(id, k, 2)};
+    };
+  };
+  const auto conv = test::scratch_dir("analysis_rolls"), layer = test::scratch_dir("analysis_layers");
+  test::SyntheticRun run;
+  run.config = synthetic_config(true, 8, W);
+  run.velocity = rolls(1.0);
+  run.write(conv);
+  const RunAnalysis c = analyse_run(conv.string(), options());
+  INFO("roll ratio " << c.summary.get("roll_ratio").value << ", vorticity " << c.summary.get("vorticity_left").value
+                     << " / " << c.summary.get("vorticity_right").value);
+  CHECK(c.summary.get("regime").note == "convective");
+  CHECK(c.summary.get("counter_rotating").value == 1);
+
+  run.layered = true;
+  run.velocity = rolls(0.0);
+  run.write(layer);
+  const RunAnalysis l = analyse_run(layer.string(), options());
+  INFO("layering " << l.summary.get("layering").value << ", roll ratio " << l.summary.get("roll_ratio").value);
+  CHECK(l.summary.get("regime").note == "unidirectional-layered");
+  CHECK(l.summary.get("layering").value > 0.1);
+  CHECK(c.summary.get("layering").value < 0.02);
+}
+
+TEST_CASE("stopped and oscillating runs are labelled from the kinetic energy", "[analysis]") {
+  const auto dir = test::scratch_dir("analysis_energy");
+  test::SyntheticRun run;
+  run.config = synthetic_config(false, 6);
+  run.kinetic_energy = [](double) { return 1e-5; };
+  run.write(dir);
+  CHECK(analyse_run(dir.string(), options()).summary.get("regime").note == "stopped");
+  std::filesystem::remove_all(dir);
+  run.kinetic_energy = [](double t) { return 50 * (1 + 0.4 * std::sin(t / 3)); };
+  run.write(dir);
+  const auto s = analyse_run(dir.string(), options()).summary;
+  CHECK(s.get("regime").note == "oscillating");
+  CHECK(s.get("kinetic_energy_cv").value == Approx(0.4 / std::sqrt(2)).epsilon(0.1));
+}
+
+TEST_CASE("wall friction, base pressure and the walls' share of the force balance", "[analysis]") {
+  const double mu = 0.3, support = 0.01;  // tangential/normal; downward drag per bin on each wall (mg)
+  auto with_walls = [&](bool drag) {
+    return [=](Snapshot& s) {
+      const std::size_t bins = s.wall_normal[left_wall].size() / 3;
+      for (std::size_t k = 0; k < bins; ++k) {
+        const double z = (k + 0.5) * s.wall_bin_width, f = z < 8 ? 0.2 * (8 - z) : 0.0;
+        s.wall_normal[left_wall][3 * k + 1] = -f, s.wall_normal[right_wall][3 * k + 1] = f;
+        s.wall_tangential[left_wall][3 * k] = mu * f, s.wall_tangential[right_wall][3 * k] = mu * f;
+        if (drag && z < 8) s.wall_tangential[left_wall][3 * k + 2] = s.wall_tangential[right_wall][3 * k + 2] = -support;
+      }
+      const std::size_t base = s.wall_normal[base_wall].size() / 3;
+      for (std::size_t k = 0; k < base; ++k)
+        s.wall_normal[base_wall][3 * k + 2] = -(1 + 0.3 * std::cos(2 * M_PI * (k + 0.5) / base));
+    };
+  };
+  test::SyntheticRun run;
+  run.config = synthetic_config(true, 8);
+  run.walls = with_walls(false);
+  const auto plain = test::scratch_dir("analysis_walls"), dragged = test::scratch_dir("analysis_walls_drag");
+  run.write(plain);
+  run.walls = with_walls(true);
+  run.write(dragged);
+  const RunAnalysis a = analyse_run(plain.string(), options()), b = analyse_run(dragged.string(), options());
+  CHECK(a.summary.get("wall_friction").value == Approx(mu));
+  for (double f : a.wall_z.column("wall_friction"))
+    if (std::isfinite(f)) CHECK(f == Approx(mu));
+  CHECK(a.summary.get("effective_friction").value ==
+        Approx(std::tan(20 * M_PI / 180) - mu * (a.summary.get("hydrostatic_height").value - 1.5) / 10));
+  double mean = 0;
+  const auto& pb = a.profile_y.column("base_pressure");
+  for (double v : pb) mean += v / pb.size();
+  CHECK(mean == Approx(run.config.mass_holdup).epsilon(1e-3));
+  CHECK(pb.front() > pb[pb.size() / 2]);  // the prescribed profile peaks at the edges
+  // P(z) L W = weight above z − the walls' upward pull on the grains above z.
+  const double z = 4.125, bins_above = (8 - z) / run.config.wall_bin_width;
+  const double expected_drop = 2 * support * bins_above / (run.config.length * run.config.width);
+  CHECK(at(a.profile_z, "pressure", z) - at(b.profile_z, "pressure", z) == Approx(expected_drop).epsilon(1e-6));
+}
+
+TEST_CASE("bad run directories give clear errors", "[analysis]") {
+  CHECK_THROWS_WITH(analyse_run("/nonexistent/run", options()), Contains("does not exist"));
+  const auto dir = test::scratch_dir("analysis_bad");
+  test::SyntheticRun run;
+  run.config = synthetic_config(false, 4);
+  run.snapshots = 4;
+  run.write(dir);
+  AnalyzeOptions late = options();
+  late.from = 1000;
+  CHECK_THROWS_WITH(analyse_run(dir.string(), late), Contains("empty"));
+  const auto last = dir / "snapshots/snap_000004.h5";
+  const std::string bytes = test::file_bytes(last);
+  std::ofstream(last, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 3);
+  CHECK_THROWS_WITH(analyse_run(dir.string(), options()), Contains("snap_000004.h5"));
+  std::ofstream(dir / "series.csv", std::ios::trunc) << "time,energy\n1,2\n";
+  CHECK_THROWS_WITH(analyse_run(dir.string(), options()), Contains("not a flatchute series header"));
+  std::filesystem::remove(dir / "config.toml");
+  CHECK_THROWS_WITH(analyse_run(dir.string(), options()), Contains("no config.toml"));
+}
