@@ -6,9 +6,16 @@ add_library(flatchute_analysis STATIC
   profiles/window.cpp
   profiles/flow_profiles.cpp
   profiles/regime.cpp
-  app/analyze.cpp)
+  app/analyze.cpp
+  fit/least_squares.cpp
+  fit/bagnold.cpp
+  fit/mu_i.cpp
+  fit/sweep.cpp)
 target_include_directories(flatchute_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flatchute_analysis PUBLIC flatchute_sim PkgConfig::GSL)
+target_link_libraries(flatchute_analysis PUBLIC flatchute_sim PkgConfig::GSL NLopt::nlopt)
 
 add_executable(flatchute-analyze app/analyze_main.cpp)
 target_link_libraries(flatchute-analyze PRIVATE flatchute_analysis CLI11::CLI11)
+
+add_executable(flatchute-fit fit/fit_main.cpp)
+target_link_libraries(flatchute-fit PRIVATE flatchute_analysis CLI11::CLI11)

@@ -10,6 +10,7 @@ add_executable(flatchute_tests
   unit/test_io.cpp
   unit/test_determinism.cpp
   unit/test_analysis.cpp
+  unit/test_fits.cpp
   regression/test_channel_flow.cpp)
 target_include_directories(flatchute_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flatchute_tests PRIVATE flatchute_sim flatchute_analysis Catch2::Catch2)

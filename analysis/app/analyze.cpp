@@ -91,6 +91,7 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   s.add("mass_holdup", c.mass_holdup, 0, "D", "H̃");
   s.add("width", c.width, 0, "D", "W");
   s.add("side_walls", c.side_walls ? 1 : 0, 0, "", "1: flat side walls, 0: periodic y");
+  s.add("bumpy_base", c.base == BaseKind::bumpy ? 1 : 0, 0, "", "1: fixed grains on the base");
   s.add("window_start", window.start, 0, "sqrt(D/g)", "");
   s.add("window_end", window.end, 0, "sqrt(D/g)", "");
   s.add("snapshots", static_cast<double>(window.snapshots.size()), 0, "", "in the window");

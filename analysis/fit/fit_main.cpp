@@ -1,0 +1,33 @@
+// flatchute-fit: the fits across a sweep of analysed runs.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "core/version.hpp"
+#include "fit/sweep.hpp"
+
+int main(int argc, char** argv) {
+  using namespace flatchute::analysis;
+  CLI::App app{
+      "flatchute-fit: fits across analysed runs (the analysis directories of flatchute-analyze):\n"
+      "Bagnold constant A(θ) with V_s free, the collapse, A/A_pred, the two-branch μ(⟨I⟩) law and\n"
+      "ν̄(⟨I⟩) lines (branches from the regime labels), the jump at the transition and θ_min.\n"
+      "Writes bagnold.csv, collapse.csv, mu_i_points.csv and fits.csv into --out."};
+  std::vector<std::string> dirs;
+  std::string out;
+  app.add_option("analysis_dirs", dirs, "analysis directories, one per run")->required();
+  app.add_option("--out", out, "output directory")->required();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const SweepFits f = fit_sweep(dirs);
+    std::string provenance = fmt::format("# format: flatchute-fits v1\n# code_commit: {}{}\n", flatchute::code_commit(),
+                                         flatchute::code_dirty() ? " (dirty)" : "");
+    for (const auto& d : dirs) provenance += "# input: " + d + "\n";
+    write_sweep_fits(out, f, provenance);
+    for (const auto& e : f.parameters.entries)
+      fmt::print("{:32} {:>12.5g} ± {:<10.3g} {}\n", e.quantity, e.value, e.error, e.note);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,160 @@
+#include "fit/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "fit/bagnold.hpp"
+#include "fit/mu_i.hpp"
+
+namespace flatchute::analysis {
+namespace {
+
+struct RunPoint {
+  std::string dir, regime;
+  double angle, side_walls, bumpy;
+  Summary summary;
+  Table profile;
+  double value(const std::string& q) const { return summary.get(q).value; }
+  double error(const std::string& q) const { return summary.get(q).error; }
+};
+
+//! Errors of 0 or NaN (a single block) cannot weight a fit: then the fit is unweighted.
+std::vector<double> usable_errors(const std::vector<double>& e) {
+  for (double v : e)
+    if (!(v > 0) || !std::isfinite(v)) return {};
+  return e;
+}
+
+}  // namespace
+
+int branch_of(const std::string& regime) {
+  if (regime == "convective" || regime == "oscillating") return 1;
+  if (regime == "unidirectional-layered" || regime == "unidirectional") return 0;
+  return -1;
+}
+
+SweepFits fit_sweep(const std::vector<std::string>& dirs, double z0) {
+  if (dirs.empty()) throw FitError("no analysis directories given");
+  std::vector<RunPoint> runs;
+  for (const auto& d : dirs) {
+    RunPoint p;
+    p.dir = d;
+    p.summary = read_summary((std::filesystem::path(d) / "summary.csv").string());
+    p.profile = read_table((std::filesystem::path(d) / "profile_z.csv").string());
+    p.regime = p.summary.get("regime").note;
+    p.angle = p.value("angle_deg");
+    p.side_walls = p.value("side_walls");
+    p.bumpy = p.value("bumpy_base");
+    runs.push_back(std::move(p));
+  }
+  std::sort(runs.begin(), runs.end(), [](const RunPoint& a, const RunPoint& b) { return a.angle < b.angle; });
+
+  SweepFits f;
+  std::vector<double> b_angle, b_A, b_Ae, b_vs, b_vse, b_vsm, b_vsme, b_h, b_r2, b_rms, b_pred, b_prede, b_ratio, b_ratioe;
+  std::vector<double> c_angle, c_z, c_v, c_shape;
+  std::vector<double> p_angle, p_i, p_ie, p_mu, p_mue, p_nu, p_nue, p_branch;
+  for (const auto& r : runs) {
+    const int branch = branch_of(r.regime);
+    p_angle.push_back(r.angle), p_branch.push_back(branch);
+    p_i.push_back(r.value("mean_inertial_number")), p_ie.push_back(r.error("mean_inertial_number"));
+    p_mu.push_back(r.value("effective_friction")), p_mue.push_back(r.error("effective_friction"));
+    p_nu.push_back(r.value("bulk_packing_fraction")), p_nue.push_back(r.error("bulk_packing_fraction"));
+    if (branch < 0) continue;
+    const BagnoldFit bf = fit_bagnold(r.profile.column("z"), r.profile.column("vx"), r.value("hydrostatic_height"), z0);
+    const double cos_t = std::cos(r.angle * M_PI / 180);
+    const double pred = bagnold_prediction(r.value("mean_inertial_number"), r.value("bulk_packing_fraction"), cos_t);
+    const double pred_e = pred * std::hypot(r.error("mean_inertial_number") / r.value("mean_inertial_number"),
+                                            0.5 * r.error("bulk_packing_fraction") / r.value("bulk_packing_fraction"));
+    b_angle.push_back(r.angle), b_A.push_back(bf.A), b_Ae.push_back(bf.A_error);
+    b_vs.push_back(bf.sliding_velocity), b_vse.push_back(bf.sliding_velocity_error);
+    b_vsm.push_back(r.value("sliding_velocity")), b_vsme.push_back(r.error("sliding_velocity"));
+    b_h.push_back(bf.h_prime), b_r2.push_back(bf.r2), b_rms.push_back(bf.rms);
+    b_pred.push_back(pred), b_prede.push_back(pred_e), b_ratio.push_back(bf.A / pred);
+    b_ratioe.push_back(bf.A / pred * std::hypot(bf.A_error / bf.A, pred_e / pred));
+    const auto& z = r.profile.column("z");
+    const auto& vx = r.profile.column("vx");
+    for (std::size_t k = 0; k < z.size(); ++k)
+      if (z[k] >= z0 && z[k] <= r.value("hydrostatic_height") && std::isfinite(vx[k])) {
+        c_angle.push_back(r.angle), c_z.push_back(z[k] - z0);
+        c_v.push_back((vx[k] - bf.sliding_velocity) / bf.A), c_shape.push_back(bagnold_shape(z[k] - z0, bf.h_prime));
+      }
+  }
+  f.bagnold.add("angle_deg", "degree", b_angle).add("A", "", b_A).add("A_error", "", b_Ae)
+      .add("sliding_velocity_fit", "sqrt(gD)", b_vs).add("sliding_velocity_fit_error", "sqrt(gD)", b_vse)
+      .add("sliding_velocity_measured", "sqrt(gD)", b_vsm).add("sliding_velocity_measured_error", "sqrt(gD)", b_vsme)
+      .add("h_prime", "", b_h).add("r2", "", b_r2).add("rms", "sqrt(gD)", b_rms)
+      .add("A_pred", "", b_pred).add("A_pred_error", "", b_prede).add("A_ratio", "", b_ratio).add("A_ratio_error", "", b_ratioe);
+  f.collapse.add("angle_deg", "degree", c_angle).add("z_prime", "", c_z).add("v_over_A", "", c_v).add("shape", "", c_shape);
+  f.points.add("angle_deg", "degree", p_angle).add("inertial_number", "", p_i).add("inertial_number_error", "", p_ie)
+      .add("effective_friction", "", p_mu).add("effective_friction_error", "", p_mue)
+      .add("packing_fraction", "", p_nu).add("packing_fraction_error", "", p_nue).add("branch", "", p_branch);
+
+  // The two branches of μ(⟨I⟩) and ν̄(⟨I⟩), from the labels alone.
+  Summary& s = f.parameters;
+  const char* names[2] = {"unidirectional", "convective"};
+  for (int b = 0; b < 2; ++b) {
+    std::vector<double> i, mu, mue, nu, nue;
+    for (std::size_t k = 0; k < p_angle.size(); ++k)
+      if (p_branch[k] == b) i.push_back(p_i[k]), mu.push_back(p_mu[k]), mue.push_back(p_mue[k]), nu.push_back(p_nu[k]), nue.push_back(p_nue[k]);
+    s.add(fmt::format("{}.points", names[b]), static_cast<double>(i.size()), 0, "", "runs on this branch");
+    try {
+      const MuIFit m = fit_mu_i(i, mu, usable_errors(mue));
+      s.add(fmt::format("{}.mu_s", names[b]), m.mu_s, m.mu_s_error, "", "μ(I) = μ_s + (μ₂ − μ_s)/(1 + I₀/I)");
+      s.add(fmt::format("{}.mu_2", names[b]), m.mu_2, m.mu_2_error, "", "");
+      s.add(fmt::format("{}.I_0", names[b]), m.i_0, m.i_0_error, "", "");
+      s.add(fmt::format("{}.mu_i_chi2", names[b]), m.chi2, 0, "", fmt::format("{} degrees of freedom", m.dof));
+    } catch (const FitError& e) {
+      s.add(fmt::format("{}.mu_s", names[b]), std::nan(""), std::nan(""), "", e.what());
+    }
+    try {
+      const LinearFit l = fit_linear(i, nu, usable_errors(nue));
+      s.add(fmt::format("{}.nu_intercept", names[b]), l.intercept, l.intercept_error, "", "ν̄ = a + b ⟨I⟩");
+      s.add(fmt::format("{}.nu_slope", names[b]), l.slope, l.slope_error, "", "");
+    } catch (const FitError& e) {
+      s.add(fmt::format("{}.nu_intercept", names[b]), std::nan(""), std::nan(""), "", e.what());
+    }
+  }
+  // The discontinuity: the last unidirectional angle against the first convective one above it.
+  std::ptrdiff_t last_uni = -1, first_conv = -1;
+  for (std::size_t k = 0; k < p_angle.size(); ++k) {
+    if (p_branch[k] == 0) last_uni = static_cast<std::ptrdiff_t>(k);
+    if (p_branch[k] == 1 && first_conv < 0 && last_uni >= 0) first_conv = static_cast<std::ptrdiff_t>(k);
+  }
+  if (last_uni >= 0 && first_conv >= 0) {
+    s.add("transition.angle_below", p_angle[last_uni], 0, "degree", "last unidirectional angle");
+    s.add("transition.angle_above", p_angle[first_conv], 0, "degree", "first convective angle");
+    s.add("transition.jump_I", p_i[first_conv] - p_i[last_uni], std::hypot(p_ie[first_conv], p_ie[last_uni]), "", "⟨I⟩ above − below");
+    s.add("transition.jump_nu", p_nu[first_conv] - p_nu[last_uni], std::hypot(p_nue[first_conv], p_nue[last_uni]), "", "ν̄ above − below");
+  }
+  // θ_min per geometry: the smallest angle that flows, above the largest that stops.
+  std::map<std::string, std::pair<double, double>> groups;  // name → (largest stopped, smallest flowing)
+  for (const auto& r : runs) {
+    const std::string g = fmt::format("{}.{}", r.side_walls ? "side_walls" : "periodic_y", r.bumpy ? "bumpy" : "flat");
+    auto& [stopped, flowing] = groups.try_emplace(g, -1e9, 1e9).first->second;
+    if (branch_of(r.regime) < 0) stopped = std::max(stopped, r.angle);
+  }
+  for (const auto& r : runs) {
+    const std::string g = fmt::format("{}.{}", r.side_walls ? "side_walls" : "periodic_y", r.bumpy ? "bumpy" : "flat");
+    auto& [stopped, flowing] = groups[g];
+    if (branch_of(r.regime) >= 0 && r.angle > stopped) flowing = std::min(flowing, r.angle);
+  }
+  for (const auto& [g, v] : groups)
+    s.add("theta_min." + g, v.second < 1e9 ? v.second : std::nan(""), 0, "degree",
+          v.first > -1e9 ? fmt::format("largest stopped angle {}", v.first) : "no run stopped");
+  return f;
+}
+
+void write_sweep_fits(const std::string& out_dir, const SweepFits& f, const std::string& provenance) {
+  std::filesystem::create_directories(out_dir);
+  const std::filesystem::path d(out_dir);
+  write_table((d / "bagnold.csv").string(), f.bagnold, provenance);
+  write_table((d / "collapse.csv").string(), f.collapse, provenance);
+  write_table((d / "mu_i_points.csv").string(), f.points, provenance);
+  write_summary((d / "fits.csv").string(), f.parameters, provenance);
+}
+
+}  // namespace flatchute::analysis
