@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all build test deps figures clean
+.PHONY: all build test deps clean
 
 all: build
 
@@ -23,8 +23,7 @@ deps:
 test: build
 	cd $(BUILD) && OMP_NUM_THREADS=1 ctest --output-on-failure -j $(JOBS)
 
-figures: build
-	@echo "make figures: the figure pipeline is issue 5 and is not built yet." >&2; exit 1
+include pipeline/pipeline.mk
 
 clean:
 	rm -rf $(BUILD)

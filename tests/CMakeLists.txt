@@ -18,3 +18,7 @@ target_compile_definitions(flatchute_tests PRIVATE FLATCHUTE_SOURCE_DIR="${CMAKE
                            FLATCHUTE_SIM_BINARY="$<TARGET_FILE:flatchute-sim>")
 add_dependencies(flatchute_tests flatchute-sim)
 catch_discover_tests(flatchute_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The pipeline end to end (smoke preset), its audit and the published-number check.
+add_test(NAME pipeline_smoke_end_to_end COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/smoke.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(pipeline_smoke_end_to_end PROPERTIES TIMEOUT 1200 RUN_SERIAL FALSE)

@@ -2,6 +2,9 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "io/provenance.hpp"
+#include "io/table.hpp"
+
 #include "app/analyze.hpp"
 #include "core/config.hpp"
 
@@ -14,14 +17,24 @@ int main(int argc, char** argv) {
       "Writes CSV tables with a provenance header into RUN_DIR/analysis (or --out); docs/analysis.md."};
   std::string run_dir, out_dir;
   AnalyzeOptions o;
-  app.add_option("run_dir", run_dir, "run directory written by flatchute-sim")->required();
+  app.add_option("run_dir", run_dir, "run directory written by flatchute-sim (required)");
   app.add_option("--out", out_dir, "output directory (default RUN_DIR/analysis)");
   app.add_option("--window", o.window, "averaging window at the end of the run, sqrt(D/g) (paper: 500)")->check(CLI::PositiveNumber);
   app.add_option("--from", o.from, "start the window at this time instead, sqrt(D/g)")->check(CLI::NonNegativeNumber);
   app.add_option("--blocks", o.blocks, "blocks of snapshots for the error bars")->check(CLI::Range(1, 1000));
   app.add_option("--cell", o.profiles.cell, "grid spacing in y and z, D")->check(CLI::PositiveNumber);
   app.add_option("--height", o.profiles.height, "top of the analysis grid, D")->check(CLI::PositiveNumber);
+  bool version = false;
+  app.add_flag("--version", version, "print the code version, build flags, compiler and library versions");
   CLI11_PARSE(app, argc, argv);
+  if (version) {
+    fmt::print("{}{}", flatchute::build_info(), analysis_build_info());
+    return 0;
+  }
+  if (run_dir.empty()) {
+    fmt::print(stderr, "error: RUN_DIR is required (see --help)\n");
+    return 2;
+  }
   if (out_dir.empty()) out_dir = run_dir + "/analysis";
   try {
     const RunAnalysis a = analyse_run(run_dir, o);

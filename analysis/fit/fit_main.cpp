@@ -1,6 +1,11 @@
 // flatchute-fit: the fits across a sweep of analysed runs.
+#include <filesystem>
+
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+
+#include "io/provenance.hpp"
+#include "io/table.hpp"
 
 #include "core/version.hpp"
 #include "fit/sweep.hpp"
@@ -14,14 +19,25 @@ int main(int argc, char** argv) {
       "Writes bagnold.csv, collapse.csv, mu_i_points.csv and fits.csv into --out."};
   std::vector<std::string> dirs;
   std::string out;
-  app.add_option("analysis_dirs", dirs, "analysis directories, one per run")->required();
-  app.add_option("--out", out, "output directory")->required();
+  app.add_option("analysis_dirs", dirs, "analysis directories, one per run (required)");
+  app.add_option("--out", out, "output directory (required)");
+  bool version = false;
+  app.add_flag("--version", version, "print the code version, build flags, compiler and library versions");
   CLI11_PARSE(app, argc, argv);
+  if (version) {
+    fmt::print("{}{}", flatchute::build_info(), analysis_build_info());
+    return 0;
+  }
+  if (dirs.empty() || out.empty()) {
+    fmt::print(stderr, "error: ANALYSIS_DIR... and --out DIR are required (see --help)\n");
+    return 2;
+  }
   try {
     const SweepFits f = fit_sweep(dirs);
     std::string provenance = fmt::format("# format: flatchute-fits v1\n# code_commit: {}{}\n", flatchute::code_commit(),
                                          flatchute::code_dirty() ? " (dirty)" : "");
-    for (const auto& d : dirs) provenance += "# input: " + d + "\n";
+    // Input runs by name only: the same results moved elsewhere (an audit replay) give the same bytes.
+    for (const auto& d : dirs) provenance += "# input: " + std::filesystem::path(d).filename().string() + "\n";
     write_sweep_fits(out, f, provenance);
     for (const auto& e : f.parameters.entries)
       fmt::print("{:32} {:>12.5g} ± {:<10.3g} {}\n", e.quantity, e.value, e.error, e.note);

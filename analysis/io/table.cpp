@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <gsl/gsl_version.h>
+#include <nlopt.h>
 
 namespace flatchute::analysis {
 namespace {
@@ -121,6 +123,12 @@ Table read_table(const std::string& path) {
     t.add(header[k], "", std::move(v));
   }
   return t;
+}
+
+std::string analysis_build_info() {
+  int major = 0, minor = 0, bugfix = 0;
+  nlopt_version(&major, &minor, &bugfix);
+  return fmt::format("gsl: {}\nnlopt: {}.{}.{}\n", gsl_version, major, minor, bugfix);
 }
 
 Summary read_summary(const std::string& path) {

@@ -38,4 +38,7 @@ void write_summary(const std::string& path, const Summary& s, const std::string&
 Table read_table(const std::string& path);
 Summary read_summary(const std::string& path);
 
+//! GSL and NLopt versions, "key: value" lines (for --version).
+std::string analysis_build_info();
+
 }  // namespace flatchute::analysis

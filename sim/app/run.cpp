@@ -85,7 +85,8 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
     if (options.progress)
       fmt::print(stderr, "resuming {} at step {} (t = {})\n", out_dir, sim->step_index(), sim->time());
   } else {
-    if (has_run) throw ConfigError(fmt::format("'{}' holds a series but no checkpoint; nothing to resume", out_dir));
+    if (has_run && options.progress)  // a crash before the first checkpoint: nothing to resume, start over
+      fmt::print(stderr, "{} has no checkpoint yet: starting the run from the beginning\n", out_dir);
     sim = std::make_unique<Simulation>(c, initial_grains(c));
     write_text_atomically(dir / "config.toml", to_toml(c));
     series.open(series_path, std::ios::binary | std::ios::trunc);

@@ -169,7 +169,7 @@ const std::vector<KeySpec>& schema() {
     file.print = [](const Config& c) { return string_literal(c.initial_file); };
     k.push_back(file);
     k.push_back(real_key("initial.drop_height", [](Config& c) -> double& { return c.drop_height; },
-                         {0, inf, false, true}, "D", "height of the lowest grains above the base"));
+                         {0, inf, false, true}, "D", "height of the lowest grain centres above the base (above the bumps' tops, z = D/2, on a bumpy base)"));
     k.push_back(real_key("initial.drop_velocity", [](Config& c) -> double& { return c.drop_velocity; },
                          {0, inf, false, true}, "sqrt(gD)", "amplitude of the uniform random velocity components"));
     k.push_back(real_key("initial.drop_jitter", [](Config& c) -> double& { return c.drop_jitter; },
@@ -308,6 +308,10 @@ void validate(const Config& c) {
   if (c.side_walls && c.width < 2 * d_max)
     throw ConfigError(fmt::format("config key 'geometry.width' = {} is too small: it must hold the largest grain, "
                                   "2 D(1+p) = {}", c.width, 2 * d_max));
+  if (c.initial == InitialKind::drop && c.drop_height < 0.5 * d_max + c.drop_jitter)
+    throw ConfigError(fmt::format("config key 'initial.drop_height' = {} is too small: the lowest grains would touch the "
+                                  "base; it must be at least D(1+p)/2 + initial.drop_jitter = {}",
+                                  c.drop_height, 0.5 * d_max + c.drop_jitter));
   if (c.initial == InitialKind::file && c.initial_file.empty())
     throw ConfigError("config key 'initial.file' is empty: it is required when initial.kind = \"file\"");
   c.total_steps();

@@ -61,7 +61,8 @@ Grains drop_assembly(const Config& c) {
     auto centred = [](double u) { return 2 * u - 1; };
     const double px = (ix + 0.5) * ax + c.drop_jitter * centred(jitter[0]);
     const double py = y0 + iy * ay + c.drop_jitter * centred(jitter[1]);
-    const double pz = c.drop_height + spacing * static_cast<double>(layer) + c.drop_jitter * centred(jitter[2]);
+    const double surface = c.base == BaseKind::bumpy ? 0.5 : 0.0;  // the top of the fixed grains
+    const double pz = surface + c.drop_height + spacing * static_cast<double>(layer) + c.drop_jitter * centred(jitter[2]);
     g.add(static_cast<std::int64_t>(k), draw_diameter(c, k), std::fmod(px + c.length, c.length), py, pz,
           c.drop_velocity * centred(velocity[0]), c.drop_velocity * centred(velocity[1]),
           c.drop_velocity * centred(velocity[2]));

@@ -1,6 +1,9 @@
 #include "io/provenance.hpp"
 
+#include <Eigen/Core>
 #include <fmt/format.h>
+#include <hdf5.h>
+#include <toml++/toml.h>
 
 #include "core/version.hpp"
 
@@ -24,6 +27,21 @@ std::string provenance_comment(const std::string& format, const Config& c) {
   for (auto nl = toml.find('\n'); nl != std::string::npos; start = nl + 1, nl = toml.find('\n', start))
     out += "# config: " + toml.substr(start, nl - start) + "\n";
   return out;
+}
+
+}  // namespace flatchute
+
+namespace flatchute {
+
+std::string build_info() {
+  unsigned h5_major = 0, h5_minor = 0, h5_release = 0;
+  H5get_libversion(&h5_major, &h5_minor, &h5_release);
+  return fmt::format(
+      "code_commit: {}\ncode_dirty: {}\nbuild_flags: {}\ncompiler: {}\nhdf5: {}.{}.{}\nfmt: {}\neigen: {}.{}.{}\n"
+      "tomlplusplus: {}.{}.{}\nopenmp: {}\n",
+      code_commit(), code_dirty() ? "true" : "false", build_flags(), compiler_id(), h5_major, h5_minor, h5_release,
+      FMT_VERSION, EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, TOML_LIB_MAJOR, TOML_LIB_MINOR,
+      TOML_LIB_PATCH, _OPENMP);
 }
 
 }  // namespace flatchute

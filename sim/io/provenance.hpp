@@ -20,4 +20,7 @@ void write_provenance(h5::File& f, const std::string& format, const Config& c);
 //! The same facts as comment lines ("# key: value") for the head of CSV files.
 std::string provenance_comment(const std::string& format, const Config& c);
 
+//! Code version, build flags, compiler and library versions, one "key: value" per line (--version).
+std::string build_info();
+
 }  // namespace flatchute

@@ -6,6 +6,7 @@
 #include "app/run.hpp"
 #include "core/initial.hpp"
 #include "helpers.hpp"
+#include "neighbor/verlet_list.hpp"
 
 using namespace flatchute;
 using Catch::Matchers::Contains;
@@ -91,4 +92,22 @@ TEST_CASE("docs/config.md documents every key with its default", "[config]") {
     CHECK_THAT(doc, Contains("`" + k.key + "`"));
     CHECK_THAT(doc, Contains("`" + k.default_value + "`"));
   }
+}
+
+TEST_CASE("the dropped assembly starts without overlaps, on flat and bumpy bases", "[config][initial]") {
+  for (const char* base : {"geometry.base=flat", "geometry.base=bumpy"})
+    for (const char* walls : {"geometry.side_walls=true", "geometry.side_walls=false"}) {
+      INFO(base << ", " << walls);
+      const Config c = test::config_with({"geometry.length=8", "geometry.width=9", base, walls, "initial.drop_height=0.65",
+                                          "grains.polydispersity=0.1"});
+      const Grains g = initial_grains(c);
+      CHECK(g.mobile_count == grain_count_for_holdup(c));
+      CHECK(brute_force_pairs(g, Channel::from(c), 0.0).empty());  // no two bodies touch
+      for (std::size_t i = 0; i < g.mobile_count; ++i) {
+        CHECK(g.z[i] - 0.5 * g.diameter[i] > 0);
+        if (c.side_walls) CHECK((g.y[i] - 0.5 * g.diameter[i] > 0 && g.y[i] + 0.5 * g.diameter[i] < c.width));
+      }
+      if (c.base == BaseKind::bumpy) CHECK(g.size() > g.mobile_count + 60);
+    }
+  CHECK_THROWS_WITH(test::config_with({"initial.drop_height=0.6"}), Contains("initial.drop_height"));
 }

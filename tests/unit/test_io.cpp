@@ -27,7 +27,7 @@ Config small_channel(std::vector<std::string> extra = {}) {
 
 TEST_CASE("snapshot round trip, byte-identical rewrites", "[io]") {
   const auto dir = test::scratch_dir("snapshot_roundtrip");
-  const Config c = small_channel({"geometry.base=bumpy", "initial.drop_height=0.6"});
+  const Config c = small_channel({"geometry.base=bumpy", "initial.drop_height=0.7"});
   Simulation sim(c, initial_grains(c));
   WallForceProfile profile(c.width, c.wall_bin_width, c.wall_bin_height);
   for (int s = 0; s < 2000; ++s) {

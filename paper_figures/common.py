@@ -1,0 +1,86 @@
+"""Shared reading and drawing for the paper's figures: one table reader, one figure writer."""
+import argparse
+import csv
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+plt.rcParams.update({"font.size": 9, "figure.dpi": 150, "axes.grid": True, "grid.alpha": 0.3,
+                     "svg.hashsalt": "flatchute"})
+
+
+def arguments(description):
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--results", required=True, help="results directory (one analysis directory per run, fits-GROUP/)")
+    ap.add_argument("--manifest", required=True, help="manifest.csv of the preset's runs")
+    ap.add_argument("--layered", default="", help="run drawn as the layered example")
+    ap.add_argument("--convective", default="", help="run drawn as the convective example")
+    ap.add_argument("--out", required=True, help="output path without extension (.png and .pdf are written)")
+    return ap.parse_args()
+
+
+def read_table(path):
+    """A flatchute CSV table: '#' lines skipped, then a header; returns name -> numpy array."""
+    with open(path) as f:
+        rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))]
+    header, data = rows[0], rows[1:]
+    return {name: np.array([float(r[k]) for r in data]) for k, name in enumerate(header)}
+
+
+def read_summary(path):
+    """quantity -> (value, error, note)."""
+    with open(path) as f:
+        rows = list(csv.reader(line for line in f if not line.startswith("#")))
+    return {r[0]: (float(r[1]), float(r[2]), r[4]) for r in rows[1:]}
+
+
+def runs(args, group="main"):
+    """(name, angle) of the group's runs that have been analysed, by angle."""
+    out = []
+    with open(args.manifest) as f:
+        for row in csv.DictReader(f):
+            if row["group"] == group and os.path.exists(os.path.join(args.results, row["name"], "summary.csv")):
+                out.append((row["name"], float(row["angle_deg"])))
+    return sorted(out, key=lambda r: r[1])
+
+
+def table(args, run, name):
+    return read_table(os.path.join(args.results, run, name))
+
+
+def summary(args, run):
+    return read_summary(os.path.join(args.results, run, "summary.csv"))
+
+
+def fits(args, group="main"):
+    path = os.path.join(args.results, f"fits-{group}")
+    return {"parameters": read_summary(os.path.join(path, "fits.csv")),
+            "bagnold": read_table(os.path.join(path, "bagnold.csv")),
+            "collapse": read_table(os.path.join(path, "collapse.csv")),
+            "points": read_table(os.path.join(path, "mu_i_points.csv"))}
+
+
+def colours(angles):
+    cmap = plt.get_cmap("viridis")
+    lo, hi = min(angles, default=0), max(angles, default=1)
+    return {a: cmap(0.0 if hi == lo else (a - lo) / (hi - lo)) for a in angles}
+
+
+def angle_label(angle):
+    return f"{angle:g}°"
+
+
+def save(fig, out):
+    """PNG and PDF without creation dates: reruns give the same bytes."""
+    fig.savefig(out + ".png", metadata={"Software": None})
+    fig.savefig(out + ".pdf", metadata={"CreationDate": None, "ModDate": None})
+    plt.close(fig)
+
+
+def finite(x):
+    return x is not None and math.isfinite(x)

@@ -1,0 +1,81 @@
+#!/usr/bin/python3
+"""Replay the logged events from a clean build and check every output's SHA-256.
+
+The code is built afresh in BUILD/audit-build; every successful event of the log (the latest event of
+each step) is re-run in log order with `BUILD/bin/` mapped to the fresh binaries and every other path
+under `BUILD/` mapped to `BUILD/audit/`, so nothing of the original run is touched or reused. Prints
+one row per event (match / MISMATCH / missing) and exits 1 on any mismatch.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from step import sha256  # noqa: E402  (one hashing function for the log and the audit)
+
+ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+ap.add_argument("--log", required=True)
+ap.add_argument("--build", default="build")
+args = ap.parse_args()
+if not os.path.exists(args.log):
+    sys.exit(f"error: no event log {args.log}: run `make figures` with the same PRESET first")
+build = args.build.rstrip("/")
+fresh, replay = f"{build}/audit-build", f"{build}/audit"
+
+events = [json.loads(line) for line in open(args.log)]
+latest = {}
+for e in events:
+    if e["status"] == "ok":
+        latest[e["step"]] = e
+chosen = sorted(latest.values(), key=lambda e: e["id"])
+if not chosen:
+    sys.exit(f"error: {args.log} holds no successful event")
+
+print(f"building the code afresh in {fresh} ...", flush=True)
+shutil.rmtree(fresh, ignore_errors=True)
+shutil.rmtree(replay, ignore_errors=True)
+subprocess.run(["cmake", "-S", ".", "-B", fresh, "-DCMAKE_BUILD_TYPE=Release"], check=True, stdout=subprocess.DEVNULL)
+subprocess.run(["cmake", "--build", fresh, "-j", str(os.cpu_count() or 2), "--target", "flatchute-sim",
+                "flatchute-analyze", "flatchute-fit"], check=True, stdout=subprocess.DEVNULL)
+
+
+def remap(path):
+    if path.startswith(f"{build}/bin/"):
+        return f"{fresh}/bin/" + path[len(build) + 5:]
+    if path.startswith(f"{build}/"):
+        return f"{replay}/" + path[len(build) + 1:]
+    return path
+
+
+env = dict(os.environ, SOURCE_DATE_EPOCH="0")
+results = []
+for e in chosen:
+    command = [remap(a) for a in e["command"]]
+    for d in e.get("output_dirs", []):
+        shutil.rmtree(remap(d), ignore_errors=True)
+    for p in e["outputs"]:
+        os.makedirs(os.path.dirname(remap(p)) or ".", exist_ok=True)
+    status = subprocess.run(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    bad = []
+    if status.returncode != 0:
+        bad.append(f"exit status {status.returncode}: {status.stderr.strip()[-200:]}")
+    for p, digest in e["outputs"].items():
+        q = remap(p)
+        if not os.path.exists(q):
+            bad.append(f"missing {p}")
+        elif sha256(q) != digest:
+            bad.append(f"differs {p}")
+    results.append((e["id"], e["step"], len(e["outputs"]), "match" if not bad else "MISMATCH", bad))
+
+width = max(len(r[1]) for r in results)
+print(f"{'event':>5}  {'step':{width}}  {'outputs':>7}  result")
+for eid, step, n, verdict, bad in results:
+    print(f"{eid:>5}  {step:{width}}  {n:>7}  {verdict}")
+    for b in bad[:5]:
+        print(f"{'':>5}  {'':{width}}  {'':>7}    {b}")
+mismatches = sum(1 for r in results if r[3] != "match")
+print(f"\naudit of {args.log}: {len(results) - mismatches} of {len(results)} events reproduced bit for bit")
+sys.exit(1 if mismatches else 0)

@@ -1,0 +1,139 @@
+#!/usr/bin/python3
+"""Compare every number the paper states (data/published.toml) with ours; print one table.
+
+Each row: quantity, paper, ours (± error), tolerance, and pass / FAIL / missing (no run of the preset
+measures it). Exits 1 when a row fails, 0 otherwise.
+"""
+import argparse
+import math
+import sys
+import tomllib
+
+from results import Results
+
+ap = argparse.ArgumentParser(description=__doc__)
+ap.add_argument("--results", required=True)
+ap.add_argument("--manifest", required=True)
+ap.add_argument("--published", required=True)
+args = ap.parse_args()
+with open(args.published, "rb") as f:
+    pub = tomllib.load(f)
+res = Results(args.results, args.manifest)
+rows = []
+
+
+def fmt(x, e=None):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "–"
+    if isinstance(x, str):
+        return x
+    s = f"{x:.4g}"
+    return s + (f" ± {e:.2g}" if e is not None and math.isfinite(e) and e > 0 else "")
+
+
+def row(quantity, paper, ours, ours_error, tolerance, ok):
+    status = "missing" if ok is None else ("pass" if ok else "FAIL")
+    rows.append((quantity, fmt(paper), fmt(ours, ours_error), tolerance, status))
+
+
+def flowing(s):
+    return s["regime"][2] != "stopped"
+
+
+def theta_min(runs):
+    """Smallest flowing angle above the largest stopped one, or None when the runs do not bracket it."""
+    stopped = [a for _, _, a, s in runs if not flowing(s)]
+    above = [a for _, _, a, s in runs if flowing(s) and (not stopped or a > max(stopped))]
+    return min(above) if above and stopped else None
+
+
+main = res.group("main")
+by_angle = {round(a): s for _, _, a, s in main}
+
+t = pub["theta_min"]
+tm = theta_min(main)
+row("θ_min, side walls (°)", t["value"], tm, None, f"±{t['tolerance']}", None if tm is None else abs(tm - t["value"]) <= t["tolerance"])
+
+reg = pub["regimes"]
+for label, angles in (("unidirectional", reg["unidirectional"]), ("oscillating", reg["oscillating"]), ("convective", reg["convective"])):
+    for a in angles:
+        s = by_angle.get(a)
+        ours = None if s is None else s["regime"][2]
+        if label == "oscillating":  # ≈ 18° (±1°): some run within a degree oscillates
+            near = [by_angle[b]["regime"][2] for b in (a - 1, a, a + 1) if b in by_angle]
+            ok = None if s is None else "oscillating" in near
+        else:
+            ok = None if s is None else ours.startswith(label)
+        row(f"regime at {a}°", label, ours, None, "label (±1° for oscillating)", ok)
+
+uni = [s for _, _, _, s in main if s["regime"][2].startswith("unidirectional")]
+n = pub["nu_unidirectional"]
+if uni:
+    nu = sum(s["bulk_packing_fraction"][0] for s in uni) / len(uni)
+    row("ν̄, unidirectional bulk", n["value"], nu, None, f"±{n['tolerance']}", abs(nu - n["value"]) <= n["tolerance"])
+else:
+    row("ν̄, unidirectional bulk", n["value"], None, None, f"±{n['tolerance']}", None)
+
+w = pub["wall_friction"]
+for a_text, value in w["values"].items():
+    s = by_angle.get(int(a_text))
+    ours, err = (None, None) if s is None else s["wall_friction"][:2]
+    row(f"μ̂_W at {a_text}°", value, ours, err, f"±{w['tolerance']}", None if ours is None else abs(ours - value) <= w["tolerance"])
+
+ratios = [s["wall_friction_ratio"][0] for _, _, _, s in main if flowing(s) and math.isfinite(s["wall_friction_ratio"][0])]
+m = pub["wall_friction_ratio"]["maximum"]
+row("max μ̂_W H_p/W", f"≤ {m}", max(ratios) if ratios else None, None, "upper bound", None if not ratios else max(ratios) <= m)
+
+fits = res.fits("main")
+b = pub["bagnold_ratio"]
+try:
+    import csv, os
+    with open(os.path.join(args.results, "fits-main", "bagnold.csv")) as f:
+        ratios = [float(r["A_ratio"]) for r in csv.DictReader(line for line in f if not line.startswith("#"))]
+except FileNotFoundError:
+    ratios = []
+worst = max((abs(x - 1) for x in ratios if math.isfinite(x)), default=None)
+row("worst |A/A_pred − 1|", f"≤ {b['tolerance']}", worst, None, "upper bound", None if worst is None else worst <= b["tolerance"])
+
+for branch in ("convective", "unidirectional"):
+    p = pub["mu_i"][branch]
+    for q in ("mu_s", "mu_2", "I_0"):
+        v = fits.get(f"{branch}.{q}")
+        ours, err = (None, None) if v is None else v[:2]
+        tol = p["tolerance"][q]
+        ok = None if ours is None or not math.isfinite(ours) else abs(ours - p[q]) <= tol
+        row(f"μ(I) {branch} {q}", p[q], ours, err, f"±{tol}", ok)
+
+d = pub["deviator"]["maximum"]
+devs = [s["deviator_relative_difference"][0] for _, _, _, s in main if flowing(s)]
+row("max |γ̇| vs deviator", f"< {d}", max(devs) if devs else None, None, "upper bound", None if not devs else max(devs) < d)
+
+k = pub["kinetic_energy_high_angles"]
+for a in k["angles"]:
+    s = by_angle.get(a)
+    ours, err = (None, None) if s is None else s["kinetic_energy"][:2]
+    row(f"kinetic energy at {a}° (mgD)", k["value"], ours, err, f"±{int(100 * k['relative_tolerance'])} %",
+        None if ours is None else abs(ours / k["value"] - 1) <= k["relative_tolerance"])
+
+bp = pub["bumpy"]
+bumpy = res.group("bumpy")
+tb = theta_min(bumpy) if bumpy else None
+row("θ_min, bumpy base (°)", bp["theta_min"], tb, None, f"±{bp['tolerance']}", None if tb is None else abs(tb - bp["theta_min"]) <= bp["tolerance"])
+fl = [s["kinetic_energy"][0] for _, _, _, s in bumpy if flowing(s)]
+ke = sum(fl) / len(fl) if fl else None
+row("kinetic energy, bumpy base (mgD)", bp["kinetic_energy"], ke, None, f"×/÷ {bp['factor']}",
+    None if ke is None else 1 / bp["factor"] <= ke / bp["kinetic_energy"] <= bp["factor"])
+
+py = pub["periodic_y"]
+tp = theta_min(res.group("periodic_y"))
+row("θ_min, periodic y (°)", f"{py['theta_min_low']:g}–{py['theta_min_high']:g}", tp, None, f"±{py['tolerance']}",
+    None if tp is None else py["theta_min_low"] - py["tolerance"] <= tp <= py["theta_min_high"] + py["tolerance"])
+
+widths = [max(len(str(r[i])) for r in rows + [("quantity", "paper", "ours", "tolerance", "status")]) for i in range(5)]
+header = ("quantity", "paper", "ours (± error)", "tolerance", "status")
+print("  ".join(h.ljust(wd) for h, wd in zip(header, widths)))
+for r in rows:
+    print("  ".join(str(c).ljust(wd) for c, wd in zip(r, widths)))
+counts = {s: sum(1 for r in rows if r[4] == s) for s in ("pass", "FAIL", "missing")}
+print(f"\n{counts['pass']} pass, {counts['FAIL']} fail, {counts['missing']} missing (results: {args.results})")
+sys.exit(1 if counts["FAIL"] else 0)

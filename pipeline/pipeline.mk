@@ -1,0 +1,79 @@
+# The pipeline: simulate -> analyse -> fit -> plot, one Make target per file, every recipe through
+# the event log (pipeline/step.py). Included by the top-level Makefile; PRESET selects the runs.
+PRESET ?= quick
+PY := /usr/bin/python3
+RUNS_DIR := data/runs/$(PRESET)
+SIM_DIR := $(BUILD)/runs/$(PRESET)
+FIG_DIR := $(BUILD)/figures/$(PRESET)
+EVENTS := $(BUILD)/events-$(PRESET).jsonl
+# Committed results (data/results/PRESET) are used when present: figures redraw without simulating.
+COMMITTED := $(wildcard data/results/$(PRESET)/fits-main/fits.csv)
+RES_DIR := $(if $(COMMITTED),data/results/$(PRESET),$(BUILD)/results/$(PRESET))
+STEP = $(PY) pipeline/step.py --log $(EVENTS) --binaries $(BUILD)/bin
+
+-include $(RUNS_DIR)/runs.mk
+
+SIM := $(BUILD)/bin/flatchute-sim
+ANALYZE := $(BUILD)/bin/flatchute-analyze
+FIT := $(BUILD)/bin/flatchute-fit
+$(SIM) $(ANALYZE) $(FIT): build
+
+# Run descriptions, regenerated when the preset changes (files are rewritten only if they differ).
+$(RUNS_DIR)/runs.mk: data/presets/$(PRESET).toml pipeline/make_runs.py
+	$(PY) pipeline/make_runs.py $(PRESET)
+
+runs: $(RUNS_DIR)/runs.mk
+
+# simulate: the run directory, resumed from its checkpoint after a crash.
+$(SIM_DIR)/%.done: $(RUNS_DIR)/%.toml | $(SIM)
+	@mkdir -p $(SIM_DIR)
+	$(STEP) --name simulate:$* --in $< --out-dir $(SIM_DIR)/$* --config $(SIM_DIR)/$*/config.toml \
+	  --keep-on-failure --touch $@ -- $(SIM) --config $< --out $(SIM_DIR)/$* --resume --quiet
+
+# analyse: fields, profiles, scalars of one run.
+$(BUILD)/results/$(PRESET)/%/summary.csv: $(SIM_DIR)/%.done | $(ANALYZE)
+	$(STEP) --name analyse:$* --in $(SIM_DIR)/$*/config.toml --in $(SIM_DIR)/$*/series.csv \
+	  --out $@ --out-dir $(BUILD)/results/$(PRESET)/$* -- \
+	  $(ANALYZE) $(SIM_DIR)/$* --out $(BUILD)/results/$(PRESET)/$* --window $(PRESET_WINDOW)
+
+# fit: one set of fits per group of runs (main = the paper's sweep).
+summaries = $(foreach r,$(PRESET_GROUP_$(1)),$(RES_DIR)/$(r)/summary.csv)
+define fit_group
+$(BUILD)/results/$(PRESET)/fits-$(1)/fits.csv: $(call summaries,$(1)) | $(FIT)
+	$$(STEP) --name fit:$(1) $(foreach s,$(call summaries,$(1)),--in $(s)) --out $$@ \
+	  --out-dir $(BUILD)/results/$(PRESET)/fits-$(1) -- \
+	  $(FIT) $(foreach r,$(PRESET_GROUP_$(1)),$(RES_DIR)/$(r)) --out $(BUILD)/results/$(PRESET)/fits-$(1)
+endef
+$(foreach g,$(PRESET_GROUPS),$(eval $(call fit_group,$(g))))
+
+FITS := $(foreach g,$(PRESET_GROUPS),$(RES_DIR)/fits-$(g)/fits.csv)
+MAIN_SUMMARIES := $(call summaries,main)
+
+# plot: one target per figure of the paper, PNG and PDF (paper_figures/NAME.py).
+FIGURES := kinetic_energy packing_fraction_z packing_fraction_map wall_friction_z pressure_z base_pressure_y \
+  velocity_y velocity_z bagnold_collapse temperature_z temperature_y flow_temperature_map inertial_number_z \
+  bagnold_ratio mu_i wall_friction_table
+FIGURE_FILES := $(foreach f,$(FIGURES),$(FIG_DIR)/$(f).png)
+FIGURE_ARGS = --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv --layered $(PRESET_LAYERED) \
+  --convective $(PRESET_CONVECTIVE)
+
+$(FIG_DIR)/%.png: paper_figures/%.py paper_figures/common.py $(MAIN_SUMMARIES) $(RES_DIR)/fits-main/fits.csv | figure-deps
+	@mkdir -p $(FIG_DIR)
+	$(STEP) --name plot:$* --in $< $(foreach s,$(MAIN_SUMMARIES),--in $(s)) --out $@ --out-prefix $(FIG_DIR)/$* -- \
+	  $(PY) $< $(FIGURE_ARGS) --out $(FIG_DIR)/$*
+
+figures: $(FIGURE_FILES) $(FITS)
+	@$(PY) pipeline/summary.py --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv --figures $(FIG_DIR)
+
+figure-deps:
+	@$(PY) -c "import matplotlib, numpy" 2>/dev/null || pipeline/install-deps.sh --figures
+
+check-published: figures
+	$(PY) pipeline/check_published.py --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv \
+	  --published data/published.toml
+
+audit: build
+	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD)
+
+.PHONY: runs figures figure-deps check-published audit
+.SECONDARY:

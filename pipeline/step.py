@@ -1,0 +1,144 @@
+#!/usr/bin/python3
+"""Run one pipeline step and append one event to the append-only JSON Lines log.
+
+  step.py --log LOG --name NAME [--in PATH]... [--out PATH]... [--out-dir DIR]... [--config FILE]
+          [--keep-on-failure] [--touch MARKER] -- COMMAND ARGS...
+
+The event records: id, step name, the exact command (argv), the resolved config and seed (--config),
+the code version (git commit + dirty flag), build flags, compiler and library versions, the SHA-256 of
+every input and output file, start and end time (UTC) and the exit status. A failed step is logged as
+failed and its outputs are removed (--keep-on-failure keeps a simulation's checkpoint for --resume).
+Steps run with SOURCE_DATE_EPOCH=0 so that figures carry no creation date.
+"""
+import argparse
+import datetime
+import fcntl
+import hashlib
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tomllib
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def hashes(paths, dirs=()):
+    out = {}
+    for p in paths:
+        if os.path.isfile(p):
+            out[p] = sha256(p)
+    for d in dirs:
+        for base, _, files in os.walk(d):
+            for name in sorted(files):
+                p = os.path.join(base, name)
+                if not name.endswith(".tmp"):
+                    out[p] = sha256(p)
+    return dict(sorted(out.items()))
+
+
+def build_info(binary_dir):
+    """Parse `flatchute-analyze --version` (code, flags, compiler, libraries) once per build."""
+    exe = os.path.join(binary_dir, "flatchute-analyze")
+    try:
+        text = subprocess.run([exe, "--version"], capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return {"error": f"{exe} --version failed"}
+    info = dict(line.split(": ", 1) for line in text.splitlines() if ": " in line)
+    info["python"] = sys.version.split()[0]
+    try:
+        import matplotlib
+        info["matplotlib"] = matplotlib.__version__
+    except ImportError:
+        pass
+    return info
+
+
+def now():
+    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="milliseconds")
+
+
+def append_event(log, event):
+    os.makedirs(os.path.dirname(log) or ".", exist_ok=True)
+    with open(log, "a") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)  # make -j2 runs steps side by side
+        with open(log) as r:
+            event["id"] = sum(1 for _ in r) + 1
+        f.write(json.dumps(event, ensure_ascii=False) + "\n")
+        fcntl.flock(f, fcntl.LOCK_UN)
+
+
+def main():
+    if "--" not in sys.argv:
+        sys.exit("usage: step.py --log LOG --name NAME [...] -- COMMAND ARGS...")
+    split = sys.argv.index("--")
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--log", required=True)
+    ap.add_argument("--name", required=True)
+    ap.add_argument("--in", dest="inputs", action="append", default=[])
+    ap.add_argument("--out", dest="outputs", action="append", default=[])
+    ap.add_argument("--out-dir", dest="out_dirs", action="append", default=[])
+    ap.add_argument("--out-prefix", dest="out_prefixes", action="append", default=[],
+                    help="every file PREFIX.* written by the step is an output (a figure: .png, .pdf, .csv, .md)")
+    ap.add_argument("--config", help="resolved config (TOML) to record with the event")
+    ap.add_argument("--binaries", default="build/bin")
+    ap.add_argument("--keep-on-failure", action="store_true")
+    ap.add_argument("--touch", help="marker file written on success (the Make target of a step with an output directory)")
+    args = ap.parse_args(sys.argv[1:split])
+    command = sys.argv[split + 1:]
+    env = dict(os.environ, SOURCE_DATE_EPOCH="0")
+    event = {"step": args.name, "command": command, "cwd": os.path.relpath(os.getcwd(), ROOT),
+             "build": build_info(args.binaries), "inputs": hashes(args.inputs), "start": now()}
+    print(f"[{args.name}] {' '.join(command)}", flush=True)
+    status = subprocess.run(command, env=env).returncode
+    event["end"] = now()
+    event["exit_status"] = status
+    event["status"] = "ok" if status == 0 else "failed"
+    if status == 0:
+        missing = [p for p in args.outputs if not os.path.isfile(p)]
+        if missing:
+            event["status"], event["exit_status"] = "failed", 1
+            event["error"] = f"declared outputs missing: {missing}"
+    if args.config and os.path.isfile(args.config):
+        text = open(args.config).read()
+        event["config"] = text
+        event["seed"] = tomllib.loads(text).get("run", {}).get("seed")
+    for prefix in args.out_prefixes:
+        folder, stem = os.path.split(prefix)
+        if os.path.isdir(folder or "."):
+            args.outputs += sorted(os.path.join(folder, f) for f in os.listdir(folder or ".") if f.startswith(stem + "."))
+    if event["status"] == "ok":
+        event["outputs"] = hashes(args.outputs, args.out_dirs)
+        event["output_dirs"] = args.out_dirs
+    else:
+        event["outputs"] = {}
+        if not args.keep_on_failure:
+            for p in args.outputs:
+                if os.path.isfile(p):
+                    os.remove(p)
+            for d in args.out_dirs:
+                shutil.rmtree(d, ignore_errors=True)
+        else:
+            for p in args.outputs:  # the completion markers go; the checkpoint stays for --resume
+                if os.path.isfile(p):
+                    os.remove(p)
+    append_event(args.log, event)
+    if event["status"] == "ok" and args.touch:
+        with open(args.touch, "w") as f:
+            f.write(f"event {event['id']} of {args.log}\n")
+    if event["status"] != "ok":
+        print(f"[{args.name}] FAILED (exit status {event['exit_status']}); logged in {args.log}", file=sys.stderr)
+        sys.exit(event["exit_status"] or 1)
+
+
+if __name__ == "__main__":
+    main()
