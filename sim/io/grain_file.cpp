@@ -117,8 +117,12 @@ Grains read_grain_file(const std::string& path, const Config& c) {
     if (g.z[i] < 0) throw ConfigError(fmt::format("{}: z = {} is below the base z = 0", where(), g.z[i]));
     if (c.side_walls && (g.y[i] < 0 || g.y[i] > c.width))
       throw ConfigError(fmt::format("{}: y = {} is outside the walls, 0 <= y <= {}", where(), g.y[i], c.width));
-    g.x[i] = std::fmod(std::fmod(g.x[i], c.length) + c.length, c.length);
-    if (!c.side_walls) g.y[i] = std::fmod(std::fmod(g.y[i], c.width) + c.width, c.width);
+    // Wrap only what lies outside the cell: a snapshot read back keeps its positions bit for bit.
+    auto wrap = [](double v, double period) {
+      return v >= 0 && v < period ? v : std::fmod(std::fmod(v, period) + period, period);
+    };
+    g.x[i] = wrap(g.x[i], c.length);
+    if (!c.side_walls) g.y[i] = wrap(g.y[i], c.width);
     g.x_start[i] = g.x[i];
   }
   return g;

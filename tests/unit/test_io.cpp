@@ -30,7 +30,7 @@ TEST_CASE("snapshot round trip, byte-identical rewrites", "[io]") {
   const Config c = small_channel({"geometry.base=bumpy", "initial.drop_height=0.7"});
   Simulation sim(c, initial_grains(c));
   WallForceProfile profile(c.width, c.wall_bin_width, c.wall_bin_height);
-  for (int s = 0; s < 2000; ++s) {
+  for (int s = 0; s < 8000; ++s) {  // 0.8 time units: the grains have landed on the bumps
     sim.step();
     profile.record(sim);
   }
@@ -50,7 +50,7 @@ TEST_CASE("snapshot round trip, byte-identical rewrites", "[io]") {
   CHECK(b.base_grain_position == a.base_grain_position);
   CHECK(!b.base_grain_diameter.empty());
   CHECK(b.config_toml == to_toml(c));
-  CHECK(b.wall_steps == 2000);
+  CHECK(b.wall_steps == 8000);
   for (int w = 0; w < wall_count; ++w) {
     CHECK(b.wall_normal[w] == a.wall_normal[w]);
     CHECK(b.wall_tangential[w] == a.wall_tangential[w]);
