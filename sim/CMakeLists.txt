@@ -2,6 +2,7 @@ add_library(flatchute_sim STATIC
   core/config.cpp
   core/initial.cpp
   neighbor/verlet_list.cpp
+  neighbor/spatial_sort.cpp
   contact/pair_forces.cpp
   walls/flat_walls.cpp
   walls/wall_force_profile.cpp

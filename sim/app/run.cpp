@@ -97,12 +97,14 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
 
   using clock = std::chrono::steady_clock;
   const auto started = clock::now();
+  double output_seconds = 0;
   auto last_report = started;
   const std::int64_t first = sim->step_index();
   while (sim->step_index() < total) {
     sim->step();
     profile.record(*sim);
     const std::int64_t step = sim->step_index();
+    const auto output_start = clock::now();
     if (step % series_every == 0) series << format_series_row(measure_series(*sim));
     if (step % snapshot_every == 0) {
       write_snapshot((dir / snapshot_name(step / snapshot_every)).string(), make_snapshot(*sim, profile), c);
@@ -114,8 +116,9 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
         write_checkpoint(checkpoint.string(), *sim, static_cast<std::int64_t>(fs::file_size(series_path)));
       }
     }
-    if (step == options.stop_after_step) return step - first;
     const auto now = clock::now();
+    output_seconds += std::chrono::duration<double>(now - output_start).count();
+    if (step == options.stop_after_step) return step - first;
     if (options.progress && (now - last_report > std::chrono::seconds(5) || step == total)) {
       last_report = now;
       const double wall = std::chrono::duration<double>(now - started).count();
@@ -127,6 +130,21 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
     }
   }
   series.flush();
+  if (options.profile) {
+    const StageTimes& t = sim->stage_times();
+    const double wall = std::chrono::duration<double>(clock::now() - started).count();
+    const double steps = static_cast<double>(sim->step_index() - first);
+    const double n = static_cast<double>(sim->grains().mobile_count);
+    fmt::print(stderr,
+               "profile: {} steps of {} grains in {:.3f} s: {:.4g} particle-steps/s, {} list rebuilds, "
+               "{:.2f} listed pairs and {:.2f} contacts per grain\n"
+               "  neighbour build {:6.1f} %\n  pair contacts   {:6.1f} %\n  force gather    {:6.1f} %\n"
+               "  walls           {:6.1f} %\n  integration     {:6.1f} %\n  output          {:6.1f} %\n",
+               steps, n, wall, n * steps / wall, sim->rebuild_count(),
+               static_cast<double>(sim->neighbours().pair_count()) / n, static_cast<double>(sim->pair_contact_count()) / n,
+               100 * t.neighbours / wall, 100 * t.pairs / wall,
+               100 * t.gather / wall, 100 * t.walls / wall, 100 * t.integrate / wall, 100 * output_seconds / wall);
+  }
   return sim->step_index() - first;
 }
 

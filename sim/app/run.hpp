@@ -11,6 +11,7 @@ struct RunOptions {
   bool resume = false;                //!< continue from DIR/checkpoint.h5
   bool progress = true;               //!< progress lines on stderr
   std::int64_t stop_after_step = -1;  //!< stop there as if killed (tests of restart); -1: never
+  bool profile = false;               //!< print the time split of the stages at the end
 };
 
 //! \brief Runs a simulation into `out_dir`: config.toml, series.csv, snapshots/snap_NNNNNN.h5 with

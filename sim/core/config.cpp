@@ -157,6 +157,15 @@ const std::vector<KeySpec>& schema() {
                          "sqrt(D/g)", "time step of the velocity-Verlet scheme (at most 1/20 of the contact duration)"));
     k.push_back(real_key("integration.skin", [](Config& c) -> double& { return c.skin; }, {0, inf, true, true},
                          "D", "Verlet-list skin; the list is rebuilt when a grain has moved half of it"));
+    KeySpec sort{"integration.sort_every", "integer", "steps", "an integer in [0, 10^9]",
+                 "steps between spatial reorderings of the grains in memory (speed only; 0: never)", {}, {}};
+    sort.read = [](Config& c, const toml::node& n) {
+      if (!n.is_integer() || n.value<std::int64_t>().value() < 0 || n.value<std::int64_t>().value() > 1000000000)
+        reject("integration.sort_every", node_text(n), "an integer in [0, 10^9] is required");
+      c.sort_every = n.value<std::int64_t>().value();
+    };
+    sort.print = [](const Config& c) { return fmt::format("{}", c.sort_every); };
+    k.push_back(sort);
     k.push_back(choice_key<InitialKind>("initial.kind", [](Config& c) -> InitialKind& { return c.initial; },
                                         {{"drop", InitialKind::drop}, {"file", InitialKind::file}},
                                         "drop: a loose agitated assembly dropped near the base; file: read initial.file"));

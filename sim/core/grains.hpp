@@ -20,6 +20,16 @@ struct Grains {
   std::size_t mobile_count = 0;
 
   std::size_t size() const { return id.size(); }
+
+  //! Reorders every per-grain array: the grain now at i is the one that was at new_to_old[i].
+  void permute(const std::vector<std::uint32_t>& new_to_old) {
+    auto apply = [&](auto& a) {
+      auto old = a;
+      for (std::size_t i = 0; i < new_to_old.size(); ++i) a[i] = old[new_to_old[i]];
+    };
+    apply(id), apply(diameter), apply(mass), apply(inertia), apply(image_x), apply(image_y), apply(x_start);
+    for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz}) apply(*a);
+  }
   //! Appends a grain; mass and moment of inertia follow from the diameter (uniform density, m(D) = 1).
   void add(std::int64_t grain_id, double d, double px, double py, double pz, double pvx = 0, double pvy = 0,
            double pvz = 0, double pwx = 0, double pwy = 0, double pwz = 0) {

@@ -1,4 +1,5 @@
 #pragma once
+#include <chrono>
 #include <cstdint>
 
 #include "contact/pair_forces.hpp"
@@ -11,6 +12,21 @@
 #include "walls/flat_walls.hpp"
 
 namespace flatchute {
+
+//! \brief Wall-clock seconds spent in each stage of the time step (for --profile; never read by the physics).
+struct StageTimes {
+  double integrate = 0, neighbours = 0, pairs = 0, gather = 0, walls = 0;
+};
+
+//! A stopwatch over the stages: each call adds the seconds since the previous one to `into`.
+struct Lap {
+  std::chrono::steady_clock::time_point t = std::chrono::steady_clock::now();
+  void operator()(double& into) {
+    const auto now = std::chrono::steady_clock::now();
+    into += std::chrono::duration<double>(now - t).count();
+    t = now;
+  }
+};
 
 //! \brief The state of a run and its time step. Observers read it through the const accessors.
 class Simulation {
@@ -30,9 +46,11 @@ class Simulation {
   const Channel& channel() const { return box_; }
   const Grains& grains() const { return grains_; }
   const VerletList& neighbours() const { return list_; }
-  const PairForces& pair_forces() const { return pairs_; }
+  //! Grain–grain contacts at the last force evaluation.
+  std::size_t pair_contact_count() const { return PairForces::contact_count(list_); }
   const FlatWalls& walls() const { return walls_; }
   std::int64_t rebuild_count() const { return rebuilds_; }
+  const StageTimes& stage_times() const { return times_; }
 
   //! For restoring a checkpoint: the springs of pairs and walls (set before the first step).
   VerletList& neighbours_for_restore() { return list_; }
@@ -41,7 +59,9 @@ class Simulation {
  private:
   //! Gravity, pair contacts, wall contacts at the current positions; `step_dt` is the time since the
   //! last evaluation, over which the tangential springs grow (0 for the very first one).
-  void compute_forces(double step_dt);
+  void compute_forces(double step_dt, Lap* lap);
+  //! Reorders the grains in space (neighbours close in memory), carrying every contact's history.
+  void sort_grains();
 
   Config config_;
   Channel box_;
@@ -53,6 +73,7 @@ class Simulation {
   PairForces pairs_;
   FlatWalls walls_;
   std::int64_t step_ = 0, rebuilds_ = 0;
+  StageTimes times_;
 };
 
 }  // namespace flatchute

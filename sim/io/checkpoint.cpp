@@ -43,15 +43,15 @@ void write_checkpoint(const std::string& path, const Simulation& sim, std::int64
   f.write("/grains/image", images, 2);
   f.write("/grains/x_start", g.x_start);
 
-  // Only the springs that are not zero: a pair or wall contact that is not touching has none.
+  // The history of the touching pair and wall contacts (the others have none).
   const VerletList& list = sim.neighbours();
   std::vector<std::int64_t> pairs;
   std::vector<double> springs;
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
-      if (list.spring_x[k] != 0 || list.spring_y[k] != 0 || list.spring_z[k] != 0) {
+      if (list.touching[k]) {
         pairs.insert(pairs.end(), {i, list.partner[k]});
-        springs.insert(springs.end(), {list.spring_x[k], list.spring_y[k], list.spring_z[k]});
+        springs.insert(springs.end(), {list.spring[k].x(), list.spring[k].y(), list.spring[k].z()});
       }
   f.create_group("/contacts");
   f.write("/contacts/pairs", pairs, 2);
@@ -60,7 +60,7 @@ void write_checkpoint(const std::string& path, const Simulation& sim, std::int64
     std::vector<std::int64_t> grains;
     std::vector<double> s;
     for (std::size_t i = 0; i < g.mobile_count; ++i)
-      if (sim.walls().spring[w][i].squaredNorm() > 0) {
+      if (sim.walls().touching[w][i]) {
         grains.push_back(static_cast<std::int64_t>(i));
         s.insert(s.end(), {sim.walls().spring[w][i].x(), sim.walls().spring[w][i].y(), sim.walls().spring[w][i].z()});
       }
@@ -110,17 +110,20 @@ Restart read_checkpoint(const std::string& path, const Config& config) {
   for (std::size_t p = 0; p < pairs.size() / 2; ++p) {
     auto k = list.find(static_cast<std::uint32_t>(pairs[2 * p]), static_cast<std::uint32_t>(pairs[2 * p + 1]));
     if (k < 0)
-      throw h5::Error(fmt::format("{}: contact ({}, {}) has a spring but the grains are not neighbours", path,
+      throw h5::Error(fmt::format("{}: contact ({}, {}) is touching but the grains are not neighbours", path,
                                   pairs[2 * p], pairs[2 * p + 1]));
-    list.spring_x[k] = springs[3 * p], list.spring_y[k] = springs[3 * p + 1], list.spring_z[k] = springs[3 * p + 2];
+    list.spring[k] = Vec3(springs[3 * p], springs[3 * p + 1], springs[3 * p + 2]);
+    list.set_touching(static_cast<std::uint32_t>(k), 1);
   }
   FlatWalls& walls = r.simulation->walls_for_restore();
   for (int w = 0; w < wall_count; ++w) {
     const std::string group = std::string("/contacts/") + wall_name(w);
     auto grains = f.read_ints(group + "/grain");
     auto s = f.read_doubles(group + "/spring", 3);
-    for (std::size_t q = 0; q < grains.size(); ++q)
+    for (std::size_t q = 0; q < grains.size(); ++q) {
       walls.spring[w][grains[q]] = Vec3(s[3 * q], s[3 * q + 1], s[3 * q + 2]);
+      walls.touching[w][grains[q]] = 1;
+    }
   }
   return r;
 }

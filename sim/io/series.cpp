@@ -17,7 +17,7 @@ SeriesRow measure_series(const Simulation& sim) {
   }
   const double n = g.mobile_count > 0 ? static_cast<double>(g.mobile_count) : 1.0;
   return {sim.step_index(), sim.time(), ke / n, vx / n, dist / n,
-          static_cast<std::int64_t>(sim.pair_forces().contact_count()),
+          static_cast<std::int64_t>(sim.pair_contact_count()),
           static_cast<std::int64_t>(sim.walls().contact_count(g))};
 }
 

@@ -35,7 +35,8 @@ Adjacent adjacent(int i, int n, bool periodic) {
 
 }  // namespace
 
-void VerletList::build(const Grains& g, const Channel& box, double skin) {
+void VerletList::build(const Grains& g, const Channel& box, double skin,
+                       const std::vector<std::uint32_t>* previous_index) {
   const std::uint32_t n = static_cast<std::uint32_t>(g.size());
   skin_ = skin;
   double d_max = 0, z_max = 0;
@@ -86,31 +87,54 @@ void VerletList::build(const Grains& g, const Channel& box, double skin) {
     new_row_start_[i + 1] = static_cast<std::uint32_t>(new_partner_.size());
   }
 
-  // Carry the tangential springs over: both lists are sorted by (i, j), so a merge finds them.
+  // Carry the contact history over: both lists are sorted by (i, j), so a merge finds it.
   const std::size_t pairs = new_partner_.size();
-  new_sx_.assign(pairs, 0.0), new_sy_.assign(pairs, 0.0), new_sz_.assign(pairs, 0.0);
-  if (row_start.size() == n + 1) {
+  new_spring_.assign(pairs, Vec3::Zero());
+  new_touching_.assign(pairs, 0);
+  if (row_start.size() == n + 1 && previous_index) {
+    // The grains were reordered: find each pair under its old indices. The spring is the motion of
+    // the first grain's contact point relative to the second's, so it changes sign with the order.
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (std::uint32_t k = new_row_start_[i]; k < new_row_start_[i + 1]; ++k) {
+        std::uint32_t a = (*previous_index)[i], b = (*previous_index)[new_partner_[k]];
+        const bool flipped = a > b;
+        if (flipped) std::swap(a, b);
+        const std::int64_t o = find(a, b);
+        if (o < 0) continue;
+        new_spring_[k] = flipped ? Vec3(-spring[o]) : spring[o];
+        new_touching_[k] = touching[o];
+      }
+  } else if (row_start.size() == n + 1) {
     for (std::uint32_t i = 0; i < n; ++i) {
       std::uint32_t o = row_start[i];
       for (std::uint32_t k = new_row_start_[i]; k < new_row_start_[i + 1]; ++k) {
         while (o < row_start[i + 1] && partner[o] < new_partner_[k]) ++o;
         if (o < row_start[i + 1] && partner[o] == new_partner_[k]) {
-          new_sx_[k] = spring_x[o], new_sy_[k] = spring_y[o], new_sz_[k] = spring_z[o];
+          new_spring_[k] = spring[o];
+          new_touching_[k] = touching[o];
         }
       }
     }
   }
   row_start.swap(new_row_start_);
   partner.swap(new_partner_);
-  spring_x.swap(new_sx_), spring_y.swap(new_sy_), spring_z.swap(new_sz_);
+  spring.swap(new_spring_);
+  touching.swap(new_touching_);
 
   col_start.assign(n + 1, 0);
   for (std::uint32_t j : partner) ++col_start[j + 1];
   for (std::uint32_t i = 0; i < n; ++i) col_start[i + 1] += col_start[i];
   col_pair.resize(pairs);
+  col_of_pair.resize(pairs);
+  col_touching.resize(pairs);
   {
     std::vector<std::uint32_t> fill(col_start.begin(), col_start.end() - 1);
-    for (std::uint32_t k = 0; k < pairs; ++k) col_pair[fill[partner[k]]++] = k;
+    for (std::uint32_t k = 0; k < pairs; ++k) {
+      const std::uint32_t q = fill[partner[k]]++;
+      col_pair[q] = k;
+      col_of_pair[k] = q;
+      col_touching[q] = touching[k];
+    }
   }
 
   x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;

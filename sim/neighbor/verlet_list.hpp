@@ -5,10 +5,12 @@
 
 #include "core/channel.hpp"
 #include "core/grains.hpp"
+#include "core/vec3.hpp"
 
 namespace flatchute {
 
-//! \brief Half Verlet list built from a cell list, with the tangential spring of each pair stored alongside.
+//! \brief Half Verlet list built from a cell list, with the contact history of each pair stored alongside:
+//! its tangential spring and whether it touched at the last force evaluation.
 //!
 //! Pairs (i, j) with i < j and distance < r_i + r_j + skin; row i lists its partners j in
 //! ascending order, and the transposed index lists, for each grain, the pairs where it is the
@@ -18,12 +20,23 @@ class VerletList {
  public:
   std::vector<std::uint32_t> row_start;  //!< pairs of grain i: [row_start[i], row_start[i+1])
   std::vector<std::uint32_t> partner;    //!< j of each pair
-  std::vector<double> spring_x, spring_y, spring_z;  //!< tangential spring s of each pair (D)
+  std::vector<Vec3> spring;             //!< tangential spring s of each pair (D)
+  std::vector<std::uint8_t> touching;   //!< 1 if the pair was in contact at the last evaluation (set_touching)
   std::vector<std::uint32_t> col_start;  //!< pairs where grain j is second: col_pair[col_start[j] .. col_start[j+1])
   std::vector<std::uint32_t> col_pair;
+  std::vector<std::uint8_t> col_touching;  //!< touching in the transposed order, so the gather reads it in sequence
+  std::vector<std::uint32_t> col_of_pair;  //!< where each pair sits in the transposed order
 
-  //! Rebuilds the pairs, keeping the spring of every pair that stays listed.
-  void build(const Grains& g, const Channel& box, double skin);
+  //! Sets the touching flag of pair k in both orders.
+  void set_touching(std::uint32_t k, std::uint8_t value) {
+    touching[k] = value;
+    col_touching[col_of_pair[k]] = value;
+  }
+
+  //! Rebuilds the pairs, keeping the history of every pair that stays listed. After the grains have
+  //! been reordered, `previous_index[i]` is the index grain i had when the list was last built.
+  void build(const Grains& g, const Channel& box, double skin,
+             const std::vector<std::uint32_t>* previous_index = nullptr);
   //! True once some mobile grain has moved more than half the skin since the last build.
   bool needs_rebuild(const Grains& g, const Channel& box) const;
   std::size_t pair_count() const { return partner.size(); }
@@ -36,7 +49,8 @@ class VerletList {
   double skin_ = 0;
   // Reused between builds so that a rebuild allocates nothing in steady state.
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_grains_, new_row_start_, new_partner_;
-  std::vector<double> new_sx_, new_sy_, new_sz_;
+  std::vector<Vec3> new_spring_;
+  std::vector<std::uint8_t> new_touching_;
 };
 
 //! Every pair within r_i + r_j + skin by an O(N²) search: the reference the cell-list build is tested against.

@@ -10,6 +10,7 @@ void FlatWalls::resize(std::size_t grains) {
   for (int w = 0; w < wall_count; ++w) {
     spring[w].resize(grains, Vec3::Zero());
     force_on_wall[w].resize(grains, Vec3::Zero());
+    touching[w].resize(grains, 0);
   }
 }
 
@@ -26,10 +27,14 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
     for (int w = 0; w < walls; ++w) {
       const double overlap = r - distance[w];
       if (overlap <= 0) {
-        spring[w][i].setZero();
-        force_on_wall[w][i].setZero();
+        if (touching[w][i]) {  // the contact has just ended: its history goes
+          spring[w][i].setZero();
+          force_on_wall[w][i].setZero();
+          touching[w][i] = 0;
+        }
         continue;
       }
+      touching[w][i] = 1;
       const Vec3& n_w = into_wall[w];
       // The wall does not move: the contact point's velocity is the grain's, v + ω × (r n).
       const Vec3 v_now = Vec3(now.vx[i], now.vy[i], now.vz[i]) + (r * Vec3(now.wx[i], now.wy[i], now.wz[i])).cross(n_w);
@@ -48,8 +53,16 @@ std::size_t FlatWalls::contact_count(const Grains& g) const {
   std::size_t count = 0;
   for (int w = 0; w < wall_count; ++w)
     for (std::size_t i = 0; i < g.mobile_count; ++i)
-      if (force_on_wall[w][i].squaredNorm() > 0) ++count;
+      count += touching[w][i];
   return count;
+}
+
+void FlatWalls::permute(const std::vector<std::uint32_t>& new_to_old) {
+  auto apply = [&](auto& a) {
+    const auto old = a;
+    for (std::size_t i = 0; i < new_to_old.size(); ++i) a[i] = old[new_to_old[i]];
+  };
+  for (int w = 0; w < wall_count; ++w) apply(spring[w]), apply(force_on_wall[w]), apply(touching[w]);
 }
 
 }  // namespace flatchute

@@ -23,12 +23,15 @@ struct FlatWalls {
   bool side_walls = true;
   std::array<std::vector<Vec3>, wall_count> spring;         //!< tangential spring per grain (D)
   std::array<std::vector<Vec3>, wall_count> force_on_wall;  //!< force of grain i on the wall at the last evaluation (mg)
+  std::array<std::vector<std::uint8_t>, wall_count> touching;  //!< 1 if grain i touched the wall then
 
   void resize(std::size_t grains);
   //! Adds the wall forces and torques to the mobile grains' force arrays and records force_on_wall.
   //! Springs grow with the half-step velocities over `step_dt`; the dashpots use `now`.
   void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt);
   std::size_t contact_count(const Grains& g) const;
+  //! Follows a reordering of the grains (Grains::permute).
+  void permute(const std::vector<std::uint32_t>& new_to_old);
 };
 
 }  // namespace flatchute

@@ -34,10 +34,10 @@ void WallForceProfile::record(const Simulation& sim) {
   };
   // Serial and in grain order: the sums are the same bytes whatever the thread count.
   for (std::size_t i = 0; i < g.mobile_count; ++i) {
-    if (walls.force_on_wall[base_wall][i].squaredNorm() > 0) add(base_wall, g.y[i], walls.force_on_wall[base_wall][i]);
+    if (walls.touching[base_wall][i]) add(base_wall, g.y[i], walls.force_on_wall[base_wall][i]);
     if (!walls.side_walls) continue;
     for (int w : {left_wall, right_wall})
-      if (walls.force_on_wall[w][i].squaredNorm() > 0) add(w, g.z[i], walls.force_on_wall[w][i]);
+      if (walls.touching[w][i]) add(w, g.z[i], walls.force_on_wall[w][i]);
   }
   for (std::size_t i = g.mobile_count; i < g.size(); ++i)  // fixed grains of a bumpy base
     add(base_wall, g.y[i], Vec3(g.fx[i], g.fy[i], g.fz[i]));

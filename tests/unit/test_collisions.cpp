@@ -35,7 +35,7 @@ CollisionResult collide(Simulation& sim, Touching touching, int max_steps = 2000
   return r;
 }
 
-bool pair_touching(const Simulation& s) { return s.pair_forces().contact_count() > 0; }
+bool pair_touching(const Simulation& s) { return s.pair_contact_count() > 0; }
 bool base_touching(const Simulation& s) { return s.walls().contact_count(s.grains()) > 0; }
 
 }  // namespace

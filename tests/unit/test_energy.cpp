@@ -51,7 +51,7 @@ TEST_CASE("e = 1 and mu = 0: energy is conserved over many collisions", "[energy
     sim.step();
     if (s % 500 == 0) {
       worst = std::max(worst, std::abs(total_energy(sim) - e0) / e0);
-      collisions += static_cast<std::int64_t>(sim.pair_forces().contact_count());
+      collisions += static_cast<std::int64_t>(sim.pair_contact_count());
     }
   }
   INFO("grains " << sim.grains().size() << ", relative energy error " << worst);

@@ -59,7 +59,7 @@ TEST_CASE("grains far above the flow keep the search exact and the grid small", 
   CHECK(list.find(200, 201) >= 0);
 }
 
-TEST_CASE("springs survive a rebuild; pairs of fixed grains are never listed", "[neighbor]") {
+TEST_CASE("contact history survives a rebuild; pairs of fixed grains are never listed", "[neighbor]") {
   const Channel box{6.0, 6.0, true};
   Grains g = random_grains(150, box, 3.0, 11);
   g.mobile_count = 100;  // the last 50 play the fixed grains of a bumpy base
@@ -68,15 +68,17 @@ TEST_CASE("springs survive a rebuild; pairs of fixed grains are never listed", "
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
     for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
       CHECK((i < 100 || list.partner[k] < 100));
-      list.spring_x[k] = i + 0.001 * list.partner[k];
+      list.spring[k].x() = i + 0.001 * list.partner[k];
+      list.set_touching(k, static_cast<std::uint8_t>(k % 2));
     }
   g.x[0] += 0.01;  // a small move: the same pairs
   list.build(g, box, 0.3);
   bool all_kept = true;
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
     for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
-      all_kept = all_kept && list.spring_x[k] == i + 0.001 * list.partner[k];
+      all_kept = all_kept && list.spring[k].x() == i + 0.001 * list.partner[k] && list.touching[k] == k % 2;
   CHECK(all_kept);
+  for (std::uint32_t q = 0; q < list.col_pair.size(); ++q) CHECK(list.col_touching[q] == list.touching[list.col_pair[q]]);
   CHECK(!list.needs_rebuild(g, box));
   g.x[5] += 0.16;
   CHECK(list.needs_rebuild(g, box));
