@@ -10,24 +10,26 @@
 
 namespace flatchute {
 
-//! \brief What one touching pair does to its first grain i (grain j receives −force).
-struct PairContribution {
-  double force[3];   //!< force on i (mg)
-  double torque[3];  //!< torque per radius (mg): torque on i is r_i·this, on j r_j·this
-};
-
-//! \brief The contact force of every touching pair at the last evaluation; pairs of the list that do
-//! not touch (VerletList::touching == 0) hold stale values and are skipped by the gather.
-struct PairForces {
-  std::vector<PairContribution> contribution;
-
-  //! Evaluates the contact law on every pair of the list and updates the pairs' springs.
-  //! The springs grow with the grains' (half-step) velocities over `step_dt`; the dashpots use `now`.
-  void evaluate(const Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
-                double step_dt, VerletList& list);
-  //! Adds each grain's pair forces to its force and torque, in the order fixed by the list.
-  void gather(const VerletList& list, Grains& g) const;
+//! \brief Adds every touching pair's force and torque to both grains, in parallel, in an order that
+//! depends on the state alone.
+//!
+//! The grains are binned every step into slabs along y at least 2 D(1+p) wide: a touching partner is
+//! then at most one slab away, so slabs two apart never write to the same grain. Even slabs run
+//! first, in parallel, then odd ones; inside a slab the grains go in index order and each pair (i, j)
+//! is handled once, by i's slab. Each grain therefore receives its contributions in a fixed order,
+//! whatever the thread count, and pairs that do not touch add nothing, so neither does the moment
+//! the list was rebuilt.
+class PairForces {
+ public:
+  //! Evaluates the contact law on every listed pair and adds the forces; the springs grow with the
+  //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`.
+  void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
+                  VerletList& list);
   static std::size_t contact_count(const VerletList& list);
+
+ private:
+  void bin_slabs(const Grains& g, const Channel& box);
+  std::vector<std::uint32_t> slab_start_, slab_grains_;
 };
 
 }  // namespace flatchute

@@ -61,10 +61,8 @@ void Simulation::compute_forces(double step_dt, Lap* lap) {
     g.tx[i] = g.ty[i] = g.tz[i] = 0.0;
   }
   if (lap) (*lap)(times_.integrate);
-  pairs_.evaluate(g, predicted_, box_, grain_grain_, step_dt, list_);
+  pairs_.add_forces(g, predicted_, box_, grain_grain_, step_dt, list_);
   if (lap) (*lap)(times_.pairs);
-  pairs_.gather(list_, g);
-  if (lap) (*lap)(times_.gather);
   walls_.add_forces(g, predicted_, box_, grain_wall_, step_dt);
   if (lap) (*lap)(times_.walls);
 }

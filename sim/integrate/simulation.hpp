@@ -15,7 +15,7 @@ namespace flatchute {
 
 //! \brief Wall-clock seconds spent in each stage of the time step (for --profile; never read by the physics).
 struct StageTimes {
-  double integrate = 0, neighbours = 0, pairs = 0, gather = 0, walls = 0;
+  double integrate = 0, neighbours = 0, pairs = 0, walls = 0;
 };
 
 //! A stopwatch over the stages: each call adds the seconds since the previous one to `into`.

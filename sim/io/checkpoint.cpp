@@ -113,7 +113,7 @@ Restart read_checkpoint(const std::string& path, const Config& config) {
       throw h5::Error(fmt::format("{}: contact ({}, {}) is touching but the grains are not neighbours", path,
                                   pairs[2 * p], pairs[2 * p + 1]));
     list.spring[k] = Vec3(springs[3 * p], springs[3 * p + 1], springs[3 * p + 2]);
-    list.set_touching(static_cast<std::uint32_t>(k), 1);
+    list.touching[k] = 1;
   }
   FlatWalls& walls = r.simulation->walls_for_restore();
   for (int w = 0; w < wall_count; ++w) {

@@ -14,8 +14,9 @@ std::vector<std::uint32_t> spatial_order(const Grains& g, const Channel& box, do
   for (std::size_t i = 0; i < mobile; ++i) {
     const auto ix = std::clamp<std::int64_t>(static_cast<std::int64_t>(g.x[i] / box.length * nx), 0, nx - 1);
     const auto iy = std::clamp<std::int64_t>(static_cast<std::int64_t>(g.y[i] / box.width * ny), 0, ny - 1);
-    const auto iz = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(g.z[i] / cell)), 0, 1 << 20);
-    key[i] = (iz * ny + iy) * nx + ix;
+    const auto iz = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(g.z[i] / cell)), 0, (1 << 21) - 1);
+    // y-major: the slabs of PairForces (bands in y) then hold runs of consecutive grains.
+    key[i] = (iy << 42) | (iz << 21) | ix;
   }
   std::vector<std::uint32_t> order(g.size());
   std::iota(order.begin(), order.end(), 0u);

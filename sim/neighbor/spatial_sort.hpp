@@ -8,7 +8,7 @@
 namespace flatchute {
 
 //! \brief A spatial order of the grains: mobile grains by cell of a grid of spacing `cell` (rows in x,
-//! then y, then z), ties by their current index; the fixed grains of a bumpy base stay at the end.
+//! then z, then y, so that bands in y are runs of consecutive grains), ties by their current index; the fixed grains of a bumpy base stay at the end.
 //! Neighbours then sit close in memory. Returns new_to_old (see Grains::permute).
 //!
 //! The engine reorders at fixed steps (integration.sort_every), never at list rebuilds, so that the

@@ -121,22 +121,6 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
   spring.swap(new_spring_);
   touching.swap(new_touching_);
 
-  col_start.assign(n + 1, 0);
-  for (std::uint32_t j : partner) ++col_start[j + 1];
-  for (std::uint32_t i = 0; i < n; ++i) col_start[i + 1] += col_start[i];
-  col_pair.resize(pairs);
-  col_of_pair.resize(pairs);
-  col_touching.resize(pairs);
-  {
-    std::vector<std::uint32_t> fill(col_start.begin(), col_start.end() - 1);
-    for (std::uint32_t k = 0; k < pairs; ++k) {
-      const std::uint32_t q = fill[partner[k]]++;
-      col_pair[q] = k;
-      col_of_pair[k] = q;
-      col_touching[q] = touching[k];
-    }
-  }
-
   x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;
 }
 
@@ -148,11 +132,6 @@ bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {
     if (dx * dx + dy * dy + dz * dz > limit2) return true;
   }
   return false;
-}
-
-std::uint32_t VerletList::first_of(std::uint32_t pair) const {
-  auto it = std::upper_bound(row_start.begin(), row_start.end(), pair);
-  return static_cast<std::uint32_t>(it - row_start.begin() - 1);
 }
 
 std::int64_t VerletList::find(std::uint32_t i, std::uint32_t j) const {

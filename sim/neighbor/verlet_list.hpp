@@ -13,25 +13,14 @@ namespace flatchute {
 //! its tangential spring and whether it touched at the last force evaluation.
 //!
 //! Pairs (i, j) with i < j and distance < r_i + r_j + skin; row i lists its partners j in
-//! ascending order, and the transposed index lists, for each grain, the pairs where it is the
-//! second member, in ascending i. Force sums therefore run in an order fixed by the grain
-//! indices alone, whatever the thread count and whenever the list was rebuilt.
+//! ascending order, so a pass over the rows meets the pairs in an order fixed by the grain indices
+//! alone, whenever the list was rebuilt.
 class VerletList {
  public:
   std::vector<std::uint32_t> row_start;  //!< pairs of grain i: [row_start[i], row_start[i+1])
   std::vector<std::uint32_t> partner;    //!< j of each pair
   std::vector<Vec3> spring;             //!< tangential spring s of each pair (D)
-  std::vector<std::uint8_t> touching;   //!< 1 if the pair was in contact at the last evaluation (set_touching)
-  std::vector<std::uint32_t> col_start;  //!< pairs where grain j is second: col_pair[col_start[j] .. col_start[j+1])
-  std::vector<std::uint32_t> col_pair;
-  std::vector<std::uint8_t> col_touching;  //!< touching in the transposed order, so the gather reads it in sequence
-  std::vector<std::uint32_t> col_of_pair;  //!< where each pair sits in the transposed order
-
-  //! Sets the touching flag of pair k in both orders.
-  void set_touching(std::uint32_t k, std::uint8_t value) {
-    touching[k] = value;
-    col_touching[col_of_pair[k]] = value;
-  }
+  std::vector<std::uint8_t> touching;   //!< 1 if the pair was in contact at the last evaluation
 
   //! Rebuilds the pairs, keeping the history of every pair that stays listed. After the grains have
   //! been reordered, `previous_index[i]` is the index grain i had when the list was last built.
@@ -40,7 +29,6 @@ class VerletList {
   //! True once some mobile grain has moved more than half the skin since the last build.
   bool needs_rebuild(const Grains& g, const Channel& box) const;
   std::size_t pair_count() const { return partner.size(); }
-  std::uint32_t first_of(std::uint32_t pair) const;  //!< i of a pair (binary search of row_start)
   //! Index of pair (i, j), i < j, or -1 when it is not listed.
   std::int64_t find(std::uint32_t i, std::uint32_t j) const;
 

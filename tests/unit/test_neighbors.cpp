@@ -40,9 +40,6 @@ TEST_CASE("Verlet list equals brute force on random configurations", "[neighbor]
       const auto expected = brute_force_pairs(g, box, 0.3);
       CHECK(expected.size() > 1000);
       CHECK(listed_pairs(list) == expected);
-      // The transposed index lists the same pairs from the second member's side.
-      for (std::uint32_t j = 0; j < g.size(); ++j)
-        for (auto q = list.col_start[j]; q < list.col_start[j + 1]; ++q) CHECK(list.partner[list.col_pair[q]] == j);
     }
 }
 
@@ -69,7 +66,7 @@ TEST_CASE("contact history survives a rebuild; pairs of fixed grains are never l
     for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
       CHECK((i < 100 || list.partner[k] < 100));
       list.spring[k].x() = i + 0.001 * list.partner[k];
-      list.set_touching(k, static_cast<std::uint8_t>(k % 2));
+      list.touching[k] = static_cast<std::uint8_t>(k % 2);
     }
   g.x[0] += 0.01;  // a small move: the same pairs
   list.build(g, box, 0.3);
@@ -78,7 +75,6 @@ TEST_CASE("contact history survives a rebuild; pairs of fixed grains are never l
     for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
       all_kept = all_kept && list.spring[k].x() == i + 0.001 * list.partner[k] && list.touching[k] == k % 2;
   CHECK(all_kept);
-  for (std::uint32_t q = 0; q < list.col_pair.size(); ++q) CHECK(list.col_touching[q] == list.touching[list.col_pair[q]]);
   CHECK(!list.needs_rebuild(g, box));
   g.x[5] += 0.16;
   CHECK(list.needs_rebuild(g, box));

@@ -1,0 +1,195 @@
+#!/usr/bin/python3
+"""make bench: flatchute against LAMMPS on the paper's channel, side by side, from the same state.
+
+Workload: the default channel (L = 20, W = 68, H = 4, 10 % polydispersity, Table I contacts, dt = 1e-4)
+at θ = 21°, timed (a) in the flowing state 50 time units after release at 21° and (b) in the dense
+state of a pack settled at θ = 0 and tilted to 21°. Both states are made once by flatchute-sim and
+cached under build/bench/. Each code runs the same number of steps from exactly the same state:
+flatchute with 1 and 2 OpenMP threads, LAMMPS (Debian's `lmp`, gran/hooke/history + wall/gran) on one
+MPI rank; each side --repeats times, the median reported. The figure is particle-steps per second of
+the stepping loop (N × steps / seconds). Peak RSS per grain is measured with getrusage of the child.
+Writes build/bench/latest.json and prints the table.
+"""
+import argparse
+import json
+import math
+import os
+import platform
+import re
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+THETA = 21.0
+
+
+def run(cmd, env=None, cwd=None):
+    """Runs a child, returns (stdout+stderr, peak RSS of the children in KiB so far)."""
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=cwd)
+    if p.returncode != 0:
+        sys.exit(f"error: {' '.join(cmd)} failed ({p.returncode}):\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}")
+    return p.stdout + p.stderr
+
+
+def peak_rss_kib(cmd, env=None):
+    """Peak resident memory of one child process, through wait4 (KiB)."""
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    _, status, usage = os.wait4(proc.pid, 0)
+    if status != 0:
+        sys.exit(f"error: {' '.join(cmd)} failed")
+    return usage.ru_maxrss
+
+
+def make_state(sim, name, sets, out_root):
+    """A cached state: the final snapshot of a flatchute run."""
+    d = os.path.join(out_root, name)
+    final = os.path.join(d, "final.h5")
+    if os.path.exists(final):
+        return final
+    shutil.rmtree(d, ignore_errors=True)
+    run_dir = os.path.join(d, "run")
+    cmd = [sim, "--config", os.path.join(ROOT, "data/presets/channel.toml"), "--out", run_dir, "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    print(f"making the {name} state: {' '.join(cmd)}", flush=True)
+    run(cmd)
+    snaps = sorted(os.listdir(os.path.join(run_dir, "snapshots")))
+    shutil.copy(os.path.join(run_dir, "snapshots", snaps[-1]), final)
+    shutil.rmtree(run_dir)
+    return final
+
+
+def contact_parameters():
+    """LAMMPS's damping is γ·m_eff with a constant γ (1/time); ours is c·sqrt(m_eff) so that every pair
+    restitutes e exactly. Matching them at the mean pair (m_eff = 1/2 for grains, 1 for a wall) gives the
+    same law for grains of diameter D."""
+    def law(kn, en, et, m_eff):
+        ln_en, ln_et = math.log(en), math.log(et)
+        kt = 2 * kn * (math.pi ** 2 + ln_et ** 2) / (7 * (math.pi ** 2 + ln_en ** 2))
+        root = math.sqrt(kn / (math.pi ** 2 + ln_en ** 2))
+        gn = 2 * (-ln_en) * root * math.sqrt(m_eff) / m_eff
+        gt = (4 / 7) * (-ln_et) * root * math.sqrt(m_eff) / m_eff
+        return kt, gn, gt
+    return {"gg": law(2e5, 0.972, 0.25, 0.5), "gw": law(2e5, 0.8, 0.35, 1.0)}
+
+
+def write_lammps_data(snapshot, path, length, width, side_walls):
+    import h5py
+    with h5py.File(snapshot, "r") as f:
+        d = f["/grains/diameter"][:]
+        x = f["/grains/position"][:]
+        v = f["/grains/velocity"][:]
+        w = f["/grains/angular_velocity"][:]
+    top = max(40.0, float(x[:, 2].max()) + 5)
+    lines = ["flatchute state for the benchmark", "", f"{len(d)} atoms", "1 atom types", "",
+             f"0 {length} xlo xhi", f"0 {width} ylo yhi", f"0 {top} zlo zhi", "", "Atoms # sphere", ""]
+    density = 6 / math.pi  # a grain of diameter D has mass 1
+    for i in range(len(d)):
+        lines.append(f"{i + 1} 1 {d[i]!r} {density!r} {x[i, 0]!r} {x[i, 1]!r} {x[i, 2]!r}")
+    lines += ["", "Velocities", ""]
+    for i in range(len(d)):
+        lines.append(f"{i + 1} {v[i, 0]!r} {v[i, 1]!r} {v[i, 2]!r} {w[i, 0]!r} {w[i, 1]!r} {w[i, 2]!r}")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return len(d)
+
+
+def time_flatchute(sim, state, steps, threads, out):
+    shutil.rmtree(out, ignore_errors=True)
+    duration = steps * 1e-4
+    cmd = [sim, "--config", os.path.join(ROOT, "data/presets/channel.toml"), "--out", out, "--quiet", "--profile",
+           "--threads", str(threads), "--set", "initial.kind=\"file\"", "--set", f"initial.file=\"{state}\"",
+           "--set", f"geometry.angle_deg={THETA}", "--set", f"run.duration={duration}",
+           "--set", f"output.snapshot_every={duration}", "--set", f"output.checkpoint_every={duration}",
+           "--set", f"output.series_every={duration}"]
+    text = run(cmd)
+    m = re.search(r"([0-9.e+]+) particle-steps/s", text)
+    return float(m.group(1)), text
+
+
+def time_lammps(lmp, data, grains, steps, side_walls, width):
+    p = contact_parameters()
+    kt, gn, gt = p["gg"]
+    ktw, gnw, gtw = p["gw"]
+    th = math.radians(THETA)
+    walls = (f"fix sidewalls all wall/gran hooke/history 2e5 {ktw!r} {gnw!r} {gtw!r} 0.596 1 yplane 0.0 {width}"
+             if side_walls else "")
+    cmd = ["mpirun", "--allow-run-as-root", "-np", "1", lmp, "-in", os.path.join(ROOT, "pipeline/bench/channel.lmp"),
+           "-log", "none", "-screen", "log.screen",
+           "-var", "data", data, "-var", "ybound", "f" if side_walls else "p", "-var", "skin", "0.3",
+           "-var", "kn", "2e5", "-var", "kt", repr(kt), "-var", "gn", repr(gn), "-var", "gt", repr(gt), "-var", "mu", "0.33",
+           "-var", "ktw", repr(ktw), "-var", "gnw", repr(gnw), "-var", "gtw", repr(gtw), "-var", "muw", "0.596",
+           "-var", "gx", repr(math.sin(th)), "-var", "gz", repr(-math.cos(th)), "-var", "sidewalls", walls,
+           "-var", "dt", "1e-4", "-var", "steps", str(steps)]
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    run(cmd, env=env, cwd=os.path.dirname(data))
+    text = open(os.path.join(os.path.dirname(data), "log.screen")).read()
+    m = re.search(r"Loop time of ([0-9.e+]+) on 1 procs for (\d+) steps with (\d+) atoms", text)
+    if not m:
+        sys.exit(f"error: no 'Loop time' in the LAMMPS output:\n{text[-2000:]}")
+    return grains * int(m.group(2)) / float(m.group(1)), cmd
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--steps", type=int, default=20000)
+    ap.add_argument("--repeats", type=int, default=3)
+    args = ap.parse_args()
+    sim = os.path.join(args.build, "bin", "flatchute-sim")
+    lmp = shutil.which("lmp") or sys.exit("error: LAMMPS (lmp) not found; `make bench` installs the Debian package lammps")
+    out = os.path.join(args.build, "bench")
+    os.makedirs(out, exist_ok=True)
+    states = {
+        "flowing": make_state(sim, "flowing", [f"geometry.angle_deg={THETA}", "run.duration=50",
+                                                "output.snapshot_every=50", "output.checkpoint_every=50"], out),
+        "dense": make_state(sim, "dense", ["geometry.angle_deg=0", "run.duration=20", "output.snapshot_every=20",
+                                            "output.checkpoint_every=20", "initial.drop_height=0.7"], out),
+    }
+    result = {"date": time.strftime("%Y-%m-%d"), "cpu": platform.processor() or "", "steps": args.steps,
+              "repeats": args.repeats, "theta_deg": THETA, "states": {}}
+    try:
+        result["cpu"] = [l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")][0]
+    except (OSError, IndexError):
+        pass
+    result["lammps"] = run([lmp, "-h"]).splitlines()[1].strip() if run([lmp, "-h"]) else ""
+    for name, state in states.items():
+        data = os.path.join(out, name, "state.data")
+        n = write_lammps_data(state, data, 20.0, 68.0, True)
+        row = {"grains": n}
+        for threads in (1, 2):
+            rates = [time_flatchute(sim, state, args.steps, threads, os.path.join(out, name, f"ours{threads}"))[0]
+                     for _ in range(args.repeats)]
+            row[f"flatchute_{threads}_thread"] = statistics.median(rates)
+            row[f"flatchute_{threads}_thread_all"] = rates
+        rates = [time_lammps(lmp, data, n, args.steps, True, 68.0)[0] for _ in range(args.repeats)]
+        row["lammps_1_rank"] = statistics.median(rates)
+        row["lammps_1_rank_all"] = rates
+        row["ratio_per_core"] = row["flatchute_1_thread"] / row["lammps_1_rank"]
+        row["speedup_2_threads"] = row["flatchute_2_thread"] / row["flatchute_1_thread"]
+        rss_dir = os.path.join(out, name, "rss")
+        shutil.rmtree(rss_dir, ignore_errors=True)
+        rss = peak_rss_kib([sim, "--config", os.path.join(ROOT, "data/presets/channel.toml"), "--out", rss_dir, "--quiet",
+                            "--threads", "2", "--set", "initial.kind=\"file\"", "--set", f"initial.file=\"{state}\"",
+                            "--set", "run.duration=0.2", "--set", "output.snapshot_every=0.2",
+                            "--set", "output.checkpoint_every=0.2"])
+        row["peak_rss_bytes_per_grain"] = rss * 1024 / n
+        result["states"][name] = row
+    with open(os.path.join(out, "latest.json"), "w") as f:
+        json.dump(result, f, indent=2)
+    print(f"\nbenchmark, θ = {THETA}°, {args.steps} steps, median of {args.repeats} ({result['cpu']}, {result['date']})")
+    print(f"{'state':8} {'grains':>6} {'ours 1 thr':>12} {'ours 2 thr':>12} {'LAMMPS 1 rank':>14} {'ours/LAMMPS':>11} "
+          f"{'2-thr speed-up':>14} {'RSS/grain':>10}")
+    for name, r in result["states"].items():
+        print(f"{name:8} {r['grains']:>6} {r['flatchute_1_thread']:>12.3e} {r['flatchute_2_thread']:>12.3e} "
+              f"{r['lammps_1_rank']:>14.3e} {r['ratio_per_core']:>11.2f} {r['speedup_2_threads']:>14.2f} "
+              f"{r['peak_rss_bytes_per_grain']:>8.0f} B")
+    print(f"(particle-steps per second of the stepping loop; written to {os.path.join(out, 'latest.json')})")
+
+
+if __name__ == "__main__":
+    main()
