@@ -54,7 +54,9 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
   const std::size_t mobile = g.mobile_count;
   const int slabs = static_cast<int>(slab_start_.size()) - 1;
   for (int colour = 0; colour < 2; ++colour) {
-#pragma omp parallel for schedule(dynamic, 1)
+    // Static: each thread keeps the same band of grains (the sort is y-major) as in the other loops,
+    // so the grains' cache lines do not travel between cores from one loop to the next.
+#pragma omp parallel for schedule(static)
     for (int s = colour; s < slabs; s += 2) {
       for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q) {
         const std::uint32_t i = slab_grains_[q];

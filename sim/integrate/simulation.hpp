@@ -57,9 +57,10 @@ class Simulation {
   FlatWalls& walls_for_restore() { return walls_; }
 
  private:
-  //! Gravity, pair contacts, wall contacts at the current positions; `step_dt` is the time since the
-  //! last evaluation, over which the tangential springs grow (0 for the very first one).
-  void compute_forces(double step_dt, Lap* lap);
+  //! Gravity, pair contacts, wall contacts at the current positions. The dashpots see the velocity
+  //! predicted `predict_h` ahead; `step_dt` is the time since the last evaluation, over which the
+  //! tangential springs grow (both 0 for the very first evaluation).
+  void compute_forces(double predict_h, double step_dt, Lap* lap);
   //! Reorders the grains in space (neighbours close in memory), carrying every contact's history.
   void sort_grains();
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 namespace flatchute {
 namespace {
 
@@ -66,26 +68,38 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
     for (std::uint32_t i = 0; i < n; ++i) cell_grains_[fill[cell_of_[i]]++] = i;
   }
 
+  // Rows in parallel: each thread takes a contiguous block of grains (schedule static) and keeps its
+  // rows in its own buffer; the buffers, joined in thread order, are the rows in grain order.
   new_row_start_.assign(n + 1, 0);
-  new_partner_.clear();
-  std::vector<std::uint32_t> row;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    row.clear();
-    const int ix = cell_of_[i] % nx, iy = (cell_of_[i] / nx) % ny, iz = cell_of_[i] / (nx * ny);
-    const Adjacent ax = adjacent(ix, nx, true), ay = adjacent(iy, ny, box.periodic_y), az = adjacent(iz, nz, false);
-    for (int a = 0; a < az.count; ++a)
-      for (int b = 0; b < ay.count; ++b)
-        for (int e = 0; e < ax.count; ++e) {
-          const std::size_t c = (static_cast<std::size_t>(az.index[a]) * ny + ay.index[b]) * nx + ax.index[e];
-          for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-            const std::uint32_t j = cell_grains_[k];
-            if (j > i && listed(g, box, i, j, skin)) row.push_back(j);
+  thread_rows_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t>& mine = thread_rows_[static_cast<std::size_t>(omp_get_thread_num())];
+    mine.clear();
+    std::vector<std::uint32_t> row;
+#pragma omp for schedule(static)
+    for (long li = 0; li < static_cast<long>(n); ++li) {
+      const auto i = static_cast<std::uint32_t>(li);
+      row.clear();
+      const int ix = cell_of_[i] % nx, iy = (cell_of_[i] / nx) % ny, iz = cell_of_[i] / (nx * ny);
+      const Adjacent ax = adjacent(ix, nx, true), ay = adjacent(iy, ny, box.periodic_y), az = adjacent(iz, nz, false);
+      for (int a = 0; a < az.count; ++a)
+        for (int b = 0; b < ay.count; ++b)
+          for (int e = 0; e < ax.count; ++e) {
+            const std::size_t c = (static_cast<std::size_t>(az.index[a]) * ny + ay.index[b]) * nx + ax.index[e];
+            for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+              const std::uint32_t j = cell_grains_[k];
+              if (j > i && listed(g, box, i, j, skin)) row.push_back(j);
+            }
           }
-        }
-    std::sort(row.begin(), row.end());
-    new_partner_.insert(new_partner_.end(), row.begin(), row.end());
-    new_row_start_[i + 1] = static_cast<std::uint32_t>(new_partner_.size());
+      std::sort(row.begin(), row.end());
+      mine.insert(mine.end(), row.begin(), row.end());
+      new_row_start_[i + 1] = static_cast<std::uint32_t>(row.size());
+    }
   }
+  for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
+  new_partner_.clear();
+  for (const auto& rows : thread_rows_) new_partner_.insert(new_partner_.end(), rows.begin(), rows.end());
 
   // Carry the contact history over: both lists are sorted by (i, j), so a merge finds it.
   const std::size_t pairs = new_partner_.size();
@@ -127,11 +141,14 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
 bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {
   if (x_ref_.size() != g.size()) return true;
   const double limit2 = 0.25 * skin_ * skin_;
-  for (std::size_t i = 0; i < g.mobile_count; ++i) {
+  const long n = static_cast<long>(g.mobile_count);
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved)
+  for (long i = 0; i < n; ++i) {
     const double dx = box.dx(g.x[i] - x_ref_[i]), dy = box.dy(g.y[i] - y_ref_[i]), dz = g.z[i] - z_ref_[i];
-    if (dx * dx + dy * dy + dz * dz > limit2) return true;
+    moved = moved || dx * dx + dy * dy + dz * dz > limit2;
   }
-  return false;
+  return moved;
 }
 
 std::int64_t VerletList::find(std::uint32_t i, std::uint32_t j) const {
