@@ -84,3 +84,26 @@ def save(fig, out):
 
 def finite(x):
     return x is not None and math.isfinite(x)
+
+
+def per_angle(args, table_name, x, y, xlabel, ylabel, size=(4.5, 3.5), legend_columns=1, setup=None, each=None):
+    """The figures with one curve per angle: column `x` against column `y` of each run's table.
+
+    `each(ax, run, angle, colour)` adds per-run extras; `setup(ax)` the axes' own (limits, scales, lines).
+    """
+    rs = runs(args)
+    col = colours([a for _, a in rs])
+    fig, ax = plt.subplots(figsize=size)
+    for run, angle in rs:
+        t = table(args, run, table_name)
+        keep = np.isfinite(t[x]) & np.isfinite(t[y])
+        ax.plot(t[x][keep], t[y][keep], color=col[angle], label=angle_label(angle), lw=1)
+        if each:
+            each(ax, run, angle, col[angle])
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if setup:
+        setup(ax)
+    ax.legend(fontsize=7, ncol=legend_columns)
+    fig.tight_layout()
+    save(fig, args.out)

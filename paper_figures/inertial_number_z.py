@@ -2,18 +2,16 @@
 from common import *
 
 args = arguments(__doc__)
-rs = runs(args)
-col = colours([a for _, a in rs])
-fig, ax = plt.subplots(figsize=(4.5, 3.5))
-for run, angle in rs:
-    t, s = table(args, run, "profile_z.csv"), summary(args, run)
-    ax.plot(t["inertial_number"], t["z"], color=col[angle], label=angle_label(angle), lw=1)
-    ax.axvline(s["mean_inertial_number"][0], color=col[angle], ls=":", lw=0.7)
-ax.axhspan(1.5, 6.5, color="0.9", zorder=0)
-ax.set_xlabel("inertial number $I$")
-ax.set_ylabel("$z$  ($D$)")
-ax.set_ylim(0, 12)
-ax.set_xlim(left=0)
-ax.legend(fontsize=7)
-fig.tight_layout()
-save(fig, args.out)
+
+
+def mean_line(ax, run, angle, colour):
+    ax.axvline(summary(args, run)["mean_inertial_number"][0], color=colour, ls=":", lw=0.7)
+
+
+def setup(ax):
+    ax.axhspan(1.5, 6.5, color="0.9", zorder=0)  # where <I> is averaged
+    ax.set_ylim(0, 12)
+    ax.set_xlim(left=0)
+
+
+per_angle(args, "profile_z.csv", "inertial_number", "z", "inertial number $I$", "$z$  ($D$)", setup=setup, each=mean_line)

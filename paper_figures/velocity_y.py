@@ -1,15 +1,5 @@
 """Fig. vprofileY: transverse velocity profile, smoothed over ±2.5D in y, averaged over z."""
 from common import *
 
-args = arguments(__doc__)
-rs = runs(args)
-col = colours([a for _, a in rs])
-fig, ax = plt.subplots(figsize=(4.5, 3.2))
-for run, angle in rs:
-    t = table(args, run, "profile_y.csv")
-    ax.plot(t["y"], t["vx"], color=col[angle], label=angle_label(angle), lw=1)
-ax.set_xlabel("$y$  ($D$)")
-ax.set_ylabel(r"$v_x$ averaged over $z$  ($\sqrt{gD}$)")
-ax.legend(fontsize=7, ncol=2)
-fig.tight_layout()
-save(fig, args.out)
+per_angle(arguments(__doc__), "profile_y.csv", "y", "vx", "$y$  ($D$)", r"$v_x$ averaged over $z$  ($\sqrt{gD}$)",
+          size=(4.5, 3.2), legend_columns=2)

@@ -1,16 +1,5 @@
 """Fig. vprofileZ: height profile of the velocity along x in the central part of the flow."""
 from common import *
 
-args = arguments(__doc__)
-rs = runs(args)
-col = colours([a for _, a in rs])
-fig, ax = plt.subplots(figsize=(4.5, 3.5))
-for run, angle in rs:
-    t = table(args, run, "profile_z.csv")
-    ax.plot(t["vx_centre"], t["z"], color=col[angle], label=angle_label(angle), lw=1)
-ax.set_xlabel(r"$v_x$ in the central third of the width  ($\sqrt{gD}$)")
-ax.set_ylabel("$z$  ($D$)")
-ax.set_ylim(0, 15)
-ax.legend(fontsize=7)
-fig.tight_layout()
-save(fig, args.out)
+per_angle(arguments(__doc__), "profile_z.csv", "vx_centre", "z", r"$v_x$ in the central third of the width  ($\sqrt{gD}$)",
+          "$z$  ($D$)", setup=lambda ax: ax.set_ylim(0, 15))

@@ -10,6 +10,8 @@ EVENTS := $(BUILD)/events-$(PRESET).jsonl
 COMMITTED := $(wildcard data/results/$(PRESET)/fits-main/fits.csv)
 RES_DIR := $(if $(COMMITTED),data/results/$(PRESET),$(BUILD)/results/$(PRESET))
 STEP = $(PY) pipeline/step.py --log $(EVENTS) --binaries $(BUILD)/bin
+# OpenMP threads per simulation (results do not depend on it); with `make -j2`, SIM_THREADS=1.
+SIM_THREADS ?= $(JOBS)
 
 -include $(RUNS_DIR)/runs.mk
 
@@ -28,7 +30,7 @@ runs: $(RUNS_DIR)/runs.mk
 $(SIM_DIR)/%.done: $(RUNS_DIR)/%.toml | $(SIM)
 	@mkdir -p $(SIM_DIR)
 	$(STEP) --name simulate:$* --in $< --out-dir $(SIM_DIR)/$* --config $(SIM_DIR)/$*/config.toml \
-	  --keep-on-failure --touch $@ -- $(SIM) --config $< --out $(SIM_DIR)/$* --resume --quiet
+	  --keep-on-failure --touch $@ -- $(SIM) --config $< --out $(SIM_DIR)/$* --resume --quiet --threads $(SIM_THREADS)
 
 # analyse: fields, profiles, scalars of one run.
 $(BUILD)/results/$(PRESET)/%/summary.csv: $(SIM_DIR)/%.done | $(ANALYZE)
@@ -77,3 +79,11 @@ audit: build
 
 .PHONY: runs figures figure-deps check-published audit
 .SECONDARY:
+
+# bench: flatchute against LAMMPS on the paper's channel (docs/performance.md).
+bench: build
+	@command -v lmp >/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq lammps; }
+	@$(PY) -c "import h5py" 2>/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq python3-h5py; }
+	$(PY) pipeline/bench/run_bench.py --build $(BUILD)
+
+.PHONY: bench

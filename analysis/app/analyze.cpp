@@ -14,13 +14,8 @@ namespace {
 
 double block_error(const std::vector<FlowProfiles>& blocks, const std::string& name) {
   std::vector<double> v;
-  for (const auto& b : blocks)
-    if (std::isfinite(b.scalars.at(name))) v.push_back(b.scalars.at(name));
-  if (v.size() < 2) return std::nan("");
-  double mean = 0, var = 0;
-  for (double x : v) mean += x / v.size();
-  for (double x : v) var += (x - mean) * (x - mean) / (v.size() - 1);
-  return std::sqrt(var / v.size());
+  for (const auto& b : blocks) v.push_back(b.scalars.at(name));
+  return standard_error(v);
 }
 
 }  // namespace

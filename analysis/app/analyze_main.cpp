@@ -24,13 +24,9 @@ int main(int argc, char** argv) {
   app.add_option("--blocks", o.blocks, "blocks of snapshots for the error bars")->check(CLI::Range(1, 1000));
   app.add_option("--cell", o.profiles.cell, "grid spacing in y and z, D")->check(CLI::PositiveNumber);
   app.add_option("--height", o.profiles.height, "top of the analysis grid, D")->check(CLI::PositiveNumber);
-  bool version = false;
-  app.add_flag("--version", version, "print the code version, build flags, compiler and library versions");
+  app.set_version_flag("--version", flatchute::build_info() + analysis_build_info(),
+                       "print the code version, build flags, compiler and library versions");
   CLI11_PARSE(app, argc, argv);
-  if (version) {
-    fmt::print("{}{}", flatchute::build_info(), analysis_build_info());
-    return 0;
-  }
   if (run_dir.empty()) {
     fmt::print(stderr, "error: RUN_DIR is required (see --help)\n");
     return 2;

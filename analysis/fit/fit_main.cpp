@@ -21,13 +21,9 @@ int main(int argc, char** argv) {
   std::string out;
   app.add_option("analysis_dirs", dirs, "analysis directories, one per run (required)");
   app.add_option("--out", out, "output directory (required)");
-  bool version = false;
-  app.add_flag("--version", version, "print the code version, build flags, compiler and library versions");
+  app.set_version_flag("--version", flatchute::build_info() + analysis_build_info(),
+                       "print the code version, build flags, compiler and library versions");
   CLI11_PARSE(app, argc, argv);
-  if (version) {
-    fmt::print("{}{}", flatchute::build_info(), analysis_build_info());
-    return 0;
-  }
   if (dirs.empty() || out.empty()) {
     fmt::print(stderr, "error: ANALYSIS_DIR... and --out DIR are required (see --help)\n");
     return 2;

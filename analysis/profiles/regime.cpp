@@ -40,18 +40,6 @@ double mean_vorticity(const FlowProfiles& p, const std::vector<std::size_t>& cel
   return n ? sum / n : std::nan("");
 }
 
-//! Standard error of the mean of the finite entries (a block may have left a cell empty).
-double standard_error(const std::vector<double>& all) {
-  std::vector<double> v;
-  for (double x : all)
-    if (std::isfinite(x)) v.push_back(x);
-  if (v.size() < 2) return std::nan("");
-  double mean = 0, var = 0;
-  for (double x : v) mean += x / v.size();
-  for (double x : v) var += (x - mean) * (x - mean) / (v.size() - 1);
-  return std::sqrt(var / v.size());
-}
-
 }  // namespace
 
 Regime classify(const TimeWindow& window, const FlowProfiles& all, const std::vector<FlowProfiles>& blocks,

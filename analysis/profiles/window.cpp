@@ -9,6 +9,14 @@
 
 namespace flatchute::analysis {
 
+double standard_error(const std::vector<double>& all) {
+  std::vector<double> v;
+  for (double x : all)
+    if (std::isfinite(x)) v.push_back(x);
+  if (v.size() < 2) return std::nan("");
+  return gsl_stats_sd(v.data(), 1, v.size()) / std::sqrt(static_cast<double>(v.size()));
+}
+
 std::pair<double, double> block_mean(const std::vector<double>& v, int blocks) {
   if (v.empty()) return {std::nan(""), std::nan("")};
   const double mean = gsl_stats_mean(v.data(), 1, v.size());
@@ -19,7 +27,7 @@ std::pair<double, double> block_mean(const std::vector<double>& v, int blocks) {
     const std::size_t lo = v.size() * b / blocks, hi = v.size() * (b + 1) / blocks;
     means.push_back(gsl_stats_mean(v.data() + lo, 1, hi - lo));
   }
-  return {mean, gsl_stats_sd(means.data(), 1, means.size()) / std::sqrt(static_cast<double>(blocks))};
+  return {mean, standard_error(means)};
 }
 
 TimeWindow choose_window(const RunData& run, double length, double from) {

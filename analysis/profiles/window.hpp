@@ -25,6 +25,9 @@ struct TimeWindow {
 
 TimeWindow choose_window(const RunData& run, double length, double from = -1);
 
+//! Standard error of the mean of the finite entries of v (NaN with fewer than two).
+double standard_error(const std::vector<double>& v);
+
 //! Mean and block-averaged standard error of v over `blocks` consecutive blocks.
 std::pair<double, double> block_mean(const std::vector<double>& v, int blocks);
 

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   RunOptions options;
   int threads = 0;
-  bool quiet = false, print_config = false, config_docs = false, version = false;
+  bool quiet = false, print_config = false, config_docs = false;
   app.add_option("--config", config_path, "TOML run description (default: the paper's defaults)");
   app.add_option("--set", overrides, "override one key, e.g. --set geometry.angle_deg=21 (repeatable)");
   app.add_option("--out", out_dir, "run directory (created; must not hold a run unless --resume)");
@@ -34,16 +34,12 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress lines on stderr");
   app.add_flag("--profile", options.profile, "print the time split (neighbour build, contacts, walls, integration, output)");
   app.add_flag("--print-config", print_config, "print the resolved configuration as TOML and exit");
-  app.add_flag("--version", version, "print the code version, build flags, compiler and library versions");
+  app.set_version_flag("--version", build_info(), "print the code version, build flags, compiler and library versions");
   app.add_flag("--config-docs", config_docs, "print every config key with default, units and allowed values (Markdown)");
   app.add_option("--stop-after-step", options.stop_after_step, "stop at this step as if killed (restart tests)")
       ->group("");
   CLI11_PARSE(app, argc, argv);
 
-  if (version) {
-    fmt::print("{}", build_info());
-    return 0;
-  }
   if (config_docs) {
     fmt::print("| key | default | units | allowed | meaning |\n|---|---|---|---|---|\n");
     for (const auto& k : config_key_docs())

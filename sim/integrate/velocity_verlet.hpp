@@ -7,15 +7,18 @@
 
 namespace flatchute {
 
-//! Velocity-Verlet half kick of the mobile grains: v += (F/m) h, ω += (q/I) h.
+//! Velocity-Verlet half kick of grain i: v += (F/m) h, ω += (q/I) h.
+inline void kick(Grains& g, long i, double h) {
+  const double a = h / g.mass[i], b = h / g.inertia[i];
+  g.vx[i] += g.fx[i] * a, g.vy[i] += g.fy[i] * a, g.vz[i] += g.fz[i] * a;
+  g.wx[i] += g.tx[i] * b, g.wy[i] += g.ty[i] * b, g.wz[i] += g.tz[i] * b;
+}
+
+//! The half kick of every mobile grain.
 inline void half_kick(Grains& g, double h) {
   const long n = static_cast<long>(g.mobile_count);
 #pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
-    const double a = h / g.mass[i], b = h / g.inertia[i];
-    g.vx[i] += g.fx[i] * a, g.vy[i] += g.fy[i] * a, g.vz[i] += g.fz[i] * a;
-    g.wx[i] += g.tx[i] * b, g.wy[i] += g.ty[i] * b, g.wz[i] += g.tz[i] * b;
-  }
+  for (long i = 0; i < n; ++i) kick(g, i, h);
 }
 
 //! Velocity-Verlet half kick then drift x += v dt, and the wrap into the periodic cell, in one pass
@@ -26,9 +29,7 @@ inline void kick_and_drift(Grains& g, const Channel& box, double h, double dt) {
   const long n = static_cast<long>(g.mobile_count);
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
-    const double a = h / g.mass[i], b = h / g.inertia[i];
-    g.vx[i] += g.fx[i] * a, g.vy[i] += g.fy[i] * a, g.vz[i] += g.fz[i] * a;
-    g.wx[i] += g.tx[i] * b, g.wy[i] += g.ty[i] * b, g.wz[i] += g.tz[i] * b;
+    kick(g, i, h);
     g.x[i] += g.vx[i] * dt, g.y[i] += g.vy[i] * dt, g.z[i] += g.vz[i] * dt;
     if (g.x[i] >= box.length) g.x[i] -= box.length, ++g.image_x[i];
     else if (g.x[i] < 0) g.x[i] += box.length, --g.image_x[i];
