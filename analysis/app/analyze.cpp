@@ -92,7 +92,7 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   s.add("snapshots", static_cast<double>(window.snapshots.size()), 0, "", "in the window");
   s.add("steady", window.steady ? 1 : 0, 0, "", fmt::format("drift {:.4g} mgD over the window", window.drift));
   s.add("kinetic_energy", window.kinetic_energy, window.kinetic_energy_error, "mgD", "mean per grain over the window");
-  s.add("kinetic_energy_cv", window.kinetic_energy_cv, 0, "", "standard deviation / mean over the window");
+  s.add("kinetic_energy_cv", window.kinetic_energy_cv, 0, "", "RMS fluctuation about the linear trend / mean over the window");
   scalar("sliding_velocity", "sqrt(gD)", "V_s = v_x(z0)");
   scalar("hydrostatic_height", "D", "H_p");
   scalar("velocity_max_height", "D", "H_v");

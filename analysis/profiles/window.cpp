@@ -45,10 +45,11 @@ TimeWindow choose_window(const RunData& run, double length, double from) {
   if (t.size() < 3) throw std::runtime_error(fmt::format("{}: fewer than 3 series rows in the window [{}, {}]", run.dir, w.start, w.end));
   auto [mean, error] = block_mean(ke, 5);
   w.kinetic_energy = mean, w.kinetic_energy_error = error;
-  const double sd = gsl_stats_sd(ke.data(), 1, ke.size());
-  w.kinetic_energy_cv = mean > 0 ? sd / mean : 0;
   double c0, c1, cov00, cov01, cov11, sumsq;
   gsl_fit_linear(t.data(), 1, ke.data(), 1, t.size(), &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
+  // Fluctuations about the linear trend: a flow still accelerating is not an oscillating one.
+  const double sd = std::sqrt(sumsq / static_cast<double>(t.size()));
+  w.kinetic_energy_cv = mean > 0 ? sd / mean : 0;
   w.drift = std::abs(c1) * (w.end - w.start);
   w.steady = w.drift < 2 * sd || w.drift < 0.02 * mean;
   for (std::size_t k = 0; k < run.snapshots.size(); ++k)

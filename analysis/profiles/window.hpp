@@ -12,13 +12,13 @@ namespace flatchute::analysis {
 //!
 //! The window is the last `length` time units of the run (the paper: 500 sqrt(D/g) in steady state),
 //! or [from, end] when `from` is given. The flow is called steady when the drift of the kinetic
-//! energy over the window (least-squares slope × window length) is below twice its standard
-//! deviation there, or below 2 % of its mean (docs/analysis.md).
+//! energy over the window (least-squares slope × window length) is below twice its fluctuations
+//! about that linear trend (RMS residual), or below 2 % of its mean (docs/analysis.md).
 struct TimeWindow {
   double start = 0, end = 0;
   bool steady = false;
   double kinetic_energy = 0, kinetic_energy_error = 0;  //!< window mean and block-averaged error (mgD)
-  double kinetic_energy_cv = 0;   //!< standard deviation / mean over the window
+  double kinetic_energy_cv = 0;   //!< RMS fluctuation about the linear trend / mean over the window
   double drift = 0;               //!< |slope| × length (mgD)
   std::vector<std::size_t> snapshots;  //!< indices into RunData::snapshots whose wall interval lies inside
 };
