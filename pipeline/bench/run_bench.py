@@ -140,6 +140,7 @@ def main():
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args()
+    args.build = os.path.abspath(args.build)
     sim = os.path.join(args.build, "bin", "flatchute-sim")
     lmp = shutil.which("lmp") or sys.exit("error: LAMMPS (lmp) not found; `make bench` installs the Debian package lammps")
     out = os.path.join(args.build, "bench")
