@@ -84,6 +84,7 @@ audit: build
 bench: build
 	@command -v lmp >/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq lammps; }
 	@$(PY) -c "import h5py" 2>/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq python3-h5py; }
+	@test -x /usr/bin/time || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq time; }
 	$(PY) pipeline/bench/run_bench.py --build $(BUILD)
 
 .PHONY: bench

@@ -7,7 +7,7 @@ state of a pack settled at θ = 0 and tilted to 21°. Both states are made once 
 cached under build/bench/. Each code runs the same number of steps from exactly the same state:
 flatchute with 1 and 2 OpenMP threads, LAMMPS (Debian's `lmp`, gran/hooke/history + wall/gran) on one
 MPI rank; each side --repeats times, the median reported. The figure is particle-steps per second of
-the stepping loop (N × steps / seconds). Peak RSS per grain is measured with getrusage of the child.
+the stepping loop (N × steps / seconds). Peak RSS per grain (all included: libraries, grains, lists, output buffers) is measured with GNU time.
 Writes build/bench/latest.json and prints the table.
 """
 import argparse
@@ -16,7 +16,6 @@ import math
 import os
 import platform
 import re
-import resource
 import shutil
 import statistics
 import subprocess
@@ -36,12 +35,10 @@ def run(cmd, env=None, cwd=None):
 
 
 def peak_rss_kib(cmd, env=None):
-    """Peak resident memory of one child process, through wait4 (KiB)."""
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
-    _, status, usage = os.wait4(proc.pid, 0)
-    if status != 0:
-        sys.exit(f"error: {' '.join(cmd)} failed")
-    return usage.ru_maxrss
+    """Peak resident memory of one run (KiB), from GNU time. (The child's own rusage would count the
+    Python interpreter it was forked from, before exec.)"""
+    text = run(["/usr/bin/time", "-f", "peak-rss-kib %M"] + cmd, env=env)
+    return int(re.search(r"peak-rss-kib (\d+)", text).group(1))
 
 
 def make_state(sim, name, sets, out_root):

@@ -25,7 +25,7 @@ void PairForces::bin_slabs(const Grains& g, const Channel& box) {
   const double width = box.width / slabs;
   const std::size_t n = g.size();
   slab_start_.assign(static_cast<std::size_t>(slabs) + 1, 0);
-  thread_local std::vector<std::uint32_t> slab_of;
+  std::vector<std::uint32_t>& slab_of = slab_of_;
   slab_of.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     slab_of[i] = static_cast<std::uint32_t>(std::clamp(static_cast<int>(std::floor(g.y[i] / width)), 0, slabs - 1));

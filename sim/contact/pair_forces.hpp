@@ -29,7 +29,7 @@ class PairForces {
 
  private:
   void bin_slabs(const Grains& g, const Channel& box);
-  std::vector<std::uint32_t> slab_start_, slab_grains_;
+  std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_;
 };
 
 }  // namespace flatchute
