@@ -15,7 +15,7 @@ struct AnalysisOptions {
   double z0 = 1.5;             //!< top of the rolling layer / sliding-velocity height (D)
   double z_basal = 1.0;        //!< grains with centres below are the basal (rolling) layer (D)
   double i_top = 6.5;          //!< ⟨I⟩ is averaged over z0 < z < i_top (D)
-  double centre_fraction = 1.0 / 3.0;  //!< v_x(z) "in the central part": |y − W/2| < fraction·W/2·... (see docs)
+  double centre_fraction = 1.0 / 3.0;  //!< v_x(z) "in the central part": the middle third of the width
   double dense = 0.05;         //!< cells with ν below this are not part of the flow (gradients, H_v)
   double hydrostatic_floor = 0.2;  //!< the H_p fit stops where P falls below this fraction of P(z0)
 };

@@ -55,7 +55,6 @@ std::string duration_text(double seconds) {
 
 std::int64_t run_simulation(const Config& c, const std::string& out_dir, const RunOptions& options) {
   const fs::path dir(out_dir);
-  fs::create_directories(dir / "snapshots");
   const fs::path checkpoint = dir / "checkpoint.h5", series_path = dir / "series.csv";
   const bool has_run = fs::exists(checkpoint) || fs::exists(series_path);
   if (has_run && !options.resume)
@@ -87,7 +86,8 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
   } else {
     if (has_run && options.progress)  // a crash before the first checkpoint: nothing to resume, start over
       fmt::print(stderr, "{} has no checkpoint yet: starting the run from the beginning\n", out_dir);
-    sim = std::make_unique<Simulation>(c, initial_grains(c));
+    sim = std::make_unique<Simulation>(c, initial_grains(c));  // a bad grain file fails here, before any output
+    fs::create_directories(dir / "snapshots");
     write_text_atomically(dir / "config.toml", to_toml(c));
     series.open(series_path, std::ios::binary | std::ios::trunc);
     series << provenance_comment("flatchute-series", c) << series_header() << format_series_row(measure_series(*sim));

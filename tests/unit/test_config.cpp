@@ -74,7 +74,7 @@ TEST_CASE("a rejected run writes nothing; an existing run is not overwritten", "
                                 "output.snapshot_every=0.01", "output.checkpoint_every=0.01",
                                 "initial.kind=\"file\"", "initial.file=\"/nonexistent/grains.csv\""});
   CHECK_THROWS_WITH(run_simulation(c, (dir / "run").string(), {.progress = false}), Contains("/nonexistent/grains.csv"));
-  CHECK(!std::filesystem::exists(dir / "run" / "series.csv"));
+  CHECK(!std::filesystem::exists(dir / "run"));  // nothing at all was written
   c = test::config_with({"geometry.length=5", "geometry.width=5", "run.duration=0.01", "output.snapshot_every=0.01",
                          "output.checkpoint_every=0.01"});
   run_simulation(c, (dir / "run").string(), {.progress = false});
