@@ -18,23 +18,24 @@ Vec3 contact_point_velocity(const std::vector<double>* v[6], std::size_t i, std:
 }  // namespace
 
 void PairForces::bin_slabs(const Grains& g, const Channel& box) {
-  double d_max = 0;
-  for (double d : g.diameter) d_max = std::max(d_max, d);
-  int slabs = std::max(1, static_cast<int>(box.width / (2 * d_max)));
-  if (box.periodic_y && slabs % 2 == 1) slabs = slabs > 1 ? slabs - 1 : 1;  // the colours must alternate around
-  const double width = box.width / slabs;
   const std::size_t n = g.size();
-  slab_start_.assign(static_cast<std::size_t>(slabs) + 1, 0);
-  std::vector<std::uint32_t>& slab_of = slab_of_;
-  slab_of.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    slab_of[i] = static_cast<std::uint32_t>(std::clamp(static_cast<int>(std::floor(g.y[i] / width)), 0, slabs - 1));
-    ++slab_start_[slab_of[i] + 1];
+  if (slab_of_.size() != n) {  // the grains (and so their largest diameter) are those of the run: once
+    double d_max = 0;
+    for (double d : g.diameter) d_max = std::max(d_max, d);
+    slabs_ = std::max(1, static_cast<int>(box.width / (2 * d_max)));
+    if (box.periodic_y && slabs_ % 2 == 1) slabs_ = slabs_ > 1 ? slabs_ - 1 : 1;  // the colours must alternate around
+    slab_of_.resize(n);
+    slab_grains_.resize(n);
   }
-  for (int s = 0; s < slabs; ++s) slab_start_[s + 1] += slab_start_[s];
-  slab_grains_.resize(n);
-  std::vector<std::uint32_t> fill(slab_start_.begin(), slab_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) slab_grains_[fill[slab_of[i]]++] = static_cast<std::uint32_t>(i);
+  const double width = box.width / slabs_;
+  slab_start_.assign(static_cast<std::size_t>(slabs_) + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    slab_of_[i] = static_cast<std::uint32_t>(std::clamp(static_cast<int>(std::floor(g.y[i] / width)), 0, slabs_ - 1));
+    ++slab_start_[slab_of_[i] + 1];
+  }
+  for (int s = 0; s < slabs_; ++s) slab_start_[s + 1] += slab_start_[s];
+  slab_fill_.assign(slab_start_.begin(), slab_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) slab_grains_[slab_fill_[slab_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
@@ -52,12 +53,11 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
   Vec3* springs = list.spring.data();
   const Channel cell = box;
   const std::size_t mobile = g.mobile_count;
-  const int slabs = static_cast<int>(slab_start_.size()) - 1;
   for (int colour = 0; colour < 2; ++colour) {
     // Static: each thread keeps the same band of grains (the sort is y-major) as in the other loops,
     // so the grains' cache lines do not travel between cores from one loop to the next.
 #pragma omp parallel for schedule(static)
-    for (int s = colour; s < slabs; s += 2) {
+    for (int s = colour; s < slabs_; s += 2) {
       for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q) {
         const std::uint32_t i = slab_grains_[q];
         const double xi = x[i], yi = y[i], zi = z[i], ri = 0.5 * d[i];

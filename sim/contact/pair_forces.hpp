@@ -29,7 +29,8 @@ class PairForces {
 
  private:
   void bin_slabs(const Grains& g, const Channel& box);
-  std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_;
+  int slabs_ = 1;
+  std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_, slab_fill_;
 };
 
 }  // namespace flatchute
