@@ -9,8 +9,22 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # -ffp-contract=off: no fused multiply-add, so the bytes do not depend on the machine's FMA.
 # No -march=native and no -ffast-math: results must be the same on every x86-64.
+# -fno-trapping-math only lets the compiler turn branches into selects (nothing here reads the FP
+# exception flags). AVX2, when the building machine has it, widens the vectorised loops; vector lanes
+# do the same IEEE-754 operations as scalar code (no FMA, no reassociation), so the bytes are those
+# of the baseline x86-64 build (docs/performance.md says how this was checked).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3")
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+set(FLATCHUTE_CXX_OPTIONS -Wall -Wextra -Wpedantic -ffp-contract=off -fno-trapping-math)
+include(CheckCXXSourceRuns)
+set(CMAKE_REQUIRED_FLAGS -mavx2)
+check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }" FLATCHUTE_HOST_HAS_AVX2)
+unset(CMAKE_REQUIRED_FLAGS)
+option(FLATCHUTE_AVX2 "compile with -mavx2 (default: when the building machine has AVX2)" ${FLATCHUTE_HOST_HAS_AVX2})
+if(FLATCHUTE_AVX2)
+  list(APPEND FLATCHUTE_CXX_OPTIONS -mavx2)
+endif()
+add_compile_options(${FLATCHUTE_CXX_OPTIONS})
+list(JOIN FLATCHUTE_CXX_OPTIONS " " FLATCHUTE_CXX_OPTIONS_TEXT)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -29,7 +43,7 @@ find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 # every output file names the code that made it.
 add_custom_target(flatchute_version
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/version.cpp
-          -DFLAGS=${CMAKE_CXX_FLAGS_RELEASE}\ -Wall\ -Wextra\ -Wpedantic\ -ffp-contract=off
+          "-DFLAGS=${CMAKE_CXX_FLAGS_RELEASE} ${FLATCHUTE_CXX_OPTIONS_TEXT}"
           -DCOMPILER=${CMAKE_CXX_COMPILER_ID}-${CMAKE_CXX_COMPILER_VERSION}
           -P ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.cpp

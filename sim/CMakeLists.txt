@@ -6,6 +6,7 @@ add_library(flatchute_sim STATIC
   contact/pair_forces.cpp
   walls/flat_walls.cpp
   walls/wall_force_profile.cpp
+  integrate/velocity_verlet.cpp
   integrate/simulation.cpp
   io/hdf5_file.cpp
   io/provenance.cpp

@@ -13,12 +13,14 @@ namespace flatchute {
 //! \brief Adds every touching pair's force and torque to both grains, in parallel, in an order that
 //! depends on the state alone.
 //!
-//! The grains are binned every step into slabs along y at least 2 D(1+p) wide: a touching partner is
-//! then at most one slab away, so slabs two apart never write to the same grain. Even slabs run
-//! first, in parallel, then odd ones; inside a slab the grains go in index order and each pair (i, j)
-//! is handled once, by i's slab. Each grain therefore receives its contributions in a fixed order,
-//! whatever the thread count, and pairs that do not touch add nothing, so neither does the moment
-//! the list was rebuilt.
+//! At each build of the list the grains are binned, by their positions then, into slabs along y at
+//! least 2 (D(1+p) + skin) wide. Until the next build no grain moves more than skin/2, so two grains
+//! that touch are less than D(1+p) + skin apart in the binned positions: a touching partner is at
+//! most one slab away, and no grain can touch partners on both sides of its slab. Slabs two apart
+//! therefore never write to the same grain. Even slabs run first, in parallel, then odd ones; inside
+//! a slab the grains go in index order and each pair (i, j) is handled once, by i's slab. Each grain
+//! therefore receives its contributions in a fixed order, whatever the thread count, and pairs that
+//! do not touch add nothing, so neither does the moment the list was rebuilt.
 class PairForces {
  public:
   //! Evaluates the contact law on every listed pair and adds the forces; the springs grow with the
@@ -28,9 +30,20 @@ class PairForces {
   static std::size_t contact_count(const VerletList& list);
 
  private:
-  void bin_slabs(const Grains& g, const Channel& box);
+  //! Positions and radius in single precision, packed in 16 bytes: the screen of the listed pairs
+  //! (most of which do not touch) reads one aligned block per partner.
+  struct alignas(16) PackedGrain {
+    float x, y, z, r;
+  };
+  //! Added to the screen's reach (D): far above the single-precision rounding of positions < 10^3 D.
+  static constexpr float screen_margin = 1e-3f;
+  void pack_positions(const Grains& g);
+  //! Bins the grains by the positions the list was built at.
+  void bin_slabs(const Grains& g, const VerletList& list, const Channel& box);
   int slabs_ = 1;
+  std::uint64_t binned_generation_ = 0;  //!< the list build the slabs belong to
   std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_, slab_fill_;
+  std::vector<PackedGrain> packed_;
 };
 
 }  // namespace flatchute

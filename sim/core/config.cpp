@@ -183,6 +183,9 @@ const std::vector<KeySpec>& schema() {
                          {0, inf, false, true}, "sqrt(gD)", "amplitude of the uniform random velocity components"));
     k.push_back(real_key("initial.drop_jitter", [](Config& c) -> double& { return c.drop_jitter; },
                          {0, inf, false, true}, "D", "amplitude of the uniform random position jitter"));
+    k.push_back(real_key("initial.stream_velocity", [](Config& c) -> double& { return c.stream_velocity; },
+                         {0, inf, false, true}, "sqrt(gD)",
+                         "mean velocity along the flow given to every dropped grain (a plug flow; keep its energy below the steady one's)"));
     k.push_back(real_key("output.snapshot_every", [](Config& c) -> double& { return c.snapshot_every; },
                          {0, inf, true, true}, "sqrt(D/g)", "interval between HDF5 snapshots"));
     k.push_back(real_key("output.series_every", [](Config& c) -> double& { return c.series_every; },

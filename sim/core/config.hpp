@@ -50,6 +50,7 @@ struct Config {
   double drop_height = 2.0;        //!< height of the lowest grain centres above the base (D)
   double drop_velocity = 0.1;      //!< amplitude of the random initial velocity components, sqrt(gD)
   double drop_jitter = 0.1;        //!< amplitude of the random position jitter (D)
+  double stream_velocity = 0.0;    //!< mean velocity along the flow (x) at release, sqrt(gD)
   // [output]
   double snapshot_every = 10.0;    //!< sqrt(D/g)
   double series_every = 0.1;       //!< sqrt(D/g)

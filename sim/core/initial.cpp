@@ -64,7 +64,7 @@ Grains drop_assembly(const Config& c) {
     const double surface = c.base == BaseKind::bumpy ? 0.5 : 0.0;  // the top of the fixed grains
     const double pz = surface + c.drop_height + spacing * static_cast<double>(layer) + c.drop_jitter * centred(jitter[2]);
     g.add(static_cast<std::int64_t>(k), draw_diameter(c, k), std::fmod(px + c.length, c.length), py, pz,
-          c.drop_velocity * centred(velocity[0]), c.drop_velocity * centred(velocity[1]),
+          c.stream_velocity + c.drop_velocity * centred(velocity[0]), c.drop_velocity * centred(velocity[1]),
           c.drop_velocity * centred(velocity[2]));
   }
   g.mobile_count = g.size();

@@ -12,7 +12,8 @@ std::size_t grain_count_for_holdup(const Config& c);
 //!
 //! Diameters uniform in [D(1-p), D(1+p)]; grains on a loose cubic lattice (spacing large enough that
 //! no two jittered grains touch) filled layer by layer from initial.drop_height; positions jittered
-//! and velocity components drawn uniformly in ±initial.drop_velocity. All draws are addressed by
+//! and velocity components drawn uniformly in ±initial.drop_velocity, around a plug flow of
+//! initial.stream_velocity along x (0 by default, the paper's release). All draws are addressed by
 //! (seed, purpose, grain id).
 Grains drop_assembly(const Config& c);
 

@@ -2,42 +2,47 @@
 
 #include "neighbor/spatial_sort.hpp"
 
-
-
 namespace flatchute {
 
-Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, Restored)
+Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, const Restored& restored)
     : config_(config),
       box_(Channel::from(config)),
       grain_grain_(derive_pair_law(config.grain_grain)),
       grain_wall_(derive_pair_law(config.grain_wall)),
-      gravity_(gravity_vector(config)),
+      integrator_{config.dt, gravity_vector(config)},
       grains_(std::move(grains)),
       step_(step) {
   walls_.side_walls = config.side_walls;
   walls_.resize(grains_.size());
-  list_.build(grains_, box_, config_.skin);
+  if (restored.list_x.empty()) {
+    list_.build(grains_, box_, config_.skin);
+  } else {
+    Grains at_build = grains_;
+    at_build.x = restored.list_x, at_build.y = restored.list_y, at_build.z = restored.list_z;
+    list_.build(at_build, box_, config_.skin);
+  }
 }
 
 Simulation::Simulation(const Config& config, Grains grains) : Simulation(config, std::move(grains), 0, Restored{}) {
-  compute_forces(0.0, 0.0, nullptr);
+  integrator_.start_first_evaluation(grains_, predicted_);
+  add_contact_forces(0.0, nullptr);
 }
 
 // The time step, stage by stage (velocity Verlet; the dashpots see the predicted end-of-step velocity).
+// Its closing half kick is left to the next step's pass over the grains, or to grains().
 void Simulation::step() {
   Lap lap;
   if (config_.sort_every > 0 && step_ % config_.sort_every == 0) sort_grains();
   lap(times_.neighbours);
-  kick_and_drift(grains_, box_, 0.5 * config_.dt, config_.dt);
+  integrator_.advance(grains_, box_, step_open_, predicted_);
   lap(times_.integrate);
   if (list_.needs_rebuild(grains_, box_)) {
     list_.build(grains_, box_, config_.skin);
     ++rebuilds_;
   }
   lap(times_.neighbours);
-  compute_forces(0.5 * config_.dt, config_.dt, &lap);
-  half_kick(grains_, 0.5 * config_.dt);
-  lap(times_.integrate);
+  add_contact_forces(config_.dt, &lap);
+  step_open_ = true;
   ++step_;
 }
 
@@ -48,10 +53,8 @@ void Simulation::sort_grains() {
   list_.build(grains_, box_, config_.skin, &order);
 }
 
-void Simulation::compute_forces(double predict_h, double step_dt, Lap* lap) {
+void Simulation::add_contact_forces(double step_dt, Lap* lap) {
   Grains& g = grains_;
-  predicted_.predict_and_start_forces(g, predict_h, gravity_);
-  if (lap) (*lap)(times_.integrate);
   pairs_.add_forces(g, predicted_, box_, grain_grain_, step_dt, list_);
   if (lap) (*lap)(times_.pairs);
   walls_.add_forces(g, predicted_, box_, grain_wall_, step_dt);

@@ -33,9 +33,13 @@ class Simulation {
  public:
   //! Starts from `grains` at step 0: builds the neighbour list and evaluates the first forces.
   Simulation(const Config& config, Grains grains);
-  //! Continues from a checkpointed state: forces, springs and step are taken as given.
-  struct Restored {};
-  Simulation(const Config& config, Grains grains, std::int64_t step, Restored);
+  //! Continues from a checkpointed state: forces, springs and step are taken as given, and the
+  //! neighbour list is built at the positions the interrupted run had last built it at, so that the
+  //! resumed run rebuilds (and schedules its pair forces) exactly as the uninterrupted one.
+  struct Restored {
+    std::vector<double> list_x, list_y, list_z;  //!< VerletList reference positions (D)
+  };
+  Simulation(const Config& config, Grains grains, std::int64_t step, const Restored& restored);
 
   //! One velocity-Verlet step of dt.
   void step();
@@ -44,7 +48,14 @@ class Simulation {
   double time() const { return static_cast<double>(step_) * config_.dt; }
   const Config& config() const { return config_; }
   const Channel& channel() const { return box_; }
-  const Grains& grains() const { return grains_; }
+  //! The grains at the end of the last step, velocities included.
+  const Grains& grains() const {
+    if (step_open_) integrator_.close_step(grains_), step_open_ = false;
+    return grains_;
+  }
+  //! The grains' positions, diameters and forces at the end of the last step, without bringing the
+  //! velocities to it (they may be half a step behind): for observers that read no velocity.
+  const Grains& positions_and_forces() const { return grains_; }
   const VerletList& neighbours() const { return list_; }
   //! Grain–grain contacts at the last force evaluation.
   std::size_t pair_contact_count() const { return PairForces::contact_count(list_); }
@@ -57,18 +68,22 @@ class Simulation {
   FlatWalls& walls_for_restore() { return walls_; }
 
  private:
-  //! Gravity, pair contacts, wall contacts at the current positions. The dashpots see the velocity
-  //! predicted `predict_h` ahead; `step_dt` is the time since the last evaluation, over which the
-  //! tangential springs grow (both 0 for the very first evaluation).
-  void compute_forces(double predict_h, double step_dt, Lap* lap);
+  //! Pair and wall contacts at the current positions, added to the forces the integrator started
+  //! (gravity). The dashpots see the predicted velocities; `step_dt` is the time since the last
+  //! evaluation, over which the tangential springs grow (0 for the very first evaluation).
+  void add_contact_forces(double step_dt, Lap* lap);
   //! Reorders the grains in space (neighbours close in memory), carrying every contact's history.
   void sort_grains();
 
   Config config_;
   Channel box_;
   PairLaw grain_grain_, grain_wall_;
-  Vec3 gravity_;
-  Grains grains_;
+  VelocityVerlet integrator_;
+  // The closing half kick of a step waits for the next step's pass, unless an observer asks for the
+  // velocities first (grains() does it then): the state is the same either way, so a const accessor
+  // may do it.
+  mutable Grains grains_;
+  mutable bool step_open_ = false;
   PredictedVelocities predicted_;
   VerletList list_;
   PairForces pairs_;

@@ -7,62 +7,41 @@
 
 namespace flatchute {
 
-//! Velocity-Verlet half kick of grain i: v += (F/m) h, ω += (q/I) h.
-inline void kick(Grains& g, long i, double h) {
-  const double a = h / g.mass[i], b = h / g.inertia[i];
-  g.vx[i] += g.fx[i] * a, g.vy[i] += g.fy[i] * a, g.vz[i] += g.fz[i] * a;
-  g.wx[i] += g.tx[i] * b, g.wy[i] += g.ty[i] * b, g.wz[i] += g.tz[i] * b;
-}
-
-//! The half kick of every mobile grain.
-inline void half_kick(Grains& g, double h) {
-  const long n = static_cast<long>(g.mobile_count);
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) kick(g, i, h);
-}
-
-//! Velocity-Verlet half kick then drift x += v dt, and the wrap into the periodic cell, in one pass
-//! (the same operations as half_kick followed by a drift, grain by grain).
-//! Wrapping at every step (not only at list rebuilds) keeps each position a function of the
-//! trajectory alone, so a restart, which rebuilds its list at another moment, stays bit-identical.
-inline void kick_and_drift(Grains& g, const Channel& box, double h, double dt) {
-  const long n = static_cast<long>(g.mobile_count);
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
-    kick(g, i, h);
-    g.x[i] += g.vx[i] * dt, g.y[i] += g.vy[i] * dt, g.z[i] += g.vz[i] * dt;
-    if (g.x[i] >= box.length) g.x[i] -= box.length, ++g.image_x[i];
-    else if (g.x[i] < 0) g.x[i] += box.length, --g.image_x[i];
-    if (box.periodic_y) {
-      if (g.y[i] >= box.width) g.y[i] -= box.width, ++g.image_y[i];
-      else if (g.y[i] < 0) g.y[i] += box.width, --g.image_y[i];
-    }
-  }
-}
-
 //! \brief Velocities at the end of the step, predicted from the half-step ones and the last forces.
 //!
 //! The dashpots must see the velocity at the time the force acts: with the half-step velocity the
 //! restitution coefficients would be off at first order in dt (by about 1 % for the base at dt = 1e-4).
 struct PredictedVelocities {
   std::vector<double> vx, vy, vz, wx, wy, wz;
+};
 
-  //! v + h F/m, ω + h q/I for the mobile grains; zero for the fixed grains of a bumpy base. In the
-  //! same pass, starts the next force evaluation: F = m g (0 on fixed grains), torque 0.
-  void predict_and_start_forces(Grains& g, double h, const Vec3& gravity) {
-    for (auto* a : {&vx, &vy, &vz, &wx, &wy, &wz}) a->resize(g.size());
-    const long n = static_cast<long>(g.size()), mobile = static_cast<long>(g.mobile_count);
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) {
-      const double a = i < mobile ? h / g.mass[i] : 0.0, b = i < mobile ? h / g.inertia[i] : 0.0;
-      const double keep = i < mobile ? 1.0 : 0.0;
-      vx[i] = keep * g.vx[i] + g.fx[i] * a, vy[i] = keep * g.vy[i] + g.fy[i] * a, vz[i] = keep * g.vz[i] + g.fz[i] * a;
-      wx[i] = keep * g.wx[i] + g.tx[i] * b, wy[i] = keep * g.wy[i] + g.ty[i] * b, wz[i] = keep * g.wz[i] + g.tz[i] * b;
-      const double m = i < mobile ? g.mass[i] : 0.0;  // fixed base grains collect only the grains' forces
-      g.fx[i] = m * gravity.x(), g.fy[i] = m * gravity.y(), g.fz[i] = m * gravity.z();
-      g.tx[i] = g.ty[i] = g.tz[i] = 0.0;
-    }
-  }
+//! \brief The grain passes of velocity Verlet.
+//!
+//! A step is: half kick with the last forces, drift, new forces, half kick with the new forces. The
+//! closing half kick of one step and the opening one of the next use the same forces, so they are
+//! done in one pass over the grains (`advance`), and done alone (`close_step`) only when someone
+//! looks at the velocities between two steps. Both paths perform the same floating-point operations
+//! in the same order, v = (v + F h/m) + F h/m, so the trajectory is the same bytes whichever is
+//! taken, and however often the run is observed.
+struct VelocityVerlet {
+  double dt;       //!< time step, sqrt(D/g)
+  Vec3 gravity;    //!< g in the channel frame
+
+  //! The closing half kick of every mobile grain: the velocities of the grains become those at the
+  //! end of the step (when the forces were last evaluated).
+  void close_step(Grains& g) const;
+
+  //! One pass over the grains, then ready for the next force evaluation: the closing half kick of the
+  //! last step when `close_last` (i.e. when close_step was not called), the opening half kick, the
+  //! drift and the wrap into the periodic cell; the end-of-step velocities predicted for the
+  //! dashpots; the forces reset to gravity alone and the torques to zero.
+  //! Wrapping at every step (not only at list rebuilds) keeps each position a function of the
+  //! trajectory alone, so a restart, which rebuilds its list at another moment, stays bit-identical.
+  void advance(Grains& g, const Channel& box, bool close_last, PredictedVelocities& predicted) const;
+
+  //! The start of the very first force evaluation: predicted velocities are the current ones, the
+  //! forces gravity alone.
+  void start_first_evaluation(Grains& g, PredictedVelocities& predicted) const;
 };
 
 }  // namespace flatchute

@@ -45,6 +45,8 @@ void write_checkpoint(const std::string& path, const Simulation& sim, std::int64
 
   // The history of the touching pair and wall contacts (the others have none).
   const VerletList& list = sim.neighbours();
+  f.create_group("/neighbours");
+  f.write("/neighbours/reference_position", interleave(list.reference_x(), list.reference_y(), list.reference_z()), 3);
   std::vector<std::int64_t> pairs;
   std::vector<double> springs;
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
@@ -103,7 +105,13 @@ Restart read_checkpoint(const std::string& path, const Config& config) {
   for (std::size_t i = 0; i < n; ++i) g.image_x[i] = images[2 * i], g.image_y[i] = images[2 * i + 1];
   g.x_start = f.read_doubles("/grains/x_start");
 
-  r.simulation = std::make_unique<Simulation>(config, std::move(g), step, Simulation::Restored{});
+  if (!f.exists("/neighbours/reference_position"))
+    throw h5::Error(fmt::format("{}: written by an older flatchute (no /neighbours/reference_position), which this "
+                                "version cannot continue bit for bit; rerun without --resume", path));
+  Simulation::Restored restored;
+  for (auto* a : {&restored.list_x, &restored.list_y, &restored.list_z}) a->resize(n);
+  split(f.read_doubles("/neighbours/reference_position", 3), restored.list_x, restored.list_y, restored.list_z);
+  r.simulation = std::make_unique<Simulation>(config, std::move(g), step, restored);
   VerletList& list = r.simulation->neighbours_for_restore();
   auto pairs = f.read_ints("/contacts/pairs", 2);
   auto springs = f.read_doubles("/contacts/spring", 3);

@@ -10,7 +10,8 @@ namespace flatchute {
 class Simulation;
 
 //! \brief Everything an exact restart needs: grains (with forces, wrap counts, start positions),
-//! step, the tangential springs of every pair and wall contact, and how far the time series had got.
+//! step, the tangential springs of every pair and wall contact, the positions the neighbour list was
+//! built at, and how far the time series had got.
 //! Written through a temporary file and a rename, so a crash never leaves a corrupt checkpoint.
 void write_checkpoint(const std::string& path, const Simulation& sim, std::int64_t series_bytes);
 

@@ -41,6 +41,7 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
                        const std::vector<std::uint32_t>* previous_index) {
   const std::uint32_t n = static_cast<std::uint32_t>(g.size());
   skin_ = skin;
+  ++generation_;
   double d_max = 0, z_max = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     d_max = std::max(d_max, g.diameter[i]);

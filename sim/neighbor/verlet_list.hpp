@@ -29,12 +29,20 @@ class VerletList {
   //! True once some mobile grain has moved more than half the skin since the last build.
   bool needs_rebuild(const Grains& g, const Channel& box) const;
   std::size_t pair_count() const { return partner.size(); }
+  double skin() const { return skin_; }
+  //! The positions the list was last built at (D): the next build comes once a grain is skin/2 away.
+  const std::vector<double>& reference_x() const { return x_ref_; }
+  const std::vector<double>& reference_y() const { return y_ref_; }
+  const std::vector<double>& reference_z() const { return z_ref_; }
+  //! Counts the builds: a change tells a user of the list that the reference positions moved.
+  std::uint64_t generation() const { return generation_; }
   //! Index of pair (i, j), i < j, or -1 when it is not listed.
   std::int64_t find(std::uint32_t i, std::uint32_t j) const;
 
  private:
   std::vector<double> x_ref_, y_ref_, z_ref_;
   double skin_ = 0;
+  std::uint64_t generation_ = 0;
   // Reused between builds so that a rebuild allocates nothing in steady state.
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_grains_, new_row_start_, new_partner_;
   std::vector<std::vector<std::uint32_t>> thread_rows_;

@@ -1,5 +1,6 @@
 #include "walls/flat_walls.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "contact/spring_dashpot.hpp"
@@ -18,12 +19,13 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
                            double step_dt) {
   const long n = static_cast<long>(g.mobile_count);
   const int walls = side_walls ? wall_count : 1;
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
+  static const Vec3 into_wall[wall_count] = {Vec3(0, 0, -1), Vec3(0, -1, 0), Vec3(0, 1, 0)};
+
+  // Grain i against every wall it touches or touched at the last evaluation.
+  auto contacts = [&](long i) {
     const double r = 0.5 * g.diameter[i];
     // Signed distance from the centre to each plane, and the unit normal pointing into the wall.
     const double distance[wall_count] = {g.z[i], g.y[i], box.width - g.y[i]};
-    static const Vec3 into_wall[wall_count] = {Vec3(0, 0, -1), Vec3(0, -1, 0), Vec3(0, 1, 0)};
     for (int w = 0; w < walls; ++w) {
       const double overlap = r - distance[w];
       if (overlap <= 0) {
@@ -45,6 +47,31 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
       g.tx[i] += r * f.torque_per_radius.x(), g.ty[i] += r * f.torque_per_radius.y(),
           g.tz[i] += r * f.torque_per_radius.z();
       force_on_wall[w][i] = -f.force_on_i;
+    }
+  };
+
+#pragma omp parallel
+  {
+    // A branch-free screen first (most grains touch no wall), then the grains that passed: each
+    // grain's wall forces are its own, so the order between grains does not matter.
+    const double *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data();
+    const std::uint8_t *on_base = touching[base_wall].data(), *on_left = touching[left_wall].data(),
+                       *on_right = touching[right_wall].data();
+    const double width = box.width;
+    const bool sides = side_walls;
+    std::vector<long> passed;
+#pragma omp for schedule(static) nowait
+    for (long i0 = 0; i0 < n; i0 += screen_block) {
+      const long i1 = std::min(n, i0 + screen_block);
+      passed.resize(static_cast<std::size_t>(screen_block));
+      std::size_t count = 0;
+      for (long i = i0; i < i1; ++i) {
+        const double r = 0.5 * d[i];
+        const bool near_side = sides & ((y[i] < r) | (width - y[i] < r) | (on_left[i] != 0) | (on_right[i] != 0));
+        passed[count] = i;
+        count += static_cast<std::size_t>((z[i] < r) | (on_base[i] != 0) | near_side);
+      }
+      for (std::size_t c = 0; c < count; ++c) contacts(passed[c]);
     }
   }
 }

@@ -30,6 +30,8 @@ struct FlatWalls {
   //! Springs grow with the half-step velocities over `step_dt`; the dashpots use `now`.
   void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt);
   std::size_t contact_count(const Grains& g) const;
+  //! Grains screened per block before their contacts are computed.
+  static constexpr long screen_block = 256;
   //! Follows a reordering of the grains (Grains::permute).
   void permute(const std::vector<std::uint32_t>& new_to_old);
 };

@@ -23,7 +23,7 @@ void WallForceProfile::reset() {
 }
 
 void WallForceProfile::record(const Simulation& sim) {
-  const Grains& g = sim.grains();
+  const Grains& g = sim.positions_and_forces();
   const FlatWalls& walls = sim.walls();
   // The wall's normal axis: z for the base, y for the side walls.
   static const int normal_axis[wall_count] = {2, 1, 1};

@@ -41,8 +41,11 @@ TEST_CASE("byte-identical output for 1 and 2 threads", "[determinism]") {
 }
 
 TEST_CASE("a run resumed from a checkpoint gives the bytes of one that never stopped", "[determinism]") {
-  for (const char* walls : {"geometry.side_walls=true", "geometry.side_walls=false"}) {
-    const Config c = channel({walls});
+  // Spatial sorts (which rebuild the list) at steps that are not those of the checkpoints, or never:
+  // the resumed run must rebuild its list when the uninterrupted one does, not when it restarts.
+  for (auto [walls, sorts] : {std::pair{"geometry.side_walls=true", "integration.sort_every=700"},
+                              std::pair{"geometry.side_walls=false", "integration.sort_every=0"}}) {
+    const Config c = channel({walls, sorts});
     const auto straight = test::scratch_dir("straight"), resumed = test::scratch_dir("resumed");
     run_simulation(c, straight.string(), {.progress = false});
     // Killed at step 3500, between checkpoints (t = 0.2, 0.4): resume goes back to t = 0.2... then 0.4.
@@ -52,7 +55,7 @@ TEST_CASE("a run resumed from a checkpoint gives the bytes of one that never sto
       test::ThreadCount t(2);  // and a resumed run may use another thread count
       run_simulation(c, resumed.string(), {.resume = true, .progress = false});
     }
-    INFO(walls);
+    INFO(walls << ", " << sorts);
     CHECK(test::tree_bytes(straight) == test::tree_bytes(resumed));
   }
 }

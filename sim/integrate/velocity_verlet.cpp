@@ -1,0 +1,104 @@
+#include "integrate/velocity_verlet.hpp"
+
+namespace flatchute {
+
+namespace {
+
+void size_to(const Grains& g, PredictedVelocities& p) {
+  for (auto* a : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz}) a->resize(g.size());
+}
+
+//! Fixed grains of a bumpy base never move, and collect only the grains' forces (for the base's
+//! force profile): nothing predicted, nothing but contacts in their forces.
+void start_fixed_grains(Grains& g, PredictedVelocities& p) {
+  for (std::size_t i = g.mobile_count; i < g.size(); ++i) {
+    p.vx[i] = p.vy[i] = p.vz[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
+    g.fx[i] = g.fy[i] = g.fz[i] = g.tx[i] = g.ty[i] = g.tz[i] = 0.0;
+  }
+}
+
+}  // namespace
+
+// The passes take raw pointers to distinct arrays and are declared simd (the outlined parallel region
+// would otherwise lose the restrict qualifiers): each grain's values stay in registers and the loop
+// is vectorised. Vector lanes do the same IEEE operations as scalar code, so the bytes do not change.
+void VelocityVerlet::close_step(Grains& g) const {
+  const double h = 0.5 * dt;
+  const long n = static_cast<long>(g.mobile_count);
+  double *__restrict vx = g.vx.data(), *__restrict vy = g.vy.data(), *__restrict vz = g.vz.data();
+  double *__restrict wx = g.wx.data(), *__restrict wy = g.wy.data(), *__restrict wz = g.wz.data();
+  const double *__restrict fx = g.fx.data(), *__restrict fy = g.fy.data(), *__restrict fz = g.fz.data();
+  const double *__restrict tx = g.tx.data(), *__restrict ty = g.ty.data(), *__restrict tz = g.tz.data();
+  const double *__restrict mass = g.mass.data(), *__restrict inertia = g.inertia.data();
+#pragma omp parallel for simd schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const double a = h / mass[i], b = h / inertia[i];
+    vx[i] += fx[i] * a, vy[i] += fy[i] * a, vz[i] += fz[i] * a;
+    wx[i] += tx[i] * b, wy[i] += ty[i] * b, wz[i] += tz[i] * b;
+  }
+}
+
+namespace {
+// The pass of VelocityVerlet::advance, with the closing half kick compiled in or out (a branch inside
+// the loop would keep it from vectorising).
+template <bool close_last>
+void advance_grains(Grains& g, const Channel& box, double dt, const Vec3& gravity, PredictedVelocities& p) {
+  const double h = 0.5 * dt, step = dt, length = box.length, width = box.width;
+  const double gx = gravity.x(), gy = gravity.y(), gz = gravity.z();
+  const bool periodic_y = box.periodic_y;
+  const long n = static_cast<long>(g.mobile_count);
+  double *__restrict x = g.x.data(), *__restrict y = g.y.data(), *__restrict z = g.z.data();
+  double *__restrict vx = g.vx.data(), *__restrict vy = g.vy.data(), *__restrict vz = g.vz.data();
+  double *__restrict wx = g.wx.data(), *__restrict wy = g.wy.data(), *__restrict wz = g.wz.data();
+  double *__restrict fx = g.fx.data(), *__restrict fy = g.fy.data(), *__restrict fz = g.fz.data();
+  double *__restrict tx = g.tx.data(), *__restrict ty = g.ty.data(), *__restrict tz = g.tz.data();
+  double *__restrict pvx = p.vx.data(), *__restrict pvy = p.vy.data(), *__restrict pvz = p.vz.data();
+  double *__restrict pwx = p.wx.data(), *__restrict pwy = p.wy.data(), *__restrict pwz = p.wz.data();
+  std::int64_t *__restrict image_x = g.image_x.data(), *__restrict image_y = g.image_y.data();
+  const double *__restrict mass = g.mass.data(), *__restrict inertia = g.inertia.data();
+#pragma omp parallel for simd schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const double a = h / mass[i], b = h / inertia[i];
+    const double f[3] = {fx[i], fy[i], fz[i]}, t[3] = {tx[i], ty[i], tz[i]};
+    double v[3] = {vx[i], vy[i], vz[i]}, w[3] = {wx[i], wy[i], wz[i]};
+    if constexpr (close_last)
+      for (int k = 0; k < 3; ++k) v[k] += f[k] * a, w[k] += t[k] * b;
+    for (int k = 0; k < 3; ++k) v[k] += f[k] * a, w[k] += t[k] * b;
+    vx[i] = v[0], vy[i] = v[1], vz[i] = v[2], wx[i] = w[0], wy[i] = w[1], wz[i] = w[2];
+    const double px = x[i] + v[0] * step, py = y[i] + v[1] * step;
+    z[i] += v[2] * step;
+    // Selects, not branches, so that the loop vectorises.
+    const bool over_x = px >= length, under_x = px < 0;
+    const double x_over = px - length, x_under = px + length;
+    x[i] = over_x ? x_over : (under_x ? x_under : px);
+    image_x[i] += static_cast<std::int64_t>(over_x) - static_cast<std::int64_t>(under_x);
+    const bool over_y = periodic_y & (py >= width), under_y = periodic_y & (py < 0);
+    const double y_over = py - width, y_under = py + width;
+    y[i] = over_y ? y_over : (under_y ? y_under : py);
+    image_y[i] += static_cast<std::int64_t>(over_y) - static_cast<std::int64_t>(under_y);
+    pvx[i] = v[0] + f[0] * a, pvy[i] = v[1] + f[1] * a, pvz[i] = v[2] + f[2] * a;
+    pwx[i] = w[0] + t[0] * b, pwy[i] = w[1] + t[1] * b, pwz[i] = w[2] + t[2] * b;
+    fx[i] = mass[i] * gx, fy[i] = mass[i] * gy, fz[i] = mass[i] * gz;
+    tx[i] = ty[i] = tz[i] = 0.0;
+  }
+}
+}  // namespace
+
+void VelocityVerlet::advance(Grains& g, const Channel& box, bool close_last, PredictedVelocities& p) const {
+  size_to(g, p);
+  if (close_last) advance_grains<true>(g, box, dt, gravity, p);
+  else advance_grains<false>(g, box, dt, gravity, p);
+  start_fixed_grains(g, p);
+}
+
+void VelocityVerlet::start_first_evaluation(Grains& g, PredictedVelocities& p) const {
+  size_to(g, p);
+  for (std::size_t i = 0; i < g.mobile_count; ++i) {
+    p.vx[i] = g.vx[i], p.vy[i] = g.vy[i], p.vz[i] = g.vz[i], p.wx[i] = g.wx[i], p.wy[i] = g.wy[i], p.wz[i] = g.wz[i];
+    g.fx[i] = g.mass[i] * gravity.x(), g.fy[i] = g.mass[i] * gravity.y(), g.fz[i] = g.mass[i] * gravity.z();
+    g.tx[i] = g.ty[i] = g.tz[i] = 0.0;
+  }
+  start_fixed_grains(g, p);
+}
+
+}  // namespace flatchute
