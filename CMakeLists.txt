@@ -9,12 +9,12 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # -ffp-contract=off: no fused multiply-add, so the bytes do not depend on the machine's FMA.
 # No -march=native and no -ffast-math: results must be the same on every x86-64.
-# -fno-trapping-math only lets the compiler turn branches into selects (nothing here reads the FP
-# exception flags). AVX2, when the building machine has it, widens the vectorised loops; vector lanes
+# -fno-trapping-math and -fno-math-errno only let the compiler turn branches into selects and inline
+# sqrt (nothing here reads the FP exception flags or errno); no result changes. AVX2, when the building machine has it, widens the vectorised loops; vector lanes
 # do the same IEEE-754 operations as scalar code (no FMA, no reassociation), so the bytes are those
 # of the baseline x86-64 build (docs/performance.md says how this was checked).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3")
-set(FLATCHUTE_CXX_OPTIONS -Wall -Wextra -Wpedantic -ffp-contract=off -fno-trapping-math)
+set(FLATCHUTE_CXX_OPTIONS -Wall -Wextra -Wpedantic -ffp-contract=off -fno-trapping-math -fno-math-errno)
 include(CheckCXXSourceRuns)
 set(CMAKE_REQUIRED_FLAGS -mavx2)
 check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }" FLATCHUTE_HOST_HAS_AVX2)

@@ -3,17 +3,23 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 #include "contact/spring_dashpot.hpp"
 
 namespace flatchute {
 
 namespace {
+//! Raw pointers to one set of grain velocities and angular velocities.
+struct Velocities {
+  const double *vx, *vy, *vz, *wx, *wy, *wz;
+};
 //! Velocity of i's contact point relative to j's: v_i − v_j + (r_i ω_i + r_j ω_j) × n.
-Vec3 contact_point_velocity(const std::vector<double>* v[6], std::size_t i, std::size_t j, double ri, double rj,
-                            const Vec3& n) {
-  const Vec3 vi((*v[0])[i], (*v[1])[i], (*v[2])[i]), vj((*v[0])[j], (*v[1])[j], (*v[2])[j]);
-  const Vec3 w = ri * Vec3((*v[3])[i], (*v[4])[i], (*v[5])[i]) + rj * Vec3((*v[3])[j], (*v[4])[j], (*v[5])[j]);
-  return vi - vj + w.cross(n);
+[[gnu::always_inline]] inline Triple contact_point_velocity(const Velocities& v, std::size_t i, std::size_t j,
+                                                            double ri, double rj, const Triple& n) {
+  const Triple vi{v.vx[i], v.vy[i], v.vz[i]}, vj{v.vx[j], v.vy[j], v.vz[j]};
+  const Triple w = ri * Triple{v.wx[i], v.wy[i], v.wz[i]} + rj * Triple{v.wx[j], v.wy[j], v.wz[j]};
+  return vi - vj + cross(w, n);
 }
 }  // namespace
 
@@ -55,54 +61,99 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
                             double step_dt, VerletList& list) {
   if (list.generation() != binned_generation_) bin_slabs(g, list, box), binned_generation_ = list.generation();
   pack_positions(g);
-  const std::vector<double>* half[6] = {&g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz};
-  const std::vector<double>* full[6] = {&now.vx, &now.vy, &now.vz, &now.wx, &now.wy, &now.wz};
   const std::size_t mobile = g.mobile_count;
-  const Channel cell = box;
-
-  // A pair that passed the screen: the exact test, and the contact law when it touches.
-  auto contact = [&](std::uint32_t i, std::uint32_t k) {
-    const std::uint32_t j = list.partner[k];
-    const double dx = cell.dx(g.x[j] - g.x[i]), dy = cell.dy(g.y[j] - g.y[i]), dz = g.z[j] - g.z[i];
-    const double dist2 = dx * dx + dy * dy + dz * dz, ri = 0.5 * g.diameter[i], rj = 0.5 * g.diameter[j];
-    const double reach = ri + rj;
-    Vec3& spring = list.spring[k];
-    if (dist2 >= reach * reach) {  // not in contact; if it was, the contact has just ended and its history goes
-      list.touching[k] = 0;
-      spring.setZero();
-      return;
-    }
-    const double dist = std::sqrt(dist2);
-    const Vec3 normal = Vec3(dx, dy, dz) / dist;
-    // A fixed base grain has infinite mass: the effective mass is the mobile grain's.
-    const double mi = g.mass[i], mj = g.mass[j];
-    const double m_eff = j < mobile ? mi * mj / (mi + mj) : mi;
-    const ContactGeometry geo{normal, reach - dist, contact_point_velocity(full, i, j, ri, rj, normal),
-                              contact_point_velocity(half, i, j, ri, rj, normal) * step_dt};
-    const ContactForce f = linear_spring_dashpot(coefficients(law, std::sqrt(m_eff)), geo, spring);
-    list.touching[k] = 1;
-    g.fx[i] += f.force_on_i.x(), g.fy[i] += f.force_on_i.y(), g.fz[i] += f.force_on_i.z();
-    g.fx[j] -= f.force_on_i.x(), g.fy[j] -= f.force_on_i.y(), g.fz[j] -= f.force_on_i.z();
-    g.tx[i] += ri * f.torque_per_radius.x(), g.ty[i] += ri * f.torque_per_radius.y(),
-        g.tz[i] += ri * f.torque_per_radius.z();
-    g.tx[j] += rj * f.torque_per_radius.x(), g.ty[j] += rj * f.torque_per_radius.y(),
-        g.tz[j] += rj * f.torque_per_radius.z();
-  };
+  if (candidates_.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    candidates_.resize(static_cast<std::size_t>(omp_get_max_threads()));
 
 #pragma omp parallel
   {
-    // The screen keeps its few values in registers: scalars and pointers of the thread's own, and
-    // no call inside (the contacts that pass it are handled afterwards, in the same order).
+    // Every loop below reads scalars and pointers of the thread's own: through the outlined region's
+    // shared frame they would be reloaded at every pair.
+    const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data(), *mass = g.mass.data();
+    double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *tx = g.tx.data(), *ty = g.ty.data(),
+           *tz = g.tz.data();
+    const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
+    const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
     const std::uint32_t *row = list.row_start.data(), *partner = list.partner.data();
     const std::uint32_t *slab_start = slab_start_.data(), *slab_grains = slab_grains_.data();
     const PackedGrain* packed = packed_.data();
-    const std::uint8_t* touching = list.touching.data();
+    std::uint8_t* touching = list.touching.data();
+    Vec3* springs = list.spring.data();
+    const Channel cell = box;
     const float length = static_cast<float>(box.length), width = static_cast<float>(box.width);
     const bool periodic_y = box.periodic_y;
     const int slabs = slabs_;
-    std::vector<std::uint32_t> passed_i, passed_k;  // pairs that passed, in the order they were met
+    const PairLaw pair_law = law;
+    const double dt = step_dt;
+    Candidates& c = candidates_[static_cast<std::size_t>(omp_get_thread_num())];
+
+    // The pairs that passed the screen, in the order they were met: first their contacts, each on
+    // its own (a loop without stores to shared grains, which the compiler vectorises), then the
+    // history written back and the forces added, in that same order.
     auto handle_passed = [&](std::size_t count) {
-      for (std::size_t c = 0; c < count; ++c) contact(passed_i[c], passed_k[c]);
+      const std::uint32_t *__restrict ci = c.i.data(), *__restrict ck = c.k.data();
+      std::uint8_t* __restrict touch_out = c.touch.data();
+      double *__restrict force[3] = {c.force[0].data(), c.force[1].data(), c.force[2].data()};
+      double *__restrict torque_i[3] = {c.torque_i[0].data(), c.torque_i[1].data(), c.torque_i[2].data()};
+      double *__restrict torque_j[3] = {c.torque_j[0].data(), c.torque_j[1].data(), c.torque_j[2].data()};
+      double *__restrict spring_out[3] = {c.spring[0].data(), c.spring[1].data(), c.spring[2].data()};
+      const double length = cell.length, width = cell.width;
+      // Local copies: the byte stores below may alias anything the closure holds.
+      const std::uint32_t* __restrict listed = partner;
+      const double *__restrict px = x, *__restrict py = y, *__restrict pz = z, *__restrict diameter = d,
+                   *__restrict m = mass;
+      // The springs as a flat array of doubles (Vec3 holds exactly three): the gathers need plain offsets.
+      static_assert(sizeof(Vec3) == 3 * sizeof(double));
+      const double* __restrict history = springs->data();
+      const Velocities v_full = full, v_half = half;
+      const bool wrap_y = periodic_y;
+      const std::size_t fixed_from = mobile;
+      const PairLaw pl = pair_law;
+      const double h = dt;
+#pragma omp simd
+      for (std::size_t q = 0; q < count; ++q) {
+        // Signed 64-bit indices: what the gathers of the vectorised loop take.
+        const long i = static_cast<long>(ci[q]), k = static_cast<long>(ck[q]), j = static_cast<long>(listed[k]);
+        const double dx = Channel::nearest(px[j] - px[i], length), dy_raw = py[j] - py[i], dz = pz[j] - pz[i];
+        const double dy = wrap_y ? Channel::nearest(dy_raw, width) : dy_raw;
+        const double dist2 = dx * dx + dy * dy + dz * dz, ri = 0.5 * diameter[i], rj = 0.5 * diameter[j];
+        const double reach = ri + rj;
+        const bool touch = dist2 < reach * reach;
+        const double dist = std::sqrt(dist2);
+        // A fixed base grain has infinite mass: the effective mass is the mobile grain's.
+        const double mi = m[i], mj = m[j];
+        const double m_eff = j < static_cast<long>(fixed_from) ? mi * mj / (mi + mj) : mi;
+        const Triple normal = Triple{dx, dy, dz} / dist;
+        const Triple step_displacement = h * contact_point_velocity(v_half, i, j, ri, rj, normal);
+        Triple spring{history[3 * k], history[3 * k + 1], history[3 * k + 2]};
+        const ContactPush f = linear_spring_dashpot(coefficients(pl, std::sqrt(m_eff)), normal, reach - dist,
+                                                    contact_point_velocity(v_full, i, j, ri, rj, normal),
+                                                    step_displacement, spring);
+        // Not touching (any more): no force, and the history goes.
+        touch_out[q] = touch;
+        const Triple none{0, 0, 0}, force_i = select(touch, f.force_on_i, none);
+        const Triple turn = select(touch, f.torque_per_radius, none), kept = select(touch, spring, none);
+        force[0][q] = force_i.x, force[1][q] = force_i.y, force[2][q] = force_i.z;
+        torque_i[0][q] = ri * turn.x, torque_i[1][q] = ri * turn.y, torque_i[2][q] = ri * turn.z;
+        torque_j[0][q] = rj * turn.x, torque_j[1][q] = rj * turn.y, torque_j[2][q] = rj * turn.z;
+        spring_out[0][q] = kept.x, spring_out[1][q] = kept.y, spring_out[2][q] = kept.z;
+      }
+      // In candidate order, with the buffers through the local pointers above (the byte stores to
+      // `touching` may alias anything reached through the closure).
+      std::uint8_t* __restrict touched = touching;
+      double* __restrict history_out = springs->data();
+      double *__restrict gfx = fx, *__restrict gfy = fy, *__restrict gfz = fz;
+      double *__restrict gtx = tx, *__restrict gty = ty, *__restrict gtz = tz;
+      for (std::size_t q = 0; q < count; ++q) {
+        const std::uint32_t i = ci[q], k = ck[q], j = listed[k];
+        touched[k] = touch_out[q];
+        for (int a = 0; a < 3; ++a) history_out[3 * k + a] = spring_out[a][q];
+        if (!touch_out[q]) continue;
+        gfx[i] += force[0][q], gfy[i] += force[1][q], gfz[i] += force[2][q];
+        gfx[j] -= force[0][q], gfy[j] -= force[1][q], gfz[j] -= force[2][q];
+        gtx[i] += torque_i[0][q], gty[i] += torque_i[1][q], gtz[i] += torque_i[2][q];
+        gtx[j] += torque_j[0][q], gty[j] += torque_j[1][q], gtz[j] += torque_j[2][q];
+      }
     };
     for (int colour = 0; colour < 2; ++colour) {
       // Static: each thread keeps the same band of grains (the sort is y-major) as in the other loops,
@@ -112,9 +163,9 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
         std::size_t count = 0;
         for (std::uint32_t q = slab_start[s]; q < slab_start[s + 1]; ++q) {
           const std::uint32_t i = slab_grains[q], first = row[i], end = row[i + 1];
-          if (passed_k.size() < count + (end - first)) {
+          if (c.capacity() < count + (end - first)) {
             handle_passed(count), count = 0;
-            passed_i.resize(std::max<std::size_t>(end - first, 1024)), passed_k.resize(passed_i.size());
+            c.reserve(std::max<std::size_t>(end - first, 1024));
           }
           const PackedGrain pi = packed[i];
           for (std::uint32_t k = first; k < end; ++k) {
@@ -127,7 +178,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
             if (periodic_y) sy = sy > 0.5f * width ? sy - width : (sy < -0.5f * width ? sy + width : sy);
             const float sz = pj.z - pi.z, reach = pi.r + pj.r + screen_margin;
             const bool may_touch = sx * sx + sy * sy + sz * sz < reach * reach;
-            passed_i[count] = i, passed_k[count] = k;
+            c.i[count] = i, c.k[count] = k;
             count += static_cast<std::size_t>(may_touch | (touching[k] != 0));
           }
         }

@@ -14,7 +14,8 @@ namespace flatchute {
 //! depends on the state alone.
 //!
 //! At each build of the list the grains are binned, by their positions then, into slabs along y at
-//! least 2 (D(1+p) + skin) wide. Until the next build no grain moves more than skin/2, so two grains
+//! least 2 (D(1+p) + skin) wide. Until the next build no grain moves more than skin/2 across the flow
+//! (VerletList::needs_rebuild), so two grains
 //! that touch are less than D(1+p) + skin apart in the binned positions: a touching partner is at
 //! most one slab away, and no grain can touch partners on both sides of its slab. Slabs two apart
 //! therefore never write to the same grain. Even slabs run first, in parallel, then odd ones; inside
@@ -44,6 +45,18 @@ class PairForces {
   std::uint64_t binned_generation_ = 0;  //!< the list build the slabs belong to
   std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_, slab_fill_;
   std::vector<PackedGrain> packed_;
+  //! A thread's pairs that passed the screen, and their contacts (structure of arrays).
+  struct Candidates {
+    std::vector<std::uint32_t> i, k;
+    std::vector<std::uint8_t> touch;
+    std::vector<double> force[3], torque_i[3], torque_j[3], spring[3];
+    std::size_t capacity() const { return i.size(); }
+    void reserve(std::size_t n) {
+      i.resize(n), k.resize(n), touch.resize(n);
+      for (int a = 0; a < 3; ++a) force[a].resize(n), torque_i[a].resize(n), torque_j[a].resize(n), spring[a].resize(n);
+    }
+  };
+  std::vector<Candidates> candidates_;
 };
 
 }  // namespace flatchute

@@ -20,6 +20,34 @@ struct ContactForce {
   Vec3 torque_per_radius;  //!< torque on i is r_i · this, on j r_j · this (mg)
 };
 
+//! \brief Three Cartesian components as plain doubles: what the contact law computes with.
+//!
+//! The pair loop evaluates the law for several contacts at once in vector lanes; whole-object copies
+//! of Eigen vectors (returned values, aggregate members) stop GCC's vectoriser, plain structs do not.
+struct Triple {
+  double x, y, z;
+};
+inline Triple operator+(const Triple& a, const Triple& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Triple operator-(const Triple& a, const Triple& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Triple operator-(const Triple& a) { return {-a.x, -a.y, -a.z}; }
+inline Triple operator*(double s, const Triple& a) { return {s * a.x, s * a.y, s * a.z}; }
+inline Triple operator/(const Triple& a, double s) { return {a.x / s, a.y / s, a.z / s}; }
+inline double dot(const Triple& a, const Triple& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Triple cross(const Triple& a, const Triple& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+//! `pick ? a : b` component by component (a select of whole structs would be a copy through a pointer).
+inline Triple select(bool pick, const Triple& a, const Triple& b) {
+  return {pick ? a.x : b.x, pick ? a.y : b.y, pick ? a.z : b.z};
+}
+inline Triple triple(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+inline Vec3 vec3(const Triple& t) { return Vec3(t.x, t.y, t.z); }
+
+//! What a contact does to grain i, in plain components (see ContactForce).
+struct ContactPush {
+  Triple force_on_i, torque_per_radius;
+};
+
 //! The paper's linear spring–dashpot with tangential history and Coulomb friction.
 //!
 //! Force on j from i: F_n = (k_n δ + γ_n v_n) n, F_t = k_t s + γ_t v_t, with v_n = v·n the approach
@@ -30,30 +58,42 @@ struct ContactForce {
 //! k_t s = F_t, so that |k_t s| ≤ μ|F_n| always (docs/model.md).
 //! Updates only `spring`, which is first turned into the current tangent plane, keeping its length,
 //! then grows by the tangential part of the contact points' relative displacement over the step.
-inline ContactForce linear_spring_dashpot(const ContactCoefficients& c, const ContactGeometry& g, Vec3& spring) {
-  const Vec3& n = g.normal;
-  const double v_n = g.contact_velocity.dot(n);
-  const Vec3 v_t = g.contact_velocity - v_n * n;
-  const double f_n = c.k_n * g.overlap + c.gamma_n * v_n;
+//! Arguments as in ContactGeometry.
+// Always inlined, and written with selects instead of branches, so that a loop over contacts
+// vectorises (every lane does the scalar operations: the bytes are those of a scalar evaluation).
+[[gnu::always_inline]] inline ContactPush linear_spring_dashpot(const ContactCoefficients& c, const Triple& n,
+                                                                double overlap, const Triple& contact_velocity,
+                                                                const Triple& step_displacement, Triple& spring) {
+  const double v_n = dot(contact_velocity, n);
+  const Triple v_t = contact_velocity - v_n * n;
+  const double f_n = c.k_n * overlap + c.gamma_n * v_n;
 
-  // The contact frame turns as the grains roll; a spring left out of the tangent plane would push along n.
-  const double s2 = spring.squaredNorm();
-  if (s2 > 0) {
-    const Vec3 in_plane = spring - spring.dot(n) * n;
-    const double p2 = in_plane.squaredNorm();
-    spring = p2 > 0 ? Vec3(in_plane * std::sqrt(s2 / p2)) : Vec3::Zero();
-  }
-  spring += g.step_displacement - g.step_displacement.dot(n) * n;
+  // The contact frame turns as the grains roll; a spring left out of the tangent plane would push
+  // along n. It is turned into the plane keeping its length (a zero spring stays as it is).
+  const double s2 = dot(spring, spring);
+  const Triple in_plane = spring - dot(spring, n) * n;
+  const double p2 = dot(in_plane, in_plane);
+  const double keep = std::sqrt(s2 / p2);
+  spring = select(s2 > 0, select(p2 > 0, keep * in_plane, Triple{0, 0, 0}), spring);
+  spring = spring + (step_displacement - dot(step_displacement, n) * n);
 
-  Vec3 f_t = c.k_t * spring + c.gamma_t * v_t;
+  const Triple trial = c.k_t * spring + c.gamma_t * v_t;
   const double limit = c.mu * std::abs(f_n);
-  const double ft2 = f_t.squaredNorm();
-  if (ft2 > limit * limit) {
-    f_t *= limit / std::sqrt(ft2);
-    spring = f_t / c.k_t;
-  }
-  const Vec3 on_j = f_n * n + f_t;
-  return {-on_j, -n.cross(f_t)};
+  const double ft2 = dot(trial, trial);
+  const bool slides = ft2 > limit * limit;
+  const Triple f_t = select(slides, (limit / std::sqrt(ft2)) * trial, trial);
+  spring = select(slides, f_t / c.k_t, spring);
+  const Triple on_j = f_n * n + f_t;
+  return {-on_j, -cross(n, f_t)};
+}
+
+//! The same law on Eigen vectors (walls, tests).
+inline ContactForce linear_spring_dashpot(const ContactCoefficients& c, const ContactGeometry& g, Vec3& spring) {
+  Triple s = triple(spring);
+  const ContactPush p = linear_spring_dashpot(c, triple(g.normal), g.overlap, triple(g.contact_velocity),
+                                              triple(g.step_displacement), s);
+  spring = vec3(s);
+  return {vec3(p.force_on_i), vec3(p.torque_per_radius)};
 }
 
 }  // namespace flatchute

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <omp.h>
 
@@ -141,15 +142,23 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
 
 bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {
   if (x_ref_.size() != g.size()) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
-  const long n = static_cast<long>(g.mobile_count);
-  bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved)
+  // A pair's separation changes by at most |(d_i − s) − (d_j − s)| for the grains' displacements d and
+  // any common shift s; with s along the flow at the middle of the displacements' range, the bound
+  // is the half range in x and the largest displacement across it. Fixed grains (d = 0) count too.
+  // Minima and maxima are exact whatever the order: the answer does not depend on the thread count.
+  const long n = static_cast<long>(g.size());
+  const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
+  const double *x0 = x_ref_.data(), *y0 = y_ref_.data(), *z0 = z_ref_.data();
+  if (n == 0) return false;
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest, across2 = 0;
+#pragma omp parallel for simd schedule(static) reduction(min : lowest) reduction(max : highest, across2)
   for (long i = 0; i < n; ++i) {
-    const double dx = box.dx(g.x[i] - x_ref_[i]), dy = box.dy(g.y[i] - y_ref_[i]), dz = g.z[i] - z_ref_[i];
-    moved = moved || dx * dx + dy * dy + dz * dz > limit2;
+    const double dx = box.dx(x[i] - x0[i]), dy = box.dy(y[i] - y0[i]), dz = z[i] - z0[i];
+    lowest = std::min(lowest, dx), highest = std::max(highest, dx);
+    across2 = std::max(across2, dy * dy + dz * dz);
   }
-  return moved;
+  const double half_range = 0.5 * (highest - lowest);
+  return half_range * half_range + across2 > 0.25 * skin_ * skin_;
 }
 
 std::int64_t VerletList::find(std::uint32_t i, std::uint32_t j) const {

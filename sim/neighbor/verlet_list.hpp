@@ -26,7 +26,8 @@ class VerletList {
   //! been reordered, `previous_index[i]` is the index grain i had when the list was last built.
   void build(const Grains& g, const Channel& box, double skin,
              const std::vector<std::uint32_t>* previous_index = nullptr);
-  //! True once some mobile grain has moved more than half the skin since the last build.
+  //! True once two grains may have come closer by more than the skin since the last build: some grain
+  //! has moved more than half the skin relative to the flow's mean displacement along x.
   bool needs_rebuild(const Grains& g, const Channel& box) const;
   std::size_t pair_count() const { return partner.size(); }
   double skin() const { return skin_; }

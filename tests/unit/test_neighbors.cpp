@@ -1,6 +1,9 @@
 // The cell-list Verlet build against an O(N^2) search, and the carrying-over of contact history.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/random.hpp"
 #include "helpers.hpp"
 #include "neighbor/verlet_list.hpp"
@@ -77,5 +80,32 @@ TEST_CASE("contact history survives a rebuild; pairs of fixed grains are never l
   CHECK(all_kept);
   CHECK(!list.needs_rebuild(g, box));
   g.x[5] += 0.16;
+  CHECK(list.needs_rebuild(g, box));
+}
+
+TEST_CASE("the rebuild test follows displacements relative to the flow, and no touching pair is ever missed",
+          "[neighbor]") {
+  const Channel box{7.5, 9.0, false};
+  Grains g = random_grains(600, box, 6.0, 5);
+  VerletList list;
+  list.build(g, box, 0.3);
+  // A plug flow along x moves every grain by more than the skin: no pair comes closer.
+  for (auto& x : g.x) x = std::fmod(x + 0.4, box.length);
+  CHECK(!list.needs_rebuild(g, box));
+  // A shear: displacements from 0 at the bottom to 0.28 at the top, half range 0.14 < skin/2.
+  for (std::size_t i = 0; i < g.size(); ++i) g.x[i] = std::fmod(g.x[i] + 0.28 * g.z[i] / 6.0, box.length);
+  CHECK(!list.needs_rebuild(g, box));
+  // Every pair within contact reach + the skin left (0.3 − 2 · 0.14) is still listed.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> close = brute_force_pairs(g, box, 0.3 - 2 * 0.14);
+  const auto listed = listed_pairs(list);
+  bool all_listed = true;
+  for (const auto& p : close) all_listed = all_listed && std::binary_search(listed.begin(), listed.end(), p);
+  CHECK(close.size() > 500);
+  CHECK(all_listed);
+  // One grain moving across the flow by more than skin/2, or a stronger shear, calls for a rebuild.
+  Grains across = g;
+  across.y[7] += 0.16;
+  CHECK(list.needs_rebuild(across, box));
+  for (std::size_t i = 0; i < g.size(); ++i) g.x[i] = std::fmod(g.x[i] + 0.05 * g.z[i] / 6.0, box.length);
   CHECK(list.needs_rebuild(g, box));
 }
