@@ -26,9 +26,11 @@ $(RUNS_DIR)/runs.mk: data/presets/$(PRESET).toml pipeline/make_runs.py
 
 runs: $(RUNS_DIR)/runs.mk
 
-# simulate: the run directory, resumed from its checkpoint after a crash.
+# simulate: the run directory, resumed from its checkpoint after a crash. A finished run whose
+# description has changed since is out of date: it is redone from the start.
 $(SIM_DIR)/%.done: $(RUNS_DIR)/%.toml | $(SIM)
 	@mkdir -p $(SIM_DIR)
+	@if [ -e $@ ]; then echo "$*: its description changed since it finished: rerunning it"; rm -rf $(SIM_DIR)/$* $@; fi
 	$(STEP) --name simulate:$* --in $< --out-dir $(SIM_DIR)/$* --config $(SIM_DIR)/$*/config.toml \
 	  --keep-on-failure --touch $@ -- $(SIM) --config $< --out $(SIM_DIR)/$* --resume --quiet --threads $(SIM_THREADS)
 
