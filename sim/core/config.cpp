@@ -156,7 +156,7 @@ const std::vector<KeySpec>& schema() {
     k.push_back(real_key("integration.dt", [](Config& c) -> double& { return c.dt; }, {0, inf, true, true},
                          "sqrt(D/g)", "time step of the velocity-Verlet scheme (at most 1/20 of the contact duration)"));
     k.push_back(real_key("integration.skin", [](Config& c) -> double& { return c.skin; }, {0, inf, true, true},
-                         "D", "Verlet-list skin; the list is rebuilt when a grain has moved half of it"));
+                         "D", "Verlet-list skin; the list is rebuilt when a grain has moved half of it relative to the mean flow"));
     KeySpec sort{"integration.sort_every", "integer", "steps", "an integer in [0, 10^9]",
                  "steps between spatial reorderings of the grains in memory (speed only; 0: never)", {}, {}};
     sort.read = [](Config& c, const toml::node& n) {
