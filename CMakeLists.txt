@@ -28,7 +28,12 @@ list(JOIN FLATCHUTE_CXX_OPTIONS " " FLATCHUTE_CXX_OPTIONS_TEXT)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# HDF5 linked statically: Debian's shared libhdf5 pulls in libcurl and its TLS/Kerberos stack (for
+# the S3 driver, unused here), ≈ 7 MB of resident memory in every process; the static archive links
+# only what is called, and --as-needed drops the shared libraries nothing references.
+set(HDF5_USE_STATIC_LIBRARIES ON)
 find_package(HDF5 REQUIRED COMPONENTS C)
+add_link_options(-Wl,--as-needed)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 find_package(NLopt REQUIRED)
