@@ -19,76 +19,59 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
                            double step_dt) {
   const long n = static_cast<long>(g.mobile_count);
   const int walls = side_walls ? wall_count : 1;
+  static const Vec3 into_wall[wall_count] = {Vec3(0, 0, -1), Vec3(0, -1, 0), Vec3(0, 1, 0)};
+
+  // Grain i against every wall it touches or touched at the last evaluation.
+  auto contacts = [&](long i) {
+    const double r = 0.5 * g.diameter[i];
+    // Signed distance from the centre to each plane, and the unit normal pointing into the wall.
+    const double distance[wall_count] = {g.z[i], g.y[i], box.width - g.y[i]};
+    for (int w = 0; w < walls; ++w) {
+      const double overlap = r - distance[w];
+      if (overlap <= 0) {
+        if (touching[w][i]) {  // the contact has just ended: its history goes
+          spring[w][i].setZero();
+          force_on_wall[w][i].setZero();
+          touching[w][i] = 0;
+        }
+        continue;
+      }
+      touching[w][i] = 1;
+      const Vec3& n_w = into_wall[w];
+      // The wall does not move: the contact point's velocity is the grain's, v + ω × (r n).
+      const Vec3 v_now = Vec3(now.vx[i], now.vy[i], now.vz[i]) + (r * Vec3(now.wx[i], now.wy[i], now.wz[i])).cross(n_w);
+      const Vec3 v_half = Vec3(g.vx[i], g.vy[i], g.vz[i]) + (r * Vec3(g.wx[i], g.wy[i], g.wz[i])).cross(n_w);
+      const ContactGeometry geo{n_w, overlap, v_now, v_half * step_dt};
+      const ContactForce f = linear_spring_dashpot(coefficients(law, std::sqrt(g.mass[i])), geo, spring[w][i]);
+      g.fx[i] += f.force_on_i.x(), g.fy[i] += f.force_on_i.y(), g.fz[i] += f.force_on_i.z();
+      g.tx[i] += r * f.torque_per_radius.x(), g.ty[i] += r * f.torque_per_radius.y(),
+          g.tz[i] += r * f.torque_per_radius.z();
+      force_on_wall[w][i] = -f.force_on_i;
+    }
+  };
 
 #pragma omp parallel
   {
-    // Each grain's wall forces are its own, so blocks of grains go in any order. In a block: a
-    // branch-free screen per wall (most grains touch none), then for each wall the contact law over
-    // the grains that passed, in vector lanes, then the results applied: every grain gets its base,
-    // left and right contributions in that order.
-    const double *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data(), *mass = g.mass.data();
-    double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *tx = g.tx.data(), *ty = g.ty.data(),
-           *tz = g.tz.data();
-    const double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data(), *wx = g.wx.data(), *wy = g.wy.data(),
-                 *wz = g.wz.data();
-    const double *pvx = now.vx.data(), *pvy = now.vy.data(), *pvz = now.vz.data(), *pwx = now.wx.data(),
-                 *pwy = now.wy.data(), *pwz = now.wz.data();
-    const double width = box.width, dt = step_dt;
-    const PairLaw wall_law = law;
-    std::vector<long> passed[wall_count];
-    std::vector<std::uint8_t> touch(static_cast<std::size_t>(screen_block));
-    std::vector<double> out(static_cast<std::size_t>(12 * screen_block));  // force, torque, spring, force on wall
-    for (auto& p : passed) p.resize(static_cast<std::size_t>(screen_block));
+    // A branch-free screen first (most grains touch no wall), then the grains that passed: each
+    // grain's wall forces are its own, so the order between grains does not matter.
+    const double *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data();
+    const std::uint8_t *on_base = touching[base_wall].data(), *on_left = touching[left_wall].data(),
+                       *on_right = touching[right_wall].data();
+    const double width = box.width;
+    const bool sides = side_walls;
+    std::vector<long> passed;
 #pragma omp for schedule(static) nowait
     for (long i0 = 0; i0 < n; i0 += screen_block) {
       const long i1 = std::min(n, i0 + screen_block);
-      for (int w = 0; w < walls; ++w) {
-        // Signed distance from the centre to the plane, and the unit normal pointing into the wall.
-        const double* coordinate = w == base_wall ? z : y;
-        const double sign = w == right_wall ? -1.0 : 1.0, offset = w == right_wall ? width : 0.0;
-        const Triple normal = w == base_wall ? Triple{0, 0, -1} : Triple{0, w == left_wall ? -1.0 : 1.0, 0};
-        const std::uint8_t* __restrict was_touching = touching[w].data();
-        long* __restrict which = passed[w].data();
-        std::size_t count = 0;
-        for (long i = i0; i < i1; ++i) {
-          which[count] = i;
-          count += static_cast<std::size_t>((offset + sign * coordinate[i] < 0.5 * d[i]) | (was_touching[i] != 0));
-        }
-        std::uint8_t* __restrict touch_out = touch.data();
-        double* __restrict o = out.data();
-        const double* __restrict history = spring[w].data()->data();
-        static_assert(sizeof(Vec3) == 3 * sizeof(double));
-        const long block = screen_block;
-#pragma omp simd
-        for (std::size_t c = 0; c < count; ++c) {
-          const long i = which[c];
-          const double r = 0.5 * d[i], overlap = r - (offset + sign * coordinate[i]);
-          const bool touches = overlap > 0;
-          // The wall does not move: the contact point's velocity is the grain's, v + ω × (r n).
-          const Triple v_now = Triple{pvx[i], pvy[i], pvz[i]} + cross(r * Triple{pwx[i], pwy[i], pwz[i]}, normal);
-          const Triple v_half = Triple{vx[i], vy[i], vz[i]} + cross(r * Triple{wx[i], wy[i], wz[i]}, normal);
-          Triple s{history[3 * i], history[3 * i + 1], history[3 * i + 2]};
-          const ContactPush f =
-              linear_spring_dashpot(coefficients(wall_law, std::sqrt(mass[i])), normal, overlap, v_now, dt * v_half, s);
-          // Not touching (any more): no force, and the history goes.
-          const Triple none{0, 0, 0}, force = select(touches, f.force_on_i, none);
-          const Triple torque = select(touches, r * f.torque_per_radius, none), kept = select(touches, s, none);
-          touch_out[c] = touches;
-          const double values[12] = {force.x, force.y, force.z, torque.x, torque.y, torque.z,
-                                     kept.x,  kept.y,  kept.z,  -force.x,  -force.y,  -force.z};
-          for (int a = 0; a < 12; ++a) o[a * block + static_cast<long>(c)] = values[a];
-        }
-        for (std::size_t c = 0; c < count; ++c) {
-          const long i = which[c];
-          auto value = [&](int a) { return o[a * block + static_cast<long>(c)]; };
-          touching[w][i] = touch_out[c];
-          spring[w][i] = Vec3(value(6), value(7), value(8));
-          force_on_wall[w][i] = Vec3(value(9), value(10), value(11));
-          if (!touch_out[c]) continue;
-          fx[i] += value(0), fy[i] += value(1), fz[i] += value(2);
-          tx[i] += value(3), ty[i] += value(4), tz[i] += value(5);
-        }
+      passed.resize(static_cast<std::size_t>(screen_block));
+      std::size_t count = 0;
+      for (long i = i0; i < i1; ++i) {
+        const double r = 0.5 * d[i];
+        const bool near_side = sides & ((y[i] < r) | (width - y[i] < r) | (on_left[i] != 0) | (on_right[i] != 0));
+        passed[count] = i;
+        count += static_cast<std::size_t>((z[i] < r) | (on_base[i] != 0) | near_side);
       }
+      for (std::size_t c = 0; c < count; ++c) contacts(passed[c]);
     }
   }
 }
