@@ -91,15 +91,14 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     // its own (a loop without stores to shared grains, which the compiler vectorises), then the
     // history written back and the forces added, in that same order.
     auto handle_passed = [&](std::size_t count) {
-      const std::uint32_t *__restrict ci = c.i.data(), *__restrict ck = c.k.data();
-      std::uint8_t* __restrict touch_out = c.touch.data();
+      const std::int64_t *__restrict ci = c.i.data(), *__restrict cj = c.j.data(), *__restrict ck = c.k.data();
+      std::int64_t* __restrict touch_out = c.touch.data();
       double *__restrict force[3] = {c.force[0].data(), c.force[1].data(), c.force[2].data()};
       double *__restrict torque_i[3] = {c.torque_i[0].data(), c.torque_i[1].data(), c.torque_i[2].data()};
       double *__restrict torque_j[3] = {c.torque_j[0].data(), c.torque_j[1].data(), c.torque_j[2].data()};
       double *__restrict spring_out[3] = {c.spring[0].data(), c.spring[1].data(), c.spring[2].data()};
       const double length = cell.length, width = cell.width;
       // Local copies: the byte stores below may alias anything the closure holds.
-      const std::uint32_t* __restrict listed = partner;
       const double *__restrict px = x, *__restrict py = y, *__restrict pz = z, *__restrict diameter = d,
                    *__restrict m = mass;
       // The springs as a flat array of doubles (Vec3 holds exactly three): the gathers need plain offsets.
@@ -112,8 +111,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       const double h = dt;
 #pragma omp simd
       for (std::size_t q = 0; q < count; ++q) {
-        // Signed 64-bit indices: what the gathers of the vectorised loop take.
-        const long i = static_cast<long>(ci[q]), k = static_cast<long>(ck[q]), j = static_cast<long>(listed[k]);
+        const std::int64_t i = ci[q], j = cj[q], k = ck[q];
         const double dx = Channel::nearest(px[j] - px[i], length), dy_raw = py[j] - py[i], dz = pz[j] - pz[i];
         const double dy = wrap_y ? Channel::nearest(dy_raw, width) : dy_raw;
         const double dist2 = dx * dx + dy * dy + dz * dz, ri = 0.5 * diameter[i], rj = 0.5 * diameter[j];
@@ -122,7 +120,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
         const double dist = std::sqrt(dist2);
         // A fixed base grain has infinite mass: the effective mass is the mobile grain's.
         const double mi = m[i], mj = m[j];
-        const double m_eff = j < static_cast<long>(fixed_from) ? mi * mj / (mi + mj) : mi;
+        const double m_eff = j < static_cast<std::int64_t>(fixed_from) ? mi * mj / (mi + mj) : mi;
         const Triple normal = Triple{dx, dy, dz} / dist;
         const Triple step_displacement = h * contact_point_velocity(v_half, i, j, ri, rj, normal);
         Triple spring{history[3 * k], history[3 * k + 1], history[3 * k + 2]};
@@ -145,8 +143,8 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       double *__restrict gfx = fx, *__restrict gfy = fy, *__restrict gfz = fz;
       double *__restrict gtx = tx, *__restrict gty = ty, *__restrict gtz = tz;
       for (std::size_t q = 0; q < count; ++q) {
-        const std::uint32_t i = ci[q], k = ck[q], j = listed[k];
-        touched[k] = touch_out[q];
+        const std::int64_t i = ci[q], j = cj[q], k = ck[q];
+        touched[k] = static_cast<std::uint8_t>(touch_out[q]);
         for (int a = 0; a < 3; ++a) history_out[3 * k + a] = spring_out[a][q];
         if (!touch_out[q]) continue;
         gfx[i] += force[0][q], gfy[i] += force[1][q], gfz[i] += force[2][q];
@@ -178,7 +176,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
             if (periodic_y) sy = sy > 0.5f * width ? sy - width : (sy < -0.5f * width ? sy + width : sy);
             const float sz = pj.z - pi.z, reach = pi.r + pj.r + screen_margin;
             const bool may_touch = sx * sx + sy * sy + sz * sz < reach * reach;
-            c.i[count] = i, c.k[count] = k;
+            c.i[count] = i, c.j[count] = partner[k], c.k[count] = k;
             count += static_cast<std::size_t>(may_touch | (touching[k] != 0));
           }
         }

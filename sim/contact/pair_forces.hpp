@@ -45,14 +45,15 @@ class PairForces {
   std::uint64_t binned_generation_ = 0;  //!< the list build the slabs belong to
   std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_, slab_fill_;
   std::vector<PackedGrain> packed_;
-  //! A thread's pairs that passed the screen, and their contacts (structure of arrays).
+  //! A thread's pairs that passed the screen, and their contacts (structure of arrays). Every array
+  //! holds 64-bit elements: the vectoriser sizes its lanes by the narrowest type in the loop, and
+  //! bytes or 32-bit indices would make it handle 16 or 32 contacts at once, with most values spilled.
   struct Candidates {
-    std::vector<std::uint32_t> i, k;
-    std::vector<std::uint8_t> touch;
+    std::vector<std::int64_t> i, j, k, touch;
     std::vector<double> force[3], torque_i[3], torque_j[3], spring[3];
     std::size_t capacity() const { return i.size(); }
     void reserve(std::size_t n) {
-      i.resize(n), k.resize(n), touch.resize(n);
+      i.resize(n), j.resize(n), k.resize(n), touch.resize(n);
       for (int a = 0; a < 3; ++a) force[a].resize(n), torque_i[a].resize(n), torque_j[a].resize(n), spring[a].resize(n);
     }
   };
