@@ -18,6 +18,15 @@ target_compile_definitions(flatchute_tests PRIVATE FLATCHUTE_SOURCE_DIR="${CMAKE
                            FLATCHUTE_SIM_BINARY="$<TARGET_FILE:flatchute-sim>")
 add_dependencies(flatchute_tests flatchute-sim)
 catch_discover_tests(flatchute_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+# CTest splits a discovered name at ';', and the halves match no test case: such a case would never
+# run while CTest reports it passed.
+file(GLOB flatchute_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
+foreach(source ${flatchute_test_sources})
+  file(STRINGS ${source} named_with_semicolon REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(named_with_semicolon)
+    message(FATAL_ERROR "${source}: a TEST_CASE name holds ';', which CTest cannot run: ${named_with_semicolon}")
+  endif()
+endforeach()
 
 # The pipeline end to end (smoke preset), its audit and the published-number check.
 add_test(NAME pipeline_smoke_end_to_end COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/smoke.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})

@@ -74,7 +74,9 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
            *tz = g.tz.data();
     const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
     const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
-    const std::uint32_t *row = list.row_start.data(), *partner = list.partner.data();
+    const std::uint32_t* partner = list.partner.data();
+    const VerletList& pairs = list;
+    const int classes = list.screened_classes();
     const std::uint32_t *slab_start = slab_start_.data(), *slab_grains = slab_grains_.data();
     const PackedGrain* packed = packed_.data();
     std::uint8_t* touching = list.touching.data();
@@ -137,18 +139,27 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
         spring_out[0][q] = kept.x, spring_out[1][q] = kept.y, spring_out[2][q] = kept.z;
       }
       // In candidate order, with the buffers through the local pointers above (the byte stores to
-      // `touching` may alias anything reached through the closure).
+      // `touching` may alias anything reached through the closure). Three loops, each with few enough
+      // pointers to keep them all in registers; every grain array still receives its terms in
+      // candidate order.
       std::uint8_t* __restrict touched = touching;
       double* __restrict history_out = springs->data();
-      double *__restrict gfx = fx, *__restrict gfy = fy, *__restrict gfz = fz;
-      double *__restrict gtx = tx, *__restrict gty = ty, *__restrict gtz = tz;
       for (std::size_t q = 0; q < count; ++q) {
-        const std::int64_t i = ci[q], j = cj[q], k = ck[q];
+        const std::int64_t k = ck[q];
         touched[k] = static_cast<std::uint8_t>(touch_out[q]);
         for (int a = 0; a < 3; ++a) history_out[3 * k + a] = spring_out[a][q];
+      }
+      double *__restrict gfx = fx, *__restrict gfy = fy, *__restrict gfz = fz;
+      for (std::size_t q = 0; q < count; ++q) {
         if (!touch_out[q]) continue;
+        const std::int64_t i = ci[q], j = cj[q];
         gfx[i] += force[0][q], gfy[i] += force[1][q], gfz[i] += force[2][q];
         gfx[j] -= force[0][q], gfy[j] -= force[1][q], gfz[j] -= force[2][q];
+      }
+      double *__restrict gtx = tx, *__restrict gty = ty, *__restrict gtz = tz;
+      for (std::size_t q = 0; q < count; ++q) {
+        if (!touch_out[q]) continue;
+        const std::int64_t i = ci[q], j = cj[q];
         gtx[i] += torque_i[0][q], gty[i] += torque_i[1][q], gtz[i] += torque_i[2][q];
         gtx[j] += torque_j[0][q], gty[j] += torque_j[1][q], gtz[j] += torque_j[2][q];
       }
@@ -156,11 +167,14 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     for (int colour = 0; colour < 2; ++colour) {
       // Static: each thread keeps the same band of grains (the sort is y-major) as in the other loops,
       // so the grains' cache lines do not travel between cores from one loop to the next.
-#pragma omp for schedule(static)
+      // The pairs that passed in all of the thread's slabs of this colour go through the contact law
+      // together (fewer, fuller batches): a grain receives terms from one slab of a colour only.
+      std::size_t count = 0;
+#pragma omp for schedule(static) nowait
       for (int s = colour; s < slabs; s += 2) {
-        std::size_t count = 0;
         for (std::uint32_t q = slab_start[s]; q < slab_start[s + 1]; ++q) {
-          const std::uint32_t i = slab_grains[q], first = row[i], end = row[i + 1];
+          // The row's gap classes that may hold a touching pair (the others are too far apart yet).
+          const std::uint32_t i = slab_grains[q], first = pairs.row_start[i], end = pairs.screened_end(i, classes);
           if (c.capacity() < count + (end - first)) {
             handle_passed(count), count = 0;
             c.reserve(std::max<std::size_t>(end - first, 1024));
@@ -180,8 +194,9 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
             count += static_cast<std::size_t>(may_touch | (touching[k] != 0));
           }
         }
-        handle_passed(count);
       }
+      handle_passed(count);
+#pragma omp barrier
     }
   }
 }

@@ -19,9 +19,9 @@ namespace flatchute {
 //! that touch are less than D(1+p) + skin apart in the binned positions: a touching partner is at
 //! most one slab away, and no grain can touch partners on both sides of its slab. Slabs two apart
 //! therefore never write to the same grain. Even slabs run first, in parallel, then odd ones; inside
-//! a slab the grains go in index order and each pair (i, j) is handled once, by i's slab. Each grain
-//! therefore receives its contributions in a fixed order, whatever the thread count, and pairs that
-//! do not touch add nothing, so neither does the moment the list was rebuilt.
+//! a slab the grains go in index order and each pair (i, j) is handled once, by i's slab, in the
+//! order of i's row. Each grain therefore receives its contributions in an order fixed by the state
+//! and the list's builds, whatever the thread count.
 class PairForces {
  public:
   //! Evaluates the contact law on every listed pair and adds the forces; the springs grow with the

@@ -20,6 +20,7 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
     Grains at_build = grains_;
     at_build.x = restored.list_x, at_build.y = restored.list_y, at_build.z = restored.list_z;
     list_.build(at_build, box_, config_.skin);
+    list_.needs_rebuild(grains_, box_);  // the bound on how far pairs have closed in since (the answer is no)
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <omp.h>
 
@@ -13,11 +14,16 @@ namespace {
 // arbitrarily high without the grid (and memory) following it.
 constexpr int max_cell_rows_z = 64;
 
-bool listed(const Grains& g, const Channel& box, std::uint32_t i, std::uint32_t j, double skin) {
-  if (i >= g.mobile_count && j >= g.mobile_count) return false;  // two fixed base grains never interact
+//! The gap class of pair (i, j) (see VerletList), or −1 when the pair is not listed.
+int gap_class(const Grains& g, const Channel& box, std::uint32_t i, std::uint32_t j, double skin) {
+  if (i >= g.mobile_count && j >= g.mobile_count) return -1;  // two fixed base grains never interact
   const double dx = box.dx(g.x[j] - g.x[i]), dy = box.dy(g.y[j] - g.y[i]), dz = g.z[j] - g.z[i];
-  const double reach = 0.5 * (g.diameter[i] + g.diameter[j]) + skin;
-  return dx * dx + dy * dy + dz * dz < reach * reach;
+  const double contact = 0.5 * (g.diameter[i] + g.diameter[j]), reach = contact + skin;
+  const double distance2 = dx * dx + dy * dy + dz * dz;
+  if (!(distance2 < reach * reach)) return -1;
+  if (skin <= 0) return 0;
+  const double gap = std::sqrt(distance2) - contact;
+  return std::clamp(static_cast<int>(std::floor(gap * VerletList::gap_classes / skin)), 0, VerletList::gap_classes - 1);
 }
 
 //! The distinct cells next to cell i along one axis (itself included); fewer than 3 when the axis is short.
@@ -72,13 +78,15 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
 
   // Rows in parallel: each thread takes a contiguous block of grains (schedule static) and keeps its
   // rows in its own buffer; the buffers, joined in thread order, are the rows in grain order.
+  constexpr int inner_ends = gap_classes - 1;
   new_row_start_.assign(n + 1, 0);
+  new_class_end_.resize(static_cast<std::size_t>(inner_ends) * n);
   thread_rows_.resize(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel
   {
     std::vector<std::uint32_t>& mine = thread_rows_[static_cast<std::size_t>(omp_get_thread_num())];
     mine.clear();
-    std::vector<std::uint32_t> row;
+    std::vector<std::uint64_t> row;  // (gap class, j): sorted, the row's order
 #pragma omp for schedule(static)
     for (long li = 0; li < static_cast<long>(n); ++li) {
       const auto i = static_cast<std::uint32_t>(li);
@@ -91,11 +99,20 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
             const std::size_t c = (static_cast<std::size_t>(az.index[a]) * ny + ay.index[b]) * nx + ax.index[e];
             for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
               const std::uint32_t j = cell_grains_[k];
-              if (j > i && listed(g, box, i, j, skin)) row.push_back(j);
+              if (j <= i) continue;
+              const int c = gap_class(g, box, i, j, skin);
+              if (c >= 0) row.push_back(static_cast<std::uint64_t>(c) << 32 | j);
             }
           }
       std::sort(row.begin(), row.end());
-      mine.insert(mine.end(), row.begin(), row.end());
+      if (row.size() > std::numeric_limits<std::uint16_t>::max())
+        throw std::runtime_error("Verlet list: more than 65535 neighbours of one grain (grains piled on each other?)");
+      std::uint16_t* ends = new_class_end_.data() + static_cast<std::size_t>(inner_ends) * i;
+      std::fill(ends, ends + inner_ends, static_cast<std::uint16_t>(0));
+      for (const std::uint64_t key : row) {
+        mine.push_back(static_cast<std::uint32_t>(key));
+        for (int c = static_cast<int>(key >> 32); c < inner_ends; ++c) ++ends[c];
+      }
       new_row_start_[i + 1] = static_cast<std::uint32_t>(row.size());
     }
   }
@@ -103,7 +120,7 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
   new_partner_.clear();
   for (const auto& rows : thread_rows_) new_partner_.insert(new_partner_.end(), rows.begin(), rows.end());
 
-  // Carry the contact history over: both lists are sorted by (i, j), so a merge finds it.
+  // Carry the contact history over, pair by pair (rows are short).
   const std::size_t pairs = new_partner_.size();
   new_spring_.assign(pairs, Vec3::Zero());
   new_touching_.assign(pairs, 0);
@@ -121,26 +138,25 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
         new_touching_[k] = touching[o];
       }
   } else if (row_start.size() == n + 1) {
-    for (std::uint32_t i = 0; i < n; ++i) {
-      std::uint32_t o = row_start[i];
+    for (std::uint32_t i = 0; i < n; ++i)
       for (std::uint32_t k = new_row_start_[i]; k < new_row_start_[i + 1]; ++k) {
-        while (o < row_start[i + 1] && partner[o] < new_partner_[k]) ++o;
-        if (o < row_start[i + 1] && partner[o] == new_partner_[k]) {
-          new_spring_[k] = spring[o];
-          new_touching_[k] = touching[o];
-        }
+        const std::int64_t o = find(i, new_partner_[k]);
+        if (o < 0) continue;
+        new_spring_[k] = spring[o];
+        new_touching_[k] = touching[o];
       }
-    }
   }
   row_start.swap(new_row_start_);
   partner.swap(new_partner_);
+  class_end.swap(new_class_end_);
   spring.swap(new_spring_);
   touching.swap(new_touching_);
 
   x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;
+  closing_bound_ = 0;
 }
 
-bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {
+bool VerletList::needs_rebuild(const Grains& g, const Channel& box) {
   if (x_ref_.size() != g.size()) return true;
   // A pair's separation changes by at most |(d_i − s) − (d_j − s)| for the grains' displacements d and
   // any common shift s; with s along the flow at the middle of the displacements' range, the bound
@@ -157,14 +173,23 @@ bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {
     lowest = std::min(lowest, dx), highest = std::max(highest, dx);
     across2 = std::max(across2, dy * dy + dz * dz);
   }
-  const double half_range = 0.5 * (highest - lowest);
-  return half_range * half_range + across2 > 0.25 * skin_ * skin_;
+  const double half_range = 0.5 * (highest - lowest), drift2 = half_range * half_range + across2;
+  closing_bound_ = std::max(closing_bound_, 2 * std::sqrt(drift2));
+  return drift2 > 0.25 * skin_ * skin_;
+}
+
+int VerletList::screened_classes() const {
+  // Class c holds gaps ≥ c · skin / gap_classes; the margin (D) covers the rounding of the class.
+  constexpr double margin = 1e-6;
+  if (!(skin_ > 0)) return gap_classes;
+  return std::min(gap_classes, static_cast<int>((closing_bound_ + margin) * gap_classes / skin_) + 1);
 }
 
 std::int64_t VerletList::find(std::uint32_t i, std::uint32_t j) const {
-  auto begin = partner.begin() + row_start[i], end = partner.begin() + row_start[i + 1];
-  auto it = std::lower_bound(begin, end, j);
-  return it != end && *it == j ? it - partner.begin() : -1;
+  if (i + 1 >= row_start.size()) return -1;
+  for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k)
+    if (partner[k] == j) return k;
+  return -1;
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Grains& g, const Channel& box,
@@ -173,7 +198,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Gra
   const auto n = static_cast<std::uint32_t>(g.size());
   for (std::uint32_t i = 0; i < n; ++i)
     for (std::uint32_t j = i + 1; j < n; ++j)
-      if (listed(g, box, i, j, skin)) out.emplace_back(i, j);
+      if (gap_class(g, box, i, j, skin) >= 0) out.emplace_back(i, j);
   return out;
 }
 

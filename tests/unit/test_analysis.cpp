@@ -98,7 +98,7 @@ TEST_CASE("random thermal velocities give T = a^2/2", "[analysis]") {
   CHECK(r.summary.get("basal_temperature").value == Approx(a * a / 2).epsilon(0.06));
 }
 
-TEST_CASE("a prescribed pair of rolls is convective; fixed layers are layered", "[analysis]") {
+TEST_CASE("a prescribed pair of rolls is convective, and fixed layers are layered", "[analysis]") {
   const double W = 12, H = 8.5;
   auto rolls = [W, H](double amplitude) {
     return [=](double y, double z, std::uint64_t id, int k) {

@@ -68,7 +68,7 @@ TEST_CASE("the resolved config round-trips through TOML", "[config]") {
   CHECK(parse_config(text, {}).initial_file == "a b.csv");
 }
 
-TEST_CASE("a rejected run writes nothing; an existing run is not overwritten", "[config]") {
+TEST_CASE("a rejected run writes nothing, and an existing run is not overwritten", "[config]") {
   const auto dir = test::scratch_dir("config_reject");
   Config c = test::config_with({"geometry.length=5", "geometry.width=5", "run.duration=0.01",
                                 "output.snapshot_every=0.01", "output.checkpoint_every=0.01",
