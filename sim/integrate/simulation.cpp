@@ -35,9 +35,10 @@ void Simulation::step() {
   Lap lap;
   if (config_.sort_every > 0 && step_ % config_.sort_every == 0) sort_grains();
   lap(times_.neighbours);
-  integrator_.advance(grains_, box_, step_open_, predicted_);
+  const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
+  const DisplacementRange moved = integrator_.advance(grains_, box_, step_open_, predicted_, built_at);
   lap(times_.integrate);
-  if (list_.needs_rebuild(grains_, box_)) {
+  if (list_.needs_rebuild(moved)) {
     list_.build(grains_, box_, config_.skin);
     ++rebuilds_;
   }

@@ -1,5 +1,8 @@
 #include "integrate/velocity_verlet.hpp"
 
+#include <algorithm>
+#include <limits>
+
 namespace flatchute {
 
 namespace {
@@ -42,7 +45,8 @@ namespace {
 // The pass of VelocityVerlet::advance, with the closing half kick compiled in or out (a branch inside
 // the loop would keep it from vectorising).
 template <bool close_last>
-void advance_grains(Grains& g, const Channel& box, double dt, const Vec3& gravity, PredictedVelocities& p) {
+DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const Vec3& gravity, PredictedVelocities& p,
+                                 const ReferencePositions& reference) {
   const double h = 0.5 * dt, step = dt, length = box.length, width = box.width;
   const double gx = gravity.x(), gy = gravity.y(), gz = gravity.z();
   const bool periodic_y = box.periodic_y;
@@ -56,7 +60,9 @@ void advance_grains(Grains& g, const Channel& box, double dt, const Vec3& gravit
   double *__restrict pwx = p.wx.data(), *__restrict pwy = p.wy.data(), *__restrict pwz = p.wz.data();
   std::int64_t *__restrict image_x = g.image_x.data(), *__restrict image_y = g.image_y.data();
   const double *__restrict mass = g.mass.data(), *__restrict inertia = g.inertia.data();
-#pragma omp parallel for simd schedule(static)
+  const double *__restrict x0 = reference.x, *__restrict y0 = reference.y, *__restrict z0 = reference.z;
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest, across2 = 0;
+#pragma omp parallel for simd schedule(static) reduction(min : lowest) reduction(max : highest, across2)
   for (long i = 0; i < n; ++i) {
     const double a = h / mass[i], b = h / inertia[i];
     const double f[3] = {fx[i], fy[i], fz[i]}, t[3] = {tx[i], ty[i], tz[i]};
@@ -65,30 +71,41 @@ void advance_grains(Grains& g, const Channel& box, double dt, const Vec3& gravit
       for (int k = 0; k < 3; ++k) v[k] += f[k] * a, w[k] += t[k] * b;
     for (int k = 0; k < 3; ++k) v[k] += f[k] * a, w[k] += t[k] * b;
     vx[i] = v[0], vy[i] = v[1], vz[i] = v[2], wx[i] = w[0], wy[i] = w[1], wz[i] = w[2];
-    const double px = x[i] + v[0] * step, py = y[i] + v[1] * step;
-    z[i] += v[2] * step;
+    const double px = x[i] + v[0] * step, py = y[i] + v[1] * step, pz = z[i] + v[2] * step;
+    z[i] = pz;
     // Selects, not branches, so that the loop vectorises.
     const bool over_x = px >= length, under_x = px < 0;
     const double x_over = px - length, x_under = px + length;
-    x[i] = over_x ? x_over : (under_x ? x_under : px);
+    const double new_x = over_x ? x_over : (under_x ? x_under : px);
+    x[i] = new_x;
     image_x[i] += static_cast<std::int64_t>(over_x) - static_cast<std::int64_t>(under_x);
     const bool over_y = periodic_y & (py >= width), under_y = periodic_y & (py < 0);
     const double y_over = py - width, y_under = py + width;
-    y[i] = over_y ? y_over : (under_y ? y_under : py);
+    const double new_y = over_y ? y_over : (under_y ? y_under : py);
+    y[i] = new_y;
     image_y[i] += static_cast<std::int64_t>(over_y) - static_cast<std::int64_t>(under_y);
+    const double dx = Channel::nearest(new_x - x0[i], length), dy_raw = new_y - y0[i], dz = pz - z0[i];
+    const double dy = periodic_y ? Channel::nearest(dy_raw, width) : dy_raw;
+    lowest = std::min(lowest, dx), highest = std::max(highest, dx);
+    across2 = std::max(across2, dy * dy + dz * dz);
     pvx[i] = v[0] + f[0] * a, pvy[i] = v[1] + f[1] * a, pvz[i] = v[2] + f[2] * a;
     pwx[i] = w[0] + t[0] * b, pwy[i] = w[1] + t[1] * b, pwz[i] = w[2] + t[2] * b;
     fx[i] = mass[i] * gx, fy[i] = mass[i] * gy, fz[i] = mass[i] * gz;
     tx[i] = ty[i] = tz[i] = 0.0;
   }
+  DisplacementRange moved{lowest, highest, across2};
+  if (g.size() > g.mobile_count) moved.include_resting();
+  return moved;
 }
 }  // namespace
 
-void VelocityVerlet::advance(Grains& g, const Channel& box, bool close_last, PredictedVelocities& p) const {
+DisplacementRange VelocityVerlet::advance(Grains& g, const Channel& box, bool close_last, PredictedVelocities& p,
+                                          const ReferencePositions& reference) const {
   size_to(g, p);
-  if (close_last) advance_grains<true>(g, box, dt, gravity, p);
-  else advance_grains<false>(g, box, dt, gravity, p);
+  const DisplacementRange moved = close_last ? advance_grains<true>(g, box, dt, gravity, p, reference)
+                                             : advance_grains<false>(g, box, dt, gravity, p, reference);
   start_fixed_grains(g, p);
+  return moved;
 }
 
 void VelocityVerlet::start_first_evaluation(Grains& g, PredictedVelocities& p) const {

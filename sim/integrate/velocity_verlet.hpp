@@ -4,6 +4,7 @@
 #include "core/channel.hpp"
 #include "core/grains.hpp"
 #include "core/vec3.hpp"
+#include "neighbor/displacement_range.hpp"
 
 namespace flatchute {
 
@@ -37,7 +38,10 @@ struct VelocityVerlet {
   //! dashpots; the forces reset to gravity alone and the torques to zero.
   //! Wrapping at every step (not only at list rebuilds) keeps each position a function of the
   //! trajectory alone, so a restart, which rebuilds its list at another moment, stays bit-identical.
-  void advance(Grains& g, const Channel& box, bool close_last, PredictedVelocities& predicted) const;
+  //! Returns the range of the new positions' displacements from `reference` (all grains), which the
+  //! neighbour list's rebuild test needs: found here, the positions are not read a second time.
+  DisplacementRange advance(Grains& g, const Channel& box, bool close_last, PredictedVelocities& predicted,
+                            const ReferencePositions& reference) const;
 
   //! The start of the very first force evaluation: predicted velocities are the current ones, the
   //! forces gravity alone.

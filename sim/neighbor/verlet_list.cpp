@@ -158,14 +158,9 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
 
 bool VerletList::needs_rebuild(const Grains& g, const Channel& box) {
   if (x_ref_.size() != g.size()) return true;
-  // A pair's separation changes by at most |(d_i − s) − (d_j − s)| for the grains' displacements d and
-  // any common shift s; with s along the flow at the middle of the displacements' range, the bound
-  // is the half range in x and the largest displacement across it. Fixed grains (d = 0) count too.
-  // Minima and maxima are exact whatever the order: the answer does not depend on the thread count.
   const long n = static_cast<long>(g.size());
   const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
   const double *x0 = x_ref_.data(), *y0 = y_ref_.data(), *z0 = z_ref_.data();
-  if (n == 0) return false;
   double lowest = std::numeric_limits<double>::infinity(), highest = -lowest, across2 = 0;
 #pragma omp parallel for simd schedule(static) reduction(min : lowest) reduction(max : highest, across2)
   for (long i = 0; i < n; ++i) {
@@ -173,7 +168,15 @@ bool VerletList::needs_rebuild(const Grains& g, const Channel& box) {
     lowest = std::min(lowest, dx), highest = std::max(highest, dx);
     across2 = std::max(across2, dy * dy + dz * dz);
   }
-  const double half_range = 0.5 * (highest - lowest), drift2 = half_range * half_range + across2;
+  return needs_rebuild(DisplacementRange{lowest, highest, across2});
+}
+
+bool VerletList::needs_rebuild(const DisplacementRange& moved) {
+  // A pair's separation changes by at most |(d_i − s) − (d_j − s)| for the grains' displacements d and
+  // any common shift s; with s along the flow at the middle of the displacements' range, the bound
+  // is the half range in x and the largest displacement across it. Fixed grains (d = 0) count too.
+  if (!(moved.lowest_x <= moved.highest_x)) return false;  // no grains
+  const double half_range = 0.5 * (moved.highest_x - moved.lowest_x), drift2 = half_range * half_range + moved.across2;
   closing_bound_ = std::max(closing_bound_, 2 * std::sqrt(drift2));
   return drift2 > 0.25 * skin_ * skin_;
 }

@@ -6,6 +6,7 @@
 #include "core/channel.hpp"
 #include "core/grains.hpp"
 #include "core/vec3.hpp"
+#include "neighbor/displacement_range.hpp"
 
 namespace flatchute {
 
@@ -35,6 +36,8 @@ class VerletList {
   //! has moved more than half the skin relative to the flow's mean displacement along x. Updates
   //! closing_bound().
   bool needs_rebuild(const Grains& g, const Channel& box);
+  //! The same from the displacements since the build, found by the caller's own pass over the grains.
+  bool needs_rebuild(const DisplacementRange& moved);
   //! The most any listed pair's separation can have shrunk since the build, over every position
   //! needs_rebuild has seen since (D).
   double closing_bound() const { return closing_bound_; }
