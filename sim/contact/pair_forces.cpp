@@ -93,6 +93,15 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     // its own (a loop without stores to shared grains, which the compiler vectorises), then the
     // history written back and the forces added, in that same order.
     auto handle_passed = [&](std::size_t count) {
+      // The screen wrote one word per pair, (i, k); the contact law's lanes want each index in 64 bits.
+      {
+        const std::uint64_t* __restrict passed = c.passed.data();
+        std::int64_t *__restrict pi = c.i.data(), *__restrict pj = c.j.data(), *__restrict pk = c.k.data();
+        for (std::size_t q = 0; q < count; ++q) {
+          const auto k = static_cast<std::uint32_t>(passed[q]);
+          pi[q] = static_cast<std::int64_t>(passed[q] >> 32), pk[q] = k, pj[q] = partner[k];
+        }
+      }
       const std::int64_t *__restrict ci = c.i.data(), *__restrict cj = c.j.data(), *__restrict ck = c.k.data();
       std::int64_t* __restrict touch_out = c.touch.data();
       double *__restrict force[3] = {c.force[0].data(), c.force[1].data(), c.force[2].data()};
@@ -190,7 +199,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
             if (periodic_y) sy = sy > 0.5f * width ? sy - width : (sy < -0.5f * width ? sy + width : sy);
             const float sz = pj.z - pi.z, reach = pi.r + pj.r + screen_margin;
             const bool may_touch = sx * sx + sy * sy + sz * sz < reach * reach;
-            c.i[count] = i, c.j[count] = partner[k], c.k[count] = k;
+            c.passed[count] = static_cast<std::uint64_t>(i) << 32 | k;
             count += static_cast<std::size_t>(may_touch | (touching[k] != 0));
           }
         }

@@ -49,11 +49,12 @@ class PairForces {
   //! holds 64-bit elements: the vectoriser sizes its lanes by the narrowest type in the loop, and
   //! bytes or 32-bit indices would make it handle 16 or 32 contacts at once, with most values spilled.
   struct Candidates {
+    std::vector<std::uint64_t> passed;  //!< (i << 32 | k) of each pair that passed the screen
     std::vector<std::int64_t> i, j, k, touch;
     std::vector<double> force[3], torque_i[3], torque_j[3], spring[3];
     std::size_t capacity() const { return i.size(); }
     void reserve(std::size_t n) {
-      i.resize(n), j.resize(n), k.resize(n), touch.resize(n);
+      passed.resize(n), i.resize(n), j.resize(n), k.resize(n), touch.resize(n);
       for (int a = 0; a < 3; ++a) force[a].resize(n), torque_i[a].resize(n), torque_j[a].resize(n), spring[a].resize(n);
     }
   };
