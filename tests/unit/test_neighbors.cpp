@@ -117,12 +117,14 @@ TEST_CASE("pairs past the screened gap classes cannot touch, while grains drift 
   VerletList list;
   list.build(g, box, 0.3);
   CHECK(list.screened_classes() == 1);  // at the build only gaps below skin/4 can close
-  // Rows are ordered by gap class; every class boundary lies inside its row.
+  // The class boundaries of every row run in order from its start to its end.
   bool rows_ordered = true;
-  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
-    for (int c = 1; c <= VerletList::gap_classes; ++c)
-      rows_ordered = rows_ordered && list.screened_end(i, c - 1 > 0 ? c - 1 : 1) <= list.screened_end(i, c) &&
-                     list.screened_end(i, c) <= list.row_start[i + 1];
+  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i) {
+    rows_ordered = rows_ordered && list.row_start[i] <= list.screened_end(i, 1) &&
+                   list.screened_end(i, VerletList::gap_classes) == list.row_start[i + 1];
+    for (int c = 2; c <= VerletList::gap_classes; ++c)
+      rows_ordered = rows_ordered && list.screened_end(i, c - 1) <= list.screened_end(i, c);
+  }
   CHECK(rows_ordered);
   // Random walks in small steps until the list must be rebuilt: after each, every pair within contact
   // reach lies in the screened part of its row, and fewer than all pairs are screened early on.
