@@ -137,11 +137,13 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
     const double n = static_cast<double>(sim->grains().mobile_count);
     fmt::print(stderr,
                "profile: {} steps of {} grains in {:.3f} s: {:.4g} particle-steps/s, {} list rebuilds, "
-               "{:.2f} listed pairs and {:.2f} contacts per grain\n"
+               "{} gatherings of near pairs, "
+               "{:.2f} listed pairs, {:.2f} near pairs and {:.2f} contacts per grain\n"
                "  neighbour build {:6.1f} %\n  pair contacts   {:6.1f} %\n"
                "  walls           {:6.1f} %\n  integration     {:6.1f} %\n  output          {:6.1f} %\n",
-               steps, n, wall, n * steps / wall, sim->rebuild_count(),
-               static_cast<double>(sim->neighbours().pair_count()) / n, static_cast<double>(sim->pair_contact_count()) / n,
+               steps, n, wall, n * steps / wall, sim->rebuild_count(), sim->near_gathering_count(),
+               static_cast<double>(sim->neighbours().pair_count()) / n, static_cast<double>(sim->near_pair_count()) / n,
+               static_cast<double>(sim->pair_contact_count()) / n,
                100 * t.neighbours / wall, 100 * t.pairs / wall, 100 * t.walls / wall, 100 * t.integrate / wall, 100 * output_seconds / wall);
   }
   return sim->step_index() - first;

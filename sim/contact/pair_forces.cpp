@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <omp.h>
 
@@ -46,21 +47,64 @@ void PairForces::bin_slabs(const Grains& g, const VerletList& list, const Channe
   for (std::size_t i = 0; i < n; ++i) slab_grains_[slab_fill_[slab_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-void PairForces::pack_positions(const Grains& g) {
+DisplacementRange PairForces::pack_positions(const Grains& g) {
   packed_.resize(g.size());
   const long n = static_cast<long>(g.size());
   const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data();
+  const double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
   PackedGrain* packed = packed_.data();
-#pragma omp parallel for simd schedule(static)
-  for (long i = 0; i < n; ++i)
+  // Fixed base grains (v = 0) are in the range too.
+  double slowest = std::numeric_limits<double>::infinity(), fastest = -slowest, across2 = 0;
+#pragma omp parallel for simd schedule(static) reduction(min : slowest) reduction(max : fastest, across2)
+  for (long i = 0; i < n; ++i) {
     packed[i] = {static_cast<float>(x[i]), static_cast<float>(y[i]), static_cast<float>(z[i]),
                  static_cast<float>(0.5 * d[i])};
+    slowest = std::min(slowest, vx[i]), fastest = std::max(fastest, vx[i]);
+    across2 = std::max(across2, vy[i] * vy[i] + vz[i] * vz[i]);
+  }
+  return {slowest, fastest, across2};
+}
+
+void PairForces::gather_near_pairs(const VerletList& list, const Channel& box) {
+  near_pairs_.resize(static_cast<std::size_t>(slabs_));
+  near_partner_.resize(static_cast<std::size_t>(slabs_));
+  ++near_gatherings_;
+  // Twice the margin: the packed positions' rounding, once now and once at the screen.
+  const float extra = static_cast<float>(near_skin_) + 2 * screen_margin;
+  const float length = static_cast<float>(box.length), width = static_cast<float>(box.width);
+  const bool periodic_y = box.periodic_y;
+  const PackedGrain* packed = packed_.data();
+  const std::uint32_t *partner = list.partner.data(), *row_start = list.row_start.data();
+  const std::uint8_t* touching = list.touching.data();
+#pragma omp parallel for schedule(static)
+  for (int s = 0; s < slabs_; ++s) {
+    std::vector<std::uint64_t>& near = near_pairs_[static_cast<std::size_t>(s)];
+    std::vector<std::uint32_t>& near_j = near_partner_[static_cast<std::size_t>(s)];
+    near.clear(), near_j.clear();
+    for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q) {
+      const std::uint32_t i = slab_grains_[q];
+      const PackedGrain pi = packed[i];
+      for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+        const std::uint32_t j = partner[k];
+        const PackedGrain pj = packed[j];
+        const float reach = pi.r + pj.r + extra;
+        if (separation2(pi, pj, length, width, periodic_y) < reach * reach || touching[k])
+          near.push_back(static_cast<std::uint64_t>(i) << 32 | k), near_j.push_back(j);
+      }
+    }
+  }
 }
 
 void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
                             double step_dt, VerletList& list) {
-  if (list.generation() != binned_generation_) bin_slabs(g, list, box), binned_generation_ = list.generation();
-  pack_positions(g);
+  // Over the last drift a pair closed in by at most step_dt times twice the velocities' bound.
+  closing_since_gathered_ += 2 * std::sqrt(pack_positions(g).drift2()) * step_dt;
+  if (list.generation() != binned_generation_) {
+    bin_slabs(g, list, box), binned_generation_ = list.generation();
+    gather_near_pairs(list, box), closing_since_gathered_ = 0;
+  } else if (closing_since_gathered_ > near_skin_) {
+    gather_near_pairs(list, box), closing_since_gathered_ = 0;
+  }
   const std::size_t mobile = g.mobile_count;
   if (candidates_.size() < static_cast<std::size_t>(omp_get_max_threads()))
     candidates_.resize(static_cast<std::size_t>(omp_get_max_threads()));
@@ -75,9 +119,8 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
     const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
     const std::uint32_t* partner = list.partner.data();
-    const VerletList& pairs = list;
-    const int classes = list.screened_classes();
-    const std::uint32_t *slab_start = slab_start_.data(), *slab_grains = slab_grains_.data();
+    const std::vector<std::uint64_t>* near_pairs = near_pairs_.data();
+    const std::vector<std::uint32_t>* near_partner = near_partner_.data();
     const PackedGrain* packed = packed_.data();
     std::uint8_t* touching = list.touching.data();
     Vec3* springs = list.spring.data();
@@ -158,20 +201,24 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
         touched[k] = static_cast<std::uint8_t>(touch_out[q]);
         for (int a = 0; a < 3; ++a) history_out[3 * k + a] = spring_out[a][q];
       }
+      // Grain i's terms are summed over its row's touching pairs, which come one after the other, and
+      // added once the row ends (wherever the batches split, so the sums do not depend on them).
       double *__restrict gfx = fx, *__restrict gfy = fy, *__restrict gfz = fz;
-      for (std::size_t q = 0; q < count; ++q) {
-        if (!touch_out[q]) continue;
-        const std::int64_t i = ci[q], j = cj[q];
-        gfx[i] += force[0][q], gfy[i] += force[1][q], gfz[i] += force[2][q];
-        gfx[j] -= force[0][q], gfy[j] -= force[1][q], gfz[j] -= force[2][q];
-      }
       double *__restrict gtx = tx, *__restrict gty = ty, *__restrict gtz = tz;
+      RowSum row = c.row;
       for (std::size_t q = 0; q < count; ++q) {
         if (!touch_out[q]) continue;
         const std::int64_t i = ci[q], j = cj[q];
-        gtx[i] += torque_i[0][q], gty[i] += torque_i[1][q], gtz[i] += torque_i[2][q];
+        if (i != row.grain) {
+          row.add_to(fx, fy, fz, tx, ty, tz);
+          row = {i, {force[0][q], force[1][q], force[2][q]}, {torque_i[0][q], torque_i[1][q], torque_i[2][q]}};
+        } else {
+          for (int a = 0; a < 3; ++a) row.force[a] += force[a][q], row.torque[a] += torque_i[a][q];
+        }
+        gfx[j] -= force[0][q], gfy[j] -= force[1][q], gfz[j] -= force[2][q];
         gtx[j] += torque_j[0][q], gty[j] += torque_j[1][q], gtz[j] += torque_j[2][q];
       }
+      c.row = row;
     };
     for (int colour = 0; colour < 2; ++colour) {
       // Static: each thread keeps the same band of grains (the sort is y-major) as in the other loops,
@@ -181,33 +228,40 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       std::size_t count = 0;
 #pragma omp for schedule(static) nowait
       for (int s = colour; s < slabs; s += 2) {
-        for (std::uint32_t q = slab_start[s]; q < slab_start[s + 1]; ++q) {
-          // The row's gap classes that may hold a touching pair (the others are too far apart yet).
-          const std::uint32_t i = slab_grains[q], first = pairs.row_start[i], end = pairs.screened_end(i, classes);
-          if (c.capacity() < count + (end - first)) {
+        const std::uint64_t* near = near_pairs[s].data();
+        const std::uint32_t* near_j = near_partner[s].data();
+        const std::size_t near_count = near_pairs[s].size();
+        for (std::size_t chunk = 0; chunk < near_count; chunk += screen_chunk) {
+          if (count + screen_chunk > c.capacity()) {
             handle_passed(count), count = 0;
-            c.reserve(std::max<std::size_t>(end - first, 1024));
+            if (c.capacity() < screen_chunk) c.reserve(screen_chunk);
           }
-          const PackedGrain pi = packed[i];
-          for (std::uint32_t k = first; k < end; ++k) {
+          const std::size_t chunk_end = std::min(near_count, chunk + screen_chunk);
+          for (std::size_t p = chunk; p < chunk_end; ++p) {
             // In single precision: a pair passes when it may touch (the margin covers the rounding of
             // the packed positions, ~1e-5 D) or touched at the last evaluation. Written always, kept
             // when it passed: no branch.
-            const PackedGrain pj = packed[partner[k]];
-            float sx = pj.x - pi.x, sy = pj.y - pi.y;
-            sx = sx > 0.5f * length ? sx - length : (sx < -0.5f * length ? sx + length : sx);
-            if (periodic_y) sy = sy > 0.5f * width ? sy - width : (sy < -0.5f * width ? sy + width : sy);
-            const float sz = pj.z - pi.z, reach = pi.r + pj.r + screen_margin;
-            const bool may_touch = sx * sx + sy * sy + sz * sz < reach * reach;
-            c.passed[count] = static_cast<std::uint64_t>(i) << 32 | k;
+            const std::uint64_t word = near[p];
+            const auto k = static_cast<std::uint32_t>(word);
+            const PackedGrain pi = packed[word >> 32], pj = packed[near_j[p]];
+            const float reach = pi.r + pj.r + screen_margin;
+            const bool may_touch = separation2(pi, pj, length, width, periodic_y) < reach * reach;
+            c.passed[count] = word;
             count += static_cast<std::size_t>(may_touch | (touching[k] != 0));
           }
         }
       }
       handle_passed(count);
+      c.row.add_to(fx, fy, fz, tx, ty, tz), c.row.grain = -1;
 #pragma omp barrier
     }
   }
+}
+
+std::size_t PairForces::near_pair_count() const {
+  std::size_t count = 0;
+  for (const auto& near : near_pairs_) count += near.size();
+  return count;
 }
 
 std::size_t PairForces::contact_count(const VerletList& list) {

@@ -22,13 +22,27 @@ namespace flatchute {
 //! a slab the grains go in index order and each pair (i, j) is handled once, by i's slab, in the
 //! order of i's row. Each grain therefore receives its contributions in an order fixed by the state
 //! and the list's builds, whatever the thread count.
+//!
+//! Most listed pairs are far from touching, so the screen visits only the near pairs: those closer
+//! than r_i + r_j + near_skin (+ rounding margins) when they were last gathered, or touching then. The
+//! near pairs are gathered again at every list build and whenever the steps since have brought some
+//! pair closer by more than near_skin (the sum of the steps' displacement bounds): until then a pair
+//! left out can neither touch nor pass the screen, so the pairs that pass, and the bytes, are the
+//! same as with a screen of the whole list, whatever near_skin (0 gathers them at every step).
 class PairForces {
  public:
+  //! `near_skin` (D, ≥ 0): how much closer than touching a pair may be and still be left out.
+  explicit PairForces(double near_skin) : near_skin_(near_skin) {}
   //! Evaluates the contact law on every listed pair and adds the forces; the springs grow with the
-  //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`.
+  //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`. The grains have drifted
+  //! with those velocities over `step_dt` since the last call.
   void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
                   VerletList& list);
   static std::size_t contact_count(const VerletList& list);
+  //! Gatherings of the near pairs so far (for --profile).
+  std::int64_t near_gatherings() const { return near_gatherings_; }
+  //! The near pairs gathered last.
+  std::size_t near_pair_count() const;
 
  private:
   //! Positions and radius in single precision, packed in 16 bytes: the screen of the listed pairs
@@ -36,19 +50,53 @@ class PairForces {
   struct alignas(16) PackedGrain {
     float x, y, z, r;
   };
+  //! Squared separation of two packed grains, by the nearest image (D²).
+  [[gnu::always_inline]] static float separation2(const PackedGrain& a, const PackedGrain& b, float length,
+                                                   float width, bool periodic_y) {
+    float sx = b.x - a.x, sy = b.y - a.y;
+    const float sz = b.z - a.z;
+    sx = sx > 0.5f * length ? sx - length : (sx < -0.5f * length ? sx + length : sx);
+    if (periodic_y) sy = sy > 0.5f * width ? sy - width : (sy < -0.5f * width ? sy + width : sy);
+    return sx * sx + sy * sy + sz * sz;
+  }
   //! Added to the screen's reach (D): far above the single-precision rounding of positions < 10^3 D.
   static constexpr float screen_margin = 1e-3f;
-  void pack_positions(const Grains& g);
+  //! Pairs screened between two checks of the candidate buffers' room.
+  static constexpr std::size_t screen_chunk = 1024;
+  //! Packs the positions; returns the range of the (half-step) velocities, the grains' last drift
+  //! over a unit time (a DisplacementRange, sqrt(gD)).
+  DisplacementRange pack_positions(const Grains& g);
   //! Bins the grains by the positions the list was built at.
   void bin_slabs(const Grains& g, const VerletList& list, const Channel& box);
+  //! The near pairs of every slab, from the packed positions.
+  void gather_near_pairs(const VerletList& list, const Channel& box);
   int slabs_ = 1;
   std::uint64_t binned_generation_ = 0;  //!< the list build the slabs belong to
   std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_, slab_fill_;
+  double near_skin_;
+  //! Sum of the bounds on how far pairs closed in over each step since the near pairs were gathered (D).
+  double closing_since_gathered_ = 0;
+  std::int64_t near_gatherings_ = 0;
+  //! The near pairs of each slab, (i << 32 | k), in the order of the slab's grains and of their rows,
+  //! and j of each (a copy of the list's partner: the screen reads it in order, not through k).
+  std::vector<std::vector<std::uint64_t>> near_pairs_;
+  std::vector<std::vector<std::uint32_t>> near_partner_;
   std::vector<PackedGrain> packed_;
   //! A thread's pairs that passed the screen, and their contacts (structure of arrays). Every array
   //! holds 64-bit elements: the vectoriser sizes its lanes by the narrowest type in the loop, and
   //! bytes or 32-bit indices would make it handle 16 or 32 contacts at once, with most values spilled.
+  //! The force and torque a grain receives from its own row's touching pairs, summed so far.
+  struct RowSum {
+    std::int64_t grain = -1;  //!< −1: none yet
+    double force[3], torque[3];
+    void add_to(double* fx, double* fy, double* fz, double* tx, double* ty, double* tz) const {
+      if (grain < 0) return;
+      fx[grain] += force[0], fy[grain] += force[1], fz[grain] += force[2];
+      tx[grain] += torque[0], ty[grain] += torque[1], tz[grain] += torque[2];
+    }
+  };
   struct Candidates {
+    RowSum row;  //!< the row being written back, carried from one batch to the next
     std::vector<std::uint64_t> passed;  //!< (i << 32 | k) of each pair that passed the screen
     std::vector<std::int64_t> i, j, k, touch;
     std::vector<double> force[3], torque_i[3], torque_j[3], spring[3];

@@ -157,6 +157,10 @@ const std::vector<KeySpec>& schema() {
                          "sqrt(D/g)", "time step of the velocity-Verlet scheme (at most 1/20 of the contact duration)"));
     k.push_back(real_key("integration.skin", [](Config& c) -> double& { return c.skin; }, {0, inf, true, true},
                          "D", "Verlet-list skin; the list is rebuilt when a grain has moved half of it relative to the mean flow"));
+    k.push_back(real_key("integration.near_skin", [](Config& c) -> double& { return c.near_skin; },
+                         {0, inf, false, true}, "D",
+                         "the screen visits the listed pairs within this of touching, gathered again once pairs may have "
+                         "closed in by as much (speed only: the results are the same bytes for any value)"));
     KeySpec sort{"integration.sort_every", "integer", "steps", "an integer in [0, 10^9]",
                  "steps between spatial reorderings of the grains in memory (speed only; 0: never)", {}, {}};
     sort.read = [](Config& c, const toml::node& n) {

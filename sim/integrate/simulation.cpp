@@ -11,6 +11,7 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
       grain_wall_(derive_pair_law(config.grain_wall)),
       integrator_{config.dt, gravity_vector(config)},
       grains_(std::move(grains)),
+      pairs_(config.near_skin),
       step_(step) {
   walls_.side_walls = config.side_walls;
   walls_.resize(grains_.size());
@@ -20,7 +21,6 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
     Grains at_build = grains_;
     at_build.x = restored.list_x, at_build.y = restored.list_y, at_build.z = restored.list_z;
     list_.build(at_build, box_, config_.skin);
-    list_.needs_rebuild(grains_, box_);  // the bound on how far pairs have closed in since (the answer is no)
   }
 }
 

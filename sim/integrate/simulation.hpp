@@ -61,6 +61,9 @@ class Simulation {
   std::size_t pair_contact_count() const { return PairForces::contact_count(list_); }
   const FlatWalls& walls() const { return walls_; }
   std::int64_t rebuild_count() const { return rebuilds_; }
+  //! Gatherings of the near pairs the screen visits (PairForces).
+  std::int64_t near_gathering_count() const { return pairs_.near_gatherings(); }
+  std::size_t near_pair_count() const { return pairs_.near_pair_count(); }
   const StageTimes& stage_times() const { return times_; }
 
   //! For restoring a checkpoint: the springs of pairs and walls (set before the first step).

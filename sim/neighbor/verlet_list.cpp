@@ -14,16 +14,12 @@ namespace {
 // arbitrarily high without the grid (and memory) following it.
 constexpr int max_cell_rows_z = 64;
 
-//! The gap class of pair (i, j) (see VerletList), or −1 when the pair is not listed.
-int gap_class(const Grains& g, const Channel& box, std::uint32_t i, std::uint32_t j, double skin) {
-  if (i >= g.mobile_count && j >= g.mobile_count) return -1;  // two fixed base grains never interact
+//! Whether pair (i, j) belongs in the list: closer than r_i + r_j + skin, and not two fixed base grains.
+bool listed(const Grains& g, const Channel& box, std::uint32_t i, std::uint32_t j, double skin) {
+  if (i >= g.mobile_count && j >= g.mobile_count) return false;  // two fixed base grains never interact
   const double dx = box.dx(g.x[j] - g.x[i]), dy = box.dy(g.y[j] - g.y[i]), dz = g.z[j] - g.z[i];
-  const double contact = 0.5 * (g.diameter[i] + g.diameter[j]), reach = contact + skin;
-  const double distance2 = dx * dx + dy * dy + dz * dz;
-  if (!(distance2 < reach * reach)) return -1;
-  if (skin <= 0) return 0;
-  const double gap = std::sqrt(distance2) - contact;
-  return std::clamp(static_cast<int>(std::floor(gap * VerletList::gap_classes / skin)), 0, VerletList::gap_classes - 1);
+  const double reach = 0.5 * (g.diameter[i] + g.diameter[j]) + skin;
+  return dx * dx + dy * dy + dz * dz < reach * reach;
 }
 
 //! The distinct cells next to cell i along one axis (itself included); fewer than 3 when the axis is short.
@@ -78,19 +74,16 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
 
   // Rows in parallel: each thread takes a contiguous block of grains (schedule static) and keeps its
   // rows in its own buffer; the buffers, joined in thread order, are the rows in grain order.
-  constexpr int inner_ends = gap_classes - 1;
   new_row_start_.assign(n + 1, 0);
-  new_class_end_.resize(static_cast<std::size_t>(inner_ends) * n);
   thread_rows_.resize(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel
   {
     std::vector<std::uint32_t>& mine = thread_rows_[static_cast<std::size_t>(omp_get_thread_num())];
     mine.clear();
-    std::vector<std::uint64_t> row;  // (gap class, j): sorted, the row's order
 #pragma omp for schedule(static)
     for (long li = 0; li < static_cast<long>(n); ++li) {
       const auto i = static_cast<std::uint32_t>(li);
-      row.clear();
+      const std::size_t row_begin = mine.size();
       const int ix = cell_of_[i] % nx, iy = (cell_of_[i] / nx) % ny, iz = cell_of_[i] / (nx * ny);
       const Adjacent ax = adjacent(ix, nx, true), ay = adjacent(iy, ny, box.periodic_y), az = adjacent(iz, nz, false);
       for (int a = 0; a < az.count; ++a)
@@ -99,21 +92,11 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
             const std::size_t c = (static_cast<std::size_t>(az.index[a]) * ny + ay.index[b]) * nx + ax.index[e];
             for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
               const std::uint32_t j = cell_grains_[k];
-              if (j <= i) continue;
-              const int c = gap_class(g, box, i, j, skin);
-              if (c >= 0) row.push_back(static_cast<std::uint64_t>(c) << 32 | j);
+              if (j > i && listed(g, box, i, j, skin)) mine.push_back(j);
             }
           }
-      std::sort(row.begin(), row.end());
-      if (row.size() > std::numeric_limits<std::uint16_t>::max())
-        throw std::runtime_error("Verlet list: more than 65535 neighbours of one grain (grains piled on each other?)");
-      std::uint16_t* ends = new_class_end_.data() + static_cast<std::size_t>(inner_ends) * i;
-      std::fill(ends, ends + inner_ends, static_cast<std::uint16_t>(0));
-      for (const std::uint64_t key : row) {
-        mine.push_back(static_cast<std::uint32_t>(key));
-        for (int c = static_cast<int>(key >> 32); c < inner_ends; ++c) ++ends[c];
-      }
-      new_row_start_[i + 1] = static_cast<std::uint32_t>(row.size());
+      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(row_begin), mine.end());
+      new_row_start_[i + 1] = static_cast<std::uint32_t>(mine.size() - row_begin);
     }
   }
   for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
@@ -148,15 +131,13 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
   }
   row_start.swap(new_row_start_);
   partner.swap(new_partner_);
-  class_end.swap(new_class_end_);
   spring.swap(new_spring_);
   touching.swap(new_touching_);
 
   x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;
-  closing_bound_ = 0;
 }
 
-bool VerletList::needs_rebuild(const Grains& g, const Channel& box) {
+bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {
   if (x_ref_.size() != g.size()) return true;
   const long n = static_cast<long>(g.size());
   const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
@@ -171,21 +152,9 @@ bool VerletList::needs_rebuild(const Grains& g, const Channel& box) {
   return needs_rebuild(DisplacementRange{lowest, highest, across2});
 }
 
-bool VerletList::needs_rebuild(const DisplacementRange& moved) {
-  // A pair's separation changes by at most |(d_i − s) − (d_j − s)| for the grains' displacements d and
-  // any common shift s; with s along the flow at the middle of the displacements' range, the bound
-  // is the half range in x and the largest displacement across it. Fixed grains (d = 0) count too.
-  if (!(moved.lowest_x <= moved.highest_x)) return false;  // no grains
-  const double half_range = 0.5 * (moved.highest_x - moved.lowest_x), drift2 = half_range * half_range + moved.across2;
-  closing_bound_ = std::max(closing_bound_, 2 * std::sqrt(drift2));
-  return drift2 > 0.25 * skin_ * skin_;
-}
-
-int VerletList::screened_classes() const {
-  // Class c holds gaps ≥ c · skin / gap_classes; the margin (D) covers the rounding of the class.
-  constexpr double margin = 1e-6;
-  if (!(skin_ > 0)) return gap_classes;
-  return std::min(gap_classes, static_cast<int>((closing_bound_ + margin) * gap_classes / skin_) + 1);
+bool VerletList::needs_rebuild(const DisplacementRange& moved) const {
+  // Fixed grains (d = 0) are in the range too: the bound covers pairs with a base grain.
+  return moved.drift2() > 0.25 * skin_ * skin_;
 }
 
 std::int64_t VerletList::find(std::uint32_t i, std::uint32_t j) const {
@@ -201,7 +170,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Gra
   const auto n = static_cast<std::uint32_t>(g.size());
   for (std::uint32_t i = 0; i < n; ++i)
     for (std::uint32_t j = i + 1; j < n; ++j)
-      if (gap_class(g, box, i, j, skin) >= 0) out.emplace_back(i, j);
+      if (listed(g, box, i, j, skin)) out.emplace_back(i, j);
   return out;
 }
 

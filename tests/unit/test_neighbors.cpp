@@ -27,7 +27,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> listed_pairs(const VerletLi
   std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
     for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k) out.emplace_back(i, list.partner[k]);
-  std::sort(out.begin(), out.end());  // rows go by gap class first
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -109,44 +109,4 @@ TEST_CASE("the rebuild test follows displacements relative to the flow, and no t
   CHECK(list.needs_rebuild(across, box));
   for (std::size_t i = 0; i < g.size(); ++i) g.x[i] = std::fmod(g.x[i] + 0.05 * g.z[i] / 6.0, box.length);
   CHECK(list.needs_rebuild(g, box));
-}
-
-TEST_CASE("pairs past the screened gap classes cannot touch, while grains drift up to the rebuild", "[neighbor]") {
-  const Channel box{7.5, 9.0, true};
-  Grains g = random_grains(700, box, 5.0, 17);
-  VerletList list;
-  list.build(g, box, 0.3);
-  CHECK(list.screened_classes() == 1);  // at the build only gaps below skin/4 can close
-  // The class boundaries of every row run in order from its start to its end.
-  bool rows_ordered = true;
-  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i) {
-    rows_ordered = rows_ordered && list.row_start[i] <= list.screened_end(i, 1) &&
-                   list.screened_end(i, VerletList::gap_classes) == list.row_start[i + 1];
-    for (int c = 2; c <= VerletList::gap_classes; ++c)
-      rows_ordered = rows_ordered && list.screened_end(i, c - 1) <= list.screened_end(i, c);
-  }
-  CHECK(rows_ordered);
-  // Random walks in small steps until the list must be rebuilt: after each, every pair within contact
-  // reach lies in the screened part of its row, and fewer than all pairs are screened early on.
-  int steps = 0, partial = 0;
-  bool none_missed = true;
-  for (; steps < 400; ++steps) {
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      double u[4];
-      uniform4(23, RandomPurpose::position, i, static_cast<std::uint64_t>(steps) + 1, u);
-      g.x[i] = std::fmod(g.x[i] + 0.02 * (u[0] - 0.5) + box.length, box.length);
-      g.y[i] = std::fmod(g.y[i] + 0.02 * (u[1] - 0.5) + box.width, box.width);
-      g.z[i] += 0.02 * (u[2] - 0.5);
-    }
-    if (list.needs_rebuild(g, box)) break;
-    const int classes = list.screened_classes();
-    partial += classes < VerletList::gap_classes;
-    for (const auto& [i, j] : brute_force_pairs(g, box, 0.0)) {
-      const std::int64_t k = list.find(i, j);
-      none_missed = none_missed && k >= 0 && static_cast<std::uint32_t>(k) < list.screened_end(i, classes);
-    }
-  }
-  CHECK(none_missed);
-  CHECK(partial > 10);
-  CHECK(steps < 400);  // the walk did reach the rebuild
 }
