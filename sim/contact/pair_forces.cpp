@@ -67,7 +67,6 @@ DisplacementRange PairForces::pack_positions(const Grains& g) {
 
 void PairForces::gather_near_pairs(const VerletList& list, const Channel& box) {
   near_pairs_.resize(static_cast<std::size_t>(slabs_));
-  near_partner_.resize(static_cast<std::size_t>(slabs_));
   ++near_gatherings_;
   // Twice the margin: the packed positions' rounding, once now and once at the screen.
   const float extra = static_cast<float>(near_skin_) + 2 * screen_margin;
@@ -78,20 +77,28 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box) {
   const std::uint8_t* touching = list.touching.data();
 #pragma omp parallel for schedule(static)
   for (int s = 0; s < slabs_; ++s) {
-    std::vector<std::uint64_t>& near = near_pairs_[static_cast<std::size_t>(s)];
-    std::vector<std::uint32_t>& near_j = near_partner_[static_cast<std::size_t>(s)];
-    near.clear(), near_j.clear();
+    NearPairs& near = near_pairs_[static_cast<std::size_t>(s)];
+    std::size_t listed = 0;
+    for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q)
+      listed += row_start[slab_grains_[q] + 1] - row_start[slab_grains_[q]];
+    if (near.word.size() < listed) near.word.resize(listed), near.j.resize(listed);
+    std::uint64_t* __restrict word = near.word.data();
+    std::uint32_t* __restrict near_j = near.j.data();
+    std::size_t count = 0;
     for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q) {
       const std::uint32_t i = slab_grains_[q];
       const PackedGrain pi = packed[i];
       for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+        // Written always, kept when near: no branch.
         const std::uint32_t j = partner[k];
         const PackedGrain pj = packed[j];
         const float reach = pi.r + pj.r + extra;
-        if (separation2(pi, pj, length, width, periodic_y) < reach * reach || touching[k])
-          near.push_back(static_cast<std::uint64_t>(i) << 32 | k), near_j.push_back(j);
+        word[count] = static_cast<std::uint64_t>(i) << 32 | k, near_j[count] = j;
+        count += static_cast<std::size_t>((separation2(pi, pj, length, width, periodic_y) < reach * reach) |
+                                          (touching[k] != 0));
       }
     }
+    near.count = count;
   }
 }
 
@@ -119,8 +126,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
     const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
     const std::uint32_t* partner = list.partner.data();
-    const std::vector<std::uint64_t>* near_pairs = near_pairs_.data();
-    const std::vector<std::uint32_t>* near_partner = near_partner_.data();
+    const NearPairs* near_pairs = near_pairs_.data();
     const PackedGrain* packed = packed_.data();
     std::uint8_t* touching = list.touching.data();
     Vec3* springs = list.spring.data();
@@ -228,9 +234,9 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       std::size_t count = 0;
 #pragma omp for schedule(static) nowait
       for (int s = colour; s < slabs; s += 2) {
-        const std::uint64_t* near = near_pairs[s].data();
-        const std::uint32_t* near_j = near_partner[s].data();
-        const std::size_t near_count = near_pairs[s].size();
+        const std::uint64_t* near = near_pairs[s].word.data();
+        const std::uint32_t* near_j = near_pairs[s].j.data();
+        const std::size_t near_count = near_pairs[s].count;
         for (std::size_t chunk = 0; chunk < near_count; chunk += screen_chunk) {
           if (count + screen_chunk > c.capacity()) {
             handle_passed(count), count = 0;
@@ -260,7 +266,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
 
 std::size_t PairForces::near_pair_count() const {
   std::size_t count = 0;
-  for (const auto& near : near_pairs_) count += near.size();
+  for (const auto& near : near_pairs_) count += near.count;
   return count;
 }
 

@@ -77,10 +77,15 @@ class PairForces {
   //! Sum of the bounds on how far pairs closed in over each step since the near pairs were gathered (D).
   double closing_since_gathered_ = 0;
   std::int64_t near_gatherings_ = 0;
-  //! The near pairs of each slab, (i << 32 | k), in the order of the slab's grains and of their rows,
-  //! and j of each (a copy of the list's partner: the screen reads it in order, not through k).
-  std::vector<std::vector<std::uint64_t>> near_pairs_;
-  std::vector<std::vector<std::uint32_t>> near_partner_;
+  //! The near pairs of one slab, in the order of the slab's grains and of their rows: (i << 32 | k) of
+  //! each, and j (a copy of the list's partner: the screen reads it in order, not through k). The
+  //! arrays keep room for all the slab's listed pairs: the first `count` are the near ones.
+  struct NearPairs {
+    std::vector<std::uint64_t> word;
+    std::vector<std::uint32_t> j;
+    std::size_t count = 0;
+  };
+  std::vector<NearPairs> near_pairs_;
   std::vector<PackedGrain> packed_;
   //! A thread's pairs that passed the screen, and their contacts (structure of arrays). Every array
   //! holds 64-bit elements: the vectoriser sizes its lanes by the narrowest type in the loop, and
