@@ -10,9 +10,11 @@ endif()
 # -ffp-contract=off: no fused multiply-add, so the bytes do not depend on the machine's FMA.
 # No -march=native and no -ffast-math: results must be the same on every x86-64.
 # -fno-trapping-math and -fno-math-errno only let the compiler turn branches into selects and inline
-# sqrt (nothing here reads the FP exception flags or errno); no result changes. AVX2, when the building machine has it, widens the vectorised loops; vector lanes
-# do the same IEEE-754 operations as scalar code (no FMA, no reassociation), so the bytes are those
-# of the baseline x86-64 build (docs/performance.md says how this was checked).
+# sqrt (nothing here reads the FP exception flags or errno); no result changes. AVX2, or AVX-512
+# (F, VL, DQ, BW: 32 vector registers and masks, so the contact law's lanes spill less), when the
+# building machine has it, widens the vectorised loops; vector lanes do the same IEEE-754 operations
+# as scalar code (no FMA, which neither option enables; no reassociation), so the bytes are those of
+# the baseline x86-64 build (docs/performance.md says how this was checked).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3")
 set(FLATCHUTE_CXX_OPTIONS -Wall -Wextra -Wpedantic -ffp-contract=off -fno-trapping-math -fno-math-errno)
 include(CheckCXXSourceRuns)
@@ -20,10 +22,23 @@ set(CMAKE_REQUIRED_FLAGS -mavx2)
 check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }" FLATCHUTE_HOST_HAS_AVX2)
 unset(CMAKE_REQUIRED_FLAGS)
 option(FLATCHUTE_AVX2 "compile with -mavx2 (default: when the building machine has AVX2)" ${FLATCHUTE_HOST_HAS_AVX2})
-if(FLATCHUTE_AVX2)
+set(FLATCHUTE_AVX512_FLAGS -mavx512f -mavx512vl -mavx512dq -mavx512bw)
+set(CMAKE_REQUIRED_FLAGS ${FLATCHUTE_AVX512_FLAGS})
+check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx512f\") && __builtin_cpu_supports(\"avx512vl\") &&
+                                   __builtin_cpu_supports(\"avx512dq\") && __builtin_cpu_supports(\"avx512bw\") ? 0 : 1; }"
+                      FLATCHUTE_HOST_HAS_AVX512)
+unset(CMAKE_REQUIRED_FLAGS)
+option(FLATCHUTE_AVX512 "compile with AVX-512 F/VL/DQ/BW (default: when the building machine has them)"
+       ${FLATCHUTE_HOST_HAS_AVX512})
+if(FLATCHUTE_AVX512)
+  list(APPEND FLATCHUTE_CXX_OPTIONS ${FLATCHUTE_AVX512_FLAGS})
+elseif(FLATCHUTE_AVX2)
   list(APPEND FLATCHUTE_CXX_OPTIONS -mavx2)
 endif()
 add_compile_options(${FLATCHUTE_CXX_OPTIONS})
+# Eigen holds 3-vectors only: its own SIMD code buys nothing there, and with AVX-512 it would insist on
+# FMA (a different rounding). Scalar Eigen code, vectorised by the compiler like ours, keeps the bytes.
+add_compile_definitions(EIGEN_DONT_VECTORIZE)
 list(JOIN FLATCHUTE_CXX_OPTIONS " " FLATCHUTE_CXX_OPTIONS_TEXT)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
