@@ -78,12 +78,13 @@ DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const
     const double x_over = px - length, x_under = px + length;
     const double new_x = over_x ? x_over : (under_x ? x_under : px);
     x[i] = new_x;
-    image_x[i] += static_cast<std::int64_t>(over_x) - static_cast<std::int64_t>(under_x);
+    // Stored only on a wrap (a masked store): the other cache lines of the counts stay clean.
+    if (over_x | under_x) image_x[i] += static_cast<std::int64_t>(over_x) - static_cast<std::int64_t>(under_x);
     const bool over_y = periodic_y & (py >= width), under_y = periodic_y & (py < 0);
     const double y_over = py - width, y_under = py + width;
     const double new_y = over_y ? y_over : (under_y ? y_under : py);
     y[i] = new_y;
-    image_y[i] += static_cast<std::int64_t>(over_y) - static_cast<std::int64_t>(under_y);
+    if (over_y | under_y) image_y[i] += static_cast<std::int64_t>(over_y) - static_cast<std::int64_t>(under_y);
     const double dx = Channel::nearest(new_x - x0[i], length), dy_raw = new_y - y0[i], dz = pz - z0[i];
     const double dy = periodic_y ? Channel::nearest(dy_raw, width) : dy_raw;
     lowest = std::min(lowest, dx), highest = std::max(highest, dx);
