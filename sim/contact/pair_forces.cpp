@@ -125,7 +125,6 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
            *tz = g.tz.data();
     const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
     const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
-    const std::uint32_t* partner = list.partner.data();
     const NearPairs* near_pairs = near_pairs_.data();
     const PackedGrain* packed = packed_.data();
     std::uint8_t* touching = list.touching.data();
@@ -142,13 +141,14 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     // its own (a loop without stores to shared grains, which the compiler vectorises), then the
     // history written back and the forces added, in that same order.
     auto handle_passed = [&](std::size_t count) {
-      // The screen wrote one word per pair, (i, k); the contact law's lanes want each index in 64 bits.
+      // The screen wrote (i, k) and j of each pair; the contact law's lanes want each index in 64 bits.
       {
         const std::uint64_t* __restrict passed = c.passed.data();
+        const std::uint32_t* __restrict passed_j = c.passed_j.data();
         std::int64_t *__restrict pi = c.i.data(), *__restrict pj = c.j.data(), *__restrict pk = c.k.data();
         for (std::size_t q = 0; q < count; ++q) {
-          const auto k = static_cast<std::uint32_t>(passed[q]);
-          pi[q] = static_cast<std::int64_t>(passed[q] >> 32), pk[q] = k, pj[q] = partner[k];
+          pi[q] = static_cast<std::int64_t>(passed[q] >> 32), pk[q] = static_cast<std::uint32_t>(passed[q]),
+          pj[q] = passed_j[q];
         }
       }
       const std::int64_t *__restrict ci = c.i.data(), *__restrict cj = c.j.data(), *__restrict ck = c.k.data();
@@ -252,7 +252,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
             const PackedGrain pi = packed[word >> 32], pj = packed[near_j[p]];
             const float reach = pi.r + pj.r + screen_margin;
             const bool may_touch = separation2(pi, pj, length, width, periodic_y) < reach * reach;
-            c.passed[count] = word;
+            c.passed[count] = word, c.passed_j[count] = near_j[p];
             count += static_cast<std::size_t>(may_touch | (touching[k] != 0));
           }
         }

@@ -103,11 +103,12 @@ class PairForces {
   struct Candidates {
     RowSum row;  //!< the row being written back, carried from one batch to the next
     std::vector<std::uint64_t> passed;  //!< (i << 32 | k) of each pair that passed the screen
+    std::vector<std::uint32_t> passed_j;  //!< and its j
     std::vector<std::int64_t> i, j, k, touch;
     std::vector<double> force[3], torque_i[3], torque_j[3], spring[3];
     std::size_t capacity() const { return i.size(); }
     void reserve(std::size_t n) {
-      passed.resize(n), i.resize(n), j.resize(n), k.resize(n), touch.resize(n);
+      passed.resize(n), passed_j.resize(n), i.resize(n), j.resize(n), k.resize(n), touch.resize(n);
       for (int a = 0; a < 3; ++a) force[a].resize(n), torque_i[a].resize(n), torque_j[a].resize(n), spring[a].resize(n);
     }
   };
