@@ -102,10 +102,12 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box) {
   }
 }
 
-void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
-                            double step_dt, VerletList& list) {
-  // Over the last drift a pair closed in by at most step_dt times twice the velocities' bound.
-  closing_since_gathered_ += 2 * std::sqrt(pack_positions(g).drift2()) * step_dt;
+DisplacementRange PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box,
+                                         const PairLaw& law, double step_dt, VerletList& list) {
+  const DisplacementRange velocities = pack_positions(g);
+  const DisplacementRange drift{velocities.lowest_x * step_dt, velocities.highest_x * step_dt,
+                                velocities.across2 * step_dt * step_dt};
+  closing_since_gathered_ += 2 * std::sqrt(drift.drift2());
   if (list.generation() != binned_generation_) {
     bin_slabs(g, list, box), binned_generation_ = list.generation();
     gather_near_pairs(list, box), closing_since_gathered_ = 0;
@@ -262,6 +264,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
 #pragma omp barrier
     }
   }
+  return drift;
 }
 
 std::size_t PairForces::near_pair_count() const {

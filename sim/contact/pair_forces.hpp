@@ -35,9 +35,9 @@ class PairForces {
   explicit PairForces(double near_skin) : near_skin_(near_skin) {}
   //! Evaluates the contact law on every listed pair and adds the forces; the springs grow with the
   //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`. The grains have drifted
-  //! with those velocities over `step_dt` since the last call.
-  void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
-                  VerletList& list);
+  //! with those velocities over `step_dt` since the last call: returns the range of that drift.
+  DisplacementRange add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
+                               double step_dt, VerletList& list);
   static std::size_t contact_count(const VerletList& list);
   //! Gatherings of the near pairs so far (for --profile).
   std::int64_t near_gatherings() const { return near_gatherings_; }

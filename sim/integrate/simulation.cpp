@@ -14,6 +14,7 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
       pairs_(config.near_skin),
       step_(step) {
   walls_.side_walls = config.side_walls;
+  walls_.near_skin = config.near_skin;
   walls_.resize(grains_.size());
   if (restored.list_x.empty()) {
     list_.build(grains_, box_, config_.skin);
@@ -57,9 +58,9 @@ void Simulation::sort_grains() {
 
 void Simulation::add_contact_forces(double step_dt, Lap* lap) {
   Grains& g = grains_;
-  pairs_.add_forces(g, predicted_, box_, grain_grain_, step_dt, list_);
+  const DisplacementRange drift = pairs_.add_forces(g, predicted_, box_, grain_grain_, step_dt, list_);
   if (lap) (*lap)(times_.pairs);
-  walls_.add_forces(g, predicted_, box_, grain_wall_, step_dt);
+  walls_.add_forces(g, predicted_, box_, grain_wall_, step_dt, drift);
   if (lap) (*lap)(times_.walls);
 }
 

@@ -15,14 +15,39 @@ void FlatWalls::resize(std::size_t grains) {
   }
 }
 
+namespace {
+// Covers the rounding of the positions' updates between two gatherings (D).
+constexpr double rounding_margin = 1e-9;
+}  // namespace
+
+void FlatWalls::gather_near_grains(const Grains& g, const Channel& box) {
+  ++near_gatherings_;
+  near_.clear();
+  const std::uint8_t *on_base = touching[base_wall].data(), *on_left = touching[left_wall].data(),
+                     *on_right = touching[right_wall].data();
+  for (std::size_t i = 0; i < g.mobile_count; ++i) {
+    const double reach = 0.5 * g.diameter[i] + near_skin + rounding_margin;
+    const bool near_side =
+        side_walls & ((g.y[i] < reach) | (box.width - g.y[i] < reach) | (on_left[i] != 0) | (on_right[i] != 0));
+    if ((g.z[i] < reach) | (on_base[i] != 0) | near_side) near_.push_back(static_cast<std::uint32_t>(i));
+  }
+  near_valid_ = true, closing_since_gathered_ = 0;
+}
+
 void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
-                           double step_dt) {
-  const long n = static_cast<long>(g.mobile_count);
+                           double step_dt, const DisplacementRange& drift) {
+  // A grain comes closer to a wall by at most its displacement across the flow.
+  closing_since_gathered_ += std::sqrt(drift.across2);
+  if (!near_valid_ || closing_since_gathered_ > near_skin) gather_near_grains(g, box);
   const int walls = side_walls ? wall_count : 1;
   static const Vec3 into_wall[wall_count] = {Vec3(0, 0, -1), Vec3(0, -1, 0), Vec3(0, 1, 0)};
 
-  // Grain i against every wall it touches or touched at the last evaluation.
-  auto contacts = [&](long i) {
+  // Grain i against every wall it touches or touched at the last evaluation: each grain's wall forces
+  // are its own, so the order between grains does not matter.
+  const long near_count = static_cast<long>(near_.size());
+#pragma omp parallel for schedule(static)
+  for (long q = 0; q < near_count; ++q) {
+    const std::uint32_t i = near_[static_cast<std::size_t>(q)];
     const double r = 0.5 * g.diameter[i];
     // Signed distance from the centre to each plane, and the unit normal pointing into the wall.
     const double distance[wall_count] = {g.z[i], g.y[i], box.width - g.y[i]};
@@ -48,31 +73,6 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
           g.tz[i] += r * f.torque_per_radius.z();
       force_on_wall[w][i] = -f.force_on_i;
     }
-  };
-
-#pragma omp parallel
-  {
-    // A branch-free screen first (most grains touch no wall), then the grains that passed: each
-    // grain's wall forces are its own, so the order between grains does not matter.
-    const double *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data();
-    const std::uint8_t *on_base = touching[base_wall].data(), *on_left = touching[left_wall].data(),
-                       *on_right = touching[right_wall].data();
-    const double width = box.width;
-    const bool sides = side_walls;
-    std::vector<long> passed;
-#pragma omp for schedule(static) nowait
-    for (long i0 = 0; i0 < n; i0 += screen_block) {
-      const long i1 = std::min(n, i0 + screen_block);
-      passed.resize(static_cast<std::size_t>(screen_block));
-      std::size_t count = 0;
-      for (long i = i0; i < i1; ++i) {
-        const double r = 0.5 * d[i];
-        const bool near_side = sides & ((y[i] < r) | (width - y[i] < r) | (on_left[i] != 0) | (on_right[i] != 0));
-        passed[count] = i;
-        count += static_cast<std::size_t>((z[i] < r) | (on_base[i] != 0) | near_side);
-      }
-      for (std::size_t c = 0; c < count; ++c) contacts(passed[c]);
-    }
   }
 }
 
@@ -90,6 +90,7 @@ void FlatWalls::permute(const std::vector<std::uint32_t>& new_to_old) {
     for (std::size_t i = 0; i < new_to_old.size(); ++i) a[i] = old[new_to_old[i]];
   };
   for (int w = 0; w < wall_count; ++w) apply(spring[w]), apply(force_on_wall[w]), apply(touching[w]);
+  near_valid_ = false;
 }
 
 }  // namespace flatchute

@@ -7,6 +7,7 @@
 #include "core/grains.hpp"
 #include "core/vec3.hpp"
 #include "integrate/velocity_verlet.hpp"
+#include "neighbor/displacement_range.hpp"
 
 namespace flatchute {
 
@@ -19,21 +20,37 @@ constexpr int wall_count = 3;
 //! A wall is a body of infinite mass, zero velocity and zero radius: it goes through the same
 //! contact law as a grain pair (Paper: "This whole approach is repeated for grain-wall
 //! interactions with a different set of parameters"), with its own tangential spring per grain.
+//!
+//! Only the near grains are looked at: those within `near_skin` of a wall, or touching one, when they
+//! were last gathered. They are gathered again after a reordering and once the steps since may have
+//! brought a grain closer to a wall by more than near_skin (the sum of the steps' largest displacement
+//! across the flow): until then a grain left out cannot touch a wall, so the forces are those of a
+//! look at every grain, whatever near_skin.
 struct FlatWalls {
   bool side_walls = true;
+  double near_skin = 0;  //!< (D)
   std::array<std::vector<Vec3>, wall_count> spring;         //!< tangential spring per grain (D)
   std::array<std::vector<Vec3>, wall_count> force_on_wall;  //!< force of grain i on the wall at the last evaluation (mg)
   std::array<std::vector<std::uint8_t>, wall_count> touching;  //!< 1 if grain i touched the wall then
 
   void resize(std::size_t grains);
   //! Adds the wall forces and torques to the mobile grains' force arrays and records force_on_wall.
-  //! Springs grow with the half-step velocities over `step_dt`; the dashpots use `now`.
-  void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt);
+  //! Springs grow with the half-step velocities over `step_dt`; the dashpots use `now`. `drift` is the
+  //! range of the grains' displacements since the last call (empty for the first one).
+  void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
+                  const DisplacementRange& drift);
   std::size_t contact_count(const Grains& g) const;
-  //! Grains screened per block before their contacts are computed.
-  static constexpr long screen_block = 256;
   //! Follows a reordering of the grains (Grains::permute).
   void permute(const std::vector<std::uint32_t>& new_to_old);
+  //! Gatherings of the near grains so far (for --profile).
+  std::int64_t near_gatherings() const { return near_gatherings_; }
+
+ private:
+  void gather_near_grains(const Grains& g, const Channel& box);
+  std::vector<std::uint32_t> near_;  //!< the near grains, ascending
+  bool near_valid_ = false;
+  double closing_since_gathered_ = 0;  //!< (D)
+  std::int64_t near_gatherings_ = 0;
 };
 
 }  // namespace flatchute

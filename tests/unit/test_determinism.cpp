@@ -95,34 +95,44 @@ TEST_CASE("a finished run can be extended with --resume and a longer duration", 
                     Catch::Matchers::Contains("another configuration"));
 }
 
-TEST_CASE("the near pairs' skin changes no byte of the trajectory", "[determinism]") {
-  // The screen visits only the pairs gathered as near; with near_skin = 0 they are gathered again at
-  // every step, which is a screen of the whole list. Grains dropped on the base (they land from t ≈ 1.4 on),
-  // periodic across.
-  std::vector<Grains> ends;
-  std::vector<std::int64_t> gatherings;
-  std::size_t contact_steps = 0;  // touching pairs, summed over the steps
-  for (const char* near : {"integration.near_skin=0", "integration.near_skin=0.05", "integration.near_skin=0.25"}) {
-    const Config c = channel({near, "geometry.side_walls=false", "grains.mass_holdup=8"});
-    Simulation sim(c, initial_grains(c));
-    for (int s = 0; s < 30000; ++s) {
-      sim.step();
-      contact_steps += sim.pair_contact_count();
+TEST_CASE("the near skin changes no byte of the trajectory", "[determinism]") {
+  // The screen visits only the pairs gathered as near, the walls only the grains gathered as near;
+  // with near_skin = 0 both are gathered again at every step, which is a look at everything. Grains
+  // dropped on the base (they land from t ≈ 1.4 on), between side walls and periodic across.
+  for (const char* walls : {"geometry.side_walls=true", "geometry.side_walls=false"}) {
+    std::vector<Grains> ends;
+    std::vector<std::int64_t> pair_gatherings, wall_gatherings;
+    std::size_t contact_steps = 0, wall_contact_steps = 0;  // contacts, summed over the steps
+    for (const char* near : {"integration.near_skin=0", "integration.near_skin=0.05", "integration.near_skin=0.25"}) {
+      const Config c = channel({near, walls, "grains.mass_holdup=8"});
+      Simulation sim(c, initial_grains(c));
+      for (int s = 0; s < 30000; ++s) {
+        sim.step();
+        contact_steps += sim.pair_contact_count();
+        wall_contact_steps += sim.walls().contact_count(sim.positions_and_forces());
+      }
+      ends.push_back(sim.grains());
+      pair_gatherings.push_back(sim.near_gathering_count());
+      wall_gatherings.push_back(sim.walls().near_gatherings());
     }
-    ends.push_back(sim.grains());
-    gatherings.push_back(sim.near_gathering_count());
-  }
-  CHECK(contact_steps > 100000);  // the three runs: some 3,000 pair collisions of ≈ 50 steps
-  CHECK(gatherings[0] > 29000);
-  CHECK(gatherings[0] > 5 * gatherings[1]);
-  CHECK(gatherings[1] > gatherings[2]);
-  for (std::size_t r = 1; r < ends.size(); ++r) {
-    INFO("near skin run " << r);
-    CHECK(ends[r].x == ends[0].x);
-    CHECK(ends[r].z == ends[0].z);
-    CHECK(ends[r].vx == ends[0].vx);
-    CHECK(ends[r].wy == ends[0].wy);
-    CHECK(ends[r].fz == ends[0].fz);
-    CHECK(ends[r].tx == ends[0].tx);
+    INFO(walls);
+    CHECK(contact_steps > 100000);  // the three runs: some 3,000 pair collisions of ≈ 50 steps
+    CHECK(wall_contact_steps > 30000);
+    CHECK(pair_gatherings[0] > 29000);
+    CHECK(pair_gatherings[0] > 5 * pair_gatherings[1]);
+    CHECK(pair_gatherings[1] > pair_gatherings[2]);
+    CHECK(wall_gatherings[0] > 29000);
+    CHECK(wall_gatherings[0] > 5 * wall_gatherings[1]);
+    CHECK(wall_gatherings[1] > wall_gatherings[2]);
+    for (std::size_t r = 1; r < ends.size(); ++r) {
+      INFO("near skin run " << r);
+      CHECK(ends[r].x == ends[0].x);
+      CHECK(ends[r].y == ends[0].y);
+      CHECK(ends[r].z == ends[0].z);
+      CHECK(ends[r].vx == ends[0].vx);
+      CHECK(ends[r].wy == ends[0].wy);
+      CHECK(ends[r].fz == ends[0].fz);
+      CHECK(ends[r].tx == ends[0].tx);
+    }
   }
 }
