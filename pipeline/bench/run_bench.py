@@ -6,7 +6,7 @@ at θ = 21°, timed (a) in the flowing state 50 time units after release at 21°
 state of a pack settled at θ = 0 and tilted to 21°. Both states are made once by flatchute-sim and
 cached under build/bench/. Each code runs the same number of steps from exactly the same state:
 flatchute with 1 and 2 OpenMP threads, LAMMPS (Debian's `lmp`, gran/hooke/history + wall/gran) on one
-MPI rank; each side --repeats times, the median reported. The figure is particle-steps per second of
+MPI rank; --repeats interleaved rounds of the three, the median of each reported. The figure is particle-steps per second of
 the stepping loop (N × steps / seconds). Peak RSS per grain (all included: libraries, grains, lists, output buffers) is measured with GNU time.
 Writes build/bench/latest.json and prints the table.
 """
@@ -135,7 +135,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--steps", type=int, default=20000)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
     args.build = os.path.abspath(args.build)
     sim = os.path.join(args.build, "bin", "flatchute-sim")
@@ -159,14 +159,17 @@ def main():
         data = os.path.join(out, name, "state.data")
         n = write_lammps_data(state, data, 20.0, 68.0, True)
         row = {"grains": n}
-        for threads in (1, 2):
-            rates = [time_flatchute(sim, state, args.steps, threads, os.path.join(out, name, f"ours{threads}"))[0]
-                     for _ in range(args.repeats)]
-            row[f"flatchute_{threads}_thread"] = statistics.median(rates)
-            row[f"flatchute_{threads}_thread_all"] = rates
-        rates = [time_lammps(lmp, data, n, args.steps, True, 68.0)[0] for _ in range(args.repeats)]
-        row["lammps_1_rank"] = statistics.median(rates)
-        row["lammps_1_rank_all"] = rates
+        # Interleaved rounds (ours on 1 thread, on 2, LAMMPS): a slow spell of the machine then hits
+        # every side alike instead of one side's runs.
+        rates = {"flatchute_1_thread": [], "flatchute_2_thread": [], "lammps_1_rank": []}
+        for _ in range(args.repeats):
+            for threads in (1, 2):
+                rates[f"flatchute_{threads}_thread"].append(
+                    time_flatchute(sim, state, args.steps, threads, os.path.join(out, name, f"ours{threads}"))[0])
+            rates["lammps_1_rank"].append(time_lammps(lmp, data, n, args.steps, True, 68.0)[0])
+        for side, all_rates in rates.items():
+            row[side] = statistics.median(all_rates)
+            row[f"{side}_all"] = all_rates
         row["ratio_per_core"] = row["flatchute_1_thread"] / row["lammps_1_rank"]
         row["speedup_2_threads"] = row["flatchute_2_thread"] / row["flatchute_1_thread"]
         rss_dir = os.path.join(out, name, "rss")

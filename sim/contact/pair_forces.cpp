@@ -75,15 +75,16 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box) {
   const PackedGrain* packed = packed_.data();
   const std::uint32_t *partner = list.partner.data(), *row_start = list.row_start.data();
   const std::uint8_t* touching = list.touching.data();
+  gather_room_.resize(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel for schedule(static)
   for (int s = 0; s < slabs_; ++s) {
-    NearPairs& near = near_pairs_[static_cast<std::size_t>(s)];
+    NearPairs& room = gather_room_[static_cast<std::size_t>(omp_get_thread_num())];
     std::size_t listed = 0;
     for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q)
       listed += row_start[slab_grains_[q] + 1] - row_start[slab_grains_[q]];
-    if (near.word.size() < listed) near.word.resize(listed), near.j.resize(listed);
-    std::uint64_t* __restrict word = near.word.data();
-    std::uint32_t* __restrict near_j = near.j.data();
+    if (room.word.size() < listed) room.word.resize(listed), room.j.resize(listed);
+    std::uint64_t* __restrict word = room.word.data();
+    std::uint32_t* __restrict near_j = room.j.data();
     std::size_t count = 0;
     for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q) {
       const std::uint32_t i = slab_grains_[q];
@@ -98,7 +99,9 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box) {
                                           (touching[k] != 0));
       }
     }
-    near.count = count;
+    NearPairs& near = near_pairs_[static_cast<std::size_t>(s)];
+    near.word.assign(room.word.begin(), room.word.begin() + static_cast<std::ptrdiff_t>(count));
+    near.j.assign(room.j.begin(), room.j.begin() + static_cast<std::ptrdiff_t>(count));
   }
 }
 
@@ -238,7 +241,7 @@ DisplacementRange PairForces::add_forces(Grains& g, const PredictedVelocities& n
       for (int s = colour; s < slabs; s += 2) {
         const std::uint64_t* near = near_pairs[s].word.data();
         const std::uint32_t* near_j = near_pairs[s].j.data();
-        const std::size_t near_count = near_pairs[s].count;
+        const std::size_t near_count = near_pairs[s].word.size();
         for (std::size_t chunk = 0; chunk < near_count; chunk += screen_chunk) {
           if (count + screen_chunk > c.capacity()) {
             handle_passed(count), count = 0;
@@ -269,7 +272,7 @@ DisplacementRange PairForces::add_forces(Grains& g, const PredictedVelocities& n
 
 std::size_t PairForces::near_pair_count() const {
   std::size_t count = 0;
-  for (const auto& near : near_pairs_) count += near.count;
+  for (const auto& near : near_pairs_) count += near.word.size();
   return count;
 }
 

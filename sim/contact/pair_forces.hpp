@@ -78,14 +78,15 @@ class PairForces {
   double closing_since_gathered_ = 0;
   std::int64_t near_gatherings_ = 0;
   //! The near pairs of one slab, in the order of the slab's grains and of their rows: (i << 32 | k) of
-  //! each, and j (a copy of the list's partner: the screen reads it in order, not through k). The
-  //! arrays keep room for all the slab's listed pairs: the first `count` are the near ones.
+  //! each, and j (a copy of the list's partner: the screen reads it in order, not through k).
   struct NearPairs {
     std::vector<std::uint64_t> word;
     std::vector<std::uint32_t> j;
-    std::size_t count = 0;
   };
   std::vector<NearPairs> near_pairs_;
+  //! A thread's room for all the listed pairs of one slab, where the gathering writes every pair
+  //! (no branch) and keeps the near ones.
+  std::vector<NearPairs> gather_room_;
   std::vector<PackedGrain> packed_;
   //! A thread's pairs that passed the screen, and their contacts (structure of arrays). Every array
   //! holds 64-bit elements: the vectoriser sizes its lanes by the narrowest type in the loop, and
