@@ -44,6 +44,8 @@ struct FlatWalls {
   void permute(const std::vector<std::uint32_t>& new_to_old);
   //! Gatherings of the near grains so far (for --profile).
   std::int64_t near_gatherings() const { return near_gatherings_; }
+  //! The near grains of the last add_forces, ascending: every grain that touches a wall is one.
+  const std::vector<std::uint32_t>& near_grains() const { return near_; }
 
  private:
   void gather_near_grains(const Grains& g, const Channel& box);

@@ -1,7 +1,6 @@
 #include "walls/wall_force_profile.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
 
 #include "integrate/simulation.hpp"
@@ -33,29 +32,13 @@ void WallForceProfile::record(const Simulation& sim) {
     const auto b = static_cast<std::size_t>(std::clamp(static_cast<long>(std::floor(coordinate / bin_width)), 0L, top));
     for (int a = 0; a < 3; ++a) (a == normal_axis[w] ? normal : tangential)[w][3 * b + a] += f[a];
   };
-  // Serial and in grain order: the sums are the same bytes whatever the thread count. Most grains
-  // touch no wall, and the spatial order keeps those that do together: runs of eight grains are
-  // skipped at once when none of them touches (the flags are bytes).
-  const std::uint8_t* touching[wall_count] = {walls.touching[base_wall].data(), walls.touching[left_wall].data(),
-                                              walls.touching[right_wall].data()};
+  // Serial and in grain order: the sums are the same bytes whatever the thread count. Only the walls'
+  // near grains can touch a wall.
   const int walls_in_use = walls.side_walls ? wall_count : 1;
-  constexpr std::size_t run = sizeof(std::uint64_t);
-  for (std::size_t start = 0; start < g.mobile_count; start += run) {
-    const std::size_t end = std::min(g.mobile_count, start + run);
-    if (end - start == run) {
-      std::uint64_t any = 0;
-      for (int w = 0; w < walls_in_use; ++w) {
-        std::uint64_t flags;
-        std::memcpy(&flags, touching[w] + start, run);
-        any |= flags;
-      }
-      if (any == 0) continue;
-    }
-    for (std::size_t i = start; i < end; ++i) {
-      if (touching[base_wall][i]) add(base_wall, g.y[i], walls.force_on_wall[base_wall][i]);
-      for (int w = 1; w < walls_in_use; ++w)
-        if (touching[w][i]) add(w, g.z[i], walls.force_on_wall[w][i]);
-    }
+  for (const std::uint32_t i : walls.near_grains()) {
+    if (walls.touching[base_wall][i]) add(base_wall, g.y[i], walls.force_on_wall[base_wall][i]);
+    for (int w = 1; w < walls_in_use; ++w)
+      if (walls.touching[w][i]) add(w, g.z[i], walls.force_on_wall[w][i]);
   }
   for (std::size_t i = g.mobile_count; i < g.size(); ++i)  // fixed grains of a bumpy base
     add(base_wall, g.y[i], Vec3(g.fx[i], g.fy[i], g.fz[i]));
