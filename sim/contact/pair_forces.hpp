@@ -41,7 +41,7 @@ class PairForces {
   static std::size_t contact_count(const VerletList& list);
   //! Gatherings of the near pairs so far (for --profile).
   std::int64_t near_gatherings() const { return near_gatherings_; }
-  //! The near pairs gathered last.
+  //! How many near pairs the last gathering kept.
   std::size_t near_pair_count() const;
 
  private:
@@ -88,9 +88,6 @@ class PairForces {
   //! (no branch) and keeps the near ones.
   std::vector<NearPairs> gather_room_;
   std::vector<PackedGrain> packed_;
-  //! A thread's pairs that passed the screen, and their contacts (structure of arrays). Every array
-  //! holds 64-bit elements: the vectoriser sizes its lanes by the narrowest type in the loop, and
-  //! bytes or 32-bit indices would make it handle 16 or 32 contacts at once, with most values spilled.
   //! The force and torque a grain receives from its own row's touching pairs, summed so far.
   struct RowSum {
     std::int64_t grain = -1;  //!< −1: none yet
@@ -101,6 +98,10 @@ class PairForces {
       tx[grain] += torque[0], ty[grain] += torque[1], tz[grain] += torque[2];
     }
   };
+  //! A thread's pairs that passed the screen, and their contacts (structure of arrays). Every array the
+  //! contact law's loop reads holds 64-bit elements: the vectoriser sizes its lanes by the narrowest
+  //! type in the loop, and bytes or 32-bit indices would make it handle 16 or 32 contacts at once, with
+  //! most values spilled.
   struct Candidates {
     RowSum row;  //!< the row being written back, carried from one batch to the next
     std::vector<std::uint64_t> passed;  //!< (i << 32 | k) of each pair that passed the screen
