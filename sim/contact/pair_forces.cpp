@@ -47,7 +47,7 @@ void PairForces::bin_slabs(const Grains& g, const VerletList& list, const Channe
   for (std::size_t i = 0; i < n; ++i) slab_grains_[slab_fill_[slab_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-DisplacementRange PairForces::pack_positions(const Grains& g) {
+DisplacementRange PairForces::pack_positions(const Grains& g, double step_dt) {
   packed_.resize(g.size());
   const long n = static_cast<long>(g.size());
   const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data();
@@ -62,7 +62,7 @@ DisplacementRange PairForces::pack_positions(const Grains& g) {
     slowest = std::min(slowest, vx[i]), fastest = std::max(fastest, vx[i]);
     across2 = std::max(across2, vy[i] * vy[i] + vz[i] * vz[i]);
   }
-  return {slowest, fastest, across2};
+  return {slowest * step_dt, fastest * step_dt, across2 * step_dt * step_dt};
 }
 
 void PairForces::gather_near_pairs(const VerletList& list, const Channel& box) {
@@ -107,9 +107,7 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box) {
 
 DisplacementRange PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box,
                                          const PairLaw& law, double step_dt, VerletList& list) {
-  const DisplacementRange velocities = pack_positions(g);
-  const DisplacementRange drift{velocities.lowest_x * step_dt, velocities.highest_x * step_dt,
-                                velocities.across2 * step_dt * step_dt};
+  const DisplacementRange drift = pack_positions(g, step_dt);
   closing_since_gathered_ += 2 * std::sqrt(drift.drift2());
   if (list.generation() != binned_generation_) {
     bin_slabs(g, list, box), binned_generation_ = list.generation();

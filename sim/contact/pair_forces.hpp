@@ -33,7 +33,7 @@ class PairForces {
  public:
   //! `near_skin` (D, ≥ 0): how much closer than touching a pair may be and still be left out.
   explicit PairForces(double near_skin) : near_skin_(near_skin) {}
-  //! Evaluates the contact law on every listed pair and adds the forces; the springs grow with the
+  //! Evaluates the contact law on every pair that may touch and adds the forces; the springs grow with the
   //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`. The grains have drifted
   //! with those velocities over `step_dt` since the last call: returns the range of that drift.
   DisplacementRange add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
@@ -63,9 +63,9 @@ class PairForces {
   static constexpr float screen_margin = 1e-3f;
   //! Pairs screened between two checks of the candidate buffers' room.
   static constexpr std::size_t screen_chunk = 1024;
-  //! Packs the positions; returns the range of the (half-step) velocities, the grains' last drift
-  //! over a unit time (a DisplacementRange, sqrt(gD)).
-  DisplacementRange pack_positions(const Grains& g);
+  //! Packs the positions; returns the range of the grains' last drift, their (half-step) velocities
+  //! over `step_dt`.
+  DisplacementRange pack_positions(const Grains& g, double step_dt);
   //! Bins the grains by the positions the list was built at.
   void bin_slabs(const Grains& g, const VerletList& list, const Channel& box);
   //! The near pairs of every slab, from the packed positions.

@@ -103,7 +103,7 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
   new_partner_.clear();
   for (const auto& rows : thread_rows_) new_partner_.insert(new_partner_.end(), rows.begin(), rows.end());
 
-  // Carry the contact history over, pair by pair (rows are short).
+  // Carry the contact history over: both lists are sorted by (i, j), so a merge finds it.
   const std::size_t pairs = new_partner_.size();
   new_spring_.assign(pairs, Vec3::Zero());
   new_touching_.assign(pairs, 0);
@@ -121,13 +121,16 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
         new_touching_[k] = touching[o];
       }
   } else if (row_start.size() == n + 1) {
-    for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t i = 0; i < n; ++i) {
+      std::uint32_t o = row_start[i];
       for (std::uint32_t k = new_row_start_[i]; k < new_row_start_[i + 1]; ++k) {
-        const std::int64_t o = find(i, new_partner_[k]);
-        if (o < 0) continue;
-        new_spring_[k] = spring[o];
-        new_touching_[k] = touching[o];
+        while (o < row_start[i + 1] && partner[o] < new_partner_[k]) ++o;
+        if (o < row_start[i + 1] && partner[o] == new_partner_[k]) {
+          new_spring_[k] = spring[o];
+          new_touching_[k] = touching[o];
+        }
       }
+    }
   }
   row_start.swap(new_row_start_);
   partner.swap(new_partner_);
@@ -159,9 +162,9 @@ bool VerletList::needs_rebuild(const DisplacementRange& moved) const {
 
 std::int64_t VerletList::find(std::uint32_t i, std::uint32_t j) const {
   if (i + 1 >= row_start.size()) return -1;
-  for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k)
-    if (partner[k] == j) return k;
-  return -1;
+  auto begin = partner.begin() + row_start[i], end = partner.begin() + row_start[i + 1];
+  auto it = std::lower_bound(begin, end, j);
+  return it != end && *it == j ? it - partner.begin() : -1;
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Grains& g, const Channel& box,

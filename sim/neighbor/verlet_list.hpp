@@ -38,7 +38,7 @@ class VerletList {
   const std::vector<double>& reference_z() const { return z_ref_; }
   //! Counts the builds: a change tells a user of the list that the reference positions moved.
   std::uint64_t generation() const { return generation_; }
-  //! Index of pair (i, j), i < j, or -1 when it is not listed (a search along row i).
+  //! Index of pair (i, j), i < j, or -1 when it is not listed.
   std::int64_t find(std::uint32_t i, std::uint32_t j) const;
 
  private:
