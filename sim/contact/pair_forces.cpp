@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include <omp.h>
-
 #include "contact/spring_dashpot.hpp"
 
 namespace flatchute {
@@ -35,6 +33,7 @@ void PairForces::bin_slabs(const Grains& g, const VerletList& list, const Channe
     if (box.periodic_y && slabs_ % 2 == 1) slabs_ = slabs_ > 1 ? slabs_ - 1 : 1;  // the colours must alternate around
     slab_of_.resize(n);
     slab_grains_.resize(n);
+    near_pairs_.resize(static_cast<std::size_t>(slabs_));
   }
   const double width = box.width / slabs_;
   slab_start_.assign(static_cast<std::size_t>(slabs_) + 1, 0);
@@ -47,27 +46,48 @@ void PairForces::bin_slabs(const Grains& g, const VerletList& list, const Channe
   for (std::size_t i = 0; i < n; ++i) slab_grains_[slab_fill_[slab_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-DisplacementRange PairForces::pack_positions(const Grains& g, double step_dt) {
-  packed_.resize(g.size());
-  const long n = static_cast<long>(g.size());
+void PairForces::reserve(std::size_t grains, int threads) {
+  packed_.resize(grains);
+  const auto t = static_cast<std::size_t>(threads);
+  if (candidates_.size() < t) candidates_.resize(t);
+  if (gather_room_.size() < t) gather_room_.resize(t);
+}
+
+DisplacementRange PairForces::pack_positions(const Grains& g, double step_dt, const Team& team) {
   const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data();
   const double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
   PackedGrain* packed = packed_.data();
   // Fixed base grains (v = 0) are in the range too.
   double slowest = std::numeric_limits<double>::infinity(), fastest = -slowest, across2 = 0;
-#pragma omp parallel for simd schedule(static) reduction(min : slowest) reduction(max : fastest, across2)
-  for (long i = 0; i < n; ++i) {
-    packed[i] = {static_cast<float>(x[i]), static_cast<float>(y[i]), static_cast<float>(z[i]),
-                 static_cast<float>(0.5 * d[i])};
-    slowest = std::min(slowest, vx[i]), fastest = std::max(fastest, vx[i]);
-    across2 = std::max(across2, vy[i] * vy[i] + vz[i] * vz[i]);
+  // The blocks of the integration pass (VelocityVerlet::advance): each thread packs the positions it
+  // has just written.
+  const Team::Block mobile = team.block(g.mobile_count), fixed = team.block(g.size() - g.mobile_count);
+  for (const Team::Block b : {mobile, Team::Block{g.mobile_count + fixed.begin, g.mobile_count + fixed.end}}) {
+    const long begin = static_cast<long>(b.begin), end = static_cast<long>(b.end);
+#pragma omp simd reduction(min : slowest) reduction(max : fastest, across2)
+    for (long i = begin; i < end; ++i) {
+      packed[i] = {static_cast<float>(x[i]), static_cast<float>(y[i]), static_cast<float>(z[i]),
+                   static_cast<float>(0.5 * d[i])};
+      slowest = std::min(slowest, vx[i]), fastest = std::max(fastest, vx[i]);
+      across2 = std::max(across2, vy[i] * vy[i] + vz[i] * vz[i]);
+    }
   }
+  // No drift at the first evaluation (and no 0 · ∞ from a thread without grains).
+  if (step_dt == 0) return {};
   return {slowest * step_dt, fastest * step_dt, across2 * step_dt * step_dt};
 }
 
-void PairForces::gather_near_pairs(const VerletList& list, const Channel& box) {
-  near_pairs_.resize(static_cast<std::size_t>(slabs_));
-  ++near_gatherings_;
+PairForces::Plan PairForces::plan(const DisplacementRange& drift, const VerletList& list) const {
+  Plan p;
+  p.closing = closing_since_gathered_ + 2 * std::sqrt(drift.drift2());
+  p.bin = list.generation() != binned_generation_;
+  p.gather = p.bin || p.closing > near_skin_;
+  if (p.gather) p.closing = 0;
+  p.generation = list.generation();
+  return p;
+}
+
+void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, const Team& team) {
   // Twice the margin: the packed positions' rounding, once now and once at the screen.
   const float extra = static_cast<float>(near_skin_) + 2 * screen_margin;
   const float length = static_cast<float>(box.length), width = static_cast<float>(box.width);
@@ -75,10 +95,10 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box) {
   const PackedGrain* packed = packed_.data();
   const std::uint32_t *partner = list.partner.data(), *row_start = list.row_start.data();
   const std::uint8_t* touching = list.touching.data();
-  gather_room_.resize(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel for schedule(static)
-  for (int s = 0; s < slabs_; ++s) {
-    NearPairs& room = gather_room_[static_cast<std::size_t>(omp_get_thread_num())];
+  NearPairs& room = gather_room_[static_cast<std::size_t>(team.thread)];
+  const int slabs = slabs_;
+#pragma omp for schedule(static)
+  for (int s = 0; s < slabs; ++s) {
     std::size_t listed = 0;
     for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q)
       listed += row_start[slab_grains_[q] + 1] - row_start[slab_grains_[q]];
@@ -105,21 +125,14 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box) {
   }
 }
 
-DisplacementRange PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box,
-                                         const PairLaw& law, double step_dt, VerletList& list) {
-  const DisplacementRange drift = pack_positions(g, step_dt);
-  closing_since_gathered_ += 2 * std::sqrt(drift.drift2());
-  if (list.generation() != binned_generation_) {
-    bin_slabs(g, list, box), binned_generation_ = list.generation();
-    gather_near_pairs(list, box), closing_since_gathered_ = 0;
-  } else if (closing_since_gathered_ > near_skin_) {
-    gather_near_pairs(list, box), closing_since_gathered_ = 0;
+void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
+                            double step_dt, VerletList& list, const Plan& plan, const Team& team) {
+  if (plan.bin) {
+#pragma omp single
+    bin_slabs(g, list, box);
   }
+  if (plan.gather) gather_near_pairs(list, box, team);
   const std::size_t mobile = g.mobile_count;
-  if (candidates_.size() < static_cast<std::size_t>(omp_get_max_threads()))
-    candidates_.resize(static_cast<std::size_t>(omp_get_max_threads()));
-
-#pragma omp parallel
   {
     // Every loop below reads scalars and pointers of the thread's own: through the outlined region's
     // shared frame they would be reloaded at every pair.
@@ -138,7 +151,7 @@ DisplacementRange PairForces::add_forces(Grains& g, const PredictedVelocities& n
     const int slabs = slabs_;
     const PairLaw pair_law = law;
     const double dt = step_dt;
-    Candidates& c = candidates_[static_cast<std::size_t>(omp_get_thread_num())];
+    Candidates& c = candidates_[static_cast<std::size_t>(team.thread)];
 
     // The pairs that passed the screen, in the order they were met: first their contacts, each on
     // its own (a loop without stores to shared grains, which the compiler vectorises), then the
@@ -263,9 +276,14 @@ DisplacementRange PairForces::add_forces(Grains& g, const PredictedVelocities& n
       handle_passed(count);
       c.row.add_to(fx, fy, fz, tx, ty, tz), c.row.grain = -1;
 #pragma omp barrier
+      // Every thread read the bookkeeping (plan) before this barrier and reads it next after the
+      // next step's first one: one thread writes it in between.
+      if (colour == 0 && team.leader()) {
+        closing_since_gathered_ = plan.closing, binned_generation_ = plan.generation;
+        near_gatherings_ += plan.gather;
+      }
     }
   }
-  return drift;
 }
 
 std::size_t PairForces::near_pair_count() const {

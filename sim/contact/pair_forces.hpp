@@ -5,6 +5,7 @@
 #include "contact/pair_law.hpp"
 #include "core/channel.hpp"
 #include "core/grains.hpp"
+#include "core/team.hpp"
 #include "integrate/velocity_verlet.hpp"
 #include "neighbor/verlet_list.hpp"
 
@@ -33,11 +34,30 @@ class PairForces {
  public:
   //! `near_skin` (D, ≥ 0): how much closer than touching a pair may be and still be left out.
   explicit PairForces(double near_skin) : near_skin_(near_skin) {}
+  //! Room for `grains` grains and `threads` threads (outside a parallel region, before one).
+  void reserve(std::size_t grains, int threads);
+
+  // A force evaluation, called by every thread of `team`: pack_positions, then (after the threads'
+  // drifts are combined) plan, then add_forces.
+
+  //! Packs the positions of this thread's grains (the blocks of VelocityVerlet::advance). The grains
+  //! have drifted with their (half-step) velocities over `step_dt` since the last evaluation:
+  //! returns the range of that drift over this thread's grains.
+  DisplacementRange pack_positions(const Grains& g, double step_dt, const Team& team);
+  //! What the evaluation will do, from the drift of all grains: the same on every thread, since
+  //! no thread writes the bookkeeping it reads until add_forces has passed its first barrier.
+  struct Plan {
+    bool bin;             //!< bin the slabs again (the list was built again)
+    bool gather;          //!< gather the near pairs again
+    double closing;       //!< closing_since_gathered_ after this evaluation (D)
+    std::uint64_t generation;  //!< the list build the slabs will belong to
+  };
+  Plan plan(const DisplacementRange& drift, const VerletList& list) const;
   //! Evaluates the contact law on every pair that may touch and adds the forces; the springs grow with the
-  //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`. The grains have drifted
-  //! with those velocities over `step_dt` since the last call: returns the range of that drift.
-  DisplacementRange add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
-                               double step_dt, VerletList& list);
+  //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`. Returns once every thread's
+  //! forces are added.
+  void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
+                  VerletList& list, const Plan& plan, const Team& team);
   static std::size_t contact_count(const VerletList& list);
   //! Gatherings of the near pairs so far (for --profile).
   std::int64_t near_gatherings() const { return near_gatherings_; }
@@ -63,13 +83,10 @@ class PairForces {
   static constexpr float screen_margin = 1e-3f;
   //! Pairs screened between two checks of the candidate buffers' room.
   static constexpr std::size_t screen_chunk = 1024;
-  //! Packs the positions; returns the range of the grains' last drift, their (half-step) velocities
-  //! over `step_dt`.
-  DisplacementRange pack_positions(const Grains& g, double step_dt);
   //! Bins the grains by the positions the list was built at.
   void bin_slabs(const Grains& g, const VerletList& list, const Channel& box);
-  //! The near pairs of every slab, from the packed positions.
-  void gather_near_pairs(const VerletList& list, const Channel& box);
+  //! The near pairs of every slab, from the packed positions (every thread of the team).
+  void gather_near_pairs(const VerletList& list, const Channel& box, const Team& team);
   int slabs_ = 1;
   std::uint64_t binned_generation_ = 0;  //!< the list build the slabs belong to
   std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_, slab_fill_;

@@ -1,5 +1,7 @@
 #include "integrate/simulation.hpp"
 
+#include <omp.h>
+
 #include "neighbor/spatial_sort.hpp"
 
 namespace flatchute {
@@ -13,6 +15,7 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
       grains_(std::move(grains)),
       pairs_(config.near_skin),
       step_(step) {
+  predicted_.resize(grains_.size());
   walls_.side_walls = config.side_walls;
   walls_.near_skin = config.near_skin;
   walls_.resize(grains_.size());
@@ -27,24 +30,50 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
 
 Simulation::Simulation(const Config& config, Grains grains) : Simulation(config, std::move(grains), 0, Restored{}) {
   integrator_.start_first_evaluation(grains_, predicted_);
-  add_contact_forces(0.0, nullptr);
+  start_region();
+#pragma omp parallel
+  {
+    const Team team;
+    const Drifts none{{}, pairs_.pack_positions(grains_, 0.0, team)};
+    add_contact_forces(0.0, drifts_.combine(team, none, Drifts::joined).drift, team, nullptr);
+  }
 }
 
-// The time step, stage by stage (velocity Verlet; the dashpots see the predicted end-of-step velocity).
+void Simulation::start_region() {
+  const int threads = omp_get_max_threads();
+  pairs_.reserve(grains_.size(), threads);
+  drifts_.start(threads);
+}
+
+// The time step, stage by stage (velocity Verlet; the dashpots see the predicted end-of-step velocity),
+// in one parallel region: every thread goes through every stage, and they wait for each other only
+// where one stage reads what another thread wrote in the one before.
 // Its closing half kick is left to the next step's pass over the grains, or to grains().
 void Simulation::step() {
   Lap lap;
   if (config_.sort_every > 0 && step_ % config_.sort_every == 0) sort_grains();
   lap(times_.neighbours);
   const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
-  const DisplacementRange moved = integrator_.advance(grains_, box_, step_open_, predicted_, built_at);
-  lap(times_.integrate);
-  if (list_.needs_rebuild(moved)) {
-    list_.build(grains_, box_, config_.skin);
-    ++rebuilds_;
+  const bool close_last = step_open_;
+  start_region();
+  std::int64_t rebuilds = 0;
+#pragma omp parallel reduction(+ : rebuilds)
+  {
+    const Team team;
+    Lap* stopwatch = team.leader() ? &lap : nullptr;
+    const DisplacementRange moved = integrator_.advance(grains_, box_, close_last, predicted_, built_at, team);
+    const DisplacementRange drift = pairs_.pack_positions(grains_, config_.dt, team);
+    // One barrier: every thread then holds the same ranges, over all grains.
+    const Drifts all = drifts_.combine(team, {moved, drift}, Drifts::joined);
+    if (stopwatch) (*stopwatch)(times_.integrate);
+    if (list_.needs_rebuild(all.moved)) {
+      list_.rebuild(grains_, box_, team);
+      rebuilds += team.leader();
+    }
+    if (stopwatch) (*stopwatch)(times_.neighbours);
+    add_contact_forces(config_.dt, all.drift, team, stopwatch);
   }
-  lap(times_.neighbours);
-  add_contact_forces(config_.dt, &lap);
+  rebuilds_ += rebuilds;
   step_open_ = true;
   ++step_;
 }
@@ -56,11 +85,13 @@ void Simulation::sort_grains() {
   list_.build(grains_, box_, config_.skin, &order);
 }
 
-void Simulation::add_contact_forces(double step_dt, Lap* lap) {
-  Grains& g = grains_;
-  const DisplacementRange drift = pairs_.add_forces(g, predicted_, box_, grain_grain_, step_dt, list_);
+void Simulation::add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap) {
+  // Both plans before add_forces: their bookkeeping is written in there.
+  const PairForces::Plan pair_plan = pairs_.plan(drift, list_);
+  const FlatWalls::Plan wall_plan = walls_.plan(drift);
+  pairs_.add_forces(grains_, predicted_, box_, grain_grain_, step_dt, list_, pair_plan, team);
   if (lap) (*lap)(times_.pairs);
-  walls_.add_forces(g, predicted_, box_, grain_wall_, step_dt, drift);
+  walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team);
   if (lap) (*lap)(times_.walls);
 }
 

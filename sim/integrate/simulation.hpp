@@ -73,8 +73,11 @@ class Simulation {
  private:
   //! Pair and wall contacts at the current positions, added to the forces the integrator started
   //! (gravity). The dashpots see the predicted velocities; `step_dt` is the time since the last
-  //! evaluation, over which the tangential springs grow (0 for the very first evaluation).
-  void add_contact_forces(double step_dt, Lap* lap);
+  //! evaluation, over which the tangential springs grow (0 for the very first evaluation), and
+  //! `drift` the range of the grains' displacements over it. Called by every thread of `team`.
+  void add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap);
+  //! Sizes the per-thread room of the stages for the next parallel region.
+  void start_region();
   //! Reorders the grains in space (neighbours close in memory), carrying every contact's history.
   void sort_grains();
 
@@ -93,6 +96,12 @@ class Simulation {
   FlatWalls walls_;
   std::int64_t step_ = 0, rebuilds_ = 0;
   StageTimes times_;
+  //! The displacement ranges of a step, since the list's build and since the last evaluation.
+  struct Drifts {
+    DisplacementRange moved, drift;
+    static Drifts joined(const Drifts& a, const Drifts& b) { return {a.moved.joined(b.moved), a.drift.joined(b.drift)}; }
+  };
+  TeamValues<Drifts> drifts_;
 };
 
 }  // namespace flatchute

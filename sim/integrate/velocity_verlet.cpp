@@ -7,14 +7,10 @@ namespace flatchute {
 
 namespace {
 
-void size_to(const Grains& g, PredictedVelocities& p) {
-  for (auto* a : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz}) a->resize(g.size());
-}
-
 //! Fixed grains of a bumpy base never move, and collect only the grains' forces (for the base's
-//! force profile): nothing predicted, nothing but contacts in their forces.
-void start_fixed_grains(Grains& g, PredictedVelocities& p) {
-  for (std::size_t i = g.mobile_count; i < g.size(); ++i) {
+//! force profile): nothing predicted, nothing but contacts in their forces. Grains [begin, end).
+void start_fixed_grains(Grains& g, PredictedVelocities& p, std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
     p.vx[i] = p.vy[i] = p.vz[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
     g.fx[i] = g.fy[i] = g.fz[i] = g.tx[i] = g.ty[i] = g.tz[i] = 0.0;
   }
@@ -22,9 +18,9 @@ void start_fixed_grains(Grains& g, PredictedVelocities& p) {
 
 }  // namespace
 
-// The passes take raw pointers to distinct arrays and are declared simd (the outlined parallel region
-// would otherwise lose the restrict qualifiers): each grain's values stay in registers and the loop
-// is vectorised. Vector lanes do the same IEEE operations as scalar code, so the bytes do not change.
+// The passes take raw pointers to distinct arrays and are declared simd (in an outlined parallel
+// region they would otherwise lose the restrict qualifiers): each grain's values stay in registers
+// and the loop is vectorised. Vector lanes do the same IEEE operations as scalar code, so the bytes do not change.
 void VelocityVerlet::close_step(Grains& g) const {
   const double h = 0.5 * dt;
   const long n = static_cast<long>(g.mobile_count);
@@ -46,11 +42,11 @@ namespace {
 // the loop would keep it from vectorising).
 template <bool close_last>
 DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const Vec3& gravity, PredictedVelocities& p,
-                                 const ReferencePositions& reference) {
+                                 const ReferencePositions& reference, Team::Block mobile) {
   const double h = 0.5 * dt, step = dt, length = box.length, width = box.width;
   const double gx = gravity.x(), gy = gravity.y(), gz = gravity.z();
   const bool periodic_y = box.periodic_y;
-  const long n = static_cast<long>(g.mobile_count);
+  const long begin = static_cast<long>(mobile.begin), end = static_cast<long>(mobile.end);
   double *__restrict x = g.x.data(), *__restrict y = g.y.data(), *__restrict z = g.z.data();
   double *__restrict vx = g.vx.data(), *__restrict vy = g.vy.data(), *__restrict vz = g.vz.data();
   double *__restrict wx = g.wx.data(), *__restrict wy = g.wy.data(), *__restrict wz = g.wz.data();
@@ -62,8 +58,8 @@ DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const
   const double *__restrict mass = g.mass.data(), *__restrict inertia = g.inertia.data();
   const double *__restrict x0 = reference.x, *__restrict y0 = reference.y, *__restrict z0 = reference.z;
   double lowest = std::numeric_limits<double>::infinity(), highest = -lowest, across2 = 0;
-#pragma omp parallel for simd schedule(static) reduction(min : lowest) reduction(max : highest, across2)
-  for (long i = 0; i < n; ++i) {
+#pragma omp simd reduction(min : lowest) reduction(max : highest, across2)
+  for (long i = begin; i < end; ++i) {
     const double a = h / mass[i], b = h / inertia[i];
     const double f[3] = {fx[i], fy[i], fz[i]}, t[3] = {tx[i], ty[i], tz[i]};
     double v[3] = {vx[i], vy[i], vz[i]}, w[3] = {wx[i], wy[i], wz[i]};
@@ -101,22 +97,22 @@ DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const
 }  // namespace
 
 DisplacementRange VelocityVerlet::advance(Grains& g, const Channel& box, bool close_last, PredictedVelocities& p,
-                                          const ReferencePositions& reference) const {
-  size_to(g, p);
-  const DisplacementRange moved = close_last ? advance_grains<true>(g, box, dt, gravity, p, reference)
-                                             : advance_grains<false>(g, box, dt, gravity, p, reference);
-  start_fixed_grains(g, p);
+                                          const ReferencePositions& reference, const Team& team) const {
+  const Team::Block mobile = team.block(g.mobile_count), fixed = team.block(g.size() - g.mobile_count);
+  const DisplacementRange moved = close_last ? advance_grains<true>(g, box, dt, gravity, p, reference, mobile)
+                                             : advance_grains<false>(g, box, dt, gravity, p, reference, mobile);
+  start_fixed_grains(g, p, g.mobile_count + fixed.begin, g.mobile_count + fixed.end);
   return moved;
 }
 
 void VelocityVerlet::start_first_evaluation(Grains& g, PredictedVelocities& p) const {
-  size_to(g, p);
+  p.resize(g.size());
   for (std::size_t i = 0; i < g.mobile_count; ++i) {
     p.vx[i] = g.vx[i], p.vy[i] = g.vy[i], p.vz[i] = g.vz[i], p.wx[i] = g.wx[i], p.wy[i] = g.wy[i], p.wz[i] = g.wz[i];
     g.fx[i] = g.mass[i] * gravity.x(), g.fy[i] = g.mass[i] * gravity.y(), g.fz[i] = g.mass[i] * gravity.z();
     g.tx[i] = g.ty[i] = g.tz[i] = 0.0;
   }
-  start_fixed_grains(g, p);
+  start_fixed_grains(g, p, g.mobile_count, g.size());
 }
 
 }  // namespace flatchute

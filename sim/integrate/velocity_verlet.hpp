@@ -3,6 +3,7 @@
 
 #include "core/channel.hpp"
 #include "core/grains.hpp"
+#include "core/team.hpp"
 #include "core/vec3.hpp"
 #include "neighbor/displacement_range.hpp"
 
@@ -14,6 +15,9 @@ namespace flatchute {
 //! restitution coefficients would be off at first order in dt (by about 1 % for the base at dt = 1e-4).
 struct PredictedVelocities {
   std::vector<double> vx, vy, vz, wx, wy, wz;
+  void resize(std::size_t grains) {
+    for (auto* a : {&vx, &vy, &vz, &wx, &wy, &wz}) a->resize(grains);
+  }
 };
 
 //! \brief The grain passes of velocity Verlet.
@@ -38,10 +42,12 @@ struct VelocityVerlet {
   //! dashpots; the forces reset to gravity alone and the torques to zero.
   //! Wrapping at every step (not only at list rebuilds) keeps each position a function of the
   //! trajectory alone, so a restart, which rebuilds its list at another moment, stays bit-identical.
-  //! Returns the range of the new positions' displacements from `reference` (all grains), which the
-  //! neighbour list's rebuild test needs: found here, the positions are not read a second time.
+  //! Returns the range of the new positions' displacements from `reference`, which the neighbour
+  //! list's rebuild test needs: found here, the positions are not read a second time.
+  //! Called by every thread of `team`: each advances its block of the grains and returns the range
+  //! over these (fixed grains included); the caller combines them. `predicted` has a place per grain.
   DisplacementRange advance(Grains& g, const Channel& box, bool close_last, PredictedVelocities& predicted,
-                            const ReferencePositions& reference) const;
+                            const ReferencePositions& reference, const Team& team) const;
 
   //! The start of the very first force evaluation: predicted velocities are the current ones, the
   //! forces gravity alone.

@@ -16,6 +16,10 @@ struct DisplacementRange {
   double highest_x = -std::numeric_limits<double>::infinity();
   double across2 = 0;
 
+  //! The range over the grains of both.
+  DisplacementRange joined(const DisplacementRange& o) const {
+    return {std::min(lowest_x, o.lowest_x), std::max(highest_x, o.highest_x), std::max(across2, o.across2)};
+  }
   //! Grains that have not moved (the fixed grains of a bumpy base) belong to the range too.
   void include_resting() { lowest_x = std::min(lowest_x, 0.0), highest_x = std::max(highest_x, 0.0); }
   //! The largest displacement relative to a common shift s along the flow, squared (D²). A pair's

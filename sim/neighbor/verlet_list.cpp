@@ -42,55 +42,69 @@ Adjacent adjacent(int i, int n, bool periodic) {
 
 void VerletList::build(const Grains& g, const Channel& box, double skin,
                        const std::vector<std::uint32_t>* previous_index) {
-  const std::uint32_t n = static_cast<std::uint32_t>(g.size());
   skin_ = skin;
-  ++generation_;
-  double d_max = 0, z_max = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    d_max = std::max(d_max, g.diameter[i]);
-    z_max = std::max(z_max, g.z[i]);
-  }
-  const double cut = d_max + skin;
-  const int nx = std::max(1, static_cast<int>(box.length / cut));
-  const int ny = std::max(1, static_cast<int>(box.width / cut));
-  const int nz = std::clamp(static_cast<int>(z_max / cut) + 1, 1, max_cell_rows_z);
-  const double cx = box.length / nx, cy = box.width / ny;
-  auto index = [](double v, double size, int count) { return std::clamp(static_cast<int>(std::floor(v / size)), 0, count - 1); };
+#pragma omp parallel
+  rebuild(g, box, Team{}, previous_index);
+}
 
-  // Counting sort of the grains by cell: cell_grains_ holds each cell's grains in ascending index.
-  const std::size_t cells = static_cast<std::size_t>(nx) * ny * nz;
-  cell_of_.resize(n);
-  cell_start_.assign(cells + 1, 0);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    cell_of_[i] = (index(g.z[i], cut, nz) * ny + index(g.y[i], cy, ny)) * nx + index(g.x[i], cx, nx);
-    ++cell_start_[cell_of_[i] + 1];
-  }
-  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_grains_.resize(n);
+void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
+                         const std::vector<std::uint32_t>* previous_index) {
+  const std::uint32_t n = static_cast<std::uint32_t>(g.size());
+  const double skin = skin_;
+  // Read before the first barrier: the last single below replaces the list.
+  const bool carry_over = row_start.size() == n + 1;
+#pragma omp single
   {
+    ++generation_;
+    double d_max = 0, z_max = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      d_max = std::max(d_max, g.diameter[i]);
+      z_max = std::max(z_max, g.z[i]);
+    }
+    Grid& c = grid_;
+    c.cut = d_max + skin;
+    c.nx = std::max(1, static_cast<int>(box.length / c.cut));
+    c.ny = std::max(1, static_cast<int>(box.width / c.cut));
+    c.nz = std::clamp(static_cast<int>(z_max / c.cut) + 1, 1, max_cell_rows_z);
+    const double cx = box.length / c.nx, cy = box.width / c.ny;
+    auto index = [](double v, double size, int count) {
+      return std::clamp(static_cast<int>(std::floor(v / size)), 0, count - 1);
+    };
+
+    // Counting sort of the grains by cell: cell_grains_ holds each cell's grains in ascending index.
+    const std::size_t cells = static_cast<std::size_t>(c.nx) * c.ny * c.nz;
+    cell_of_.resize(n);
+    cell_start_.assign(cells + 1, 0);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      cell_of_[i] = (index(g.z[i], c.cut, c.nz) * c.ny + index(g.y[i], cy, c.ny)) * c.nx + index(g.x[i], cx, c.nx);
+      ++cell_start_[cell_of_[i] + 1];
+    }
+    for (std::size_t k = 0; k < cells; ++k) cell_start_[k + 1] += cell_start_[k];
+    cell_grains_.resize(n);
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::uint32_t i = 0; i < n; ++i) cell_grains_[fill[cell_of_[i]]++] = i;
+    new_row_start_.assign(n + 1, 0);
+    thread_rows_.resize(static_cast<std::size_t>(team.size));
   }
 
   // Rows in parallel: each thread takes a contiguous block of grains (schedule static) and keeps its
   // rows in its own buffer; the buffers, joined in thread order, are the rows in grain order.
-  new_row_start_.assign(n + 1, 0);
-  thread_rows_.resize(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel
   {
-    std::vector<std::uint32_t>& mine = thread_rows_[static_cast<std::size_t>(omp_get_thread_num())];
+    const Grid c = grid_;
+    std::vector<std::uint32_t>& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
     mine.clear();
 #pragma omp for schedule(static)
     for (long li = 0; li < static_cast<long>(n); ++li) {
       const auto i = static_cast<std::uint32_t>(li);
       const std::size_t row_begin = mine.size();
-      const int ix = cell_of_[i] % nx, iy = (cell_of_[i] / nx) % ny, iz = cell_of_[i] / (nx * ny);
-      const Adjacent ax = adjacent(ix, nx, true), ay = adjacent(iy, ny, box.periodic_y), az = adjacent(iz, nz, false);
+      const int ix = cell_of_[i] % c.nx, iy = (cell_of_[i] / c.nx) % c.ny, iz = cell_of_[i] / (c.nx * c.ny);
+      const Adjacent ax = adjacent(ix, c.nx, true), ay = adjacent(iy, c.ny, box.periodic_y),
+                     az = adjacent(iz, c.nz, false);
       for (int a = 0; a < az.count; ++a)
         for (int b = 0; b < ay.count; ++b)
           for (int e = 0; e < ax.count; ++e) {
-            const std::size_t c = (static_cast<std::size_t>(az.index[a]) * ny + ay.index[b]) * nx + ax.index[e];
-            for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+            const std::size_t cell = (static_cast<std::size_t>(az.index[a]) * c.ny + ay.index[b]) * c.nx + ax.index[e];
+            for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
               const std::uint32_t j = cell_grains_[k];
               if (j > i && listed(g, box, i, j, skin)) mine.push_back(j);
             }
@@ -99,18 +113,22 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
       new_row_start_[i + 1] = static_cast<std::uint32_t>(mine.size() - row_begin);
     }
   }
-  for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
-  new_partner_.clear();
-  for (const auto& rows : thread_rows_) new_partner_.insert(new_partner_.end(), rows.begin(), rows.end());
+#pragma omp single
+  {
+    for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
+    new_partner_.clear();
+    for (const auto& rows : thread_rows_) new_partner_.insert(new_partner_.end(), rows.begin(), rows.end());
+    new_spring_.assign(new_partner_.size(), Vec3::Zero());
+    new_touching_.assign(new_partner_.size(), 0);
+  }
 
-  // Carry the contact history over: both lists are sorted by (i, j), so a merge finds it.
-  const std::size_t pairs = new_partner_.size();
-  new_spring_.assign(pairs, Vec3::Zero());
-  new_touching_.assign(pairs, 0);
-  if (row_start.size() == n + 1 && previous_index) {
+  // Carry the contact history over, row by row.
+  if (carry_over && previous_index) {
     // The grains were reordered: find each pair under its old indices. The spring is the motion of
     // the first grain's contact point relative to the second's, so it changes sign with the order.
-    for (std::uint32_t i = 0; i < n; ++i)
+#pragma omp for schedule(static)
+    for (long li = 0; li < static_cast<long>(n); ++li) {
+      const auto i = static_cast<std::uint32_t>(li);
       for (std::uint32_t k = new_row_start_[i]; k < new_row_start_[i + 1]; ++k) {
         std::uint32_t a = (*previous_index)[i], b = (*previous_index)[new_partner_[k]];
         const bool flipped = a > b;
@@ -120,8 +138,12 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
         new_spring_[k] = flipped ? Vec3(-spring[o]) : spring[o];
         new_touching_[k] = touching[o];
       }
-  } else if (row_start.size() == n + 1) {
-    for (std::uint32_t i = 0; i < n; ++i) {
+    }
+  } else if (carry_over) {
+    // Both lists are sorted by (i, j): a merge finds it.
+#pragma omp for schedule(static)
+    for (long li = 0; li < static_cast<long>(n); ++li) {
+      const auto i = static_cast<std::uint32_t>(li);
       std::uint32_t o = row_start[i];
       for (std::uint32_t k = new_row_start_[i]; k < new_row_start_[i + 1]; ++k) {
         while (o < row_start[i + 1] && partner[o] < new_partner_[k]) ++o;
@@ -132,12 +154,14 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
       }
     }
   }
-  row_start.swap(new_row_start_);
-  partner.swap(new_partner_);
-  spring.swap(new_spring_);
-  touching.swap(new_touching_);
-
-  x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;
+#pragma omp single
+  {
+    row_start.swap(new_row_start_);
+    partner.swap(new_partner_);
+    spring.swap(new_spring_);
+    touching.swap(new_touching_);
+    x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;
+  }
 }
 
 bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {

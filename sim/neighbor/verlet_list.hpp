@@ -5,6 +5,7 @@
 
 #include "core/channel.hpp"
 #include "core/grains.hpp"
+#include "core/team.hpp"
 #include "core/vec3.hpp"
 #include "neighbor/displacement_range.hpp"
 
@@ -25,6 +26,10 @@ class VerletList {
   //! been reordered, `previous_index[i]` is the index grain i had when the list was last built.
   void build(const Grains& g, const Channel& box, double skin,
              const std::vector<std::uint32_t>* previous_index = nullptr);
+  //! The same with the skin of the last build, called by every thread of `team` (inside a parallel
+  //! region); returns when the new list is complete.
+  void rebuild(const Grains& g, const Channel& box, const Team& team,
+               const std::vector<std::uint32_t>* previous_index = nullptr);
   //! True once two grains may have come closer by more than the skin since the last build: some grain
   //! has moved more than half the skin relative to the flow's mean displacement along x.
   bool needs_rebuild(const Grains& g, const Channel& box) const;
@@ -45,6 +50,12 @@ class VerletList {
   std::vector<double> x_ref_, y_ref_, z_ref_;
   double skin_ = 0;
   std::uint64_t generation_ = 0;
+  //! The cell grid of the last build: cells at least d_max + skin wide (D).
+  struct Grid {
+    double cut;
+    int nx, ny, nz;
+  };
+  Grid grid_{};
   // Reused between builds so that a rebuild allocates nothing in steady state.
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_grains_, new_row_start_, new_partner_;
   std::vector<std::vector<std::uint32_t>> thread_rows_;

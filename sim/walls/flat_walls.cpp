@@ -31,21 +31,32 @@ void FlatWalls::gather_near_grains(const Grains& g, const Channel& box) {
         side_walls & ((g.y[i] < reach) | (box.width - g.y[i] < reach) | (on_left[i] != 0) | (on_right[i] != 0));
     if ((g.z[i] < reach) | (on_base[i] != 0) | near_side) near_.push_back(static_cast<std::uint32_t>(i));
   }
-  near_valid_ = true, closing_since_gathered_ = 0;
+  near_valid_ = true;
+}
+
+FlatWalls::Plan FlatWalls::plan(const DisplacementRange& drift) const {
+  // A grain comes closer to a wall by at most its displacement across the flow.
+  const double closing = closing_since_gathered_ + std::sqrt(drift.across2);
+  const bool gather = !near_valid_ || closing > near_skin;
+  return {gather, gather ? 0 : closing};
 }
 
 void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
-                           double step_dt, const DisplacementRange& drift) {
-  // A grain comes closer to a wall by at most its displacement across the flow.
-  closing_since_gathered_ += std::sqrt(drift.across2);
-  if (!near_valid_ || closing_since_gathered_ > near_skin) gather_near_grains(g, box);
+                           double step_dt, const Plan& plan, const Team& team) {
+  if (team.leader()) {
+    if (plan.gather) gather_near_grains(g, box);
+    closing_since_gathered_ = plan.closing;
+  }
+  if (plan.gather) {
+#pragma omp barrier
+  }
   const int walls = side_walls ? wall_count : 1;
   static const Vec3 into_wall[wall_count] = {Vec3(0, 0, -1), Vec3(0, -1, 0), Vec3(0, 1, 0)};
 
   // Grain i against every wall it touches or touched at the last evaluation: each grain's wall forces
   // are its own, so the order between grains does not matter.
   const long near_count = static_cast<long>(near_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static) nowait
   for (long q = 0; q < near_count; ++q) {
     const std::uint32_t i = near_[static_cast<std::size_t>(q)];
     const double r = 0.5 * g.diameter[i];

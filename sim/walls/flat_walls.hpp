@@ -5,6 +5,7 @@
 #include "contact/pair_law.hpp"
 #include "core/channel.hpp"
 #include "core/grains.hpp"
+#include "core/team.hpp"
 #include "core/vec3.hpp"
 #include "integrate/velocity_verlet.hpp"
 #include "neighbor/displacement_range.hpp"
@@ -34,11 +35,20 @@ struct FlatWalls {
   std::array<std::vector<std::uint8_t>, wall_count> touching;  //!< 1 if grain i touched the wall then
 
   void resize(std::size_t grains);
+  //! What the next add_forces will do, from `drift`, the range of the grains' displacements since
+  //! the last call (empty for the first one): the same on every thread (no thread writes the
+  //! bookkeeping it reads before add_forces).
+  struct Plan {
+    bool gather;     //!< gather the near grains again
+    double closing;  //!< closing_since_gathered_ after this evaluation (D)
+  };
+  Plan plan(const DisplacementRange& drift) const;
   //! Adds the wall forces and torques to the mobile grains' force arrays and records force_on_wall.
-  //! Springs grow with the half-step velocities over `step_dt`; the dashpots use `now`. `drift` is the
-  //! range of the grains' displacements since the last call (empty for the first one).
+  //! Springs grow with the half-step velocities over `step_dt`; the dashpots use `now`. Called by
+  //! every thread of `team` once the pair forces are added (every thread has made its plan); it does
+  //! not wait for the other threads at the end: the end of the caller's region does.
   void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
-                  const DisplacementRange& drift);
+                  const Plan& plan, const Team& team);
   std::size_t contact_count(const Grains& g) const;
   //! Follows a reordering of the grains (Grains::permute).
   void permute(const std::vector<std::uint32_t>& new_to_old);

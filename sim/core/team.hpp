@@ -1,0 +1,70 @@
+#pragma once
+#include <cstddef>
+#include <vector>
+
+#include <omp.h>
+
+namespace flatchute {
+
+//! \brief The threads of one OpenMP parallel region, seen from one of them.
+//!
+//! A time step runs in a single parallel region (a region costs about two barriers to open and
+//! close, ≈ 3 µs with 2 threads on the project's machine): its stages are called by every thread of
+//! the team and share their work with orphaned `omp for` loops or with `block()`, which splits a
+//! range the way `schedule(static)` does, so that a thread keeps the same grains from one loop to
+//! the next. Called outside any region, the team is the calling thread alone.
+struct Team {
+  int thread = omp_get_thread_num();
+  int size = omp_get_num_threads();
+
+  //! Half-open range of indices.
+  struct Block {
+    std::size_t begin, end;
+  };
+  //! This thread's part of [0, n): GCC's split for `schedule(static)` (the first n % size threads
+  //! take one index more).
+  Block block(std::size_t n) const {
+    const std::size_t threads = static_cast<std::size_t>(size), t = static_cast<std::size_t>(thread);
+    const std::size_t q = n / threads, r = n % threads;
+    if (t < r) return {t * (q + 1), (t + 1) * (q + 1)};
+    return {t * q + r, (t + 1) * q + r};
+  }
+  bool leader() const { return thread == 0; }
+};
+
+//! \brief One value per thread, combined after a barrier into the same value on every thread: a
+//! reduction whose result does not depend on which thread found what (the combination must be
+//! exact in any order, like min and max).
+template <class Value>
+class TeamValues {
+ public:
+  //! Before a region of `threads` threads (outside it).
+  void start(int threads) {
+    slots_.resize(static_cast<std::size_t>(threads));
+    for (Slot& s : slots_) s.calls = 0;
+  }
+  //! Stores this thread's value, waits for the others, and folds them all, in thread order, with
+  //! `fold`. Every thread of the team must call it, as often as the others.
+  template <class Fold>
+  Value combine(const Team& team, const Value& mine, Fold fold) {
+    Slot& own = slots_[static_cast<std::size_t>(team.thread)];
+    // Two values a slot, used in turn: a thread that has folded and comes to the next combine while
+    // another is still reading this one's values writes the other value.
+    const unsigned turn = own.calls++ % 2;
+    own.value[turn] = mine;
+#pragma omp barrier
+    Value all = slots_[0].value[turn];
+    for (int t = 1; t < team.size; ++t) all = fold(all, slots_[static_cast<std::size_t>(t)].value[turn]);
+    return all;
+  }
+
+ private:
+  // A cache line each: the threads write their slots at the same moment.
+  struct alignas(64) Slot {
+    Value value[2];
+    unsigned calls = 0;
+  };
+  std::vector<Slot> slots_;
+};
+
+}  // namespace flatchute
