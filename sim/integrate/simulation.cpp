@@ -42,6 +42,7 @@ Simulation::Simulation(const Config& config, Grains grains) : Simulation(config,
 void Simulation::start_region() {
   const int threads = omp_get_max_threads();
   pairs_.reserve(grains_.size(), threads);
+  walls_.reserve(threads);
   drifts_.start(threads);
 }
 
@@ -88,7 +89,7 @@ void Simulation::sort_grains() {
 void Simulation::add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap) {
   // Both plans before add_forces: their bookkeeping is written in there.
   const PairForces::Plan pair_plan = pairs_.plan(drift, list_);
-  const FlatWalls::Plan wall_plan = walls_.plan(drift);
+  const FlatWalls::Plan wall_plan = walls_.plan(drift, team);
   pairs_.add_forces(grains_, predicted_, box_, grain_grain_, step_dt, list_, pair_plan, team);
   if (lap) (*lap)(times_.pairs);
   walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team);

@@ -20,45 +20,46 @@ namespace {
 constexpr double rounding_margin = 1e-9;
 }  // namespace
 
-void FlatWalls::gather_near_grains(const Grains& g, const Channel& box) {
-  ++near_gatherings_;
-  near_.clear();
+void FlatWalls::reserve(int threads) {
+  if (near_.size() < static_cast<std::size_t>(threads)) near_.resize(static_cast<std::size_t>(threads));
+}
+
+void FlatWalls::gather_near_grains(const Grains& g, const Channel& box, const Team& team) {
+  std::vector<std::uint32_t>& near = near_[static_cast<std::size_t>(team.thread)];
+  near.clear();
   const std::uint8_t *on_base = touching[base_wall].data(), *on_left = touching[left_wall].data(),
                      *on_right = touching[right_wall].data();
-  for (std::size_t i = 0; i < g.mobile_count; ++i) {
+  const Team::Block own = team.block(g.mobile_count);
+  for (std::size_t i = own.begin; i < own.end; ++i) {
     const double reach = 0.5 * g.diameter[i] + near_skin + rounding_margin;
     const bool near_side =
         side_walls & ((g.y[i] < reach) | (box.width - g.y[i] < reach) | (on_left[i] != 0) | (on_right[i] != 0));
-    if ((g.z[i] < reach) | (on_base[i] != 0) | near_side) near_.push_back(static_cast<std::uint32_t>(i));
+    if ((g.z[i] < reach) | (on_base[i] != 0) | near_side) near.push_back(static_cast<std::uint32_t>(i));
   }
-  near_valid_ = true;
 }
 
-FlatWalls::Plan FlatWalls::plan(const DisplacementRange& drift) const {
+FlatWalls::Plan FlatWalls::plan(const DisplacementRange& drift, const Team& team) const {
   // A grain comes closer to a wall by at most its displacement across the flow.
   const double closing = closing_since_gathered_ + std::sqrt(drift.across2);
-  const bool gather = !near_valid_ || closing > near_skin;
+  const bool gather = !near_valid_ || gathered_for_ != team.size || closing > near_skin;
   return {gather, gather ? 0 : closing};
 }
 
 void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
                            double step_dt, const Plan& plan, const Team& team) {
+  // Each thread looks after the grains of its block (those of the integration pass, whose forces
+  // it reset): no thread reads what another wrote here, and none waits for another.
+  if (plan.gather) gather_near_grains(g, box, team);
   if (team.leader()) {
-    if (plan.gather) gather_near_grains(g, box);
-    closing_since_gathered_ = plan.closing;
-  }
-  if (plan.gather) {
-#pragma omp barrier
+    near_valid_ = true, gathered_for_ = team.size, closing_since_gathered_ = plan.closing;
+    near_gatherings_ += plan.gather;
   }
   const int walls = side_walls ? wall_count : 1;
   static const Vec3 into_wall[wall_count] = {Vec3(0, 0, -1), Vec3(0, -1, 0), Vec3(0, 1, 0)};
 
   // Grain i against every wall it touches or touched at the last evaluation: each grain's wall forces
   // are its own, so the order between grains does not matter.
-  const long near_count = static_cast<long>(near_.size());
-#pragma omp for schedule(static) nowait
-  for (long q = 0; q < near_count; ++q) {
-    const std::uint32_t i = near_[static_cast<std::size_t>(q)];
+  for (const std::uint32_t i : near_[static_cast<std::size_t>(team.thread)]) {
     const double r = 0.5 * g.diameter[i];
     // Signed distance from the centre to each plane, and the unit normal pointing into the wall.
     const double distance[wall_count] = {g.z[i], g.y[i], box.width - g.y[i]};

@@ -42,11 +42,13 @@ struct FlatWalls {
     bool gather;     //!< gather the near grains again
     double closing;  //!< closing_since_gathered_ after this evaluation (D)
   };
-  Plan plan(const DisplacementRange& drift) const;
+  Plan plan(const DisplacementRange& drift, const Team& team) const;
+  //! Room for `threads` threads (outside a parallel region, before one).
+  void reserve(int threads);
   //! Adds the wall forces and torques to the mobile grains' force arrays and records force_on_wall.
   //! Springs grow with the half-step velocities over `step_dt`; the dashpots use `now`. Called by
-  //! every thread of `team` once the pair forces are added (every thread has made its plan); it does
-  //! not wait for the other threads at the end: the end of the caller's region does.
+  //! every thread of `team` once the pair forces are added (every thread has made its plan); no
+  //! thread waits for another (the end of the caller's region does).
   void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
                   const Plan& plan, const Team& team);
   std::size_t contact_count(const Grains& g) const;
@@ -54,12 +56,21 @@ struct FlatWalls {
   void permute(const std::vector<std::uint32_t>& new_to_old);
   //! Gatherings of the near grains so far (for --profile).
   std::int64_t near_gatherings() const { return near_gatherings_; }
-  //! The near grains of the last add_forces, ascending: every grain that touches a wall is one.
-  const std::vector<std::uint32_t>& near_grains() const { return near_; }
+  //! Calls `visit(i)` for each near grain of the last add_forces, ascending: every grain that
+  //! touches a wall is one.
+  template <class Visit>
+  void for_each_near_grain(Visit visit) const {
+    for (int t = 0; t < gathered_for_; ++t)
+      for (const std::uint32_t i : near_[static_cast<std::size_t>(t)]) visit(i);
+  }
 
  private:
-  void gather_near_grains(const Grains& g, const Channel& box);
-  std::vector<std::uint32_t> near_;  //!< the near grains, ascending
+  //! The near grains of this thread's block of the team, into its list.
+  void gather_near_grains(const Grains& g, const Channel& box, const Team& team);
+  //! The near grains, one ascending list per thread of the team that gathered them (their blocks of
+  //! the grains, in thread order).
+  std::vector<std::vector<std::uint32_t>> near_;
+  int gathered_for_ = 0;  //!< the size of that team
   bool near_valid_ = false;
   double closing_since_gathered_ = 0;  //!< (D)
   std::int64_t near_gatherings_ = 0;

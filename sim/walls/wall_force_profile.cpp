@@ -35,11 +35,11 @@ void WallForceProfile::record(const Simulation& sim) {
   // Serial and in grain order: the sums are the same bytes whatever the thread count. Only the walls'
   // near grains can touch a wall.
   const int walls_in_use = walls.side_walls ? wall_count : 1;
-  for (const std::uint32_t i : walls.near_grains()) {
+  walls.for_each_near_grain([&](std::uint32_t i) {
     if (walls.touching[base_wall][i]) add(base_wall, g.y[i], walls.force_on_wall[base_wall][i]);
     for (int w = 1; w < walls_in_use; ++w)
       if (walls.touching[w][i]) add(w, g.z[i], walls.force_on_wall[w][i]);
-  }
+  });
   for (std::size_t i = g.mobile_count; i < g.size(); ++i)  // fixed grains of a bumpy base
     add(base_wall, g.y[i], Vec3(g.fx[i], g.fy[i], g.fz[i]));
   ++steps;
