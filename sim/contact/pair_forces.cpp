@@ -96,9 +96,7 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
   const std::uint32_t *partner = list.partner.data(), *row_start = list.row_start.data();
   const std::uint8_t* touching = list.touching.data();
   NearPairs& room = gather_room_[static_cast<std::size_t>(team.thread)];
-  const int slabs = slabs_;
-#pragma omp for schedule(static)
-  for (int s = 0; s < slabs; ++s) {
+  auto gather_slab = [&](int s) {
     std::size_t listed = 0;
     for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q)
       listed += row_start[slab_grains_[q] + 1] - row_start[slab_grains_[q]];
@@ -122,6 +120,11 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
     NearPairs& near = near_pairs_[static_cast<std::size_t>(s)];
     near.word.assign(room.word.begin(), room.word.begin() + static_cast<std::ptrdiff_t>(count));
     near.j.assign(room.j.begin(), room.j.begin() + static_cast<std::ptrdiff_t>(count));
+  };
+  // The slabs this thread screens next (add_forces): no other thread reads what it gathers.
+  for (int colour = 0; colour < 2; ++colour) {
+    const Team::Block mine = team.block(slabs_of_colour(colour));
+    for (std::size_t q = mine.begin; q < mine.end; ++q) gather_slab(colour + 2 * static_cast<int>(q));
   }
 }
 
@@ -148,7 +151,6 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     const Channel cell = box;
     const float length = static_cast<float>(box.length), width = static_cast<float>(box.width);
     const bool periodic_y = box.periodic_y;
-    const int slabs = slabs_;
     const PairLaw pair_law = law;
     const double dt = step_dt;
     Candidates& c = candidates_[static_cast<std::size_t>(team.thread)];
@@ -243,13 +245,13 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       c.row = row;
     };
     for (int colour = 0; colour < 2; ++colour) {
-      // Static: each thread keeps the same band of grains (the sort is y-major) as in the other loops,
-      // so the grains' cache lines do not travel between cores from one loop to the next.
+      // A band of slabs per thread, in the order of the grains (the sort is y-major), close to the
+      // thread's block of grains in the other loops: the grains' cache lines seldom travel between cores.
       // The pairs that passed in all of the thread's slabs of this colour go through the contact law
       // together (fewer, fuller batches): a grain receives terms from one slab of a colour only.
       std::size_t count = 0;
-#pragma omp for schedule(static) nowait
-      for (int s = colour; s < slabs; s += 2) {
+      const Team::Block mine = team.block(slabs_of_colour(colour));
+      for (int s = colour + 2 * static_cast<int>(mine.begin); s < colour + 2 * static_cast<int>(mine.end); s += 2) {
         const std::uint64_t* near = near_pairs[s].word.data();
         const std::uint32_t* near_j = near_pairs[s].j.data();
         const std::size_t near_count = near_pairs[s].word.size();

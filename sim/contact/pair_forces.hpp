@@ -63,6 +63,8 @@ class PairForces {
   std::int64_t near_gatherings() const { return near_gatherings_; }
   //! How many near pairs the last gathering kept.
   std::size_t near_pair_count() const;
+  //! Slabs of colour 0 (even) or 1 (odd): the threads share these out (Team::block).
+  std::size_t slabs_of_colour(int colour) const { return static_cast<std::size_t>((slabs_ - colour + 1) / 2); }
 
  private:
   //! Positions and radius in single precision, packed in 16 bytes: the screen of the listed pairs

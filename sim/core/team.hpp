@@ -10,9 +10,9 @@ namespace flatchute {
 //!
 //! A time step runs in a single parallel region (a region costs about two barriers to open and
 //! close, ≈ 3 µs with 2 threads on the project's machine): its stages are called by every thread of
-//! the team and share their work with orphaned `omp for` loops or with `block()`, which splits a
-//! range the way `schedule(static)` does, so that a thread keeps the same grains from one loop to
-//! the next. Called outside any region, the team is the calling thread alone.
+//! the team and split their work by `block()`, the same way for grains in every loop and for slabs
+//! of each colour, so that a thread keeps the same grains from one loop to the next.
+//! Called outside any region, the team is the calling thread alone.
 struct Team {
   int thread = omp_get_thread_num();
   int size = omp_get_num_threads();
@@ -21,13 +21,10 @@ struct Team {
   struct Block {
     std::size_t begin, end;
   };
-  //! This thread's part of [0, n): GCC's split for `schedule(static)` (the first n % size threads
-  //! take one index more).
+  //! This thread's part of [0, n): contiguous, in thread order, of equal sizes within one.
   Block block(std::size_t n) const {
     const std::size_t threads = static_cast<std::size_t>(size), t = static_cast<std::size_t>(thread);
-    const std::size_t q = n / threads, r = n % threads;
-    if (t < r) return {t * (q + 1), (t + 1) * (q + 1)};
-    return {t * q + r, (t + 1) * q + r};
+    return {n * t / threads, n * (t + 1) / threads};
   }
   bool leader() const { return thread == 0; }
 };
