@@ -16,10 +16,10 @@ constexpr int max_cell_rows_z = 64;
 
 //! Whether pair (i, j) belongs in the list: closer than r_i + r_j + skin, and not two fixed base grains.
 bool listed(const Grains& g, const Channel& box, std::uint32_t i, std::uint32_t j, double skin) {
-  if (i >= g.mobile_count && j >= g.mobile_count) return false;  // two fixed base grains never interact
+  const bool both_fixed = (i >= g.mobile_count) & (j >= g.mobile_count);  // two fixed base grains never interact
   const double dx = box.dx(g.x[j] - g.x[i]), dy = box.dy(g.y[j] - g.y[i]), dz = g.z[j] - g.z[i];
   const double reach = 0.5 * (g.diameter[i] + g.diameter[j]) + skin;
-  return dx * dx + dy * dy + dz * dz < reach * reach;
+  return !both_fixed & (dx * dx + dy * dy + dz * dz < reach * reach);
 }
 
 //! The distinct cells next to cell i along one axis (itself included); fewer than 3 when the axis is short.
@@ -91,33 +91,43 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
   // rows in its own buffer; the buffers, joined in thread order, are the rows in grain order.
   {
     const Grid c = grid_;
-    std::vector<std::uint32_t>& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
-    mine.clear();
+    ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
+    mine.count = 0;
 #pragma omp for schedule(static)
     for (long li = 0; li < static_cast<long>(n); ++li) {
       const auto i = static_cast<std::uint32_t>(li);
-      const std::size_t row_begin = mine.size();
+      const std::size_t row_begin = mine.count;
       const int ix = cell_of_[i] % c.nx, iy = (cell_of_[i] / c.nx) % c.ny, iz = cell_of_[i] / (c.nx * c.ny);
       const Adjacent ax = adjacent(ix, c.nx, true), ay = adjacent(iy, c.ny, box.periodic_y),
                      az = adjacent(iz, c.nz, false);
+      std::size_t cells[27], cell_count = 0, candidates = 0;
       for (int a = 0; a < az.count; ++a)
         for (int b = 0; b < ay.count; ++b)
           for (int e = 0; e < ax.count; ++e) {
             const std::size_t cell = (static_cast<std::size_t>(az.index[a]) * c.ny + ay.index[b]) * c.nx + ax.index[e];
-            for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-              const std::uint32_t j = cell_grains_[k];
-              if (j > i && listed(g, box, i, j, skin)) mine.push_back(j);
-            }
+            cells[cell_count++] = cell, candidates += cell_start_[cell + 1] - cell_start_[cell];
           }
-      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(row_begin), mine.end());
-      new_row_start_[i + 1] = static_cast<std::uint32_t>(mine.size() - row_begin);
+      if (mine.partner.size() < row_begin + candidates) mine.partner.resize(2 * (row_begin + candidates));
+      // Every candidate written, the listed ones kept: no branch on the distance.
+      std::uint32_t* row = mine.partner.data();
+      std::size_t count = row_begin;
+      for (std::size_t q = 0; q < cell_count; ++q)
+        for (std::uint32_t k = cell_start_[cells[q]]; k < cell_start_[cells[q] + 1]; ++k) {
+          const std::uint32_t j = cell_grains_[k];
+          row[count] = j;
+          count += static_cast<std::size_t>((j > i) & listed(g, box, i, j, skin));
+        }
+      std::sort(row + row_begin, row + count);
+      mine.count = count;
+      new_row_start_[i + 1] = static_cast<std::uint32_t>(count - row_begin);
     }
   }
 #pragma omp single
   {
     for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
     new_partner_.clear();
-    for (const auto& rows : thread_rows_) new_partner_.insert(new_partner_.end(), rows.begin(), rows.end());
+    for (const ThreadRows& rows : thread_rows_)
+      new_partner_.insert(new_partner_.end(), rows.partner.begin(), rows.partner.begin() + static_cast<std::ptrdiff_t>(rows.count));
     new_spring_.assign(new_partner_.size(), Vec3::Zero());
     new_touching_.assign(new_partner_.size(), 0);
   }

@@ -58,7 +58,12 @@ class VerletList {
   Grid grid_{};
   // Reused between builds so that a rebuild allocates nothing in steady state.
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_grains_, new_row_start_, new_partner_;
-  std::vector<std::vector<std::uint32_t>> thread_rows_;
+  //! A thread's rows of a build: the first `count` partners.
+  struct ThreadRows {
+    std::vector<std::uint32_t> partner;
+    std::size_t count = 0;
+  };
+  std::vector<ThreadRows> thread_rows_;
   std::vector<Vec3> new_spring_;
   std::vector<std::uint8_t> new_touching_;
 };
