@@ -22,6 +22,7 @@ constexpr double rounding_margin = 1e-9;
 
 void FlatWalls::reserve(int threads) {
   if (near_.size() < static_cast<std::size_t>(threads)) near_.resize(static_cast<std::size_t>(threads));
+  if (contacts_.size() < static_cast<std::size_t>(threads)) contacts_.resize(static_cast<std::size_t>(threads));
 }
 
 void FlatWalls::gather_near_grains(const Grains& g, const Channel& box, const Team& team) {
@@ -55,36 +56,48 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
     near_gatherings_ += plan.gather;
   }
   const int walls = side_walls ? wall_count : 1;
+  // The unit normal pointing into the wall.
   static const Vec3 into_wall[wall_count] = {Vec3(0, 0, -1), Vec3(0, -1, 0), Vec3(0, 1, 0)};
 
-  // Grain i against every wall it touches or touched at the last evaluation: each grain's wall forces
-  // are its own, so the order between grains does not matter.
-  for (const std::uint32_t i : near_[static_cast<std::size_t>(team.thread)]) {
+  // Signed distance from the centre of grain i to each plane.
+  auto distance = [&](std::uint32_t i, int w) {
+    return w == base_wall ? g.z[i] : (w == left_wall ? g.y[i] : box.width - g.y[i]);
+  };
+  // First the (grain, wall) pairs that touch or touched at the last evaluation, from a screen of the
+  // near grains without a branch (most of them touch no wall), as i << 2 | wall, in grain then wall order.
+  const std::vector<std::uint32_t>& near = near_[static_cast<std::size_t>(team.thread)];
+  std::vector<std::uint32_t>& contacts = contacts_[static_cast<std::size_t>(team.thread)];
+  if (contacts.size() < wall_count * near.size()) contacts.resize(wall_count * near.size());
+  std::size_t count = 0;
+  for (const std::uint32_t i : near) {
     const double r = 0.5 * g.diameter[i];
-    // Signed distance from the centre to each plane, and the unit normal pointing into the wall.
-    const double distance[wall_count] = {g.z[i], g.y[i], box.width - g.y[i]};
     for (int w = 0; w < walls; ++w) {
-      const double overlap = r - distance[w];
-      if (overlap <= 0) {
-        if (touching[w][i]) {  // the contact has just ended: its history goes
-          spring[w][i].setZero();
-          force_on_wall[w][i].setZero();
-          touching[w][i] = 0;
-        }
-        continue;
-      }
-      touching[w][i] = 1;
-      const Vec3& n_w = into_wall[w];
-      // The wall does not move: the contact point's velocity is the grain's, v + ω × (r n).
-      const Vec3 v_now = Vec3(now.vx[i], now.vy[i], now.vz[i]) + (r * Vec3(now.wx[i], now.wy[i], now.wz[i])).cross(n_w);
-      const Vec3 v_half = Vec3(g.vx[i], g.vy[i], g.vz[i]) + (r * Vec3(g.wx[i], g.wy[i], g.wz[i])).cross(n_w);
-      const ContactGeometry geo{n_w, overlap, v_now, v_half * step_dt};
-      const ContactForce f = linear_spring_dashpot(coefficients(law, std::sqrt(g.mass[i])), geo, spring[w][i]);
-      g.fx[i] += f.force_on_i.x(), g.fy[i] += f.force_on_i.y(), g.fz[i] += f.force_on_i.z();
-      g.tx[i] += r * f.torque_per_radius.x(), g.ty[i] += r * f.torque_per_radius.y(),
-          g.tz[i] += r * f.torque_per_radius.z();
-      force_on_wall[w][i] = -f.force_on_i;
+      contacts[count] = i << 2 | static_cast<std::uint32_t>(w);
+      count += static_cast<std::size_t>((r - distance(i, w) > 0) | (touching[w][i] != 0));
     }
+  }
+  // Each grain's wall forces are its own, so the order between grains does not matter.
+  for (std::size_t q = 0; q < count; ++q) {
+    const std::uint32_t i = contacts[q] >> 2;
+    const int w = static_cast<int>(contacts[q] & 3);
+    const double r = 0.5 * g.diameter[i], overlap = r - distance(i, w);
+    if (overlap <= 0) {  // it touched at the last evaluation and does no more: the history goes
+      spring[w][i].setZero();
+      force_on_wall[w][i].setZero();
+      touching[w][i] = 0;
+      continue;
+    }
+    touching[w][i] = 1;
+    const Vec3& n_w = into_wall[w];
+    // The wall does not move: the contact point's velocity is the grain's, v + ω × (r n).
+    const Vec3 v_now = Vec3(now.vx[i], now.vy[i], now.vz[i]) + (r * Vec3(now.wx[i], now.wy[i], now.wz[i])).cross(n_w);
+    const Vec3 v_half = Vec3(g.vx[i], g.vy[i], g.vz[i]) + (r * Vec3(g.wx[i], g.wy[i], g.wz[i])).cross(n_w);
+    const ContactGeometry geo{n_w, overlap, v_now, v_half * step_dt};
+    const ContactForce f = linear_spring_dashpot(coefficients(law, std::sqrt(g.mass[i])), geo, spring[w][i]);
+    g.fx[i] += f.force_on_i.x(), g.fy[i] += f.force_on_i.y(), g.fz[i] += f.force_on_i.z();
+    g.tx[i] += r * f.torque_per_radius.x(), g.ty[i] += r * f.torque_per_radius.y(),
+        g.tz[i] += r * f.torque_per_radius.z();
+    force_on_wall[w][i] = -f.force_on_i;
   }
 }
 

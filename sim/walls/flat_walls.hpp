@@ -71,6 +71,8 @@ struct FlatWalls {
   //! the grains, in thread order).
   std::vector<std::vector<std::uint32_t>> near_;
   int gathered_for_ = 0;  //!< the size of that team
+  //! Per thread: room for the (grain, wall) pairs of an evaluation that touch or touched.
+  std::vector<std::vector<std::uint32_t>> contacts_;
   bool near_valid_ = false;
   double closing_since_gathered_ = 0;  //!< (D)
   std::int64_t near_gatherings_ = 0;
