@@ -1,7 +1,12 @@
 // Same config + same seed => same bytes, whatever the thread count; a resumed run => the same bytes.
 #include <catch2/catch.hpp>
 
+#include <cctype>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -21,25 +26,65 @@ Config channel(std::vector<std::string> extra) {
   o.insert(o.end(), extra.begin(), extra.end());
   return test::config_with(o);
 }
+
+// Grains dropped from the lowest height allowed, onto a base at 12°: the first land at t ≈ 0.35,
+// and until t = 3 the pile gathers, with contacts between grains and with the walls (their sums over
+// the series rows: ≈ 600 and 300 on the flat base, 1,750 and 700 on the 24 D wide one).
+const std::vector<std::string> landed = {"initial.drop_height=0.65", "run.duration=3", "grains.mass_holdup=8",
+                                         "geometry.angle_deg=12"};
+
+//! The pair and wall contacts of a run's series.csv, summed over its rows.
+std::pair<long, long> contacts_seen(const std::filesystem::path& run) {
+  std::ifstream in(run / "series.csv");
+  long pairs = 0, walls = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || !std::isdigit(static_cast<unsigned char>(line[0]))) continue;  // comments, header
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+    REQUIRE(fields.size() == 7);
+    pairs += std::stol(fields[5]), walls += std::stol(fields[6]);
+  }
+  return {pairs, walls};
+}
+
+//! Runs `c` with 1 and with `threads` threads and checks that every file is the same bytes, and
+//! that the grains were in contact meanwhile (the order of the contact forces is what is at stake).
+void check_thread_counts(const Config& c, int threads, const std::string& name) {
+  const auto one = test::scratch_dir(name + "_1"), many = test::scratch_dir(name + "_many");
+  {
+    test::ThreadCount t(1);
+    run_simulation(c, one.string(), {.progress = false});
+  }
+  {
+    test::ThreadCount t(threads);
+    run_simulation(c, many.string(), {.progress = false});
+  }
+  const auto a = test::tree_bytes(one), b = test::tree_bytes(many);
+  CHECK(a.size() == 35);  // config, series, checkpoint, xdmf, 31 snapshots
+  CHECK(a == b);
+  const auto [pairs, walls] = contacts_seen(one);
+  INFO("contacts summed over the series rows: " << pairs << " between grains, " << walls << " with walls");
+  CHECK(pairs > 100);
+  CHECK(walls > 30);
+}
 }  // namespace
 
 TEST_CASE("byte-identical output for 1 and 2 threads", "[determinism]") {
   for (const char* base : {"geometry.base=flat", "geometry.base=bumpy"}) {
-    const Config c = channel({base});
-    const auto one = test::scratch_dir("threads_1"), two = test::scratch_dir("threads_2");
-    {
-      test::ThreadCount t(1);
-      run_simulation(c, one.string(), {.progress = false});
-    }
-    {
-      test::ThreadCount t(2);
-      run_simulation(c, two.string(), {.progress = false});
-    }
-    const auto a = test::tree_bytes(one), b = test::tree_bytes(two);
+    std::vector<std::string> o = landed;
+    o.push_back(base);
     INFO(base);
-    CHECK(a.size() == 11);  // config, series, checkpoint, xdmf, 7 snapshots
-    CHECK(a == b);
+    check_thread_counts(channel(o), 2, "threads");
   }
+}
+
+TEST_CASE("byte-identical output for 1 and 3 threads when each thread has slabs of its own", "[determinism]") {
+  // 24 D wide: 8 slabs, 4 of each colour, split 1 / 1 / 2 between three threads, and the grains in
+  // blocks of unequal sizes; the channel of the test above has one slab of each colour.
+  std::vector<std::string> o = landed;
+  o.push_back("geometry.width=24");
+  check_thread_counts(channel(o), 3, "wide_threads");
 }
 
 TEST_CASE("a run resumed from a checkpoint gives the bytes of one that never stopped", "[determinism]") {
@@ -47,11 +92,15 @@ TEST_CASE("a run resumed from a checkpoint gives the bytes of one that never sto
   // the resumed run must rebuild its list when the uninterrupted one does, not when it restarts.
   for (auto [walls, sorts] : {std::pair{"geometry.side_walls=true", "integration.sort_every=700"},
                               std::pair{"geometry.side_walls=false", "integration.sort_every=0"}}) {
-    const Config c = channel({walls, sorts});
+    // Landed grains (contacts, with their springs, at the checkpoints), checkpoints every 0.4.
+    std::vector<std::string> o = landed;
+    o.insert(o.end(), {walls, sorts, "output.checkpoint_every=0.4"});
+    const Config c = channel(o);
     const auto straight = test::scratch_dir("straight"), resumed = test::scratch_dir("resumed");
     run_simulation(c, straight.string(), {.progress = false});
-    // Killed at step 3500, between checkpoints (t = 0.2, 0.4): resume goes back to t = 0.2... then 0.4.
-    run_simulation(c, resumed.string(), {.progress = false, .stop_after_step = 3500});
+    CHECK(contacts_seen(straight).first > 100);
+    // Killed at step 11500, between checkpoints (t = 0.8, 1.2): resume goes back to t = 0.8.
+    run_simulation(c, resumed.string(), {.progress = false, .stop_after_step = 11500});
     CHECK(test::tree_bytes(straight) != test::tree_bytes(resumed));
     {
       test::ThreadCount t(2);  // and a resumed run may use another thread count
