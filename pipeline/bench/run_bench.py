@@ -6,7 +6,9 @@ at θ = 21°, timed (a) in the flowing state 50 time units after release at 21°
 state of a pack settled at θ = 0 and tilted to 21°. Both states are made once by flatchute-sim and
 cached under build/bench/. Each code runs the same number of steps from exactly the same state:
 flatchute with 1 and 2 OpenMP threads, LAMMPS (Debian's `lmp`, gran/hooke/history + wall/gran) on one
-MPI rank; --repeats interleaved rounds of the three, the median of each reported. The figure is particle-steps per second of
+MPI rank; --repeats interleaved rounds of the three, the median of each reported. The one-core runs (ours on
+1 thread, LAMMPS on 1 rank) are pinned to the same core, the first (on this project's VM one core is at
+times 20 % slower than the other; unpinned, each code would land on either). The figure is particle-steps per second of
 the stepping loop (N × steps / seconds). Peak RSS per grain (all included: libraries, grains, lists, output buffers) is measured with GNU time.
 Writes build/bench/latest.json and prints the table.
 """
@@ -24,6 +26,8 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 THETA = 21.0
+# The core of the one-core runs of both codes (taskset, from util-linux).
+ONE_CORE = ["taskset", "-c", "0"]
 
 
 def run(cmd, env=None, cwd=None):
@@ -103,7 +107,7 @@ def time_flatchute(sim, state, steps, threads, out):
            "--set", f"geometry.angle_deg={THETA}", "--set", f"run.duration={duration}",
            "--set", f"output.snapshot_every={duration}", "--set", f"output.checkpoint_every={duration}",
            "--set", f"output.series_every={duration}"]
-    text = run(cmd)
+    text = run((ONE_CORE if threads == 1 else []) + cmd)
     m = re.search(r"([0-9.e+]+) particle-steps/s", text)
     return float(m.group(1)), text
 
@@ -115,7 +119,7 @@ def time_lammps(lmp, data, grains, steps, side_walls, width):
     th = math.radians(THETA)
     walls = (f"fix sidewalls all wall/gran hooke/history 2e5 {ktw!r} {gnw!r} {gtw!r} 0.596 1 yplane 0.0 {width}"
              if side_walls else "")
-    cmd = ["mpirun", "--allow-run-as-root", "-np", "1", lmp, "-in", os.path.join(ROOT, "pipeline/bench/channel.lmp"),
+    cmd = ONE_CORE + ["mpirun", "--allow-run-as-root", "--bind-to", "none", "-np", "1", lmp, "-in", os.path.join(ROOT, "pipeline/bench/channel.lmp"),
            "-log", "none", "-screen", "log.screen",
            "-var", "data", data, "-var", "ybound", "f" if side_walls else "p", "-var", "skin", "0.3",
            "-var", "kn", "2e5", "-var", "kt", repr(kt), "-var", "gn", repr(gn), "-var", "gt", repr(gt), "-var", "mu", "0.33",

@@ -107,7 +107,7 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
             const std::size_t cell = (static_cast<std::size_t>(az.index[a]) * c.ny + ay.index[b]) * c.nx + ax.index[e];
             cells[cell_count++] = cell, candidates += cell_start_[cell + 1] - cell_start_[cell];
           }
-      if (mine.partner.size() < row_begin + candidates) mine.partner.resize(2 * (row_begin + candidates));
+      if (mine.partner.size() < row_begin + candidates) mine.partner.resize((row_begin + candidates) * 5 / 4);  // grows by a quarter: the buffer is kept
       // Every candidate written, the listed ones kept: no branch on the distance.
       std::uint32_t* row = mine.partner.data();
       std::size_t count = row_begin;
