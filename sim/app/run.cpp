@@ -145,6 +145,14 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
                static_cast<double>(sim->neighbours().pair_count()) / n, static_cast<double>(sim->near_pair_count()) / n,
                static_cast<double>(sim->pair_contact_count()) / n,
                100 * t.neighbours / wall, 100 * t.pairs / wall, 100 * t.walls / wall, 100 * t.integrate / wall, 100 * output_seconds / wall);
+    auto listed = [](const std::vector<double>& shares) {
+      std::string text;
+      for (double s : shares) text += fmt::format("{}{:.3f}", text.empty() ? "" : " / ", s);
+      return text;
+    };
+    const WorkShares& shares = sim->work_shares();
+    fmt::print(stderr, "  threads' shares of the grains {}, of the slabs {}\n", listed(shares.grain_shares()),
+               listed(shares.slab_shares()));
   }
   return sim->step_index() - first;
 }

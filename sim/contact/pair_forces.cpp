@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <omp.h>
+
 #include "contact/spring_dashpot.hpp"
 
 namespace flatchute {
@@ -123,7 +125,7 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
   };
   // The slabs this thread screens next (add_forces): no other thread reads what it gathers.
   for (int colour = 0; colour < 2; ++colour) {
-    const Team::Block mine = team.block(slabs_of_colour(colour));
+    const Team::Block mine = team.slab_block(slabs_of_colour(colour));
     for (std::size_t q = mine.begin; q < mine.end; ++q) gather_slab(colour + 2 * static_cast<int>(q));
   }
 }
@@ -134,6 +136,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
 #pragma omp single
     bin_slabs(g, list, box);
   }
+  double started = omp_get_wtime();
   if (plan.gather) gather_near_pairs(list, box, team);
   const std::size_t mobile = g.mobile_count;
   {
@@ -250,7 +253,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       // The pairs that passed in all of the thread's slabs of this colour go through the contact law
       // together (fewer, fuller batches): a grain receives terms from one slab of a colour only.
       std::size_t count = 0;
-      const Team::Block mine = team.block(slabs_of_colour(colour));
+      const Team::Block mine = team.slab_block(slabs_of_colour(colour));
       for (int s = colour + 2 * static_cast<int>(mine.begin); s < colour + 2 * static_cast<int>(mine.end); s += 2) {
         const std::uint64_t* near = near_pairs[s].word.data();
         const std::uint32_t* near_j = near_pairs[s].j.data();
@@ -277,7 +280,9 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       }
       handle_passed(count);
       c.row.add_to(fx, fy, fz, tx, ty, tz), c.row.grain = -1;
+      team.worked_on_slabs(omp_get_wtime() - started);
 #pragma omp barrier
+      started = omp_get_wtime();
       // Every thread read the bookkeeping (plan) before this barrier and reads it next after the
       // next step's first one: one thread writes it in between.
       if (colour == 0 && team.leader()) {

@@ -63,7 +63,7 @@ class PairForces {
   std::int64_t near_gatherings() const { return near_gatherings_; }
   //! How many near pairs the last gathering kept.
   std::size_t near_pair_count() const;
-  //! Slabs of colour 0 (even) or 1 (odd): the threads share these out (Team::block).
+  //! Slabs of colour 0 (even) or 1 (odd): the threads share these out (Team::slab_block).
   std::size_t slabs_of_colour(int colour) const { return static_cast<std::size_t>((slabs_ - colour + 1) / 2); }
 
  private:

@@ -4,29 +4,41 @@
 
 #include <omp.h>
 
+#include "core/work_shares.hpp"
+
 namespace flatchute {
 
 //! \brief The threads of one OpenMP parallel region, seen from one of them.
 //!
 //! A time step runs in a single parallel region (a region costs about two barriers to open and
 //! close, ≈ 3 µs with 2 threads on the project's machine): its stages are called by every thread of
-//! the team and split their work by `block()`, the same way for grains in every loop and for slabs
-//! of each colour, so that a thread keeps the same grains from one loop to the next.
-//! Called outside any region, the team is the calling thread alone.
+//! the team and split their work by `block()` (grains, the same blocks in every loop of a step) and
+//! `slab_block()` (the slabs of one colour), by the team's WorkShares.
+//! Called outside any region, the team is the calling thread alone, with everything.
 struct Team {
   int thread = omp_get_thread_num();
   int size = omp_get_num_threads();
+  WorkShares* shares = nullptr;  //!< equal shares when none
 
-  //! Half-open range of indices.
-  struct Block {
-    std::size_t begin, end;
-  };
-  //! This thread's part of [0, n): contiguous, in thread order, of equal sizes within one.
-  Block block(std::size_t n) const {
+  using Block = WorkShares::Range;
+  //! This thread's part of [0, n) grains.
+  Block block(std::size_t n) const { return shares ? shares->grains(thread, n) : equal(n); }
+  //! This thread's part of [0, n) slabs of one colour.
+  Block slab_block(std::size_t n) const { return shares ? shares->slabs(thread, n) : equal(n); }
+  //! Counts seconds of this thread's work on its grains or its slabs, for the shares to follow.
+  void worked_on_grains(double seconds) const {
+    if (shares) shares->worked_on_grains(thread, seconds);
+  }
+  void worked_on_slabs(double seconds) const {
+    if (shares) shares->worked_on_slabs(thread, seconds);
+  }
+  bool leader() const { return thread == 0; }
+
+ private:
+  Block equal(std::size_t n) const {
     const std::size_t threads = static_cast<std::size_t>(size), t = static_cast<std::size_t>(thread);
     return {n * t / threads, n * (t + 1) / threads};
   }
-  bool leader() const { return thread == 0; }
 };
 
 //! \brief One value per thread, combined after a barrier into the same value on every thread: a

@@ -33,7 +33,7 @@ Simulation::Simulation(const Config& config, Grains grains) : Simulation(config,
   start_region();
 #pragma omp parallel
   {
-    const Team team;
+    const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_};
     const Drifts none{{}, pairs_.pack_positions(grains_, 0.0, team)};
     add_contact_forces(0.0, drifts_.combine(team, none, Drifts::joined).drift, team, nullptr);
   }
@@ -41,6 +41,7 @@ Simulation::Simulation(const Config& config, Grains grains) : Simulation(config,
 
 void Simulation::start_region() {
   const int threads = omp_get_max_threads();
+  shares_.start(threads);
   pairs_.reserve(grains_.size(), threads);
   walls_.reserve(threads);
   drifts_.start(threads);
@@ -60,10 +61,12 @@ void Simulation::step() {
   std::int64_t rebuilds = 0;
 #pragma omp parallel reduction(+ : rebuilds)
   {
-    const Team team;
+    const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_};
     Lap* stopwatch = team.leader() ? &lap : nullptr;
+    const double started = omp_get_wtime();
     const DisplacementRange moved = integrator_.advance(grains_, box_, close_last, predicted_, built_at, team);
     const DisplacementRange drift = pairs_.pack_positions(grains_, config_.dt, team);
+    team.worked_on_grains(omp_get_wtime() - started);
     // One barrier: every thread then holds the same ranges, over all grains.
     const Drifts all = drifts_.combine(team, {moved, drift}, Drifts::joined);
     if (stopwatch) (*stopwatch)(times_.integrate);
@@ -75,6 +78,7 @@ void Simulation::step() {
     add_contact_forces(config_.dt, all.drift, team, stopwatch);
   }
   rebuilds_ += rebuilds;
+  shares_.end_step(pairs_.slabs_of_colour(0));
   step_open_ = true;
   ++step_;
 }
@@ -92,7 +96,9 @@ void Simulation::add_contact_forces(double step_dt, const DisplacementRange& dri
   const FlatWalls::Plan wall_plan = walls_.plan(drift, team);
   pairs_.add_forces(grains_, predicted_, box_, grain_grain_, step_dt, list_, pair_plan, team);
   if (lap) (*lap)(times_.pairs);
+  const double started = omp_get_wtime();
   walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team);
+  team.worked_on_grains(omp_get_wtime() - started);
   if (lap) (*lap)(times_.walls);
 }
 

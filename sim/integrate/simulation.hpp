@@ -65,6 +65,11 @@ class Simulation {
   std::int64_t near_gathering_count() const { return pairs_.near_gatherings(); }
   std::size_t near_pair_count() const { return pairs_.near_pair_count(); }
   const StageTimes& stage_times() const { return times_; }
+  //! How the threads share the work now (for --profile), and shares to start from (tests).
+  const WorkShares& work_shares() const { return shares_; }
+  void set_work_shares(const std::vector<double>& grains, const std::vector<double>& slabs) {
+    shares_.set(grains, slabs);
+  }
 
   //! For restoring a checkpoint: the springs of pairs and walls (set before the first step).
   VerletList& neighbours_for_restore() { return list_; }
@@ -102,6 +107,8 @@ class Simulation {
     static Drifts joined(const Drifts& a, const Drifts& b) { return {a.moved.joined(b.moved), a.drift.joined(b.drift)}; }
   };
   TeamValues<Drifts> drifts_;
+  //! The threads' shares of the work, following their speeds (the results do not depend on them).
+  WorkShares shares_;
 };
 
 }  // namespace flatchute

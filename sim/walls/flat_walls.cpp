@@ -26,11 +26,13 @@ void FlatWalls::reserve(int threads) {
 }
 
 void FlatWalls::gather_near_grains(const Grains& g, const Channel& box, const Team& team) {
-  std::vector<std::uint32_t>& near = near_[static_cast<std::size_t>(team.thread)];
+  NearGrains& mine = near_[static_cast<std::size_t>(team.thread)];
+  std::vector<std::uint32_t>& near = mine.grains;
   near.clear();
   const std::uint8_t *on_base = touching[base_wall].data(), *on_left = touching[left_wall].data(),
                      *on_right = touching[right_wall].data();
   const Team::Block own = team.block(g.mobile_count);
+  mine.begin = own.begin, mine.end = own.end;
   for (std::size_t i = own.begin; i < own.end; ++i) {
     const double reach = 0.5 * g.diameter[i] + near_skin + rounding_margin;
     const bool near_side =
@@ -50,7 +52,11 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
                            double step_dt, const Plan& plan, const Team& team) {
   // Each thread looks after the grains of its block (those of the integration pass, whose forces
   // it reset): no thread reads what another wrote here, and none waits for another.
-  if (plan.gather) gather_near_grains(g, box, team);
+  // A thread whose block has changed since it gathered (the shares follow the threads' speeds)
+  // gathers its near grains again, whatever the plan.
+  const NearGrains& gathered = near_[static_cast<std::size_t>(team.thread)];
+  const Team::Block own = team.block(g.mobile_count);
+  if (plan.gather || gathered.begin != own.begin || gathered.end != own.end) gather_near_grains(g, box, team);
   if (team.leader()) {
     near_valid_ = true, gathered_for_ = team.size, closing_since_gathered_ = plan.closing;
     near_gatherings_ += plan.gather;
@@ -65,7 +71,7 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
   };
   // First the (grain, wall) pairs that touch or touched at the last evaluation, from a screen of the
   // near grains without a branch (most of them touch no wall), as i << 2 | wall, in grain then wall order.
-  const std::vector<std::uint32_t>& near = near_[static_cast<std::size_t>(team.thread)];
+  const std::vector<std::uint32_t>& near = gathered.grains;
   std::vector<std::uint32_t>& contacts = contacts_[static_cast<std::size_t>(team.thread)];
   if (contacts.size() < wall_count * near.size()) contacts.resize(wall_count * near.size());
   std::size_t count = 0;

@@ -61,7 +61,7 @@ struct FlatWalls {
   template <class Visit>
   void for_each_near_grain(Visit visit) const {
     for (int t = 0; t < gathered_for_; ++t)
-      for (const std::uint32_t i : near_[static_cast<std::size_t>(t)]) visit(i);
+      for (const std::uint32_t i : near_[static_cast<std::size_t>(t)].grains) visit(i);
   }
 
  private:
@@ -69,7 +69,11 @@ struct FlatWalls {
   void gather_near_grains(const Grains& g, const Channel& box, const Team& team);
   //! The near grains, one ascending list per thread of the team that gathered them (their blocks of
   //! the grains, in thread order).
-  std::vector<std::vector<std::uint32_t>> near_;
+  struct NearGrains {
+    std::vector<std::uint32_t> grains;  //!< ascending
+    std::size_t begin = 0, end = 0;     //!< the block they were gathered from
+  };
+  std::vector<NearGrains> near_;
   int gathered_for_ = 0;  //!< the size of that team
   //! Per thread: room for the (grain, wall) pairs of an evaluation that touch or touched.
   std::vector<std::vector<std::uint32_t>> contacts_;

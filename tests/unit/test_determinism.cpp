@@ -87,6 +87,41 @@ TEST_CASE("byte-identical output for 1 and 3 threads when each thread has slabs 
   check_thread_counts(channel(o), 3, "wide_threads");
 }
 
+TEST_CASE("the threads' shares of the work change no byte", "[determinism]") {
+  // Lopsided shares, set anew every 2,000 steps (in between they follow the threads' speeds): the
+  // blocks of grains and of slabs move, and with them which thread integrates, screens and gathers what.
+  std::vector<std::string> o = landed;
+  o.push_back("geometry.width=24");
+  const Config c = channel(o);
+  const std::vector<std::vector<double>> lopsided = {{0.8, 0.2}, {0.15, 0.85}, {0.5, 0.5}, {0.3, 0.7}};
+  Grains one_thread;
+  {
+    test::ThreadCount t(1);
+    Simulation sim(c, initial_grains(c));
+    for (int s = 0; s < 20000; ++s) sim.step();
+    one_thread = sim.grains();
+  }
+  test::ThreadCount t(2);
+  Simulation sim(c, initial_grains(c));
+  std::size_t contact_steps = 0;
+  for (int s = 0; s < 20000; ++s) {
+    if (s % 2000 == 0) {
+      const auto& g = lopsided[static_cast<std::size_t>(s / 2000) % lopsided.size()];
+      const auto& slabs = lopsided[static_cast<std::size_t>(s / 2000 + 1) % lopsided.size()];
+      sim.set_work_shares(g, slabs);
+    }
+    sim.step();
+    contact_steps += sim.pair_contact_count();
+  }
+  CHECK(contact_steps > 30000);  // 57,186 measured
+  const Grains& two = sim.grains();
+  CHECK(two.x == one_thread.x);
+  CHECK(two.z == one_thread.z);
+  CHECK(two.vx == one_thread.vx);
+  CHECK(two.wy == one_thread.wy);
+  CHECK(two.fz == one_thread.fz);
+}
+
 TEST_CASE("a run resumed from a checkpoint gives the bytes of one that never stopped", "[determinism]") {
   // Spatial sorts (which rebuild the list) at steps that are not those of the checkpoints, or never:
   // the resumed run must rebuild its list when the uninterrupted one does, not when it restarts.
