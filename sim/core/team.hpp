@@ -22,19 +22,22 @@ struct Team {
 
   using Block = WorkShares::Range;
   //! This thread's part of [0, n) grains.
-  Block block(std::size_t n) const { return shares ? shares->grains(thread, n) : equal(n); }
+  Block block(std::size_t n) const { return shared() ? shares->grains(thread, n) : equal(n); }
   //! This thread's part of [0, n) slabs of one colour.
-  Block slab_block(std::size_t n) const { return shares ? shares->slabs(thread, n) : equal(n); }
+  Block slab_block(std::size_t n) const { return shared() ? shares->slabs(thread, n) : equal(n); }
   //! Counts seconds of this thread's work on its grains or its slabs, for the shares to follow.
   void worked_on_grains(double seconds) const {
-    if (shares) shares->worked_on_grains(thread, seconds);
+    if (shared()) shares->worked_on_grains(thread, seconds);
   }
   void worked_on_slabs(double seconds) const {
-    if (shares) shares->worked_on_slabs(thread, seconds);
+    if (shared()) shares->worked_on_slabs(thread, seconds);
   }
   bool leader() const { return thread == 0; }
 
  private:
+  // A region may get fewer threads than the shares were made for (a nested or dynamic one): the
+  // parts must still cover every index, so it splits equally.
+  bool shared() const { return shares && shares->threads() == size; }
   Block equal(std::size_t n) const {
     const std::size_t threads = static_cast<std::size_t>(size), t = static_cast<std::size_t>(thread);
     return {n * t / threads, n * (t + 1) / threads};

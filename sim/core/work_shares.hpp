@@ -65,6 +65,7 @@ class WorkShares {
     least_.assign(least_.size(), Busy{never, never});
     steps_ = 0;
   }
+  int threads() const { return static_cast<int>(grains_.size()); }
   const std::vector<double>& grain_shares() const { return grains_; }
   const std::vector<double>& slab_shares() const { return slabs_; }
 

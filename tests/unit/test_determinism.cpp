@@ -122,6 +122,25 @@ TEST_CASE("the threads' shares of the work change no byte", "[determinism]") {
   CHECK(two.fz == one_thread.fz);
 }
 
+TEST_CASE("steps taken inside another parallel region (a team of one) give the same bytes", "[determinism]") {
+  // The work shares are made for the threads a region would get; a nested region gets one thread,
+  // which must then take all the work.
+  std::vector<std::string> o = landed;
+  o.push_back("run.duration=1");
+  const Config c = channel(o);
+  test::ThreadCount t(2);
+  Simulation alone(c, initial_grains(c)), nested(c, initial_grains(c));
+  for (int s = 0; s < 8000; ++s) alone.step();
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    for (int s = 0; s < 8000; ++s) nested.step();
+  }
+  CHECK(nested.grains().x == alone.grains().x);
+  CHECK(nested.grains().vz == alone.grains().vz);
+  CHECK(nested.grains().fz == alone.grains().fz);
+}
+
 TEST_CASE("a run resumed from a checkpoint gives the bytes of one that never stopped", "[determinism]") {
   // Spatial sorts (which rebuild the list) at steps that are not those of the checkpoints, or never:
   // the resumed run must rebuild its list when the uninterrupted one does, not when it restarts.
