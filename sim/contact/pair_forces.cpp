@@ -85,7 +85,6 @@ PairForces::Plan PairForces::plan(const DisplacementRange& drift, const VerletLi
   p.bin = list.generation() != binned_generation_;
   p.gather = p.bin || p.closing > near_skin_;
   if (p.gather) p.closing = 0;
-  p.generation = list.generation();
   return p;
 }
 
@@ -286,7 +285,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       // Every thread read the bookkeeping (plan) before this barrier and reads it next after the
       // next step's first one: one thread writes it in between.
       if (colour == 0 && team.leader()) {
-        closing_since_gathered_ = plan.closing, binned_generation_ = plan.generation;
+        closing_since_gathered_ = plan.closing, binned_generation_ = list.generation();
         near_gatherings_ += plan.gather;
       }
     }

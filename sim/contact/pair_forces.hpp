@@ -50,7 +50,6 @@ class PairForces {
     bool bin;             //!< bin the slabs again (the list was built again)
     bool gather;          //!< gather the near pairs again
     double closing;       //!< closing_since_gathered_ after this evaluation (D)
-    std::uint64_t generation;  //!< the list build the slabs will belong to
   };
   Plan plan(const DisplacementRange& drift, const VerletList& list) const;
   //! Evaluates the contact law on every pair that may touch and adds the forces; the springs grow with the

@@ -51,30 +51,23 @@ template <class Value>
 class TeamValues {
  public:
   //! Before a region of `threads` threads (outside it).
-  void start(int threads) {
-    slots_.resize(static_cast<std::size_t>(threads));
-    for (Slot& s : slots_) s.calls = 0;
-  }
+  void start(int threads) { slots_.resize(static_cast<std::size_t>(threads)); }
   //! Stores this thread's value, waits for the others, and folds them all, in thread order, with
-  //! `fold`. Every thread of the team must call it, as often as the others.
+  //! `fold`. Every thread of the team calls it, once a region: a second combine could overwrite a
+  //! slot another thread is still reading (the end of the region keeps them apart).
   template <class Fold>
   Value combine(const Team& team, const Value& mine, Fold fold) {
-    Slot& own = slots_[static_cast<std::size_t>(team.thread)];
-    // Two values a slot, used in turn: a thread that has folded and comes to the next combine while
-    // another is still reading this one's values writes the other value.
-    const unsigned turn = own.calls++ % 2;
-    own.value[turn] = mine;
+    slots_[static_cast<std::size_t>(team.thread)].value = mine;
 #pragma omp barrier
-    Value all = slots_[0].value[turn];
-    for (int t = 1; t < team.size; ++t) all = fold(all, slots_[static_cast<std::size_t>(t)].value[turn]);
+    Value all = slots_[0].value;
+    for (int t = 1; t < team.size; ++t) all = fold(all, slots_[static_cast<std::size_t>(t)].value);
     return all;
   }
 
  private:
   // A cache line each: the threads write their slots at the same moment.
   struct alignas(64) Slot {
-    Value value[2];
-    unsigned calls = 0;
+    Value value;
   };
   std::vector<Slot> slots_;
 };

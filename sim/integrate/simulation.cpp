@@ -58,8 +58,7 @@ void Simulation::step() {
   const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
   const bool close_last = step_open_;
   start_region();
-  std::int64_t rebuilds = 0;
-#pragma omp parallel reduction(+ : rebuilds)
+#pragma omp parallel
   {
     const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_};
     Lap* stopwatch = team.leader() ? &lap : nullptr;
@@ -72,12 +71,11 @@ void Simulation::step() {
     if (stopwatch) (*stopwatch)(times_.integrate);
     if (list_.needs_rebuild(all.moved)) {
       list_.rebuild(grains_, box_, team);
-      rebuilds += team.leader();
+      if (team.leader()) ++rebuilds_;  // read outside the region only
     }
     if (stopwatch) (*stopwatch)(times_.neighbours);
     add_contact_forces(config_.dt, all.drift, team, stopwatch);
   }
-  rebuilds_ += rebuilds;
   shares_.end_step(pairs_.slabs_of_colour(0));
   step_open_ = true;
   ++step_;
@@ -93,7 +91,7 @@ void Simulation::sort_grains() {
 void Simulation::add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap) {
   // Both plans before add_forces: their bookkeeping is written in there.
   const PairForces::Plan pair_plan = pairs_.plan(drift, list_);
-  const FlatWalls::Plan wall_plan = walls_.plan(drift, team);
+  const FlatWalls::Plan wall_plan = walls_.plan(drift);
   pairs_.add_forces(grains_, predicted_, box_, grain_grain_, step_dt, list_, pair_plan, team);
   if (lap) (*lap)(times_.pairs);
   const double started = omp_get_wtime();

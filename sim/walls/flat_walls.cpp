@@ -41,10 +41,11 @@ void FlatWalls::gather_near_grains(const Grains& g, const Channel& box, const Te
   }
 }
 
-FlatWalls::Plan FlatWalls::plan(const DisplacementRange& drift, const Team& team) const {
-  // A grain comes closer to a wall by at most its displacement across the flow.
+FlatWalls::Plan FlatWalls::plan(const DisplacementRange& drift) const {
+  // A grain comes closer to a wall by at most its displacement across the flow. (Another team, or
+  // other shares, change a thread's block: add_forces gathers for it then.)
   const double closing = closing_since_gathered_ + std::sqrt(drift.across2);
-  const bool gather = !near_valid_ || gathered_for_ != team.size || closing > near_skin;
+  const bool gather = !near_valid_ || closing > near_skin;
   return {gather, gather ? 0 : closing};
 }
 

@@ -42,7 +42,7 @@ struct FlatWalls {
     bool gather;     //!< gather the near grains again
     double closing;  //!< closing_since_gathered_ after this evaluation (D)
   };
-  Plan plan(const DisplacementRange& drift, const Team& team) const;
+  Plan plan(const DisplacementRange& drift) const;
   //! Room for `threads` threads (outside a parallel region, before one).
   void reserve(int threads);
   //! Adds the wall forces and torques to the mobile grains' force arrays and records force_on_wall.
