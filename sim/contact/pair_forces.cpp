@@ -141,7 +141,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
   {
     // Every loop below reads scalars and pointers of the thread's own: through the outlined region's
     // shared frame they would be reloaded at every pair.
-    const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data(), *mass = g.mass.data();
+    const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data();
     double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *tx = g.tx.data(), *ty = g.ty.data(),
            *tz = g.tz.data();
     const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
@@ -179,8 +179,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       double *__restrict spring_out[3] = {c.spring[0].data(), c.spring[1].data(), c.spring[2].data()};
       const double length = cell.length, width = cell.width;
       // Local copies: the byte stores below may alias anything the closure holds.
-      const double *__restrict px = x, *__restrict py = y, *__restrict pz = z, *__restrict diameter = d,
-                   *__restrict m = mass;
+      const double *__restrict px = x, *__restrict py = y, *__restrict pz = z, *__restrict diameter = d;
       // The springs as a flat array of doubles (Vec3 holds exactly three): the gathers need plain offsets.
       static_assert(sizeof(Vec3) == 3 * sizeof(double));
       const double* __restrict history = springs->data();
@@ -199,7 +198,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
         const bool touch = dist2 < reach * reach;
         const double dist = std::sqrt(dist2);
         // A fixed base grain has infinite mass: the effective mass is the mobile grain's.
-        const double mi = m[i], mj = m[j];
+        const double mi = grain_mass(diameter[i]), mj = grain_mass(diameter[j]);
         const double m_eff = j < static_cast<std::int64_t>(fixed_from) ? mi * mj / (mi + mj) : mi;
         const Triple normal = Triple{dx, dy, dz} / dist;
         const Triple step_displacement = h * contact_point_velocity(v_half, i, j, ri, rj, normal);

@@ -5,6 +5,13 @@
 
 namespace flatchute {
 
+//! Mass of a grain of diameter d (uniform density: m(D) = 1), in m. An expression, not an array:
+//! the passes over the grains and the contact law read the diameter anyway, and two fewer arrays per
+//! grain keep more of a step's data in cache (docs/performance.md).
+[[gnu::always_inline]] inline double grain_mass(double d) { return d * d * d; }
+//! Moment of inertia of a grain of diameter d, 2/5 m r² with r = d/2 (m D²).
+[[gnu::always_inline]] inline double grain_inertia(double d) { return 0.1 * d * d * d * d * d; }
+
 //! \brief All grains, one flat array per quantity (structure of arrays), in reduced units.
 //!
 //! Grains [0, mobile_count) move; the rest are the fixed grains of a bumpy base, which take
@@ -12,7 +19,7 @@ namespace flatchute {
 //! image_x/image_y count the wraps so that unwrapped positions (distance travelled) stay exact.
 struct Grains {
   std::vector<std::int64_t> id;
-  std::vector<double> diameter, mass, inertia;  // D, m (= d³), m D² (= m d²/10)
+  std::vector<double> diameter;                 // D; mass and inertia: grain_mass, grain_inertia
   std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz;
   std::vector<double> fx, fy, fz, tx, ty, tz;   // force (mg) and torque (mgD) of the last evaluation
   std::vector<std::int64_t> image_x, image_y;
@@ -27,16 +34,14 @@ struct Grains {
       auto old = a;
       for (std::size_t i = 0; i < new_to_old.size(); ++i) a[i] = old[new_to_old[i]];
     };
-    apply(id), apply(diameter), apply(mass), apply(inertia), apply(image_x), apply(image_y), apply(x_start);
+    apply(id), apply(diameter), apply(image_x), apply(image_y), apply(x_start);
     for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz}) apply(*a);
   }
-  //! Appends a grain; mass and moment of inertia follow from the diameter (uniform density, m(D) = 1).
+  //! Appends a grain.
   void add(std::int64_t grain_id, double d, double px, double py, double pz, double pvx = 0, double pvy = 0,
            double pvz = 0, double pwx = 0, double pwy = 0, double pwz = 0) {
     id.push_back(grain_id);
     diameter.push_back(d);
-    mass.push_back(d * d * d);
-    inertia.push_back(0.1 * d * d * d * d * d);  // 2/5 m r² with r = d/2
     x.push_back(px), y.push_back(py), z.push_back(pz);
     vx.push_back(pvx), vy.push_back(pvy), vz.push_back(pvz);
     wx.push_back(pwx), wy.push_back(pwy), wz.push_back(pwz);

@@ -28,10 +28,10 @@ void VelocityVerlet::close_step(Grains& g) const {
   double *__restrict wx = g.wx.data(), *__restrict wy = g.wy.data(), *__restrict wz = g.wz.data();
   const double *__restrict fx = g.fx.data(), *__restrict fy = g.fy.data(), *__restrict fz = g.fz.data();
   const double *__restrict tx = g.tx.data(), *__restrict ty = g.ty.data(), *__restrict tz = g.tz.data();
-  const double *__restrict mass = g.mass.data(), *__restrict inertia = g.inertia.data();
+  const double* __restrict diameter = g.diameter.data();
 #pragma omp parallel for simd schedule(static)
   for (long i = 0; i < n; ++i) {
-    const double a = h / mass[i], b = h / inertia[i];
+    const double a = h / grain_mass(diameter[i]), b = h / grain_inertia(diameter[i]);
     vx[i] += fx[i] * a, vy[i] += fy[i] * a, vz[i] += fz[i] * a;
     wx[i] += tx[i] * b, wy[i] += ty[i] * b, wz[i] += tz[i] * b;
   }
@@ -55,12 +55,12 @@ DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const
   double *__restrict pvx = p.vx.data(), *__restrict pvy = p.vy.data(), *__restrict pvz = p.vz.data();
   double *__restrict pwx = p.wx.data(), *__restrict pwy = p.wy.data(), *__restrict pwz = p.wz.data();
   std::int64_t *__restrict image_x = g.image_x.data(), *__restrict image_y = g.image_y.data();
-  const double *__restrict mass = g.mass.data(), *__restrict inertia = g.inertia.data();
+  const double* __restrict diameter = g.diameter.data();
   const double *__restrict x0 = reference.x, *__restrict y0 = reference.y, *__restrict z0 = reference.z;
   double lowest = std::numeric_limits<double>::infinity(), highest = -lowest, across2 = 0;
 #pragma omp simd reduction(min : lowest) reduction(max : highest, across2)
   for (long i = begin; i < end; ++i) {
-    const double a = h / mass[i], b = h / inertia[i];
+    const double m = grain_mass(diameter[i]), a = h / m, b = h / grain_inertia(diameter[i]);
     const double f[3] = {fx[i], fy[i], fz[i]}, t[3] = {tx[i], ty[i], tz[i]};
     double v[3] = {vx[i], vy[i], vz[i]}, w[3] = {wx[i], wy[i], wz[i]};
     if constexpr (close_last)
@@ -87,7 +87,7 @@ DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const
     across2 = std::max(across2, dy * dy + dz * dz);
     pvx[i] = v[0] + f[0] * a, pvy[i] = v[1] + f[1] * a, pvz[i] = v[2] + f[2] * a;
     pwx[i] = w[0] + t[0] * b, pwy[i] = w[1] + t[1] * b, pwz[i] = w[2] + t[2] * b;
-    fx[i] = mass[i] * gx, fy[i] = mass[i] * gy, fz[i] = mass[i] * gz;
+    fx[i] = m * gx, fy[i] = m * gy, fz[i] = m * gz;
     tx[i] = ty[i] = tz[i] = 0.0;
   }
   DisplacementRange moved{lowest, highest, across2};
@@ -109,7 +109,8 @@ void VelocityVerlet::start_first_evaluation(Grains& g, PredictedVelocities& p) c
   p.resize(g.size());
   for (std::size_t i = 0; i < g.mobile_count; ++i) {
     p.vx[i] = g.vx[i], p.vy[i] = g.vy[i], p.vz[i] = g.vz[i], p.wx[i] = g.wx[i], p.wy[i] = g.wy[i], p.wz[i] = g.wz[i];
-    g.fx[i] = g.mass[i] * gravity.x(), g.fy[i] = g.mass[i] * gravity.y(), g.fz[i] = g.mass[i] * gravity.z();
+    const double m = grain_mass(g.diameter[i]);
+    g.fx[i] = m * gravity.x(), g.fy[i] = m * gravity.y(), g.fz[i] = m * gravity.z();
     g.tx[i] = g.ty[i] = g.tz[i] = 0.0;
   }
   start_fixed_grains(g, p, g.mobile_count, g.size());

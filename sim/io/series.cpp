@@ -11,7 +11,7 @@ SeriesRow measure_series(const Simulation& sim) {
   const double L = sim.channel().length;
   double ke = 0, vx = 0, dist = 0;
   for (std::size_t i = 0; i < g.mobile_count; ++i) {
-    ke += 0.5 * g.mass[i] * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
+    ke += 0.5 * grain_mass(g.diameter[i]) * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
     vx += g.vx[i];
     dist += g.x[i] + static_cast<double>(g.image_x[i]) * L - g.x_start[i];
   }

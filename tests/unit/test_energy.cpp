@@ -19,9 +19,10 @@ double total_energy(const Simulation& sim) {
   const Vec3 gravity = gravity_vector(sim.config());
   double e = 0;
   for (std::size_t i = 0; i < g.mobile_count; ++i) {
-    e += 0.5 * g.mass[i] * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
-    e += 0.5 * g.inertia[i] * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
-    e -= g.mass[i] * gravity.z() * g.z[i];
+    const double m = grain_mass(g.diameter[i]);
+    e += 0.5 * m * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
+    e += 0.5 * grain_inertia(g.diameter[i]) * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
+    e -= m * gravity.z() * g.z[i];
     const double r = 0.5 * g.diameter[i];
     for (double gap : {g.z[i], g.y[i], box.width - g.y[i]})
       if (gap < r) e += 0.5 * k_wall * (r - gap) * (r - gap);

@@ -90,7 +90,7 @@ TEST_CASE("CSV grain files: read, validated, bad lines named", "[io]") {
   REQUIRE(g.size() == 2);
   CHECK(g.vx[0] == 0.5);
   CHECK(g.x[1] == Approx(1.5));  // wrapped into the period L = 5
-  CHECK(g.mass[1] == Approx(0.729));
+  CHECK(grain_mass(g.diameter[1]) == Approx(0.729));
   std::ofstream(dir / "bad.csv") << "x,y,z,diameter\n1,2,3,1.0\n1,2,abc,1.0\n";
   CHECK_THROWS_WITH(read_grain_file((dir / "bad.csv").string(), c), Contains("bad.csv:3"));
   std::ofstream(dir / "wall.csv") << "x,y,z,diameter\n1,7,3,1.0\n";
