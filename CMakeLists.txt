@@ -71,6 +71,9 @@ add_custom_target(flatchute_version
 
 add_subdirectory(sim)
 add_subdirectory(analysis)
+# The integration pass alone, timed (docs/performance.md, "The integration pass alone").
+add_executable(flatchute-integration-probe pipeline/bench/integration_probe.cpp)
+target_link_libraries(flatchute-integration-probe PRIVATE flatchute_sim)
 
 enable_testing()
 add_subdirectory(tests)
