@@ -59,3 +59,13 @@ TEST_CASE("e = 1 and mu = 0: energy is conserved over many collisions", "[energy
   CHECK(collisions > 100);  // the grains did collide, many times
   CHECK(worst < 1e-4);
 }
+
+TEST_CASE("a grain's mass and moment of inertia are those of a uniform sphere of the mean grain's density",
+          "[energy]") {
+  CHECK(grain_mass(1.0) == 1.0);  // the reduced unit of mass
+  for (const double d : {0.9, 1.0, 1.1, 2.0}) {
+    const double r = 0.5 * d;
+    CHECK(grain_mass(d) == Approx(std::pow(d, 3)));
+    CHECK(grain_inertia(d) == Approx(0.4 * grain_mass(d) * r * r));
+  }
+}
