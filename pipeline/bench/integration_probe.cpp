@@ -54,7 +54,8 @@ double pass_seconds_per_grain(std::size_t n, std::size_t touch) {
     }
     best = std::min(best, seconds / static_cast<double>(passes * n));
   }
-  if (sink == 42) std::puts("");  // keeps the reads
+  [[maybe_unused]] static volatile double kept;
+  kept = sink;  // the reads of the other memory are not optimised away
   return best;
 }
 
