@@ -24,10 +24,23 @@ struct Velocities {
 }
 }  // namespace
 
+float PairForces::screen_margin(double extent) {
+  // Packing rounds each coordinate by at most u·extent (u = 2⁻²⁴), a difference of two by u·extent
+  // more; the nearest-image shift is exact (Sterbenz). So each component is off by 3u·extent, the
+  // separation by √3 times that; the squares, the sum, r_i + r_j and the comparison add a few u of
+  // quantities below 2 D (10u is ample).
+  const double u = std::ldexp(1.0, -24);
+  return static_cast<float>(2 * (3 * std::sqrt(3.0) * u * extent + 10 * u));
+}
+
 void PairForces::bin_slabs(const Grains& g, const VerletList& list, const Channel& box) {
   const std::size_t n = g.size();
   const double skin = list.skin();
   const std::vector<double>& y = list.reference_y();
+  // x is kept in [0, L), y within the walls or the period; z only as far as the grains went.
+  double extent = std::max(box.length, box.width) + 1;
+  for (const double z : list.reference_z()) extent = std::max(extent, std::abs(z) + skin);
+  margin_ = screen_margin(extent);
   if (slab_of_.size() != n) {  // the grains (and so their largest diameter) are those of the run: once
     double d_max = 0;
     for (double d : g.diameter) d_max = std::max(d_max, d);
@@ -90,7 +103,7 @@ PairForces::Plan PairForces::plan(const DisplacementRange& drift, const VerletLi
 
 void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, const Team& team) {
   // Twice the margin: the packed positions' rounding, once now and once at the screen.
-  const float extra = static_cast<float>(near_skin_) + 2 * screen_margin;
+  const float extra = static_cast<float>(near_skin_) + 2 * margin_;
   const float length = static_cast<float>(box.length), width = static_cast<float>(box.width);
   const bool periodic_y = box.periodic_y;
   const PackedGrain* packed = packed_.data();
@@ -153,6 +166,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     const Channel cell = box;
     const float length = static_cast<float>(box.length), width = static_cast<float>(box.width);
     const bool periodic_y = box.periodic_y;
+    const float margin = margin_;
     const PairLaw pair_law = law;
     const double dt = step_dt;
     Candidates& c = candidates_[static_cast<std::size_t>(team.thread)];
@@ -269,7 +283,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
             const std::uint64_t word = near[p];
             const auto k = static_cast<std::uint32_t>(word);
             const PackedGrain pi = packed[word >> 32], pj = packed[near_j[p]];
-            const float reach = pi.r + pj.r + screen_margin;
+            const float reach = pi.r + pj.r + margin;
             const bool may_touch = separation2(pi, pj, length, width, periodic_y) < reach * reach;
             c.passed[count] = word, c.passed_j[count] = near_j[p];
             count += static_cast<std::size_t>(may_touch | (touching[k] != 0));

@@ -65,7 +65,6 @@ class PairForces {
   //! Slabs of colour 0 (even) or 1 (odd): the threads share these out (Team::slab_block).
   std::size_t slabs_of_colour(int colour) const { return static_cast<std::size_t>((slabs_ - colour + 1) / 2); }
 
- private:
   //! Positions and radius in single precision, packed in 16 bytes: the screen of the listed pairs
   //! (most of which do not touch) reads one aligned block per partner.
   struct alignas(16) PackedGrain {
@@ -80,8 +79,14 @@ class PairForces {
     if (periodic_y) sy = sy > 0.5f * width ? sy - width : (sy < -0.5f * width ? sy + width : sy);
     return sx * sx + sy * sy + sz * sz;
   }
-  //! Added to the screen's reach (D): far above the single-precision rounding of positions < 10^3 D.
-  static constexpr float screen_margin = 1e-3f;
+  //! What the screen adds to r_i + r_j (D): twice the most by which single-precision rounding can
+  //! lengthen the separation of two grains whose coordinates lie within `extent` of 0 (D), so that no
+  //! touching pair fails the screen. It is also all that a pair within it of touching costs: a pass
+  //! through the contact law, which finds it apart (most that pass in the flowing state, with a fixed
+  //! 10⁻³ D).
+  static float screen_margin(double extent);
+
+ private:
   //! Pairs screened between two checks of the candidate buffers' room.
   static constexpr std::size_t screen_chunk = 1024;
   //! Bins the grains by the positions the list was built at.
@@ -90,6 +95,9 @@ class PairForces {
   void gather_near_pairs(const VerletList& list, const Channel& box, const Team& team);
   int slabs_ = 1;
   std::uint64_t binned_generation_ = 0;  //!< the list build the slabs belong to
+  //! The screen's margin until the next build (screen_margin, from the extent of the reference
+  //! positions: until the next build no grain is more than skin/2 from its own).
+  float margin_ = 0;
   std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_, slab_fill_;
   double near_skin_;
   //! Sum of the bounds on how far pairs closed in over each step since the near pairs were gathered (D).

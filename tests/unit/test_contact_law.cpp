@@ -4,8 +4,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "contact/pair_forces.hpp"
 #include "contact/pair_law.hpp"
 #include "contact/spring_dashpot.hpp"
+#include "core/random.hpp"
 
 using namespace flatchute;
 
@@ -79,4 +81,42 @@ TEST_CASE("below the cone the tangential force is k_t s + γ_t v_t with s = ∫ 
   CHECK((spring - vt * 1e-3).norm() == Approx(0.0).margin(1e-15));
   const Vec3 expected_on_j = 300 * spring + 2 * vt;
   CHECK((f.force_on_i.head<2>() + expected_on_j.head<2>()).norm() == Approx(0.0).margin(1e-13));
+}
+
+TEST_CASE("no touching pair fails the single-precision screen, and its margin stays thin", "[contact]") {
+  // Pairs just touching in double precision, anywhere in the paper's channel and far above it
+  // (z up to 60 D), across the periodic boundary too, packed as the integration step packs them.
+  const float length = 20.0f, width = 68.0f;
+  const double skin = 0.3, z_top = 60.0;
+  const float margin = PairForces::screen_margin(std::max(std::max(20.0, 68.0) + 1, z_top + skin));
+  auto pack = [](double x, double y, double z, double d) {
+    return PairForces::PackedGrain{static_cast<float>(x), static_cast<float>(y), static_cast<float>(z),
+                                   static_cast<float>(0.5 * d)};
+  };
+  double worst_excess = 0;  // largest (float separation − r_i − r_j) seen (D)
+  bool all_pass = true;
+  for (std::uint64_t q = 0; q < 200000; ++q) {
+    double u[4], w[4];
+    uniform4(3, RandomPurpose::position, q, 0, u);
+    uniform4(3, RandomPurpose::position, q, 1, w);
+    const double di = 0.9 + 0.2 * u[3], dj = 0.9 + 0.2 * w[3];
+    // a near the channel's far corners half the time, where the rounding is coarsest
+    const double xi = q % 2 ? 20.0 * u[0] : 20.0 - 1e-3 * u[0], yi = q % 2 ? 68.0 * u[1] : 68.0 - 0.6 * u[1];
+    const double zi = 0.6 + (z_top - 1.2) * u[2];
+    const double phi = 2 * std::numbers::pi * w[0], cos_t = 2 * w[1] - 1, sin_t = std::sqrt(1 - cos_t * cos_t);
+    const double s = 0.5 * (di + dj) * (1 - 1e-12);  // touching in double
+    double xj = xi + s * sin_t * std::cos(phi);
+    const double yj = yi + s * sin_t * std::sin(phi), zj = zi + s * cos_t;
+    xj = xj >= 20.0 ? xj - 20.0 : (xj < 0 ? xj + 20.0 : xj);
+    const PairForces::PackedGrain a = pack(xi, yi, zi, di), b = pack(xj, yj, zj, dj);
+    const float sep2 = PairForces::separation2(a, b, length, width, false);
+    const float reach = a.r + b.r + margin;
+    all_pass = all_pass && sep2 < reach * reach;
+    worst_excess = std::max(worst_excess, std::sqrt(double{sep2}) - (double{a.r} + double{b.r}));
+  }
+  CAPTURE(worst_excess, margin);
+  CHECK(all_pass);
+  CHECK(worst_excess < 0.5 * margin);  // the margin is twice the bound, and the bound holds
+  CHECK(worst_excess > 0);             // rounding does lengthen some separations: the margin is needed
+  CHECK(margin < 1e-4f);               // thin: pairs a little apart do not pass
 }
