@@ -43,7 +43,7 @@ struct Config {
   // [integration]
   double dt = 1e-4;   //!< time step, sqrt(D/g)
   double skin = 0.3;  //!< Verlet-list skin (D)
-  double near_skin = 0.02;  //!< how close to touching a listed pair must be for the screen to visit it (D; speed only)
+  double near_skin = 0.01;  //!< how close to touching a listed pair must be for the screen to visit it (D; speed only)
   std::int64_t sort_every = 1000;  //!< steps between spatial reorderings of the grains (0: never)
   // [initial]
   InitialKind initial = InitialKind::drop;
