@@ -81,9 +81,9 @@ class PairForces {
   }
   //! What the screen adds to r_i + r_j (D): twice the most by which single-precision rounding can
   //! lengthen the separation of two grains whose coordinates lie within `extent` of 0 (D), so that no
-  //! touching pair fails the screen. It is also all that a pair within it of touching costs: a pass
-  //! through the contact law, which finds it apart (most that pass in the flowing state, with a fixed
-  //! 10⁻³ D).
+  //! touching pair fails the screen. A pair within it of touching costs a pass through the contact
+  //! law, which finds it apart: with a fixed 10⁻³ D these were most of the pairs that passed in the
+  //! flowing state (docs/performance.md).
   static float screen_margin(double extent);
 
  private:
