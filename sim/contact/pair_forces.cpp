@@ -24,7 +24,11 @@ struct Velocities {
 }
 }  // namespace
 
-float PairForces::screen_margin(double extent) {
+float PairForces::screen_margin(const Channel& box, const std::vector<double>& reference_z, double skin) {
+  // How far from 0 a coordinate can be: x is kept in [0, L), y within the walls or the period, z
+  // within skin/2 of the build's (the rebuild test).
+  double extent = std::max(box.length, box.width) + 1;
+  for (const double z : reference_z) extent = std::max(extent, std::abs(z) + skin);
   // Packing rounds each coordinate by at most u·extent (u = 2⁻²⁴), a difference of two by u·extent
   // more; the nearest-image shift is exact (Sterbenz). So each component is off by 3u·extent, the
   // separation by √3 times that; the squares, the sum, r_i + r_j and the comparison add a few u of
@@ -37,10 +41,7 @@ void PairForces::bin_slabs(const Grains& g, const VerletList& list, const Channe
   const std::size_t n = g.size();
   const double skin = list.skin();
   const std::vector<double>& y = list.reference_y();
-  // x is kept in [0, L), y within the walls or the period; z only as far as the grains went.
-  double extent = std::max(box.length, box.width) + 1;
-  for (const double z : list.reference_z()) extent = std::max(extent, std::abs(z) + skin);
-  margin_ = screen_margin(extent);
+  margin_ = screen_margin(box, list.reference_z(), skin);
   if (slab_of_.size() != n) {  // the grains (and so their largest diameter) are those of the run: once
     double d_max = 0;
     for (double d : g.diameter) d_max = std::max(d_max, d);

@@ -80,11 +80,11 @@ class PairForces {
     return sx * sx + sy * sy + sz * sz;
   }
   //! What the screen adds to r_i + r_j (D): twice the most by which single-precision rounding can
-  //! lengthen the separation of two grains whose coordinates lie within `extent` of 0 (D), so that no
-  //! touching pair fails the screen. A pair within it of touching costs a pass through the contact
-  //! law, which finds it apart: with a fixed 10⁻³ D these were most of the pairs that passed in the
-  //! flowing state (docs/performance.md).
-  static float screen_margin(double extent);
+  //! lengthen the separation of two grains of `box` whose heights are within `skin` of `reference_z`
+  //! (the positions of a list build, until the next one), so that no touching pair fails the screen.
+  //! A pair within it of touching costs a pass through the contact law, which finds it apart: with a
+  //! fixed 10⁻³ D these were most of the pairs that passed in the flowing state (docs/performance.md).
+  static float screen_margin(const Channel& box, const std::vector<double>& reference_z, double skin);
 
  private:
   //! Pairs screened between two checks of the candidate buffers' room.
@@ -95,9 +95,7 @@ class PairForces {
   void gather_near_pairs(const VerletList& list, const Channel& box, const Team& team);
   int slabs_ = 1;
   std::uint64_t binned_generation_ = 0;  //!< the list build the slabs belong to
-  //! The screen's margin until the next build (screen_margin, from the extent of the reference
-  //! positions: until the next build no grain is more than skin/2 from its own).
-  float margin_ = 0;
+  float margin_ = 0;  //!< screen_margin of the last build's positions (D)
   std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_, slab_fill_;
   double near_skin_;
   //! Sum of the bounds on how far pairs closed in over each step since the near pairs were gathered (D).

@@ -88,7 +88,7 @@ TEST_CASE("no touching pair fails the single-precision screen, and its margin st
   // (z up to 60 D), across the periodic boundary too, packed as the integration step packs them.
   const float length = 20.0f, width = 68.0f;
   const double skin = 0.3, z_top = 60.0;
-  const float margin = PairForces::screen_margin(std::max(std::max(20.0, 68.0) + 1, z_top + skin));
+  const float margin = PairForces::screen_margin(Channel{20.0, 68.0, false}, {0.5, z_top}, skin);
   auto pack = [](double x, double y, double z, double d) {
     return PairForces::PackedGrain{static_cast<float>(x), static_cast<float>(y), static_cast<float>(z),
                                    static_cast<float>(0.5 * d)};
