@@ -9,6 +9,7 @@ add_executable(flatchute_tests
   unit/test_config.cpp
   unit/test_io.cpp
   unit/test_determinism.cpp
+  unit/test_team.cpp
   unit/test_analysis.cpp
   unit/test_fits.cpp
   regression/test_channel_flow.cpp)

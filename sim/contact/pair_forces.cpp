@@ -294,7 +294,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       handle_passed(count);
       c.row.add_to(fx, fy, fz, tx, ty, tz), c.row.grain = -1;
       team.worked_on_slabs(omp_get_wtime() - started);
-#pragma omp barrier
+      team.wait();
       started = omp_get_wtime();
       // Every thread read the bookkeeping (plan) before this barrier and reads it next after the
       // next step's first one: one thread writes it in between.

@@ -1,5 +1,7 @@
 #pragma once
+#include <atomic>
 #include <cstddef>
+#include <thread>
 #include <vector>
 
 #include <omp.h>
@@ -7,6 +9,45 @@
 #include "core/work_shares.hpp"
 
 namespace flatchute {
+
+//! \brief A barrier for the threads of one parallel region that waits by spinning, then by yielding.
+//!
+//! libgomp's barrier (and std::barrier) wake the waiting threads with a futex call at every barrier, a
+//! system call of about 1 µs on the project's virtual machine, whether or not a thread sleeps: 1.35 µs
+//! a barrier with 2 threads and 1 µs even with one, against 0.3–0.7 µs for this one (docs/performance.md).
+//! A waiting thread spins for about 2 µs, the time most waits of a step last, then yields its core at
+//! each check: with more threads than cores (tests run side by side) the thread it waits for can run.
+class SpinBarrier {
+ public:
+  //! For `threads` threads (outside any region that uses it).
+  void start(int threads) { threads_ = threads, arrived_.store(0), generation_.store(0); }
+  int threads() const { return threads_; }
+  //! Returns once all the threads have called it; what each wrote before is then visible to all.
+  void wait() {
+    const unsigned generation = generation_.load(std::memory_order_relaxed);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == threads_ - 1) {
+      arrived_.store(0, std::memory_order_relaxed);
+      generation_.store(generation + 1, std::memory_order_release);
+      return;
+    }
+    for (int checks = 0; generation_.load(std::memory_order_acquire) == generation; ++checks) {
+      if (checks < spins_before_yielding) {
+#if defined(__x86_64__)
+        __builtin_ia32_pause();
+#endif
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  }
+
+ private:
+  static constexpr int spins_before_yielding = 100;  //!< a pause is ≈ 20 ns here
+  int threads_ = 1;
+  // Each on its own cache line: arriving threads write one, waiting ones read the other.
+  alignas(64) std::atomic<int> arrived_{0};
+  alignas(64) std::atomic<unsigned> generation_{0};
+};
 
 //! \brief The threads of one OpenMP parallel region, seen from one of them.
 //!
@@ -19,6 +60,7 @@ struct Team {
   int thread = omp_get_thread_num();
   int size = omp_get_num_threads();
   WorkShares* shares = nullptr;  //!< equal shares when none
+  SpinBarrier* barrier = nullptr;  //!< OpenMP's barrier when none
 
   using Block = WorkShares::Range;
   //! This thread's part of [0, n) grains.
@@ -33,6 +75,15 @@ struct Team {
     if (shared()) shares->worked_on_slabs(thread, seconds);
   }
   bool leader() const { return thread == 0; }
+  //! Waits for the other threads of the team (a barrier of all of them).
+  void wait() const {
+    if (size == 1) return;
+    if (barrier && barrier->threads() == size) {
+      barrier->wait();
+    } else {
+#pragma omp barrier
+    }
+  }
 
  private:
   // A region may get fewer threads than the shares were made for (a nested or dynamic one): the
@@ -53,12 +104,12 @@ class TeamValues {
   //! Before a region of `threads` threads (outside it).
   void start(int threads) { slots_.resize(static_cast<std::size_t>(threads)); }
   //! Stores this thread's value, waits for the others, and folds them all, in thread order, with
-  //! `fold`. Every thread of the team calls it, once a region: a second combine could overwrite a
-  //! slot another thread is still reading (the end of the region keeps them apart).
+  //! `fold`. Every thread of the team calls it; a second combine must come after another wait of the
+  //! team (Team::wait), or it could overwrite a slot another thread is still reading.
   template <class Fold>
   Value combine(const Team& team, const Value& mine, Fold fold) {
     slots_[static_cast<std::size_t>(team.thread)].value = mine;
-#pragma omp barrier
+    team.wait();
     Value all = slots_[0].value;
     for (int t = 1; t < team.size; ++t) all = fold(all, slots_[static_cast<std::size_t>(t)].value);
     return all;

@@ -33,7 +33,7 @@ Simulation::Simulation(const Config& config, Grains grains) : Simulation(config,
   start_region();
 #pragma omp parallel
   {
-    const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_};
+    const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_, &barrier_};
     const Drifts none{{}, pairs_.pack_positions(grains_, 0.0, team)};
     add_contact_forces(0.0, drifts_.combine(team, none, Drifts::joined).drift, team, nullptr);
   }
@@ -42,50 +42,66 @@ Simulation::Simulation(const Config& config, Grains grains) : Simulation(config,
 void Simulation::start_region() {
   const int threads = omp_get_max_threads();
   shares_.start(threads);
+  barrier_.start(threads);
   pairs_.reserve(grains_.size(), threads);
   walls_.reserve(threads);
   drifts_.start(threads);
 }
 
-// The time step, stage by stage (velocity Verlet; the dashpots see the predicted end-of-step velocity),
-// in one parallel region: every thread goes through every stage, and they wait for each other only
-// where one stage reads what another thread wrote in the one before.
-// Its closing half kick is left to the next step's pass over the grains, or to grains().
-void Simulation::step() {
-  Lap lap;
-  if (config_.sort_every > 0 && step_ % config_.sort_every == 0) sort_grains();
-  lap(times_.neighbours);
-  const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
-  const bool close_last = step_open_;
+void Simulation::advance(std::int64_t steps, const StepObserver& after_each) {
+  if (steps <= 0) return;
   start_region();
 #pragma omp parallel
   {
-    const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_};
-    Lap* stopwatch = team.leader() ? &lap : nullptr;
-    const double started = omp_get_wtime();
-    const DisplacementRange moved = integrator_.advance(grains_, box_, close_last, predicted_, built_at, team);
-    const DisplacementRange drift = pairs_.pack_positions(grains_, config_.dt, team);
-    team.worked_on_grains(omp_get_wtime() - started);
-    // One barrier: every thread then holds the same ranges, over all grains.
-    const Drifts all = drifts_.combine(team, {moved, drift}, Drifts::joined);
-    if (stopwatch) (*stopwatch)(times_.integrate);
-    if (list_.needs_rebuild(all.moved)) {
-      list_.rebuild(grains_, box_, team);
-      if (team.leader()) ++rebuilds_;  // read outside the region only
+    const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_, &barrier_};
+    for (std::int64_t s = 0; s < steps; ++s) {
+      take_step(team);
+      // Between two steps the leader alone: it reads every thread's work (the shares, the observer).
+      team.wait();
+      if (team.leader()) {
+        shares_.end_step(pairs_.slabs_of_colour(0));
+        step_open_ = true;
+        ++step_;
+        if (after_each) after_each(*this);
+      }
+      if (s + 1 < steps) team.wait();
     }
-    if (stopwatch) (*stopwatch)(times_.neighbours);
-    add_contact_forces(config_.dt, all.drift, team, stopwatch);
   }
-  shares_.end_step(pairs_.slabs_of_colour(0));
-  step_open_ = true;
-  ++step_;
 }
 
-void Simulation::sort_grains() {
-  const std::vector<std::uint32_t> order = spatial_order(grains_, box_, 1.0 + config_.polydispersity + config_.skin);
-  grains_.permute(order);
-  walls_.permute(order);
-  list_.build(grains_, box_, config_.skin, &order);
+// The time step, stage by stage (velocity Verlet; the dashpots see the predicted end-of-step velocity):
+// every thread goes through every stage, and they wait for each other only where one stage reads
+// what another thread wrote in the one before.
+// Its closing half kick is left to the next step's pass over the grains, or to grains().
+void Simulation::take_step(const Team& team) {
+  Lap lap;
+  Lap* stopwatch = team.leader() ? &lap : nullptr;
+  if (config_.sort_every > 0 && step_ % config_.sort_every == 0) sort_grains(team);
+  if (stopwatch) (*stopwatch)(times_.neighbours);
+  const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
+  const double started = omp_get_wtime();
+  const DisplacementRange moved = integrator_.advance(grains_, box_, step_open_, predicted_, built_at, team);
+  const DisplacementRange drift = pairs_.pack_positions(grains_, config_.dt, team);
+  team.worked_on_grains(omp_get_wtime() - started);
+  // One wait: every thread then holds the same ranges, over all grains.
+  const Drifts all = drifts_.combine(team, {moved, drift}, Drifts::joined);
+  if (stopwatch) (*stopwatch)(times_.integrate);
+  if (list_.needs_rebuild(all.moved)) {
+    list_.rebuild(grains_, box_, team);
+    if (team.leader()) ++rebuilds_;  // read between steps only
+  }
+  if (stopwatch) (*stopwatch)(times_.neighbours);
+  add_contact_forces(config_.dt, all.drift, team, stopwatch);
+}
+
+void Simulation::sort_grains(const Team& team) {
+  if (team.leader()) {
+    order_ = spatial_order(grains_, box_, 1.0 + config_.polydispersity + config_.skin);
+    grains_.permute(order_);
+    walls_.permute(order_);
+  }
+  team.wait();
+  list_.rebuild(grains_, box_, team, &order_);
 }
 
 void Simulation::add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap) {

@@ -1,6 +1,7 @@
 #pragma once
 #include <chrono>
 #include <cstdint>
+#include <functional>
 
 #include "contact/pair_forces.hpp"
 #include "contact/pair_law.hpp"
@@ -42,7 +43,13 @@ class Simulation {
   Simulation(const Config& config, Grains grains, std::int64_t step, const Restored& restored);
 
   //! One velocity-Verlet step of dt.
-  void step();
+  void step() { advance(1); }
+  //! Called between two steps of advance, by one thread while the others wait: it may read the
+  //! state through the const accessors, and must not throw.
+  using StepObserver = std::function<void(const Simulation&)>;
+  //! `steps` velocity-Verlet steps of dt in one parallel region (opening a region costs about two
+  //! barriers), with `after_each` (if any) called after each of them.
+  void advance(std::int64_t steps, const StepObserver& after_each = {});
 
   std::int64_t step_index() const { return step_; }
   double time() const { return static_cast<double>(step_) * config_.dt; }
@@ -83,8 +90,11 @@ class Simulation {
   void add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap);
   //! Sizes the per-thread room of the stages for the next parallel region.
   void start_region();
-  //! Reorders the grains in space (neighbours close in memory), carrying every contact's history.
-  void sort_grains();
+  //! The stages of one step, called by every thread of `team`.
+  void take_step(const Team& team);
+  //! Reorders the grains in space (neighbours close in memory), carrying every contact's history
+  //! (every thread of `team`).
+  void sort_grains(const Team& team);
 
   Config config_;
   Channel box_;
@@ -109,6 +119,9 @@ class Simulation {
   TeamValues<Drifts> drifts_;
   //! The threads' shares of the work, following their speeds (the results do not depend on them).
   WorkShares shares_;
+  SpinBarrier barrier_;
+  //! The order of the last reordering (new index → old), kept for its list build.
+  std::vector<std::uint32_t> order_;
 };
 
 }  // namespace flatchute

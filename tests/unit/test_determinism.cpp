@@ -122,6 +122,45 @@ TEST_CASE("the threads' shares of the work change no byte", "[determinism]") {
   CHECK(two.fz == one_thread.fz);
 }
 
+TEST_CASE("steps taken many to a region give the bytes of steps taken one by one", "[determinism]") {
+  // Runs of unequal lengths, with reorderings of the grains (every 700 steps) inside them; the
+  // observer is called after every step, between steps, and reads the state there.
+  std::vector<std::string> o = landed;
+  o.insert(o.end(), {"geometry.width=24", "integration.sort_every=700"});
+  const Config c = channel(o);
+  constexpr int steps = 30000;
+  Grains one_by_one;
+  std::vector<std::size_t> contacts_one_by_one;
+  {
+    test::ThreadCount t(1);
+    Simulation sim(c, initial_grains(c));
+    for (int s = 0; s < steps; ++s) sim.step(), contacts_one_by_one.push_back(sim.pair_contact_count());
+    one_by_one = sim.grains();
+  }
+  test::ThreadCount t(2);
+  Simulation sim(c, initial_grains(c));
+  std::vector<std::size_t> contacts;
+  std::vector<std::int64_t> seen_at;
+  const Simulation::StepObserver look = [&](const Simulation& s) {
+    seen_at.push_back(s.step_index()), contacts.push_back(s.pair_contact_count());
+  };
+  for (const int run : {1, 2, 999, 3000, 1, 25997}) sim.advance(run, look);
+  REQUIRE(sim.step_index() == steps);
+  REQUIRE(seen_at.size() == static_cast<std::size_t>(steps));
+  for (int s = 0; s < steps; ++s) CHECK(seen_at[static_cast<std::size_t>(s)] == s + 1);
+  CHECK(contacts == contacts_one_by_one);
+  std::size_t contact_steps = 0;
+  for (const std::size_t n : contacts) contact_steps += n;
+  CHECK(contact_steps > 100000);  // 178,116 measured
+  const Grains& many = sim.grains();
+  CHECK(many.x == one_by_one.x);
+  CHECK(many.z == one_by_one.z);
+  CHECK(many.vx == one_by_one.vx);
+  CHECK(many.wy == one_by_one.wy);
+  CHECK(many.fz == one_by_one.fz);
+  CHECK(many.id == one_by_one.id);
+}
+
 TEST_CASE("steps taken inside another parallel region (a team of one) give the same bytes", "[determinism]") {
   // The work shares are made for the threads a region would get; a nested region gets one thread,
   // which must then take all the work.

@@ -1,0 +1,61 @@
+// The threads of a time step's parallel region: the barrier they wait at and the values they combine.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <vector>
+
+#include <omp.h>
+
+#include "core/team.hpp"
+
+using namespace flatchute;
+
+namespace {
+//! Rounds of: every thread writes its slot, waits, reads every slot, waits. Returns the slots read
+//! with a value of another round (none, if each wait holds every thread until all have arrived).
+long stale_reads(int threads, int rounds) {
+  SpinBarrier barrier;
+  barrier.start(threads);
+  std::vector<long> slots(static_cast<std::size_t>(threads), -1);
+  long stale = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : stale)
+  {
+    const Team team{omp_get_thread_num(), omp_get_num_threads(), nullptr, &barrier};
+    for (int r = 0; r < rounds; ++r) {
+      slots[static_cast<std::size_t>(team.thread)] = static_cast<long>(r) * threads + team.thread;
+      team.wait();
+      for (int u = 0; u < team.size; ++u) stale += slots[static_cast<std::size_t>(u)] != static_cast<long>(r) * threads + u;
+      team.wait();
+    }
+  }
+  return stale;
+}
+}  // namespace
+
+TEST_CASE("the spin barrier holds every thread until all have arrived", "[team]") {
+  omp_set_dynamic(0);
+  CHECK(stale_reads(2, 20000) == 0);
+  // More threads than the machine's 2 cores: a waiting thread must yield for the others to arrive.
+  CHECK(stale_reads(5, 2000) == 0);
+}
+
+TEST_CASE("team values combine the same way at every step of one region", "[team]") {
+  omp_set_dynamic(0);
+  constexpr int threads = 3, steps = 5000;
+  SpinBarrier barrier;
+  barrier.start(threads);
+  TeamValues<long> values;
+  values.start(threads);
+  long wrong = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : wrong)
+  {
+    const Team team{omp_get_thread_num(), omp_get_num_threads(), nullptr, &barrier};
+    for (int s = 0; s < steps; ++s) {
+      // One combine and one more wait a step, as in Simulation::advance.
+      const long all = values.combine(team, 10L * s + team.thread, [](long a, long b) { return std::max(a, b); });
+      wrong += all != 10L * s + threads - 1;
+      team.wait();
+    }
+  }
+  CHECK(wrong == 0);
+}
