@@ -14,15 +14,27 @@ namespace {
 // arbitrarily high without the grid (and memory) following it.
 constexpr int max_cell_rows_z = 64;
 
-//! Whether pair (i, j) belongs in the list: closer than r_i + r_j + skin, and not two fixed base grains.
-bool listed(const Grains& g, const Channel& box, std::uint32_t i, std::uint32_t j, double skin) {
-  const bool both_fixed = (i >= g.mobile_count) & (j >= g.mobile_count);  // two fixed base grains never interact
-  const double dx = box.dx(g.x[j] - g.x[i]), dy = box.dy(g.y[j] - g.y[i]), dz = g.z[j] - g.z[i];
-  const double reach = 0.5 * (g.diameter[i] + g.diameter[j]) + skin;
-  return !both_fixed & (dx * dx + dy * dy + dz * dz < reach * reach);
+//! Whether grains of diameters d_i and d_j, with j at (dx, dy, dz) from i (nearest image), are closer
+//! than r_i + r_j + skin.
+[[gnu::always_inline]] inline bool within_reach(double dx, double dy, double dz, double di, double dj, double skin) {
+  const double reach = 0.5 * (di + dj) + skin;
+  return dx * dx + dy * dy + dz * dz < reach * reach;
 }
 
-//! The distinct cells next to cell i along one axis (itself included); fewer than 3 when the axis is short.
+//! Two fixed base grains never interact.
+bool both_fixed(const Grains& g, std::uint32_t i, std::uint32_t j) { return (i >= g.mobile_count) & (j >= g.mobile_count); }
+
+//! Whether pair (i, j) belongs in the list: closer than r_i + r_j + skin, and not two fixed base grains.
+bool listed(const Grains& g, const Channel& box, std::uint32_t i, std::uint32_t j, double skin) {
+  return !both_fixed(g, i, j) && within_reach(box.dx(g.x[j] - g.x[i]), box.dy(g.y[j] - g.y[i]), g.z[j] - g.z[i],
+                                              g.diameter[i], g.diameter[j], skin);
+}
+
+//! Candidates the build tests in one vectorised loop (their verdicts fit on the stack).
+constexpr std::uint32_t reach_chunk = 64;
+
+//! The distinct cells next to cell i along one axis (itself included), ascending; fewer than 3 when
+//! the axis is short.
 struct Adjacent {
   int index[3];
   int count = 0;
@@ -35,6 +47,8 @@ Adjacent adjacent(int i, int n, bool periodic) {
     else if (j < 0 || j >= n) continue;
     if (std::find(a.index, a.index + a.count, j) == a.index + a.count) a.index[a.count++] = j;
   }
+  // Only a wrap leaves them out of order: i = 0 gives n − 1, 0, 1.
+  std::rotate(a.index, std::min_element(a.index, a.index + a.count), a.index + a.count);
   return a;
 }
 
@@ -83,6 +97,13 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
     cell_grains_.resize(n);
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::uint32_t i = 0; i < n; ++i) cell_grains_[fill[cell_of_[i]]++] = i;
+    // The grains' positions and diameters in cell order: the candidates of a row of cells are
+    // contiguous, and their distances are found by a vectorised loop.
+    cell_x_.resize(n), cell_y_.resize(n), cell_z_.resize(n), cell_d_.resize(n);
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const std::uint32_t j = cell_grains_[k];
+      cell_x_[k] = g.x[j], cell_y_[k] = g.y[j], cell_z_[k] = g.z[j], cell_d_[k] = g.diameter[j];
+    }
     new_row_start_.assign(n + 1, 0);
     thread_rows_.resize(static_cast<std::size_t>(team.size));
   }
@@ -100,22 +121,48 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
       const int ix = cell_of_[i] % c.nx, iy = (cell_of_[i] / c.nx) % c.ny, iz = cell_of_[i] / (c.nx * c.ny);
       const Adjacent ax = adjacent(ix, c.nx, true), ay = adjacent(iy, c.ny, box.periodic_y),
                      az = adjacent(iz, c.nz, false);
-      std::size_t cells[27], cell_count = 0, candidates = 0;
+      // The neighbour cells as runs of consecutive cells along x (one run a row unless it wraps):
+      // each run's grains are contiguous in cell order.
+      struct Run {
+        std::uint32_t begin, end;
+      };
+      Run runs[27];
+      int run_count = 0;
+      std::size_t candidates = 0;
       for (int a = 0; a < az.count; ++a)
         for (int b = 0; b < ay.count; ++b)
           for (int e = 0; e < ax.count; ++e) {
             const std::size_t cell = (static_cast<std::size_t>(az.index[a]) * c.ny + ay.index[b]) * c.nx + ax.index[e];
-            cells[cell_count++] = cell, candidates += cell_start_[cell + 1] - cell_start_[cell];
+            const Run r{cell_start_[cell], cell_start_[cell + 1]};
+            candidates += r.end - r.begin;
+            if (e > 0 && ax.index[e] == ax.index[e - 1] + 1) runs[run_count - 1].end = r.end;
+            else runs[run_count++] = r;
           }
       if (mine.partner.size() < row_begin + candidates) mine.partner.resize((row_begin + candidates) * 5 / 4);  // grows by a quarter: the buffer is kept
       // Every candidate written, the listed ones kept: no branch on the distance.
       std::uint32_t* row = mine.partner.data();
       std::size_t count = row_begin;
-      for (std::size_t q = 0; q < cell_count; ++q)
-        for (std::uint32_t k = cell_start_[cells[q]]; k < cell_start_[cells[q] + 1]; ++k) {
-          const std::uint32_t j = cell_grains_[k];
-          row[count] = j;
-          count += static_cast<std::size_t>((j > i) & listed(g, box, i, j, skin));
+      const double xi = g.x[i], yi = g.y[i], zi = g.z[i], di = g.diameter[i];
+      const double length = box.length, width = box.width;
+      const bool periodic_y = box.periodic_y;
+      const double *__restrict cx = cell_x_.data(), *__restrict cy = cell_y_.data(), *__restrict cz = cell_z_.data(),
+                   *__restrict cd = cell_d_.data();
+      for (int q = 0; q < run_count; ++q)
+        for (std::uint32_t from = runs[q].begin; from < runs[q].end; from += reach_chunk) {
+          const std::uint32_t to = std::min(runs[q].end, from + reach_chunk);
+          // 64-bit verdicts: the loop then runs as many lanes as it has doubles.
+          std::int64_t near[reach_chunk];
+#pragma omp simd
+          for (std::uint32_t k = from; k < to; ++k) {
+            const double dy = cy[k] - yi;
+            near[k - from] = within_reach(Channel::nearest(cx[k] - xi, length), periodic_y ? Channel::nearest(dy, width) : dy,
+                                          cz[k] - zi, di, cd[k], skin);
+          }
+          for (std::uint32_t k = from; k < to; ++k) {
+            const std::uint32_t j = cell_grains_[k];
+            row[count] = j;
+            count += static_cast<std::size_t>((near[k - from] != 0) & (j > i) & !both_fixed(g, i, j));
+          }
         }
       std::sort(row + row_begin, row + count);
       mine.count = count;

@@ -58,6 +58,7 @@ class VerletList {
   Grid grid_{};
   // Reused between builds so that a rebuild allocates nothing in steady state.
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_grains_, new_row_start_, new_partner_;
+  std::vector<double> cell_x_, cell_y_, cell_z_, cell_d_;  //!< positions and diameters in cell order
   //! A thread's rows of a build: the first `count` partners.
   struct ThreadRows {
     std::vector<std::uint32_t> partner;
