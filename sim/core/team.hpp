@@ -15,8 +15,10 @@ namespace flatchute {
 //! libgomp's barrier (and std::barrier) wake the waiting threads with a futex call at every barrier, a
 //! system call of about 1 µs on the project's virtual machine, whether or not a thread sleeps: 1.35 µs
 //! a barrier with 2 threads and 1 µs even with one, against 0.3–0.7 µs for this one (docs/performance.md).
-//! A waiting thread spins for about 2 µs, the time most waits of a step last, then yields its core at
-//! each check: with more threads than cores (tests run side by side) the thread it waits for can run.
+//! A waiting thread spins for about 20 µs, longer than the waits of a step last (with 2 µs instead, the
+//! flowing state ran 8 % slower on 2 threads: a thread that has begun to yield wakes late), then
+//! yields its core at each check: with more threads than cores (tests run side by side) the thread
+//! it waits for can run.
 class SpinBarrier {
  public:
   //! For `threads` threads (outside any region that uses it).
@@ -42,7 +44,7 @@ class SpinBarrier {
   }
 
  private:
-  static constexpr int spins_before_yielding = 100;  //!< a pause is ≈ 20 ns here
+  static constexpr int spins_before_yielding = 1000;  //!< a pause is ≈ 20 ns here
   int threads_ = 1;
   // Each on its own cache line: arriving threads write one, waiting ones read the other.
   alignas(64) std::atomic<int> arrived_{0};
