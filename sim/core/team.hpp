@@ -53,10 +53,10 @@ class SpinBarrier {
 
 //! \brief The threads of one OpenMP parallel region, seen from one of them.
 //!
-//! A time step runs in a single parallel region (a region costs about two barriers to open and
-//! close, ≈ 3 µs with 2 threads on the project's machine): its stages are called by every thread of
-//! the team and split their work by `block()` (grains, the same blocks in every loop of a step) and
-//! `slab_block()` (the slabs of one colour), by the team's WorkShares.
+//! The time steps of a run share one parallel region (opening and closing one costs ≈ 3 µs with 2
+//! threads on the project's machine, Simulation::advance): a step's stages are called by every thread
+//! of the team, wait for each other with `wait()`, and split their work by `block()` (grains, the same
+//! blocks in every loop of a step) and `slab_block()` (the slabs of one colour), by the team's WorkShares.
 //! Called outside any region, the team is the calling thread alone, with everything.
 struct Team {
   int thread = omp_get_thread_num();

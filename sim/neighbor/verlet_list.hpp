@@ -56,17 +56,19 @@ class VerletList {
     int nx, ny, nz;
   };
   Grid grid_{};
-  // Reused between builds so that a rebuild allocates nothing in steady state.
-  std::vector<std::uint32_t> cell_of_, cell_start_, cell_grains_, new_row_start_, new_partner_;
-  std::vector<double> cell_x_, cell_y_, cell_z_, cell_d_;  //!< positions and diameters in cell order
+  // Reused between builds (a few bytes a grain).
+  std::vector<std::uint32_t> cell_of_, cell_start_, cell_grains_;
+  // A build's working storage, freed at its end: the new rows, and the positions and diameters in cell order.
+  std::vector<std::uint32_t> new_row_start_, new_partner_;
+  std::vector<Vec3> new_spring_;
+  std::vector<std::uint8_t> new_touching_;
+  std::vector<double> cell_x_, cell_y_, cell_z_, cell_d_;
   //! A thread's rows of a build: the first `count` partners.
   struct ThreadRows {
     std::vector<std::uint32_t> partner;
     std::size_t count = 0;
   };
-  std::vector<ThreadRows> thread_rows_;
-  std::vector<Vec3> new_spring_;
-  std::vector<std::uint8_t> new_touching_;
+  std::vector<ThreadRows> thread_rows_;  //!< reused between builds
 };
 
 //! Every pair within r_i + r_j + skin by an O(N²) search: the reference the cell-list build is tested against.
