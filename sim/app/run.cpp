@@ -96,6 +96,7 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
     write_text_atomically(dir / "config.toml", to_toml(c));
     series.open(series_path, std::ios::binary | std::ios::trunc);
     series << provenance_comment("flatchute-series", c) << series_header() << format_series_row(measure_series(*sim));
+    sim->release_build_storage();
     write_snapshot((dir / snapshot_name(0)).string(), make_snapshot(*sim, profile), c);
     update_xdmf(dir, c, 0, sim->grains().mobile_count);
   }
@@ -117,6 +118,7 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
     const auto output_start = clock::now();
     if (step % series_every == 0) series << format_series_row(measure_series(*sim));
     if (step % snapshot_every == 0) {
+      sim->release_build_storage();  // the writes below are the run's peak of memory
       write_snapshot((dir / snapshot_name(step / snapshot_every)).string(), make_snapshot(*sim, profile), c);
       profile.reset();
       update_xdmf(dir, c, step, sim->grains().mobile_count);

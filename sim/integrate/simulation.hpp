@@ -64,6 +64,9 @@ class Simulation {
   //! velocities to it (they may be half a step behind): for observers that read no velocity.
   const Grains& positions_and_forces() const { return grains_; }
   const VerletList& neighbours() const { return list_; }
+  //! Frees the storage the neighbour list keeps for its next build, before outputs are written
+  //! (VerletList::release_build_storage); the state does not change.
+  void release_build_storage() { list_.release_build_storage(); }
   //! Grain–grain contacts at the last force evaluation.
   std::size_t pair_contact_count() const { return PairForces::contact_count(list_); }
   const FlatWalls& walls() const { return walls_; }

@@ -30,14 +30,6 @@ bool listed(const Grains& g, const Channel& box, std::uint32_t i, std::uint32_t 
                                               g.diameter[i], g.diameter[j], skin);
 }
 
-//! Frees a build's working storage: kept from one build to the next, the old list's storage and the
-//! copies in cell order (≈ 180 B a grain in a dense pack) would count at the run's peak, which comes
-//! when a snapshot and a checkpoint are written. Allocating them again costs ≈ 0.3 ms a build.
-template <class T>
-void release(std::vector<T>& v) {
-  std::vector<T>().swap(v);
-}
-
 //! Candidates the build tests in one vectorised loop (their verdicts fit on the stack).
 constexpr std::uint32_t reach_chunk = 64;
 
@@ -179,7 +171,6 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
   }
 #pragma omp single
   {
-    for (std::vector<double>* copy : {&cell_x_, &cell_y_, &cell_z_, &cell_d_}) release(*copy);
     for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
     new_partner_.clear();
     for (const ThreadRows& rows : thread_rows_)
@@ -226,9 +217,14 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
     partner.swap(new_partner_);
     spring.swap(new_spring_);
     touching.swap(new_touching_);
-    release(new_row_start_), release(new_partner_), release(new_spring_), release(new_touching_);
     x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;
   }
+}
+
+void VerletList::release_build_storage() {
+  auto release = [](auto& v) { std::remove_reference_t<decltype(v)>().swap(v); };
+  release(new_row_start_), release(new_partner_), release(new_spring_), release(new_touching_);
+  release(cell_x_), release(cell_y_), release(cell_z_), release(cell_d_);
 }
 
 bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {

@@ -35,6 +35,9 @@ class VerletList {
   bool needs_rebuild(const Grains& g, const Channel& box) const;
   //! The same from the displacements since the build, found by the caller's own pass over the grains.
   bool needs_rebuild(const DisplacementRange& moved) const;
+  //! Frees the storage a build keeps for the next one (≈ 180 B a grain in a dense pack): a run
+  //! calls it before writing its outputs, the peak of its memory. The next build allocates it again.
+  void release_build_storage();
   std::size_t pair_count() const { return partner.size(); }
   double skin() const { return skin_; }
   //! The positions the list was last built at (D): the next build comes once a grain is skin/2 away.
@@ -56,9 +59,11 @@ class VerletList {
     int nx, ny, nz;
   };
   Grid grid_{};
-  // Reused between builds (a few bytes a grain).
+  // Reused between builds, so that a build allocates nothing (a fresh page costs ≈ 5 µs on the
+  // project's virtual machine: allocated at every build, these cost ≈ 2 ms of its ≈ 5).
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_grains_;
-  // A build's working storage, freed at its end: the new rows, and the positions and diameters in cell order.
+  // The build's working storage (release_build_storage): the new rows, and the positions and
+  // diameters in cell order.
   std::vector<std::uint32_t> new_row_start_, new_partner_;
   std::vector<Vec3> new_spring_;
   std::vector<std::uint8_t> new_touching_;
