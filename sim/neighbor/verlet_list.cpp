@@ -113,10 +113,11 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
   {
     const Grid c = grid_;
     ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
-    mine.count = 0;
+    mine.count = 0, mine.first = n, mine.end = 0;
 #pragma omp for schedule(static)
     for (long li = 0; li < static_cast<long>(n); ++li) {
       const auto i = static_cast<std::uint32_t>(li);
+      mine.first = std::min(mine.first, i), mine.end = i + 1;
       const std::size_t row_begin = mine.count;
       const int ix = cell_of_[i] % c.nx, iy = (cell_of_[i] / c.nx) % c.ny, iz = cell_of_[i] / (c.nx * c.ny);
       const Adjacent ax = adjacent(ix, c.nx, true), ay = adjacent(iy, c.ny, box.periodic_y),
@@ -172,45 +173,40 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
 #pragma omp single
   {
     for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
-    new_partner_.clear();
-    for (const ThreadRows& rows : thread_rows_)
-      new_partner_.insert(new_partner_.end(), rows.partner.begin(), rows.partner.begin() + static_cast<std::ptrdiff_t>(rows.count));
-    new_spring_.assign(new_partner_.size(), Vec3::Zero());
-    new_touching_.assign(new_partner_.size(), 0);
+    // Sized only: every thread writes all of its rows' entries below.
+    new_partner_.resize(new_row_start_[n]), new_spring_.resize(new_row_start_[n]), new_touching_.resize(new_row_start_[n]);
   }
 
-  // Carry the contact history over, row by row.
-  if (carry_over && previous_index) {
-    // The grains were reordered: find each pair under its old indices. The spring is the motion of
-    // the first grain's contact point relative to the second's, so it changes sign with the order.
-#pragma omp for schedule(static)
-    for (long li = 0; li < static_cast<long>(n); ++li) {
-      const auto i = static_cast<std::uint32_t>(li);
+  // Each thread moves its rows into place and carries the contact history over to them (a pair not
+  // listed before starts with none).
+  {
+    const ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
+    if (mine.first < mine.end)
+      std::copy(mine.partner.begin(), mine.partner.begin() + static_cast<std::ptrdiff_t>(mine.count),
+                new_partner_.begin() + new_row_start_[mine.first]);
+    for (std::uint32_t i = mine.first; i < mine.end; ++i) {
+      std::uint32_t o = carry_over ? row_start[i] : 0;
       for (std::uint32_t k = new_row_start_[i]; k < new_row_start_[i + 1]; ++k) {
-        std::uint32_t a = (*previous_index)[i], b = (*previous_index)[new_partner_[k]];
-        const bool flipped = a > b;
-        if (flipped) std::swap(a, b);
-        const std::int64_t o = find(a, b);
-        if (o < 0) continue;
-        new_spring_[k] = flipped ? Vec3(-spring[o]) : spring[o];
-        new_touching_[k] = touching[o];
-      }
-    }
-  } else if (carry_over) {
-    // Both lists are sorted by (i, j): a merge finds it.
-#pragma omp for schedule(static)
-    for (long li = 0; li < static_cast<long>(n); ++li) {
-      const auto i = static_cast<std::uint32_t>(li);
-      std::uint32_t o = row_start[i];
-      for (std::uint32_t k = new_row_start_[i]; k < new_row_start_[i + 1]; ++k) {
-        while (o < row_start[i + 1] && partner[o] < new_partner_[k]) ++o;
-        if (o < row_start[i + 1] && partner[o] == new_partner_[k]) {
-          new_spring_[k] = spring[o];
-          new_touching_[k] = touching[o];
+        Vec3 kept = Vec3::Zero();
+        std::uint8_t touched = 0;
+        if (carry_over && previous_index) {
+          // The grains were reordered: find each pair under its old indices. The spring is the motion
+          // of the first grain's contact point relative to the second's, so it changes sign with the order.
+          std::uint32_t a = (*previous_index)[i], b = (*previous_index)[new_partner_[k]];
+          const bool flipped = a > b;
+          if (flipped) std::swap(a, b);
+          if (const std::int64_t old = find(a, b); old >= 0)
+            kept = flipped ? Vec3(-spring[old]) : spring[old], touched = touching[old];
+        } else if (carry_over) {
+          // Both lists are sorted by (i, j): a merge finds it.
+          while (o < row_start[i + 1] && partner[o] < new_partner_[k]) ++o;
+          if (o < row_start[i + 1] && partner[o] == new_partner_[k]) kept = spring[o], touched = touching[o];
         }
+        new_spring_[k] = kept, new_touching_[k] = touched;
       }
     }
   }
+  team.wait();
 #pragma omp single
   {
     row_start.swap(new_row_start_);
