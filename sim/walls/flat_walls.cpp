@@ -73,7 +73,8 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
   // First the (grain, wall) pairs that touch or touched at the last evaluation, from a screen of the
   // near grains without a branch (most of them touch no wall), as i << 2 | wall, in grain then wall order.
   const std::vector<std::uint32_t>& near = gathered.grains;
-  std::vector<std::uint32_t>& contacts = contacts_[static_cast<std::size_t>(team.thread)];
+  Contacts& mine = contacts_[static_cast<std::size_t>(team.thread)];
+  std::vector<std::uint32_t>& contacts = mine.pairs;
   if (contacts.size() < wall_count * near.size()) contacts.resize(wall_count * near.size());
   std::size_t count = 0;
   for (const std::uint32_t i : near) {
@@ -83,6 +84,7 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
       count += static_cast<std::size_t>((r - distance(i, w) > 0) | (touching[w][i] != 0));
     }
   }
+  mine.count = count;
   // Each grain's wall forces are its own, so the order between grains does not matter.
   for (std::size_t q = 0; q < count; ++q) {
     const std::uint32_t i = contacts[q] >> 2;

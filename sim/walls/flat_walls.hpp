@@ -56,12 +56,18 @@ struct FlatWalls {
   void permute(const std::vector<std::uint32_t>& new_to_old);
   //! Gatherings of the near grains so far (for --profile).
   std::int64_t near_gatherings() const { return near_gatherings_; }
-  //! Calls `visit(i)` for each near grain of the last add_forces, ascending: every grain that
-  //! touches a wall is one.
+  //! Calls `visit(i, wall)` for each grain i touching a wall at the last add_forces, in grain order
+  //! and, for one grain, in wall order (the threads' blocks of grains are in thread order).
   template <class Visit>
-  void for_each_near_grain(Visit visit) const {
-    for (int t = 0; t < gathered_for_; ++t)
-      for (const std::uint32_t i : near_[static_cast<std::size_t>(t)].grains) visit(i);
+  void for_each_contact(Visit visit) const {
+    for (int t = 0; t < gathered_for_; ++t) {
+      const Contacts& c = contacts_[static_cast<std::size_t>(t)];
+      for (std::size_t q = 0; q < c.count; ++q) {
+        const std::uint32_t i = c.pairs[q] >> 2;
+        const int w = static_cast<int>(c.pairs[q] & 3);
+        if (touching[w][i]) visit(i, w);
+      }
+    }
   }
 
  private:
@@ -75,8 +81,13 @@ struct FlatWalls {
   };
   std::vector<NearGrains> near_;
   int gathered_for_ = 0;  //!< the size of that team
-  //! Per thread: room for the (grain, wall) pairs of an evaluation that touch or touched.
-  std::vector<std::vector<std::uint32_t>> contacts_;
+  //! Per thread: the (grain, wall) pairs of the last evaluation that touched or had touched before,
+  //! as i << 2 | wall, ascending (the first `count`; the rest is room).
+  struct Contacts {
+    std::vector<std::uint32_t> pairs;
+    std::size_t count = 0;
+  };
+  std::vector<Contacts> contacts_;
   bool near_valid_ = false;
   double closing_since_gathered_ = 0;  //!< (D)
   std::int64_t near_gatherings_ = 0;

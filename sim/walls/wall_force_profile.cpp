@@ -32,14 +32,10 @@ void WallForceProfile::record(const Simulation& sim) {
     const auto b = static_cast<std::size_t>(std::clamp(static_cast<long>(std::floor(coordinate / bin_width)), 0L, top));
     for (int a = 0; a < 3; ++a) (a == normal_axis[w] ? normal : tangential)[w][3 * b + a] += f[a];
   };
-  // Serial and in grain order: the sums are the same bytes whatever the thread count. Only the walls'
-  // near grains can touch a wall.
-  const int walls_in_use = walls.side_walls ? wall_count : 1;
-  walls.for_each_near_grain([&](std::uint32_t i) {
-    if (walls.touching[base_wall][i]) add(base_wall, g.y[i], walls.force_on_wall[base_wall][i]);
-    for (int w = 1; w < walls_in_use; ++w)
-      if (walls.touching[w][i]) add(w, g.z[i], walls.force_on_wall[w][i]);
-  });
+  // Serial and in grain order: the sums are the same bytes whatever the thread count. The walls'
+  // contacts are those of the walls in use (no side wall's without side walls).
+  walls.for_each_contact(
+      [&](std::uint32_t i, int w) { add(w, w == base_wall ? g.y[i] : g.z[i], walls.force_on_wall[w][i]); });
   for (std::size_t i = g.mobile_count; i < g.size(); ++i)  // fixed grains of a bumpy base
     add(base_wall, g.y[i], Vec3(g.fx[i], g.fy[i], g.fz[i]));
   ++steps;
