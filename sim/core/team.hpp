@@ -1,7 +1,6 @@
 #pragma once
 #include <atomic>
 #include <cstddef>
-#include <thread>
 #include <vector>
 
 #include <omp.h>
@@ -14,15 +13,21 @@ namespace flatchute {
 //!
 //! libgomp's barrier (and std::barrier) wake the waiting threads with a futex call at every barrier, a
 //! system call of about 1 µs on the project's virtual machine, whether or not a thread sleeps: 1.35 µs
-//! a barrier with 2 threads and 1 µs even with one, against 0.3–0.7 µs for this one (docs/performance.md).
+//! a barrier with 2 threads and 1 µs even with one, against 0.3–1.5 µs and 0.01 µs for this one (docs/performance.md).
 //! A waiting thread spins for about 20 µs, longer than the waits of a step last (with 2 µs instead, the
-//! flowing state ran 8 % slower on 2 threads: a thread that has begun to yield wakes late), then
-//! yields its core at each check: with more threads than cores (tests run side by side) the thread
-//! it waits for can run.
+//! flowing state ran 8 % slower on 2 threads: a thread that had begun to yield woke late), then
+//! sleeps until the last one arrives (std::atomic::wait), so that with other work on the cores the
+//! thread it waits for gets one. With more threads than cores it spins 1 µs only (as libgomp
+//! throttles its own spinning): beside two busy processes, a 3-thread test took 108 s with 20 µs of
+//! spinning, 175 s when yielding instead of sleeping, 5 s alone.
 class SpinBarrier {
  public:
   //! For `threads` threads (outside any region that uses it).
-  void start(int threads) { threads_ = threads, arrived_.store(0), generation_.store(0); }
+  void start(int threads) {
+    threads_ = threads, arrived_.store(0), generation_.store(0);
+    // More threads than cores: the thread waited for is likely waiting for a core, so sleep soon.
+    spins_ = threads > omp_get_num_procs() ? spins_when_crowded : spins_before_sleeping;
+  }
   int threads() const { return threads_; }
   //! Returns once all the threads have called it; what each wrote before is then visible to all.
   void wait() {
@@ -30,22 +35,22 @@ class SpinBarrier {
     if (arrived_.fetch_add(1, std::memory_order_acq_rel) == threads_ - 1) {
       arrived_.store(0, std::memory_order_relaxed);
       generation_.store(generation + 1, std::memory_order_release);
+      generation_.notify_all();  // a system call only when a thread sleeps (libstdc++ counts them)
       return;
     }
-    for (int checks = 0; generation_.load(std::memory_order_acquire) == generation; ++checks) {
-      if (checks < spins_before_yielding) {
+    for (int spins = 0; spins < spins_; ++spins) {
+      if (generation_.load(std::memory_order_acquire) != generation) return;
 #if defined(__x86_64__)
-        __builtin_ia32_pause();
+      __builtin_ia32_pause();
 #endif
-      } else {
-        std::this_thread::yield();
-      }
     }
+    while (generation_.load(std::memory_order_acquire) == generation) generation_.wait(generation, std::memory_order_acquire);
   }
 
  private:
-  static constexpr int spins_before_yielding = 1000;  //!< a pause is ≈ 20 ns here
-  int threads_ = 1;
+  static constexpr int spins_before_sleeping = 1000;  //!< a pause is ≈ 20 ns here
+  static constexpr int spins_when_crowded = 50;
+  int threads_ = 1, spins_ = spins_before_sleeping;
   // Each on its own cache line: arriving threads write one, waiting ones read the other.
   alignas(64) std::atomic<int> arrived_{0};
   alignas(64) std::atomic<unsigned> generation_{0};
