@@ -48,6 +48,21 @@ std::pair<long, long> contacts_seen(const std::filesystem::path& run) {
   return {pairs, walls};
 }
 
+//! Every per-grain array of `a` and `b` holds the same bytes.
+void check_same_grains(const Grains& a, const Grains& b) {
+  CHECK(a.id == b.id);
+  CHECK(a.image_x == b.image_x);
+  CHECK(a.image_y == b.image_y);
+  const std::vector<double> Grains::*arrays[] = {&Grains::diameter, &Grains::x, &Grains::y, &Grains::z, &Grains::vx,
+                                                 &Grains::vy, &Grains::vz, &Grains::wx, &Grains::wy, &Grains::wz,
+                                                 &Grains::fx, &Grains::fy, &Grains::fz, &Grains::tx, &Grains::ty,
+                                                 &Grains::tz, &Grains::x_start};
+  for (std::size_t q = 0; q < std::size(arrays); ++q) {
+    INFO("double array " << q << " of Grains");
+    CHECK(a.*arrays[q] == b.*arrays[q]);
+  }
+}
+
 //! Runs `c` with 1 and with `threads` threads and checks that every file is the same bytes, and
 //! that the grains were in contact meanwhile (the order of the contact forces is what is at stake).
 void check_thread_counts(const Config& c, int threads, const std::string& name) {
@@ -114,12 +129,7 @@ TEST_CASE("the threads' shares of the work change no byte", "[determinism]") {
     contact_steps += sim.pair_contact_count();
   }
   CHECK(contact_steps > 30000);  // 57,186 measured
-  const Grains& two = sim.grains();
-  CHECK(two.x == one_thread.x);
-  CHECK(two.z == one_thread.z);
-  CHECK(two.vx == one_thread.vx);
-  CHECK(two.wy == one_thread.wy);
-  CHECK(two.fz == one_thread.fz);
+  check_same_grains(sim.grains(), one_thread);
 }
 
 TEST_CASE("steps taken many to a region give the bytes of steps taken one by one", "[determinism]") {
@@ -152,13 +162,7 @@ TEST_CASE("steps taken many to a region give the bytes of steps taken one by one
   std::size_t contact_steps = 0;
   for (const std::size_t n : contacts) contact_steps += n;
   CHECK(contact_steps > 100000);  // 178,116 measured
-  const Grains& many = sim.grains();
-  CHECK(many.x == one_by_one.x);
-  CHECK(many.z == one_by_one.z);
-  CHECK(many.vx == one_by_one.vx);
-  CHECK(many.wy == one_by_one.wy);
-  CHECK(many.fz == one_by_one.fz);
-  CHECK(many.id == one_by_one.id);
+  check_same_grains(sim.grains(), one_by_one);
 }
 
 TEST_CASE("steps taken inside another parallel region (a team of one) give the same bytes", "[determinism]") {
@@ -175,9 +179,7 @@ TEST_CASE("steps taken inside another parallel region (a team of one) give the s
 #pragma omp single
     for (int s = 0; s < 8000; ++s) nested.step();
   }
-  CHECK(nested.grains().x == alone.grains().x);
-  CHECK(nested.grains().vz == alone.grains().vz);
-  CHECK(nested.grains().fz == alone.grains().fz);
+  check_same_grains(nested.grains(), alone.grains());
 }
 
 TEST_CASE("a run resumed from a checkpoint gives the bytes of one that never stopped", "[determinism]") {
@@ -268,13 +270,7 @@ TEST_CASE("the near skin changes no byte of the trajectory", "[determinism]") {
     CHECK(wall_gatherings[1] > wall_gatherings[2]);
     for (std::size_t r = 1; r < ends.size(); ++r) {
       INFO("near skin run " << r);
-      CHECK(ends[r].x == ends[0].x);
-      CHECK(ends[r].y == ends[0].y);
-      CHECK(ends[r].z == ends[0].z);
-      CHECK(ends[r].vx == ends[0].vx);
-      CHECK(ends[r].wy == ends[0].wy);
-      CHECK(ends[r].fz == ends[0].fz);
-      CHECK(ends[r].tx == ends[0].tx);
+      check_same_grains(ends[r], ends[0]);
     }
   }
 }
