@@ -1,5 +1,7 @@
 #include "integrate/simulation.hpp"
 
+#include <optional>
+
 #include <omp.h>
 
 #include "neighbor/spatial_sort.hpp"
@@ -74,8 +76,10 @@ void Simulation::advance(std::int64_t steps, const StepObserver& after_each) {
 // what another thread wrote in the one before.
 // Its closing half kick is left to the next step's pass over the grains, or to grains().
 void Simulation::take_step(const Team& team) {
-  Lap lap;
-  Lap* stopwatch = team.leader() ? &lap : nullptr;
+  // The leader's stopwatch only: the other threads' clocks would be read for nothing.
+  std::optional<Lap> lap;
+  if (team.leader()) lap.emplace();
+  Lap* stopwatch = lap ? &*lap : nullptr;
   if (config_.sort_every > 0 && step_ % config_.sort_every == 0) sort_grains(team);
   if (stopwatch) (*stopwatch)(times_.neighbours);
   const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
