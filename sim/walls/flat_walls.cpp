@@ -10,7 +10,6 @@ namespace flatchute {
 void FlatWalls::resize(std::size_t grains) {
   for (int w = 0; w < wall_count; ++w) {
     spring[w].resize(grains, Vec3::Zero());
-    force_on_wall[w].resize(grains, Vec3::Zero());
     touching[w].resize(grains, 0);
   }
 }
@@ -85,6 +84,8 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
     }
   }
   mine.count = count;
+  if (mine.touched.size() < count) mine.touched.resize(count);
+  std::size_t touched = 0;
   // Each grain's wall forces are its own, so the order between grains does not matter.
   for (std::size_t q = 0; q < count; ++q) {
     const std::uint32_t i = contacts[q] >> 2;
@@ -92,7 +93,6 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
     const double r = 0.5 * g.diameter[i], overlap = r - distance(i, w);
     if (overlap <= 0) {  // it touched at the last evaluation and does no more: the history goes
       spring[w][i].setZero();
-      force_on_wall[w][i].setZero();
       touching[w][i] = 0;
       continue;
     }
@@ -106,8 +106,9 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
     g.fx[i] += f.force_on_i.x(), g.fy[i] += f.force_on_i.y(), g.fz[i] += f.force_on_i.z();
     g.tx[i] += r * f.torque_per_radius.x(), g.ty[i] += r * f.torque_per_radius.y(),
         g.tz[i] += r * f.torque_per_radius.z();
-    force_on_wall[w][i] = -f.force_on_i;
+    mine.touched[touched++] = {i, w, Vec3(g.x[i], g.y[i], g.z[i]), -f.force_on_i};
   }
+  mine.touched_count = touched;
 }
 
 std::size_t FlatWalls::contact_count(const Grains& g) const {
@@ -123,7 +124,7 @@ void FlatWalls::permute(const std::vector<std::uint32_t>& new_to_old) {
     const auto old = a;
     for (std::size_t i = 0; i < new_to_old.size(); ++i) a[i] = old[new_to_old[i]];
   };
-  for (int w = 0; w < wall_count; ++w) apply(spring[w]), apply(force_on_wall[w]), apply(touching[w]);
+  for (int w = 0; w < wall_count; ++w) apply(spring[w]), apply(touching[w]);
   near_valid_ = false;
 }
 

@@ -16,6 +16,14 @@ namespace flatchute {
 enum WallId { base_wall = 0, left_wall = 1, right_wall = 2 };
 constexpr int wall_count = 3;
 
+//! A grain touching a wall at the last evaluation, as the walls' force profile wants it.
+struct WallContact {
+  std::uint32_t grain;
+  int wall;            //!< WallId
+  Vec3 centre;         //!< the grain's centre then (D)
+  Vec3 force_on_wall;  //!< the grain's force on the wall (mg)
+};
+
 //! \brief Contact state of every grain with every flat wall.
 //!
 //! A wall is a body of infinite mass, zero velocity and zero radius: it goes through the same
@@ -31,7 +39,6 @@ struct FlatWalls {
   bool side_walls = true;
   double near_skin = 0;  //!< (D)
   std::array<std::vector<Vec3>, wall_count> spring;         //!< tangential spring per grain (D)
-  std::array<std::vector<Vec3>, wall_count> force_on_wall;  //!< force of grain i on the wall at the last evaluation (mg)
   std::array<std::vector<std::uint8_t>, wall_count> touching;  //!< 1 if grain i touched the wall then
 
   void resize(std::size_t grains);
@@ -56,17 +63,14 @@ struct FlatWalls {
   void permute(const std::vector<std::uint32_t>& new_to_old);
   //! Gatherings of the near grains so far (for --profile).
   std::int64_t near_gatherings() const { return near_gatherings_; }
-  //! Calls `visit(i, wall)` for each grain i touching a wall at the last add_forces, in grain order
-  //! and, for one grain, in wall order (the threads' blocks of grains are in thread order).
+  //! Calls `visit(contact)` for each WallContact of the last add_forces, in grain order and, for one
+  //! grain, in wall order (the threads' blocks of grains are in thread order). It reads only what
+  //! add_forces wrote for it (not the grains, which the next step moves).
   template <class Visit>
   void for_each_contact(Visit visit) const {
     for (int t = 0; t < gathered_for_; ++t) {
       const Contacts& c = contacts_[static_cast<std::size_t>(t)];
-      for (std::size_t q = 0; q < c.count; ++q) {
-        const std::uint32_t i = c.pairs[q] >> 2;
-        const int w = static_cast<int>(c.pairs[q] & 3);
-        if (touching[w][i]) visit(i, w);
-      }
+      for (std::size_t q = 0; q < c.touched_count; ++q) visit(c.touched[q]);
     }
   }
 
@@ -82,10 +86,15 @@ struct FlatWalls {
   std::vector<NearGrains> near_;
   int gathered_for_ = 0;  //!< the size of that team
   //! Per thread: the (grain, wall) pairs of the last evaluation that touched or had touched before,
-  //! as i << 2 | wall, ascending (the first `count`; the rest is room).
+  //! as i << 2 | wall, ascending, and those of them that touched, in the same order (the first
+  //! `count` and `touched_count`; the rest is room). The touched ones carry their own copy of what the
+  //! profile bins, so that the thread recording it reads one short array per thread, not the grains
+  //! another core has just written.
   struct Contacts {
     std::vector<std::uint32_t> pairs;
     std::size_t count = 0;
+    std::vector<WallContact> touched;
+    std::size_t touched_count = 0;
   };
   std::vector<Contacts> contacts_;
   bool near_valid_ = false;

@@ -34,8 +34,9 @@ void WallForceProfile::record(const Simulation& sim) {
   };
   // Serial and in grain order: the sums are the same bytes whatever the thread count. The walls'
   // contacts are those of the walls in use (no side wall's without side walls).
-  walls.for_each_contact(
-      [&](std::uint32_t i, int w) { add(w, w == base_wall ? g.y[i] : g.z[i], walls.force_on_wall[w][i]); });
+  walls.for_each_contact([&](const WallContact& c) {
+    add(c.wall, c.wall == base_wall ? c.centre.y() : c.centre.z(), c.force_on_wall);
+  });
   for (std::size_t i = g.mobile_count; i < g.size(); ++i)  // fixed grains of a bumpy base
     add(base_wall, g.y[i], Vec3(g.fx[i], g.fy[i], g.fz[i]));
   ++steps;

@@ -106,7 +106,10 @@ TEST_CASE("oblique impact with sliding follows Coulomb's law", "[collision]") {
   bool sliding_all_along = true;
   for (int s = 0; s < 100000; ++s) {
     sim.step();
-    const Vec3 f = sim.walls().force_on_wall[base_wall][0];
+    Vec3 f = Vec3::Zero();
+    sim.walls().for_each_contact([&](const WallContact& contact) {
+      if (contact.grain == 0 && contact.wall == base_wall) f = contact.force_on_wall;
+    });
     if (f.squaredNorm() == 0) {
       if (impulse_n > 0) break;
       continue;
