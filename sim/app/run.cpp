@@ -106,14 +106,13 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
   double output_seconds = 0;
   auto last_report = started;
   const std::int64_t first = sim->step_index();
-  const Simulation::StepObserver record_walls = [&profile](const Simulation& s) { profile.record(s); };
   while (sim->step_index() < total) {
     // The steps up to the next output (at most one chunk) in one go: one parallel region for all of them.
     const std::int64_t at = sim->step_index();
     std::int64_t next = std::min({total, (at / series_every + 1) * series_every, (at / snapshot_every + 1) * snapshot_every,
                                   at + steps_between_reports});
     if (options.stop_after_step > at) next = std::min(next, options.stop_after_step);
-    sim->advance(next - at, record_walls);
+    sim->advance(next - at, &profile);
     const std::int64_t step = sim->step_index();
     const auto output_start = clock::now();
     if (step % series_every == 0) series << format_series_row(measure_series(*sim));

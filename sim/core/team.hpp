@@ -31,8 +31,15 @@ class SpinBarrier {
   int threads() const { return threads_; }
   //! Returns once all the threads have called it; what each wrote before is then visible to all.
   void wait() {
+    wait([] {});
+  }
+  //! The same, and the last thread to arrive calls `last_arrived()` before any returns: it sees what
+  //! every thread wrote before, and every thread sees what it writes.
+  template <class Completion>
+  void wait(Completion&& last_arrived) {
     const unsigned generation = generation_.load(std::memory_order_relaxed);
     if (arrived_.fetch_add(1, std::memory_order_acq_rel) == threads_ - 1) {
+      last_arrived();
       arrived_.store(0, std::memory_order_relaxed);
       generation_.store(generation + 1, std::memory_order_release);
       generation_.notify_all();  // a system call only when a thread sleeps (libstdc++ counts them)
@@ -84,11 +91,19 @@ struct Team {
   bool leader() const { return thread == 0; }
   //! Waits for the other threads of the team (a barrier of all of them).
   void wait() const {
-    if (size == 1) return;
-    if (barrier && barrier->threads() == size) {
-      barrier->wait();
+    wait([] {});
+  }
+  //! The same, with `last_arrived()` called by one thread while all of them are in the barrier.
+  template <class Completion>
+  void wait(Completion&& last_arrived) const {
+    if (size == 1) {
+      last_arrived();
+    } else if (barrier && barrier->threads() == size) {
+      barrier->wait(last_arrived);
     } else {
 #pragma omp barrier
+#pragma omp single
+      last_arrived();
     }
   }
 

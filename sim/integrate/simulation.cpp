@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include "neighbor/spatial_sort.hpp"
+#include "walls/wall_force_profile.hpp"
 
 namespace flatchute {
 
@@ -50,42 +51,51 @@ void Simulation::start_region() {
   drifts_.start(threads);
 }
 
-void Simulation::advance(std::int64_t steps, const StepObserver& after_each) {
+void Simulation::advance(std::int64_t steps, WallForceProfile* profile, const StepObserver& after_each) {
   if (steps <= 0) return;
   start_region();
+  const std::int64_t first = step_;
+  const bool open = step_open_;
 #pragma omp parallel
   {
     const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_, &barrier_};
+    bool kick_left = open;
     for (std::int64_t s = 0; s < steps; ++s) {
-      take_step(team);
-      // Between two steps the leader alone: it reads every thread's work (the shares, the observer).
-      team.wait();
-      if (team.leader()) {
-        shares_.end_step(pairs_.slabs_of_colour(0));
-        step_open_ = true;
-        ++step_;
-        if (after_each) after_each(*this);
+      // The walls' profile of the step before is recorded by the leader in this step's first stage,
+      // where its share of the grains allows for it: no thread waits for it alone.
+      take_step(team, first + s, kick_left, s > 0 ? profile : nullptr);
+      kick_left = true;
+      // The shares adapt inside the barrier, where no thread reads them.
+      team.wait([&] { shares_.end_step(pairs_.slabs_of_colour(0)); });
+      if (after_each) {
+        if (team.leader()) step_ = first + s + 1, step_open_ = true, after_each(*this);
+        team.wait();
+        kick_left = step_open_;  // the observer may have closed the step (grains())
       }
-      if (s + 1 < steps) team.wait();
     }
+    if (profile && team.leader()) profile->record(walls_);
   }
+  step_ = first + steps;
+  if (!after_each) step_open_ = true;
 }
 
 // The time step, stage by stage (velocity Verlet; the dashpots see the predicted end-of-step velocity):
 // every thread goes through every stage, and they wait for each other only where one stage reads
 // what another thread wrote in the one before.
 // Its closing half kick is left to the next step's pass over the grains, or to grains().
-void Simulation::take_step(const Team& team) {
+void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallForceProfile* profile) {
   // The leader's stopwatch only: the other threads' clocks would be read for nothing.
   std::optional<Lap> lap;
   if (team.leader()) lap.emplace();
   Lap* stopwatch = lap ? &*lap : nullptr;
-  if (config_.sort_every > 0 && step_ % config_.sort_every == 0) sort_grains(team);
+  if (config_.sort_every > 0 && step % config_.sort_every == 0) sort_grains(team);
   if (stopwatch) (*stopwatch)(times_.neighbours);
   const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
   const double started = omp_get_wtime();
-  const DisplacementRange moved = integrator_.advance(grains_, box_, step_open_, predicted_, built_at, team);
+  const DisplacementRange moved = integrator_.advance(grains_, box_, open, predicted_, built_at, team);
   const DisplacementRange drift = pairs_.pack_positions(grains_, config_.dt, team);
+  // It reads only the walls' records of their last evaluation, which this step's walls stage rewrites.
+  if (profile && team.leader()) profile->record(walls_);
   team.worked_on_grains(omp_get_wtime() - started);
   // One wait: every thread then holds the same ranges, over all grains.
   const Drifts all = drifts_.combine(team, {moved, drift}, Drifts::joined);

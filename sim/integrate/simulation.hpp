@@ -14,6 +14,8 @@
 
 namespace flatchute {
 
+struct WallForceProfile;
+
 //! \brief Wall-clock seconds spent in each stage of the time step (for --profile; never read by the physics).
 struct StageTimes {
   double integrate = 0, neighbours = 0, pairs = 0, walls = 0;
@@ -48,8 +50,9 @@ class Simulation {
   //! state through the const accessors, and must not throw.
   using StepObserver = std::function<void(const Simulation&)>;
   //! `steps` velocity-Verlet steps of dt in one parallel region (opening a region costs about two
-  //! barriers), with `after_each` (if any) called after each of them.
-  void advance(std::int64_t steps, const StepObserver& after_each = {});
+  //! barriers). Each step's wall forces are added to `profile` (if any), in step order, by the end;
+  //! `after_each` (if any) is called after each step, with a wait of all the threads around it.
+  void advance(std::int64_t steps, WallForceProfile* profile = nullptr, const StepObserver& after_each = {});
 
   std::int64_t step_index() const { return step_; }
   double time() const { return static_cast<double>(step_) * config_.dt; }
@@ -93,8 +96,10 @@ class Simulation {
   void add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap);
   //! Sizes the per-thread room of the stages for the next parallel region.
   void start_region();
-  //! The stages of one step, called by every thread of `team`.
-  void take_step(const Team& team);
+  //! The stages of step number `step` (from 0), called by every thread of `team`; `open`: the step
+  //! before left its closing half kick to this one. The leader adds the walls' last evaluation to
+  //! `profile` (if any) on the way.
+  void take_step(const Team& team, std::int64_t step, bool open, WallForceProfile* profile);
   //! Reorders the grains in space (neighbours close in memory), carrying every contact's history
   //! (every thread of `team`).
   void sort_grains(const Team& team);

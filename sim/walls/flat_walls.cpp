@@ -109,6 +109,13 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
     mine.touched[touched++] = {i, w, Vec3(g.x[i], g.y[i], g.z[i]), -f.force_on_i};
   }
   mine.touched_count = touched;
+  // A bumpy base's grains, with the forces the mobile grains exerted on them: every pair force is in
+  // by now, and the next step's pass sets them to zero.
+  const Team::Block fixed = team.block(g.size() - g.mobile_count);
+  mine.fixed_grains.clear();
+  for (std::size_t i = g.mobile_count + fixed.begin; i < g.mobile_count + fixed.end; ++i)
+    mine.fixed_grains.push_back({static_cast<std::uint32_t>(i), base_wall, Vec3(g.x[i], g.y[i], g.z[i]),
+                                 Vec3(g.fx[i], g.fy[i], g.fz[i])});
 }
 
 std::size_t FlatWalls::contact_count(const Grains& g) const {

@@ -16,12 +16,13 @@ namespace flatchute {
 enum WallId { base_wall = 0, left_wall = 1, right_wall = 2 };
 constexpr int wall_count = 3;
 
-//! A grain touching a wall at the last evaluation, as the walls' force profile wants it.
+//! A grain touching a wall at the last evaluation, or a fixed grain of a bumpy base, as the walls'
+//! force profile wants it.
 struct WallContact {
   std::uint32_t grain;
-  int wall;            //!< WallId
+  int wall;            //!< WallId (base_wall for a fixed grain)
   Vec3 centre;         //!< the grain's centre then (D)
-  Vec3 force_on_wall;  //!< the grain's force on the wall (mg)
+  Vec3 force_on_wall;  //!< the grain's force on the wall, or the force a fixed grain received (mg)
 };
 
 //! \brief Contact state of every grain with every flat wall.
@@ -52,7 +53,7 @@ struct FlatWalls {
   Plan plan(const DisplacementRange& drift) const;
   //! Room for `threads` threads (outside a parallel region, before one).
   void reserve(int threads);
-  //! Adds the wall forces and torques to the mobile grains' force arrays and records force_on_wall.
+  //! Adds the wall forces and torques to the mobile grains' force arrays, and keeps the WallContacts.
   //! Springs grow with the half-step velocities over `step_dt`; the dashpots use `now`. Called by
   //! every thread of `team` once the pair forces are added (every thread has made its plan); no
   //! thread waits for another (the end of the caller's region does).
@@ -63,15 +64,18 @@ struct FlatWalls {
   void permute(const std::vector<std::uint32_t>& new_to_old);
   //! Gatherings of the near grains so far (for --profile).
   std::int64_t near_gatherings() const { return near_gatherings_; }
-  //! Calls `visit(contact)` for each WallContact of the last add_forces, in grain order and, for one
-  //! grain, in wall order (the threads' blocks of grains are in thread order). It reads only what
-  //! add_forces wrote for it (not the grains, which the next step moves).
+  //! Calls `visit(contact)` for each WallContact of the last add_forces: the walls' contacts in grain
+  //! order and, for one grain, in wall order, then the fixed grains in grain order (the threads'
+  //! blocks of grains are in thread order). It reads only what add_forces wrote for it, not the
+  //! grains: it may run while the next step moves them, until that step's add_forces.
   template <class Visit>
   void for_each_contact(Visit visit) const {
     for (int t = 0; t < gathered_for_; ++t) {
       const Contacts& c = contacts_[static_cast<std::size_t>(t)];
       for (std::size_t q = 0; q < c.touched_count; ++q) visit(c.touched[q]);
     }
+    for (int t = 0; t < gathered_for_; ++t)
+      for (const WallContact& fixed : contacts_[static_cast<std::size_t>(t)].fixed_grains) visit(fixed);
   }
 
  private:
@@ -95,6 +99,7 @@ struct FlatWalls {
     std::size_t count = 0;
     std::vector<WallContact> touched;
     std::size_t touched_count = 0;
+    std::vector<WallContact> fixed_grains;  //!< those of the thread's block, with their forces
   };
   std::vector<Contacts> contacts_;
   bool near_valid_ = false;

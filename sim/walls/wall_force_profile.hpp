@@ -7,13 +7,11 @@
 
 namespace flatchute {
 
-class Simulation;
-
 //! \brief The forces the grains exert on the base and the side walls, summed over the steps of an
 //! output interval and binned: in z on the side walls (contact height = the grain's centre), in y
 //! on the base (bumpy base: forces on its fixed grains, binned by their y, plus the plane's).
 //! The analysis needs them (wall friction μ_W(z), base pressure P_B(y)) and they cannot be
-//! rebuilt from positions. A read-only observer of the simulation.
+//! rebuilt from positions. Recorded at every step (Simulation::advance).
 struct WallForceProfile {
   double bin_width = 0.25;
   std::size_t side_bins = 0, base_bins = 0;
@@ -24,7 +22,8 @@ struct WallForceProfile {
 
   WallForceProfile() = default;
   WallForceProfile(double width, double bin_width, double side_height);
-  void record(const Simulation& sim);
+  //! Adds the forces of the walls' last evaluation (FlatWalls::for_each_contact).
+  void record(const FlatWalls& walls);
   void reset();
   std::size_t bins(int wall) const { return wall == base_wall ? base_bins : side_bins; }
 };

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "core/initial.hpp"
 #include "integrate/simulation.hpp"
 #include "io/snapshot.hpp"
+#include "walls/wall_force_profile.hpp"
 #include "helpers.hpp"
 
 using namespace flatchute;
@@ -154,7 +156,7 @@ TEST_CASE("steps taken many to a region give the bytes of steps taken one by one
   const Simulation::StepObserver look = [&](const Simulation& s) {
     seen_at.push_back(s.step_index()), contacts.push_back(s.pair_contact_count());
   };
-  for (const int run : {1, 2, 999, 3000, 1, 25997}) sim.advance(run, look);
+  for (const int run : {1, 2, 999, 3000, 1, 25997}) sim.advance(run, nullptr, look);
   REQUIRE(sim.step_index() == steps);
   REQUIRE(seen_at.size() == static_cast<std::size_t>(steps));
   for (int s = 0; s < steps; ++s) CHECK(seen_at[static_cast<std::size_t>(s)] == s + 1);
@@ -163,6 +165,51 @@ TEST_CASE("steps taken many to a region give the bytes of steps taken one by one
   for (const std::size_t n : contacts) contact_steps += n;
   CHECK(contact_steps > 100000);  // 178,116 measured
   check_same_grains(sim.grains(), one_by_one);
+}
+
+TEST_CASE("the walls' force profile recorded inside a region is the one recorded after each step", "[determinism]") {
+  // Inside advance the leader records a step's wall forces during the next step (from the walls'
+  // own records; the grains are moving by then) and the last step's at the end; the fixed grains of
+  // a bumpy base go through the same records.
+  std::vector<std::string> o = landed;
+  o.insert(o.end(), {"geometry.width=24", "geometry.base=bumpy", "integration.sort_every=700"});
+  const Config c = channel(o);
+  constexpr int steps = 20000;
+  auto fresh = [&] { return WallForceProfile(c.width, c.wall_bin_width, c.wall_bin_height); };
+  WallForceProfile step_by_step = fresh();
+  {
+    test::ThreadCount t(1);
+    Simulation sim(c, initial_grains(c));
+    bool fixed_grains_carried = true;
+    double on_fixed_grains = 0;
+    for (int s = 0; s < steps; ++s) {
+      sim.step(), step_by_step.record(sim.walls());
+      // The fixed grains' records carry the forces the grains hold at the end of the step.
+      const Grains& g = sim.positions_and_forces();
+      double from_grains = 0, from_records = 0;
+      for (std::size_t i = g.mobile_count; i < g.size(); ++i) from_grains += g.fz[i];
+      sim.walls().for_each_contact([&](const WallContact& contact) {
+        if (contact.grain >= g.mobile_count) from_records += contact.force_on_wall.z();
+      });
+      fixed_grains_carried = fixed_grains_carried && from_records == from_grains;
+      on_fixed_grains += from_grains;
+    }
+    CHECK(fixed_grains_carried);
+    CHECK(on_fixed_grains < 0);  // the grains' weight, downwards
+  }
+  test::ThreadCount t(2);
+  Simulation sim(c, initial_grains(c));
+  WallForceProfile in_regions = fresh();
+  for (const int run : {1, 2, 999, 3000, 1, 15997}) sim.advance(run, &in_regions);
+  CHECK(in_regions.steps == steps);
+  for (int w = 0; w < wall_count; ++w) {
+    INFO("wall " << w);
+    CHECK(in_regions.normal[w] == step_by_step.normal[w]);
+    CHECK(in_regions.tangential[w] == step_by_step.tangential[w]);
+    double pushed = 0;
+    for (const double f : in_regions.normal[w]) pushed += std::abs(f);
+    CHECK(pushed > 0);
+  }
 }
 
 TEST_CASE("steps taken inside another parallel region (a team of one) give the same bytes", "[determinism]") {

@@ -30,10 +30,7 @@ TEST_CASE("snapshot round trip, byte-identical rewrites", "[io]") {
   const Config c = small_channel({"geometry.base=bumpy", "initial.drop_height=0.7"});
   Simulation sim(c, initial_grains(c));
   WallForceProfile profile(c.width, c.wall_bin_width, c.wall_bin_height);
-  for (int s = 0; s < 8000; ++s) {  // 0.8 time units: the grains have landed on the bumps
-    sim.step();
-    profile.record(sim);
-  }
+  sim.advance(8000, &profile);  // 0.8 time units: the grains have landed on the bumps
   const Snapshot a = make_snapshot(sim, profile);
   write_snapshot((dir / "a.h5").string(), a, c);
   write_snapshot((dir / "b.h5").string(), a, c);
