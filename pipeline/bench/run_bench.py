@@ -5,7 +5,8 @@ Workload: the default channel (L = 20, W = 68, H = 4, 10 % polydispersity, Table
 at θ = 21°, timed (a) in the flowing state 50 time units after release at 21° and (b) in the dense
 state of a pack settled at θ = 0 and tilted to 21°. Both states are made once by flatchute-sim and
 cached under build/bench/. Each code runs the same number of steps from exactly the same state:
-flatchute with 1 and 2 OpenMP threads, LAMMPS (Debian's `lmp`, gran/hooke/history + wall/gran) on one
+flatchute with 1 and 2 OpenMP threads and as two 1-thread runs at once (one a core, the way
+`make figures -j2 SIM_THREADS=1` runs a preset's many simulations), LAMMPS (Debian's `lmp`, gran/hooke/history + wall/gran) on one
 MPI rank; --repeats interleaved rounds of the three, the median of each reported. The one-core runs (ours on
 1 thread, LAMMPS on 1 rank) are pinned to the same core, the first (on this project's VM one core is at
 times 20 % slower than the other; unpinned, each code would land on either). The figure is particle-steps per second of
@@ -26,6 +27,8 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 THETA = 21.0
+# The performance issue's estimate of the paper's reproduction: 11 angles × 10,400 grains × 1.3e7 steps.
+PAPER_PARTICLE_STEPS = 1.5e12
 # The core of the one-core runs of both codes (taskset, from util-linux).
 ONE_CORE = ["taskset", "-c", "0"]
 
@@ -99,17 +102,35 @@ def write_lammps_data(snapshot, path, length, width, side_walls):
     return len(d)
 
 
-def time_flatchute(sim, state, steps, threads, out):
+def flatchute_command(sim, state, steps, threads, out):
     shutil.rmtree(out, ignore_errors=True)
     duration = steps * 1e-4
-    cmd = [sim, "--config", os.path.join(ROOT, "data/presets/channel.toml"), "--out", out, "--quiet", "--profile",
-           "--threads", str(threads), "--set", "initial.kind=\"file\"", "--set", f"initial.file=\"{state}\"",
-           "--set", f"geometry.angle_deg={THETA}", "--set", f"run.duration={duration}",
-           "--set", f"output.snapshot_every={duration}", "--set", f"output.checkpoint_every={duration}",
-           "--set", f"output.series_every={duration}"]
-    text = run((ONE_CORE if threads == 1 else []) + cmd)
-    m = re.search(r"([0-9.e+]+) particle-steps/s", text)
-    return float(m.group(1)), text
+    return [sim, "--config", os.path.join(ROOT, "data/presets/channel.toml"), "--out", out, "--quiet", "--profile",
+            "--threads", str(threads), "--set", "initial.kind=\"file\"", "--set", f"initial.file=\"{state}\"",
+            "--set", f"geometry.angle_deg={THETA}", "--set", f"run.duration={duration}",
+            "--set", f"output.snapshot_every={duration}", "--set", f"output.checkpoint_every={duration}",
+            "--set", f"output.series_every={duration}"]
+
+
+def stepping_rate(text):
+    return float(re.search(r"([0-9.e+]+) particle-steps/s", text).group(1))
+
+
+def time_flatchute(sim, state, steps, threads, out):
+    text = run((ONE_CORE if threads == 1 else []) + flatchute_command(sim, state, steps, threads, out))
+    return stepping_rate(text), text
+
+
+def time_two_runs(sim, state, steps, out):
+    """Two 1-thread runs at once, one on each core, as `make figures -j2 SIM_THREADS=1` runs a preset's
+    simulations: the sum of their rates is what the 2 cores deliver to a sweep of many runs."""
+    children = [subprocess.Popen(["taskset", "-c", str(core)] + flatchute_command(sim, state, steps, 1, f"{out}{core}"),
+                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True) for core in (0, 1)]
+    texts = [c.communicate()[0] for c in children]
+    for c, text in zip(children, texts):
+        if c.returncode != 0:
+            sys.exit(f"error: {' '.join(c.args)} failed ({c.returncode}):\n{text[-2000:]}")
+    return sum(stepping_rate(text) for text in texts)
 
 
 def time_lammps(lmp, data, grains, steps, side_walls, width):
@@ -165,17 +186,22 @@ def main():
         row = {"grains": n}
         # Interleaved rounds (ours on 1 thread, on 2, LAMMPS): a slow spell of the machine then hits
         # every side alike instead of one side's runs.
-        rates = {"flatchute_1_thread": [], "flatchute_2_thread": [], "lammps_1_rank": []}
+        rates = {"flatchute_1_thread": [], "flatchute_2_thread": [], "flatchute_2_runs_1_thread": [],
+                 "lammps_1_rank": []}
         for _ in range(args.repeats):
             for threads in (1, 2):
                 rates[f"flatchute_{threads}_thread"].append(
                     time_flatchute(sim, state, args.steps, threads, os.path.join(out, name, f"ours{threads}"))[0])
+            rates["flatchute_2_runs_1_thread"].append(time_two_runs(sim, state, args.steps, os.path.join(out, name, "pair")))
             rates["lammps_1_rank"].append(time_lammps(lmp, data, n, args.steps, True, 68.0)[0])
         for side, all_rates in rates.items():
             row[side] = statistics.median(all_rates)
             row[f"{side}_all"] = all_rates
         row["ratio_per_core"] = row["flatchute_1_thread"] / row["lammps_1_rank"]
         row["speedup_2_threads"] = row["flatchute_2_thread"] / row["flatchute_1_thread"]
+        # The paper's reproduction (1.5e12 particle-steps, mostly in the steady flow) on the 2 cores.
+        row["paper_hours_2_threads"] = PAPER_PARTICLE_STEPS / row["flatchute_2_thread"] / 3600
+        row["paper_hours_2_runs"] = PAPER_PARTICLE_STEPS / row["flatchute_2_runs_1_thread"] / 3600
         rss_dir = os.path.join(out, name, "rss")
         shutil.rmtree(rss_dir, ignore_errors=True)
         rss = peak_rss_kib([sim, "--config", os.path.join(ROOT, "data/presets/channel.toml"), "--out", rss_dir, "--quiet",
@@ -187,13 +213,18 @@ def main():
     with open(os.path.join(out, "latest.json"), "w") as f:
         json.dump(result, f, indent=2)
     print(f"\nbenchmark, θ = {THETA}°, {args.steps} steps, median of {args.repeats} ({result['cpu']}, {result['date']})")
-    print(f"{'state':8} {'grains':>6} {'ours 1 thr':>12} {'ours 2 thr':>12} {'LAMMPS 1 rank':>14} {'ours/LAMMPS':>11} "
-          f"{'2-thr speed-up':>14} {'RSS/grain':>10}")
+    print(f"{'state':8} {'grains':>6} {'ours 1 thr':>12} {'ours 2 thr':>12} {'2 runs×1 thr':>13} {'LAMMPS 1 rank':>14} "
+          f"{'ours/LAMMPS':>11} {'2-thr speed-up':>14} {'RSS/grain':>10}")
     for name, r in result["states"].items():
         print(f"{name:8} {r['grains']:>6} {r['flatchute_1_thread']:>12.3e} {r['flatchute_2_thread']:>12.3e} "
-              f"{r['lammps_1_rank']:>14.3e} {r['ratio_per_core']:>11.2f} {r['speedup_2_threads']:>14.2f} "
-              f"{r['peak_rss_bytes_per_grain']:>8.0f} B")
-    print(f"(particle-steps per second of the stepping loop; written to {os.path.join(out, 'latest.json')})")
+              f"{r['flatchute_2_runs_1_thread']:>13.3e} {r['lammps_1_rank']:>14.3e} {r['ratio_per_core']:>11.2f} "
+              f"{r['speedup_2_threads']:>14.2f} {r['peak_rss_bytes_per_grain']:>8.0f} B")
+    flowing = result["states"]["flowing"]
+    print(f"(particle-steps per second of the stepping loop; '2 runs×1 thr': two 1-thread runs at once, one a core, "
+          f"summed; written to {os.path.join(out, 'latest.json')})")
+    print(f"the paper's {PAPER_PARTICLE_STEPS:.1e} particle-steps at the flowing state's rate on 2 cores: "
+          f"{flowing['paper_hours_2_threads']:.2f} h one run at a time on 2 threads, "
+          f"{flowing['paper_hours_2_runs']:.2f} h two runs at a time on 1 thread each")
 
 
 if __name__ == "__main__":
