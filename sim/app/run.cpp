@@ -162,8 +162,7 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
       return text;
     };
     const WorkShares& shares = sim->work_shares();
-    fmt::print(stderr, "  threads' shares of the grains {}, of the slabs {}\n", listed(shares.grain_shares()),
-               listed(shares.slab_shares()));
+    fmt::print(stderr, "  threads' shares of the slabs (the grains follow them) {}\n", listed(shares.shares()));
   }
   return sim->step_index() - first;
 }

@@ -53,11 +53,13 @@ void PairForces::bin_slabs(const Grains& g, const VerletList& list, const Channe
   }
   const double width = box.width / slabs_;
   slab_start_.assign(static_cast<std::size_t>(slabs_) + 1, 0);
+  mobile_before_.assign(static_cast<std::size_t>(slabs_) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     slab_of_[i] = static_cast<std::uint32_t>(std::clamp(static_cast<int>(std::floor(y[i] / width)), 0, slabs_ - 1));
     ++slab_start_[slab_of_[i] + 1];
+    mobile_before_[slab_of_[i] + 1] += i < g.mobile_count;
   }
-  for (int s = 0; s < slabs_; ++s) slab_start_[s + 1] += slab_start_[s];
+  for (int s = 0; s < slabs_; ++s) slab_start_[s + 1] += slab_start_[s], mobile_before_[s + 1] += mobile_before_[s];
   slab_fill_.assign(slab_start_.begin(), slab_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) slab_grains_[slab_fill_[slab_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
@@ -293,7 +295,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       }
       handle_passed(count);
       c.row.add_to(fx, fy, fz, tx, ty, tz), c.row.grain = -1;
-      team.worked_on_slabs(omp_get_wtime() - started);
+      team.worked(omp_get_wtime() - started);
       team.wait();
       started = omp_get_wtime();
       // Every thread read the bookkeeping (plan) before this barrier and reads it next after the

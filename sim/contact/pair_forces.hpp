@@ -64,6 +64,12 @@ class PairForces {
   std::size_t near_pair_count() const;
   //! Slabs of colour 0 (even) or 1 (odd): the threads share these out (Team::slab_block).
   std::size_t slabs_of_colour(int colour) const { return static_cast<std::size_t>((slabs_ - colour + 1) / 2); }
+  //! How many mobile grains were binned below slab `s` at the last binning (0 before the first).
+  std::size_t mobile_grains_before_slab(std::size_t s) const {
+    return mobile_before_.empty() ? 0 : mobile_before_[std::min(s, mobile_before_.size() - 1)];
+  }
+  //! Whether the grains have been binned into slabs yet.
+  bool binned() const { return !mobile_before_.empty(); }
 
   //! Positions and radius in single precision, packed in 16 bytes: the screen of the listed pairs
   //! (most of which do not touch) reads one aligned block per partner.
@@ -97,6 +103,7 @@ class PairForces {
   std::uint64_t binned_generation_ = 0;  //!< the list build the slabs belong to
   float margin_ = 0;  //!< screen_margin of the last build's positions (D)
   std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_, slab_fill_;
+  std::vector<std::size_t> mobile_before_;  //!< mobile grains binned below each slab (slabs_ + 1)
   double near_skin_;
   //! Sum of the bounds on how far pairs closed in over each step since the near pairs were gathered (D).
   double closing_since_gathered_ = 0;

@@ -81,12 +81,9 @@ struct Team {
   Block block(std::size_t n) const { return shared() ? shares->grains(thread, n) : equal(n); }
   //! This thread's part of [0, n) slabs of one colour.
   Block slab_block(std::size_t n) const { return shared() ? shares->slabs(thread, n) : equal(n); }
-  //! Counts seconds of this thread's work on its grains or its slabs, for the shares to follow.
-  void worked_on_grains(double seconds) const {
-    if (shared()) shares->worked_on_grains(thread, seconds);
-  }
-  void worked_on_slabs(double seconds) const {
-    if (shared()) shares->worked_on_slabs(thread, seconds);
+  //! Counts seconds of this thread's work, for the shares to follow.
+  void worked(double seconds) const {
+    if (shared()) shares->worked(thread, seconds);
   }
   bool leader() const { return thread == 0; }
   //! Waits for the other threads of the team (a barrier of all of them).

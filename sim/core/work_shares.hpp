@@ -9,70 +9,83 @@ namespace flatchute {
 
 //! \brief How a time step's work is split between the threads, adapted to how fast each one is.
 //!
+//! Each thread takes a band of the slabs of each colour (pair forces) by its share, and the mobile
+//! grains binned in its slabs (integration, packing, walls): with the grains in y-major order, a
+//! thread then integrates the grains it computes the pair forces of, and the two cores exchange only
+//! the cache lines of the grains along the bands' edges. (With the grains split by a share of their
+//! own, the edges of the two splits were a slab or two apart, and the 2-thread flowing state ran
+//! 10 % slower: docs/performance.md.)
+//!
 //! On the project's virtual machine one core is at times 20–30 % slower than the other for minutes;
-//! with equal shares the faster thread would wait for the slower one at every barrier. Each thread
-//! therefore takes a share of the grains (integration, packing, walls) and a share of the slabs of
-//! each colour (pair forces), and the shares follow the threads' speeds: every `window` steps, each
-//! moves half-way to the thread's share of the team's speed, a thread's speed being its share over
-//! its least busy time of a step in the window (the least, so that a step in which the thread was
-//! preempted does not count as slow work). Which thread does which grain or slab never changes the
-//! order in which a grain receives its terms: the results are the same bytes whatever the shares.
+//! with equal shares the faster thread would wait for the slower one at every barrier. So the shares
+//! follow the threads' speeds: every `window` steps, each moves half-way to the thread's share of the
+//! team's speed, a thread's speed being the part of the slabs it took over its least busy time of a
+//! step in the window (the least, so that a step in which the thread was preempted does not count as
+//! slow work). Which thread does which grain or slab never changes the order in which a grain
+//! receives its terms: the results are the same bytes whatever the shares.
 class WorkShares {
  public:
   static constexpr int window = 200;  //!< steps between two adaptations
 
   //! Equal shares for `threads` threads, unless they are set for that many already.
   void start(int threads) {
-    if (static_cast<int>(grains_.size()) == threads) return;
-    grains_.assign(static_cast<std::size_t>(threads), 1.0 / threads), slabs_ = grains_;
-    step_.assign(static_cast<std::size_t>(threads), Busy{});
-    least_.assign(static_cast<std::size_t>(threads), Busy{never, never});
+    if (static_cast<int>(shares_.size()) == threads) return;
+    shares_.assign(static_cast<std::size_t>(threads), 1.0 / threads);
+    step_.assign(static_cast<std::size_t>(threads), 0.0);
+    least_.assign(static_cast<std::size_t>(threads), never);
+    grain_edges_.clear();
     steps_ = 0;
   }
 
   //! Sets the shares (tests: any shares give the same results); they then follow the speeds again.
-  void set(const std::vector<double>& grains, const std::vector<double>& slabs) {
-    start(static_cast<int>(grains.size()));
-    grains_ = grains, slabs_ = slabs;
+  void set(const std::vector<double>& shares) {
+    start(static_cast<int>(shares.size()));
+    shares_ = shares;
   }
 
-  //! Thread t's part of [0, n) by the shares of the grains or of the slabs: contiguous, in thread order.
+  //! Thread t's part of [0, n) slabs of a colour, or of n grains: contiguous, in thread order.
   struct Range {
     std::size_t begin, end;
   };
-  Range grains(int t, std::size_t n) const { return part(grains_, t, n); }
-  Range slabs(int t, std::size_t n) const { return part(slabs_, t, n); }
+  Range slabs(int t, std::size_t n) const { return part(shares_, t, n); }
+  //! For the n grains of the last follow_slabs, thread t's grains there; for other counts (the
+  //! fixed grains of a bumpy base), by the shares.
+  Range grains(int t, std::size_t n) const {
+    if (n == edges_for_ && !grain_edges_.empty())
+      return {grain_edges_[static_cast<std::size_t>(t)], grain_edges_[static_cast<std::size_t>(t) + 1]};
+    return part(shares_, t, n);
+  }
+  //! The blocks of `n` grains from now on: thread t's is [edges[t], edges[t + 1]) (non-decreasing,
+  //! edges[0] = 0 and the last = n), the grains binned in its slabs.
+  void follow_slabs(std::size_t n, const std::vector<std::size_t>& edges) { edges_for_ = n, grain_edges_ = edges; }
   //! Seconds of work (waits excluded) of thread t in the current step.
-  void worked_on_grains(int t, double seconds) { step_[static_cast<std::size_t>(t)].grains += seconds; }
-  void worked_on_slabs(int t, double seconds) { step_[static_cast<std::size_t>(t)].slabs += seconds; }
+  void worked(int t, double seconds) { step_[static_cast<std::size_t>(t)] += seconds; }
 
-  //! After a step (outside a region): keeps the least busy times, and adapts the shares once a
-  //! window is full. `slab_count` (of a colour) gives the slab parts actually taken.
+  //! After a step, with the other threads waiting: keeps the least busy times, and adapts the shares
+  //! once a window is full. `slab_count` (of a colour) gives the slab parts actually taken.
   void end_step(std::size_t slab_count) {
-    for (std::size_t t = 0; t < step_.size(); ++t) {
-      least_[t].grains = std::min(least_[t].grains, step_[t].grains);
-      least_[t].slabs = std::min(least_[t].slabs, step_[t].slabs);
-      step_[t] = Busy{};
-    }
+    for (std::size_t t = 0; t < step_.size(); ++t) least_[t] = std::min(least_[t], step_[t]), step_[t] = 0;
     if (++steps_ < window) return;
-    std::vector<double> taken(slabs_.size());
-    for (std::size_t t = 0; t < slabs_.size(); ++t) {
+    std::vector<double> speed(shares_.size());
+    double team = 0;
+    for (std::size_t t = 0; t < shares_.size(); ++t) {
       const Range r = slabs(static_cast<int>(t), slab_count);
-      taken[t] = static_cast<double>(r.end - r.begin) / static_cast<double>(std::max<std::size_t>(slab_count, 1));
+      const double taken = static_cast<double>(r.end - r.begin) / static_cast<double>(std::max<std::size_t>(slab_count, 1));
+      if (!(least_[t] > 0) || least_[t] == never) return;  // nothing measured: the shares stay
+      speed[t] = std::max(taken, 1e-3) / least_[t], team += speed[t];
     }
-    towards_speeds(grains_, grains_, &Busy::grains);
-    towards_speeds(slabs_, taken, &Busy::slabs);
-    least_.assign(least_.size(), Busy{never, never});
+    // No thread below a quarter of an equal share: a slow spell cannot starve one for good.
+    const double floor = 0.25 / static_cast<double>(shares_.size());
+    double sum = 0;
+    for (std::size_t t = 0; t < shares_.size(); ++t) sum += shares_[t] = std::max(floor, 0.5 * (shares_[t] + speed[t] / team));
+    for (double& s : shares_) s /= sum;
+    least_.assign(least_.size(), never);
     steps_ = 0;
   }
-  int threads() const { return static_cast<int>(grains_.size()); }
-  const std::vector<double>& grain_shares() const { return grains_; }
-  const std::vector<double>& slab_shares() const { return slabs_; }
+  int threads() const { return static_cast<int>(shares_.size()); }
+  const std::vector<double>& shares() const { return shares_; }
 
  private:
-  struct Busy {
-    double grains = 0, slabs = 0;
-  };
   static constexpr double never = std::numeric_limits<double>::infinity();
 
   static Range part(const std::vector<double>& shares, int t, std::size_t n) {
@@ -83,23 +96,11 @@ class WorkShares {
     auto at = [n](double edge) { return std::min(n, static_cast<std::size_t>(std::lround(edge * static_cast<double>(n)))); };
     return {at(before), t + 1 == static_cast<int>(shares.size()) ? n : at(upto)};
   }
-  void towards_speeds(std::vector<double>& shares, const std::vector<double>& taken, double Busy::*kind) const {
-    std::vector<double> speed(shares.size());
-    double team = 0;
-    for (std::size_t t = 0; t < shares.size(); ++t) {
-      const double seconds = least_[t].*kind;
-      if (!(seconds > 0) || seconds == never) return;  // nothing measured: the shares stay
-      speed[t] = std::max(taken[t], 1e-3) / seconds, team += speed[t];
-    }
-    // No thread below a quarter of an equal share: a slow spell cannot starve one for good.
-    const double floor = 0.25 / static_cast<double>(shares.size());
-    double sum = 0;
-    for (std::size_t t = 0; t < shares.size(); ++t) sum += shares[t] = std::max(floor, 0.5 * (shares[t] + speed[t] / team));
-    for (double& s : shares) s /= sum;
-  }
 
-  std::vector<double> grains_, slabs_;
-  std::vector<Busy> step_, least_;
+  std::vector<double> shares_;
+  std::vector<double> step_, least_;  //!< busy seconds of the current step; least of the window
+  std::size_t edges_for_ = 0;
+  std::vector<std::size_t> grain_edges_;
   int steps_ = 0;
 };
 

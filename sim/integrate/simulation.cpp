@@ -45,6 +45,7 @@ Simulation::Simulation(const Config& config, Grains grains) : Simulation(config,
 void Simulation::start_region() {
   const int threads = omp_get_max_threads();
   shares_.start(threads);
+  follow_slabs();
   barrier_.start(threads);
   pairs_.reserve(grains_.size(), threads);
   walls_.reserve(threads);
@@ -66,7 +67,10 @@ void Simulation::advance(std::int64_t steps, WallForceProfile* profile, const St
       take_step(team, first + s, kick_left, s > 0 ? profile : nullptr);
       kick_left = true;
       // The shares adapt inside the barrier, where no thread reads them.
-      team.wait([&] { shares_.end_step(pairs_.slabs_of_colour(0)); });
+      team.wait([&] {
+        shares_.end_step(pairs_.slabs_of_colour(0));
+        follow_slabs();
+      });
       if (after_each) {
         if (team.leader()) step_ = first + s + 1, step_open_ = true, after_each(*this);
         team.wait();
@@ -96,7 +100,7 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
   const DisplacementRange drift = pairs_.pack_positions(grains_, config_.dt, team);
   // It reads only the walls' records of their last evaluation, which this step's walls stage rewrites.
   if (profile && team.leader()) profile->record(walls_);
-  team.worked_on_grains(omp_get_wtime() - started);
+  team.worked(omp_get_wtime() - started);
   // One wait: every thread then holds the same ranges, over all grains.
   const Drifts all = drifts_.combine(team, {moved, drift}, Drifts::joined);
   if (stopwatch) (*stopwatch)(times_.integrate);
@@ -106,6 +110,18 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
   }
   if (stopwatch) (*stopwatch)(times_.neighbours);
   add_contact_forces(config_.dt, all.drift, team, stopwatch);
+}
+
+void Simulation::follow_slabs() {
+  if (!pairs_.binned()) return;  // the grains' blocks go by the shares until then
+  const int threads = shares_.threads();
+  std::vector<std::size_t> edges(static_cast<std::size_t>(threads) + 1, grains_.mobile_count);
+  edges[0] = 0;
+  // A thread's slabs of both colours start at its first even slab.
+  for (int t = 1; t < threads; ++t)
+    edges[static_cast<std::size_t>(t)] = std::min<std::size_t>(
+        grains_.mobile_count, pairs_.mobile_grains_before_slab(2 * shares_.slabs(t, pairs_.slabs_of_colour(0)).begin));
+  shares_.follow_slabs(grains_.mobile_count, edges);
 }
 
 void Simulation::sort_grains(const Team& team) {
@@ -126,7 +142,7 @@ void Simulation::add_contact_forces(double step_dt, const DisplacementRange& dri
   if (lap) (*lap)(times_.pairs);
   const double started = omp_get_wtime();
   walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team);
-  team.worked_on_grains(omp_get_wtime() - started);
+  team.worked(omp_get_wtime() - started);
   if (lap) (*lap)(times_.walls);
 }
 

@@ -80,8 +80,9 @@ class Simulation {
   const StageTimes& stage_times() const { return times_; }
   //! How the threads share the work now (for --profile), and shares to start from (tests).
   const WorkShares& work_shares() const { return shares_; }
-  void set_work_shares(const std::vector<double>& grains, const std::vector<double>& slabs) {
-    shares_.set(grains, slabs);
+  void set_work_shares(const std::vector<double>& shares) {
+    shares_.set(shares);
+    follow_slabs();
   }
 
   //! For restoring a checkpoint: the springs of pairs and walls (set before the first step).
@@ -96,6 +97,9 @@ class Simulation {
   void add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap);
   //! Sizes the per-thread room of the stages for the next parallel region.
   void start_region();
+  //! The threads' blocks of mobile grains from their bands of slabs (WorkShares::follow_slabs), for
+  //! the steps to come: at the start of a region and between two steps, while no thread reads them.
+  void follow_slabs();
   //! The stages of step number `step` (from 0), called by every thread of `team`; `open`: the step
   //! before left its closing half kick to this one. The leader adds the walls' last evaluation to
   //! `profile` (if any) on the way.

@@ -106,7 +106,8 @@ TEST_CASE("byte-identical output for 1 and 3 threads when each thread has slabs 
 
 TEST_CASE("the threads' shares of the work change no byte", "[determinism]") {
   // Lopsided shares, set anew every 2,000 steps (in between they follow the threads' speeds): the
-  // blocks of grains and of slabs move, and with them which thread integrates, screens and gathers what.
+  // bands of slabs and the blocks of grains in them move, and with them which thread integrates,
+  // screens and gathers what.
   std::vector<std::string> o = landed;
   o.push_back("geometry.width=24");
   const Config c = channel(o);
@@ -123,9 +124,7 @@ TEST_CASE("the threads' shares of the work change no byte", "[determinism]") {
   std::size_t contact_steps = 0;
   for (int s = 0; s < 20000; ++s) {
     if (s % 2000 == 0) {
-      const auto& g = lopsided[static_cast<std::size_t>(s / 2000) % lopsided.size()];
-      const auto& slabs = lopsided[static_cast<std::size_t>(s / 2000 + 1) % lopsided.size()];
-      sim.set_work_shares(g, slabs);
+      sim.set_work_shares(lopsided[static_cast<std::size_t>(s / 2000) % lopsided.size()]);
     }
     sim.step();
     contact_steps += sim.pair_contact_count();
