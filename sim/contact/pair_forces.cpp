@@ -296,11 +296,12 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       handle_passed(count);
       c.row.add_to(fx, fy, fz, tx, ty, tz), c.row.grain = -1;
       team.worked(omp_get_wtime() - started);
+      if (colour == 1) break;  // the caller waits for the others
       team.wait();
       started = omp_get_wtime();
       // Every thread read the bookkeeping (plan) before this barrier and reads it next after the
       // next step's first one: one thread writes it in between.
-      if (colour == 0 && team.leader()) {
+      if (team.leader()) {
         closing_since_gathered_ = plan.closing, binned_generation_ = list.generation();
         near_gatherings_ += plan.gather;
       }

@@ -53,8 +53,8 @@ class PairForces {
   };
   Plan plan(const DisplacementRange& drift, const VerletList& list) const;
   //! Evaluates the contact law on every pair that may touch and adds the forces; the springs grow with the
-  //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`. Returns once every thread's
-  //! forces are added.
+  //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`. Returns once this thread's
+  //! forces are added: the caller waits for the other threads' before it reads or writes any force.
   void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
                   VerletList& list, const Plan& plan, const Team& team);
   static std::size_t contact_count(const VerletList& list);

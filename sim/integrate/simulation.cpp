@@ -62,21 +62,20 @@ void Simulation::advance(std::int64_t steps, WallForceProfile* profile, const St
     const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_, &barrier_};
     bool kick_left = open;
     for (std::int64_t s = 0; s < steps; ++s) {
-      // The walls' profile of the step before is recorded by the leader in this step's first stage,
-      // where its share of the grains allows for it: no thread waits for it alone.
+      // No wait between two steps: a thread's next pass reads and writes its own grains only, whose
+      // forces are complete once it has added their wall forces (each thread its own), while the
+      // others may still be at theirs. The walls' profile of the step before is recorded by the
+      // leader in this step, after its first wait.
       take_step(team, first + s, kick_left, s > 0 ? profile : nullptr);
       kick_left = true;
-      // The shares adapt inside the barrier, where no thread reads them.
-      team.wait([&] {
-        shares_.end_step(pairs_.slabs_of_colour(0));
-        follow_slabs();
-      });
       if (after_each) {
+        team.wait();
         if (team.leader()) step_ = first + s + 1, step_open_ = true, after_each(*this);
         team.wait();
         kick_left = step_open_;  // the observer may have closed the step (grains())
       }
     }
+    team.wait();  // every thread's walls done
     if (profile && team.leader()) profile->record(walls_);
   }
   step_ = first + steps;
@@ -98,11 +97,17 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
   const double started = omp_get_wtime();
   const DisplacementRange moved = integrator_.advance(grains_, box_, open, predicted_, built_at, team);
   const DisplacementRange drift = pairs_.pack_positions(grains_, config_.dt, team);
-  // It reads only the walls' records of their last evaluation, which this step's walls stage rewrites.
-  if (profile && team.leader()) profile->record(walls_);
   team.worked(omp_get_wtime() - started);
   // One wait: every thread then holds the same ranges, over all grains.
   const Drifts all = drifts_.combine(team, {moved, drift}, Drifts::joined);
+  // Every thread's walls of the step before are done by now (they come before this step's wait), and
+  // this step's rewrite the records only after later waits: the leader records them here, its share
+  // of the work counting the time.
+  if (profile && team.leader()) {
+    const double recording = omp_get_wtime();
+    profile->record(walls_);
+    team.worked(omp_get_wtime() - recording);
+  }
   if (stopwatch) (*stopwatch)(times_.integrate);
   if (list_.needs_rebuild(all.moved)) {
     list_.rebuild(grains_, box_, team);
@@ -125,6 +130,7 @@ void Simulation::follow_slabs() {
 }
 
 void Simulation::sort_grains(const Team& team) {
+  team.wait();  // every thread's walls of the step before done (no wait between steps)
   if (team.leader()) {
     order_ = spatial_order(grains_, box_, 1.0 + config_.polydispersity + config_.skin);
     grains_.permute(order_);
@@ -139,6 +145,13 @@ void Simulation::add_contact_forces(double step_dt, const DisplacementRange& dri
   const PairForces::Plan pair_plan = pairs_.plan(drift, list_);
   const FlatWalls::Plan wall_plan = walls_.plan(drift);
   pairs_.add_forces(grains_, predicted_, box_, grain_grain_, step_dt, list_, pair_plan, team);
+  // Every thread's pair forces in before any wall force; the shares adapt inside this wait, where no
+  // thread reads them, and the blocks of grains follow the slabs from the walls on (the next pass
+  // takes the same blocks: its grains' wall forces are then its own).
+  team.wait([&] {
+    shares_.end_step(pairs_.slabs_of_colour(0));
+    follow_slabs();
+  });
   if (lap) (*lap)(times_.pairs);
   const double started = omp_get_wtime();
   walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team);
