@@ -97,12 +97,13 @@ class Simulation {
   void add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap);
   //! Sizes the per-thread room of the stages for the next parallel region.
   void start_region();
-  //! The threads' blocks of mobile grains from their bands of slabs (WorkShares::follow_slabs), for
-  //! the steps to come: at the start of a region and between two steps, while no thread reads them.
+  //! The threads' blocks of mobile grains from their bands of slabs (WorkShares::follow_slabs), from
+  //! the walls of this step on: at the start of a region, and inside the wait after the pair forces,
+  //! where no thread reads them.
   void follow_slabs();
   //! The stages of step number `step` (from 0), called by every thread of `team`; `open`: the step
-  //! before left its closing half kick to this one. The leader adds the walls' last evaluation to
-  //! `profile` (if any) on the way.
+  //! before left its closing half kick to this one. The leader adds the walls' last evaluation (the
+  //! step before's) to `profile` (if any) on the way. No thread waits for the others at its end.
   void take_step(const Team& team, std::int64_t step, bool open, WallForceProfile* profile);
   //! Reorders the grains in space (neighbours close in memory), carrying every contact's history
   //! (every thread of `team`).
