@@ -50,8 +50,8 @@ FlatWalls::Plan FlatWalls::plan(const DisplacementRange& drift) const {
 
 void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
                            double step_dt, const Plan& plan, const Team& team) {
-  // Each thread looks after the grains of its block (those of the integration pass, whose forces
-  // it reset): no thread reads what another wrote here, and none waits for another.
+  // Each thread looks after the grains of its block (those its next integration pass takes): no
+  // thread reads what another wrote here, and none waits for another.
   // A thread whose block has changed since it gathered (the shares follow the threads' speeds)
   // gathers its near grains again, whatever the plan.
   const NearGrains& gathered = near_[static_cast<std::size_t>(team.thread)];
