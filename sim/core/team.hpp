@@ -88,7 +88,12 @@ struct Team {
   bool leader() const { return thread == 0; }
   //! Waits for the other threads of the team (a barrier of all of them).
   void wait() const {
-    wait([] {});
+    if (size == 1) return;
+    if (barrier && barrier->threads() == size) {
+      barrier->wait();
+    } else {
+#pragma omp barrier
+    }
   }
   //! The same, with `last_arrived()` called by one thread while all of them are in the barrier.
   template <class Completion>
@@ -100,7 +105,7 @@ struct Team {
     } else {
 #pragma omp barrier
 #pragma omp single
-      last_arrived();
+      last_arrived();  // the single's own barrier holds the others until it returns
     }
   }
 

@@ -14,7 +14,7 @@ namespace flatchute {
 //! thread then integrates the grains it computes the pair forces of, and the two cores exchange only
 //! the cache lines of the grains along the bands' edges. (With the grains split by a share of their
 //! own, the edges of the two splits were a slab or two apart, and the 2-thread flowing state ran
-//! 10 % slower: docs/performance.md.)
+//! 1–5 % slower in quiet spells and up to 20 % in slow ones: docs/performance.md.)
 //!
 //! On the project's virtual machine one core is at times 20–30 % slower than the other for minutes;
 //! with equal shares the faster thread would wait for the slower one at every barrier. So the shares
@@ -55,9 +55,15 @@ class WorkShares {
       return {grain_edges_[static_cast<std::size_t>(t)], grain_edges_[static_cast<std::size_t>(t) + 1]};
     return part(shares_, t, n);
   }
-  //! The blocks of `n` grains from now on: thread t's is [edges[t], edges[t + 1]) (non-decreasing,
-  //! edges[0] = 0 and the last = n), the grains binned in its slabs.
-  void follow_slabs(std::size_t n, const std::vector<std::size_t>& edges) { edges_for_ = n, grain_edges_ = edges; }
+  //! The blocks of `n` grains from now on: thread t's (t ≥ 1) starts at `first_grain(t)`, the first
+  //! of the grains binned in its slabs (non-decreasing in t, at most n); thread 0's at 0.
+  template <class FirstGrain>
+  void follow_slabs(std::size_t n, FirstGrain first_grain) {
+    edges_for_ = n;
+    grain_edges_.resize(shares_.size() + 1);
+    grain_edges_.front() = 0, grain_edges_.back() = n;
+    for (std::size_t t = 1; t < shares_.size(); ++t) grain_edges_[t] = std::min(n, first_grain(static_cast<int>(t)));
+  }
   //! Seconds of work (waits excluded) of thread t in the current step.
   void worked(int t, double seconds) { step_[static_cast<std::size_t>(t)] += seconds; }
 
@@ -66,19 +72,7 @@ class WorkShares {
   void end_step(std::size_t slab_count) {
     for (std::size_t t = 0; t < step_.size(); ++t) least_[t] = std::min(least_[t], step_[t]), step_[t] = 0;
     if (++steps_ < window) return;
-    std::vector<double> speed(shares_.size());
-    double team = 0;
-    for (std::size_t t = 0; t < shares_.size(); ++t) {
-      const Range r = slabs(static_cast<int>(t), slab_count);
-      const double taken = static_cast<double>(r.end - r.begin) / static_cast<double>(std::max<std::size_t>(slab_count, 1));
-      if (!(least_[t] > 0) || least_[t] == never) return;  // nothing measured: the shares stay
-      speed[t] = std::max(taken, 1e-3) / least_[t], team += speed[t];
-    }
-    // No thread below a quarter of an equal share: a slow spell cannot starve one for good.
-    const double floor = 0.25 / static_cast<double>(shares_.size());
-    double sum = 0;
-    for (std::size_t t = 0; t < shares_.size(); ++t) sum += shares_[t] = std::max(floor, 0.5 * (shares_[t] + speed[t] / team));
-    for (double& s : shares_) s /= sum;
+    towards_speeds(slab_count);
     least_.assign(least_.size(), never);
     steps_ = 0;
   }
@@ -88,6 +82,21 @@ class WorkShares {
  private:
   static constexpr double never = std::numeric_limits<double>::infinity();
 
+  void towards_speeds(std::size_t slab_count) {
+    std::vector<double> speed(shares_.size());
+    double team = 0;
+    for (std::size_t t = 0; t < shares_.size(); ++t) {
+      if (!(least_[t] > 0) || least_[t] == never) return;  // nothing measured: the shares stay
+      const Range r = slabs(static_cast<int>(t), slab_count);
+      const double taken = static_cast<double>(r.end - r.begin) / static_cast<double>(std::max<std::size_t>(slab_count, 1));
+      speed[t] = std::max(taken, 1e-3) / least_[t], team += speed[t];
+    }
+    // No thread below a quarter of an equal share: a slow spell cannot starve one for good.
+    const double floor = 0.25 / static_cast<double>(shares_.size());
+    double sum = 0;
+    for (std::size_t t = 0; t < shares_.size(); ++t) sum += shares_[t] = std::max(floor, 0.5 * (shares_[t] + speed[t] / team));
+    for (double& s : shares_) s /= sum;
+  }
   static Range part(const std::vector<double>& shares, int t, std::size_t n) {
     // The edges are sums of the same shares in the same order: one thread's end is the next one's begin.
     double before = 0;

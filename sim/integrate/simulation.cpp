@@ -119,14 +119,10 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
 
 void Simulation::follow_slabs() {
   if (!pairs_.binned()) return;  // the grains' blocks go by the shares until then
-  const int threads = shares_.threads();
-  std::vector<std::size_t> edges(static_cast<std::size_t>(threads) + 1, grains_.mobile_count);
-  edges[0] = 0;
   // A thread's slabs of both colours start at its first even slab.
-  for (int t = 1; t < threads; ++t)
-    edges[static_cast<std::size_t>(t)] = std::min<std::size_t>(
-        grains_.mobile_count, pairs_.mobile_grains_before_slab(2 * shares_.slabs(t, pairs_.slabs_of_colour(0)).begin));
-  shares_.follow_slabs(grains_.mobile_count, edges);
+  shares_.follow_slabs(grains_.mobile_count, [this](int t) {
+    return pairs_.mobile_grains_before_slab(2 * shares_.slabs(t, pairs_.slabs_of_colour(0)).begin);
+  });
 }
 
 void Simulation::sort_grains(const Team& team) {

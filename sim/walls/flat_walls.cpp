@@ -83,9 +83,7 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
       count += static_cast<std::size_t>((r - distance(i, w) > 0) | (touching[w][i] != 0));
     }
   }
-  mine.count = count;
-  if (mine.touched.size() < count) mine.touched.resize(count);
-  std::size_t touched = 0;
+  mine.touched.clear();
   // Each grain's wall forces are its own, so the order between grains does not matter.
   for (std::size_t q = 0; q < count; ++q) {
     const std::uint32_t i = contacts[q] >> 2;
@@ -106,9 +104,8 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
     g.fx[i] += f.force_on_i.x(), g.fy[i] += f.force_on_i.y(), g.fz[i] += f.force_on_i.z();
     g.tx[i] += r * f.torque_per_radius.x(), g.ty[i] += r * f.torque_per_radius.y(),
         g.tz[i] += r * f.torque_per_radius.z();
-    mine.touched[touched++] = {i, w, Vec3(g.x[i], g.y[i], g.z[i]), -f.force_on_i};
+    mine.touched.push_back({i, w, Vec3(g.x[i], g.y[i], g.z[i]), -f.force_on_i});
   }
-  mine.touched_count = touched;
   // A bumpy base's grains, with the forces the mobile grains exerted on them: every pair force is in
   // by now, and the next step's pass sets them to zero.
   const Team::Block fixed = team.block(g.size() - g.mobile_count);

@@ -70,10 +70,8 @@ struct FlatWalls {
   //! grains: it may run while the next step moves them, until that step's add_forces.
   template <class Visit>
   void for_each_contact(Visit visit) const {
-    for (int t = 0; t < gathered_for_; ++t) {
-      const Contacts& c = contacts_[static_cast<std::size_t>(t)];
-      for (std::size_t q = 0; q < c.touched_count; ++q) visit(c.touched[q]);
-    }
+    for (int t = 0; t < gathered_for_; ++t)
+      for (const WallContact& touched : contacts_[static_cast<std::size_t>(t)].touched) visit(touched);
     for (int t = 0; t < gathered_for_; ++t)
       for (const WallContact& fixed : contacts_[static_cast<std::size_t>(t)].fixed_grains) visit(fixed);
   }
@@ -89,17 +87,14 @@ struct FlatWalls {
   };
   std::vector<NearGrains> near_;
   int gathered_for_ = 0;  //!< the size of that team
-  //! Per thread: the (grain, wall) pairs of the last evaluation that touched or had touched before,
-  //! as i << 2 | wall, ascending, and those of them that touched, in the same order (the first
-  //! `count` and `touched_count`; the rest is room). The touched ones carry their own copy of what the
-  //! profile bins, so that the thread recording it reads one short array per thread, not the grains
-  //! another core has just written.
+  //! Per thread: room for the (grain, wall) pairs that touch or touched before, as i << 2 | wall
+  //! (the screen's), and the last evaluation's WallContacts: those pairs that touched, in the same
+  //! order, and the fixed grains of the thread's block. They carry their own copy of what the profile
+  //! bins, so that the thread recording it reads one short array per thread, not the grains another
+  //! core has just written.
   struct Contacts {
     std::vector<std::uint32_t> pairs;
-    std::size_t count = 0;
-    std::vector<WallContact> touched;
-    std::size_t touched_count = 0;
-    std::vector<WallContact> fixed_grains;  //!< those of the thread's block, with their forces
+    std::vector<WallContact> touched, fixed_grains;
   };
   std::vector<Contacts> contacts_;
   bool near_valid_ = false;
