@@ -45,8 +45,9 @@ void PairForces::bin_slabs(const Grains& g, const VerletList& list, const Channe
   if (slab_of_.size() != n) {  // the grains (and so their largest diameter) are those of the run: once
     double d_max = 0;
     for (double d : g.diameter) d_max = std::max(d_max, d);
-    slabs_ = std::max(1, static_cast<int>(box.width / (2 * (d_max + skin))));
+    slabs_ = std::max(1, static_cast<int>(box.width / (d_max + skin)));
     if (box.periodic_y && slabs_ % 2 == 1) slabs_ = slabs_ > 1 ? slabs_ - 1 : 1;  // the colours must alternate around
+    periodic_slabs_ = box.periodic_y && slabs_ > 1;
     slab_of_.resize(n);
     slab_grains_.resize(n);
     near_pairs_.resize(static_cast<std::size_t>(slabs_));
@@ -112,6 +113,7 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
   const PackedGrain* packed = packed_.data();
   const std::uint32_t *partner = list.partner.data(), *row_start = list.row_start.data();
   const std::uint8_t* touching = list.touching.data();
+  const std::uint32_t* slab_of = slab_of_.data();
   NearPairs& room = gather_room_[static_cast<std::size_t>(team.thread)];
   auto gather_slab = [&](int s) {
     std::size_t listed = 0;
@@ -134,11 +136,23 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
                                           (touching[k] != 0));
       }
     }
-    NearPairs& near = near_pairs_[static_cast<std::size_t>(s)];
-    near.word.assign(room.word.begin(), room.word.begin() + static_cast<std::ptrdiff_t>(count));
-    near.j.assign(room.j.begin(), room.j.begin() + static_cast<std::ptrdiff_t>(count));
+    // The near pairs whose partner is in the slab below go to that slab's handling (written to both
+    // lists, kept in one: no branch). No grain is binned in slab −1 (as an unsigned slab, none is that large).
+    const auto below = static_cast<std::uint32_t>(slab_below(s));
+    SlabNearPairs& near = near_pairs_[static_cast<std::size_t>(s)];
+    for (NearPairs* kept : {&near.own, &near.down}) kept->word.resize(count), kept->j.resize(count);
+    std::uint64_t *__restrict own_word = near.own.word.data(), *__restrict down_word = near.down.word.data();
+    std::uint32_t *__restrict own_j = near.own.j.data(), *__restrict down_j = near.down.j.data();
+    std::size_t own = 0, down = 0;
+    for (std::size_t q = 0; q < count; ++q) {
+      const bool handed_down = slab_of[near_j[q]] == below;
+      own_word[own] = word[q], own_j[own] = near_j[q], down_word[down] = word[q], down_j[down] = near_j[q];
+      own += static_cast<std::size_t>(!handed_down), down += static_cast<std::size_t>(handed_down);
+    }
+    near.own.word.resize(own), near.own.j.resize(own), near.down.word.resize(down), near.down.j.resize(down);
   };
-  // The slabs this thread screens next (add_forces): no other thread reads what it gathers.
+  // The slabs this thread screens next (add_forces); the slabs below its bands' first ones take what
+  // their rows hand down, after a wait (add_forces).
   for (int colour = 0; colour < 2; ++colour) {
     const Team::Block mine = team.slab_block(slabs_of_colour(colour));
     for (std::size_t q = mine.begin; q < mine.end; ++q) gather_slab(colour + 2 * static_cast<int>(q));
@@ -152,7 +166,13 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     bin_slabs(g, list, box);
   }
   double started = omp_get_wtime();
-  if (plan.gather) gather_near_pairs(list, box, team);
+  if (plan.gather) {
+    gather_near_pairs(list, box, team);
+    // A band's first slab handles pairs that the slab below gathered, which may be another thread's.
+    team.worked(omp_get_wtime() - started);
+    team.wait();
+    started = omp_get_wtime();
+  }
   const std::size_t mobile = g.mobile_count;
   {
     // Every loop below reads scalars and pointers of the thread's own: through the outlined region's
@@ -162,7 +182,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
            *tz = g.tz.data();
     const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
     const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
-    const NearPairs* near_pairs = near_pairs_.data();
+    const SlabNearPairs* near_pairs = near_pairs_.data();
     const PackedGrain* packed = packed_.data();
     std::uint8_t* touching = list.touching.data();
     Vec3* springs = list.spring.data();
@@ -268,15 +288,14 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       // The pairs that passed in all of the thread's slabs of this colour go through the contact law
       // together (fewer, fuller batches): a grain receives terms from one slab of a colour only.
       std::size_t count = 0;
-      const Team::Block mine = team.slab_block(slabs_of_colour(colour));
-      for (int s = colour + 2 * static_cast<int>(mine.begin); s < colour + 2 * static_cast<int>(mine.end); s += 2) {
-        const std::uint64_t* near = near_pairs[s].word.data();
-        const std::uint32_t* near_j = near_pairs[s].j.data();
-        const std::size_t near_count = near_pairs[s].word.size();
+      auto screen = [&](const NearPairs& pairs) {
+        const std::uint64_t* near = pairs.word.data();
+        const std::uint32_t* near_j = pairs.j.data();
+        const std::size_t near_count = pairs.word.size();
         for (std::size_t chunk = 0; chunk < near_count; chunk += screen_chunk) {
           if (count + screen_chunk > c.capacity()) {
             handle_passed(count), count = 0;
-            if (c.capacity() < screen_chunk) c.reserve(screen_chunk);
+            if (c.capacity() < candidate_room) c.reserve(candidate_room);
           }
           const std::size_t chunk_end = std::min(near_count, chunk + screen_chunk);
           for (std::size_t p = chunk; p < chunk_end; ++p) {
@@ -292,6 +311,11 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
             count += static_cast<std::size_t>(may_touch | (touching[k] != 0));
           }
         }
+      };
+      const Team::Block mine = team.slab_block(slabs_of_colour(colour));
+      for (int s = colour + 2 * static_cast<int>(mine.begin); s < colour + 2 * static_cast<int>(mine.end); s += 2) {
+        screen(near_pairs[s].own);
+        if (const int above = slab_above(s); above >= 0) screen(near_pairs[above].down);
       }
       handle_passed(count);
       c.row.add_to(fx, fy, fz, tx, ty, tz), c.row.grain = -1;
@@ -311,7 +335,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
 
 std::size_t PairForces::near_pair_count() const {
   std::size_t count = 0;
-  for (const auto& near : near_pairs_) count += near.word.size();
+  for (const auto& near : near_pairs_) count += near.own.word.size() + near.down.word.size();
   return count;
 }
 

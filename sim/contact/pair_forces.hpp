@@ -15,14 +15,18 @@ namespace flatchute {
 //! depends on the state alone.
 //!
 //! At each build of the list the grains are binned, by their positions then, into slabs along y at
-//! least 2 (D(1+p) + skin) wide. Until the next build no grain moves more than skin/2 across the flow
-//! (VerletList::needs_rebuild), so two grains
-//! that touch are less than D(1+p) + skin apart in the binned positions: a touching partner is at
-//! most one slab away, and no grain can touch partners on both sides of its slab. Slabs two apart
-//! therefore never write to the same grain. Even slabs run first, in parallel, then odd ones; inside
-//! a slab the grains go in index order and each pair (i, j) is handled once, by i's slab, in the
-//! order of i's row. Each grain therefore receives its contributions in an order fixed by the state
-//! and the list's builds, whatever the thread count.
+//! least D(1+p) + skin wide. Until the next build no grain moves more than skin/2 across the flow
+//! (VerletList::needs_rebuild), so two grains that touch are less than D(1+p) + skin apart in the
+//! binned positions: a touching partner is in the grain's slab or a next one. A pair whose j is in the
+//! slab below i's is handled by that slab, any other by i's slab: a slab writes to its own grains and
+//! those of the slab above only (with a periodic y the first slab is above the last), so slabs two
+//! apart never write to the same grain. Even slabs
+//! run first, in parallel, then odd ones. A slab handles first the pairs of its own grains' rows (the
+//! grains in index order, each row in its order), then the pairs of the rows of the slab above whose
+//! partner is in it (in the same order). Each grain therefore receives its contributions in an order
+//! fixed by the state and the list's builds, whatever the thread count. (With slabs twice as wide,
+//! each pair handled by i's slab, the threads' bands moved by 1/12 of a colour at a time on the
+//! paper's channel, too coarse to follow two cores of unequal speeds: docs/performance.md.)
 //!
 //! Most listed pairs are far from touching, so the screen visits only the near pairs: those closer
 //! than r_i + r_j + near_skin (+ rounding margins) when they were last gathered, or touching then. The
@@ -95,6 +99,10 @@ class PairForces {
  private:
   //! Pairs screened between two checks of the candidate buffers' room.
   static constexpr std::size_t screen_chunk = 1024;
+  //! Room for the pairs that pass, in pairs: a chunk's worth would send each slab's few (≈ 35 on the
+  //! paper's flowing channel) through the contact law alone, and the vectorised loop's ends cost at
+  //! every batch; with two, a batch holds many slabs' pairs.
+  static constexpr std::size_t candidate_room = 2 * screen_chunk;
   //! Bins the grains by the positions the list was built at.
   void bin_slabs(const Grains& g, const VerletList& list, const Channel& box);
   //! The near pairs of every slab, from the packed positions (every thread of the team).
@@ -108,16 +116,27 @@ class PairForces {
   //! Sum of the bounds on how far pairs closed in over each step since the near pairs were gathered (D).
   double closing_since_gathered_ = 0;
   std::int64_t near_gatherings_ = 0;
-  //! The near pairs of one slab, in the order of the slab's grains and of their rows: (i << 32 | k) of
-  //! each, and j (a copy of the list's partner: the screen reads it in order, not through k).
+  //! Near pairs in the order of a slab's grains and of their rows: (i << 32 | k) of each, and j (a
+  //! copy of the list's partner: the screen reads it in order, not through k).
   struct NearPairs {
     std::vector<std::uint64_t> word;
     std::vector<std::uint32_t> j;
   };
-  std::vector<NearPairs> near_pairs_;
+  //! The near pairs of one slab's rows: those whose partner is in the slab or the one above, which the
+  //! slab handles, and those whose partner is in the slab below, which that one handles.
+  struct SlabNearPairs {
+    NearPairs own, down;
+  };
+  std::vector<SlabNearPairs> near_pairs_;
   //! A thread's room for all the listed pairs of one slab, where the gathering writes every pair
   //! (no branch) and keeps the near ones.
   std::vector<NearPairs> gather_room_;
+  //! The slab next to slab s on the side of larger y (−1: none; with a periodic y the first one is
+  //! above the last).
+  int slab_above(int s) const { return s + 1 < slabs_ ? s + 1 : (periodic_slabs_ ? 0 : -1); }
+  //! The slab next to slab s on the side of smaller y (−1: none).
+  int slab_below(int s) const { return s > 0 ? s - 1 : (periodic_slabs_ ? slabs_ - 1 : -1); }
+  bool periodic_slabs_ = false;  //!< the slabs wrap around (periodic y, at least two of them)
   std::vector<PackedGrain> packed_;
   //! The force and torque a grain receives from its own row's touching pairs, summed so far.
   struct RowSum {

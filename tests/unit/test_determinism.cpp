@@ -97,11 +97,15 @@ TEST_CASE("byte-identical output for 1 and 2 threads", "[determinism]") {
 }
 
 TEST_CASE("byte-identical output for 1 and 3 threads when each thread has slabs of its own", "[determinism]") {
-  // 24 D wide: 8 slabs, 4 of each colour, split 1 / 1 / 2 between three threads, and the grains in
-  // blocks of unequal sizes; the channel of the test above has one slab of each colour.
-  std::vector<std::string> o = landed;
-  o.push_back("geometry.width=24");
-  check_thread_counts(channel(o), 3, "wide_threads");
+  // 24 D wide: 17 slabs between side walls (9 even, 8 odd: split 3 / 3 / 3 and 3 / 2 / 3 between
+  // three threads), 16 when y is periodic (the last hands pairs to, and takes pairs from, the first
+  // across the period); the grains in blocks of unequal sizes. The channel of the test above has 5.
+  for (const char* walls : {"geometry.side_walls=true", "geometry.side_walls=false"}) {
+    std::vector<std::string> o = landed;
+    o.insert(o.end(), {"geometry.width=24", walls});
+    INFO(walls);
+    check_thread_counts(channel(o), 3, "wide_threads");
+  }
 }
 
 TEST_CASE("the threads' shares of the work change no byte", "[determinism]") {

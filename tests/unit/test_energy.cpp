@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 
 #include "core/initial.hpp"
 #include "helpers.hpp"
@@ -24,7 +25,8 @@ double total_energy(const Simulation& sim) {
     e += 0.5 * grain_inertia(g.diameter[i]) * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
     e -= m * gravity.z() * g.z[i];
     const double r = 0.5 * g.diameter[i];
-    for (double gap : {g.z[i], g.y[i], box.width - g.y[i]})
+    const double side_gaps = box.periodic_y ? std::numeric_limits<double>::infinity() : std::min(g.y[i], box.width - g.y[i]);
+    for (double gap : {g.z[i], side_gaps})
       if (gap < r) e += 0.5 * k_wall * (r - gap) * (r - gap);
     for (std::size_t j = i + 1; j < g.mobile_count; ++j) {
       const double dx = box.dx(g.x[j] - g.x[i]), dy = box.dy(g.y[j] - g.y[i]), dz = g.z[j] - g.z[i];
@@ -38,12 +40,16 @@ double total_energy(const Simulation& sim) {
 }  // namespace
 
 TEST_CASE("e = 1 and mu = 0: energy is conserved over many collisions", "[energy]") {
+  // Between side walls, and periodic across: there the pairs across the period are handled by the
+  // last of the 4 slabs (PairForces), and one left out would be energy lost.
+  const char* walls = GENERATE("geometry.side_walls=true", "geometry.side_walls=false");
+  INFO(walls);
   const Config c = test::config_with(
       {"geometry.angle_deg=0", "geometry.length=6", "geometry.width=6", "grains.mass_holdup=2",
        "contact.grain_grain.restitution_normal=1", "contact.grain_grain.restitution_tangential=1",
        "contact.grain_grain.friction=0", "contact.grain_wall.restitution_normal=1",
        "contact.grain_wall.restitution_tangential=1", "contact.grain_wall.friction=0",
-       "initial.drop_velocity=1", "initial.drop_height=1"});
+       "initial.drop_velocity=1", "initial.drop_height=1", walls});
   Simulation sim(c, initial_grains(c));
   const double e0 = total_energy(sim);
   double worst = 0;
