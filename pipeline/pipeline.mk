@@ -34,6 +34,12 @@ $(SIM_DIR)/%.done: $(RUNS_DIR)/%.toml | $(SIM)
 	$(STEP) --name simulate:$* --in $< --out-dir $(SIM_DIR)/$* --config $(SIM_DIR)/$*/config.toml \
 	  --keep-on-failure --touch $@ -- $(SIM) --config $< --out $(SIM_DIR)/$* --resume --quiet --threads $(SIM_THREADS)
 
+# Every run's marker, named here so that Make does not take the markers for intermediate files: it
+# keeps them, and a deleted one is simulated again, and what follows from it redone. (A bare
+# `.SECONDARY:` kept them too, but left a deleted marker deleted: nothing was rerun.)
+SIM_DONE := $(foreach r,$(PRESET_RUNS),$(SIM_DIR)/$(r).done)
+simulations: $(SIM_DONE)
+
 # analyse: fields, profiles, scalars of one run.
 $(BUILD)/results/$(PRESET)/%/summary.csv: $(SIM_DIR)/%.done | $(ANALYZE)
 	$(STEP) --name analyse:$* --in $(SIM_DIR)/$*/config.toml --in $(SIM_DIR)/$*/series.csv \
@@ -79,8 +85,7 @@ check-published: figures
 audit: build
 	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD)
 
-.PHONY: runs figures figure-deps check-published audit
-.SECONDARY:
+.PHONY: runs simulations figures figure-deps check-published audit
 
 # bench: flatchute against LAMMPS on the paper's channel (docs/performance.md).
 bench: build

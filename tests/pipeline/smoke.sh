@@ -25,3 +25,14 @@ echo "$out"
 for q in "θ_min, side walls" "regime at 18°" "μ̂_W at 23°" "μ(I) convective I_0" "θ_min, periodic y" "kinetic energy, bumpy base"; do
   grep -q "$q" <<<"$out" || { echo "check-published did not report '$q'"; exit 1; }
 done
+# A run whose marker is deleted is simulated again, and what follows from it is redone; no other run.
+run=$(sed -n 's/^PRESET_RUNS := \([^ ]*\).*/\1/p' data/runs/smoke/runs.mk)
+rm "$build/runs/smoke/$run.done"
+lines=$(wc -l < "$build/events-smoke.jsonl")
+make --no-print-directory figures PRESET=smoke BUILD="$build" > /dev/null
+test -e "$build/runs/smoke/$run.done" || { echo "the run $run was not simulated again"; exit 1; }
+new_steps=$(tail -n +"$((lines + 1))" "$build/events-smoke.jsonl" | sed -n 's/^{"step": "\([a-z]*:[^"]*\)".*/\1/p' | sort | tr '\n' ' ')
+echo "steps redone after deleting $run.done: $new_steps"
+grep -q "simulate:$run " <<<"$new_steps" || { echo "simulate:$run was not redone"; exit 1; }
+grep -q "analyse:$run " <<<"$new_steps" || { echo "analyse:$run was not redone"; exit 1; }
+test "$(grep -o 'simulate:' <<<"$new_steps" | wc -l)" -eq 1 || { echo "other runs were simulated again"; exit 1; }
