@@ -114,14 +114,14 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
   const std::uint32_t *partner = list.partner.data(), *row_start = list.row_start.data();
   const std::uint8_t* touching = list.touching.data();
   const std::uint32_t* slab_of = slab_of_.data();
-  NearPairs& room = gather_room_[static_cast<std::size_t>(team.thread)];
+  SlabNearPairs& room = gather_room_[static_cast<std::size_t>(team.thread)];
   auto gather_slab = [&](int s) {
     std::size_t listed = 0;
     for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q)
       listed += row_start[slab_grains_[q] + 1] - row_start[slab_grains_[q]];
-    if (room.word.size() < listed) room.word.resize(listed), room.j.resize(listed);
-    std::uint64_t* __restrict word = room.word.data();
-    std::uint32_t* __restrict near_j = room.j.data();
+    if (room.own.word.size() < listed) room.own.word.resize(listed), room.own.j.resize(listed);
+    std::uint64_t* __restrict word = room.own.word.data();
+    std::uint32_t* __restrict near_j = room.own.j.data();
     std::size_t count = 0;
     for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q) {
       const std::uint32_t i = slab_grains_[q];
@@ -136,20 +136,24 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
                                           (touching[k] != 0));
       }
     }
-    // The near pairs whose partner is in the slab below go to that slab's handling (written to both
-    // lists, kept in one: no branch). No grain is binned in slab −1 (as an unsigned slab, none is that large).
+    // The near pairs whose partner is in the slab below go to that slab's handling: the others stay
+    // in place, those go to a room of their own (written to both, kept in one: no branch). No grain
+    // is binned in slab −1 (as an unsigned slab, none is that large).
+    if (room.down.word.size() < count) room.down.word.resize(count), room.down.j.resize(count);
+    std::uint64_t* __restrict down_word = room.down.word.data();
+    std::uint32_t* __restrict down_j = room.down.j.data();
     const auto below = static_cast<std::uint32_t>(slab_below(s));
-    SlabNearPairs& near = near_pairs_[static_cast<std::size_t>(s)];
-    for (NearPairs* kept : {&near.own, &near.down}) kept->word.resize(count), kept->j.resize(count);
-    std::uint64_t *__restrict own_word = near.own.word.data(), *__restrict down_word = near.down.word.data();
-    std::uint32_t *__restrict own_j = near.own.j.data(), *__restrict down_j = near.down.j.data();
     std::size_t own = 0, down = 0;
     for (std::size_t q = 0; q < count; ++q) {
-      const bool handed_down = slab_of[near_j[q]] == below;
-      own_word[own] = word[q], own_j[own] = near_j[q], down_word[down] = word[q], down_j[down] = near_j[q];
+      const std::uint64_t w = word[q];
+      const std::uint32_t j = near_j[q];
+      const bool handed_down = slab_of[j] == below;
+      word[own] = w, near_j[own] = j, down_word[down] = w, down_j[down] = j;  // own ≤ q: read already
       own += static_cast<std::size_t>(!handed_down), down += static_cast<std::size_t>(handed_down);
     }
-    near.own.word.resize(own), near.own.j.resize(own), near.down.word.resize(down), near.down.j.resize(down);
+    SlabNearPairs& near = near_pairs_[static_cast<std::size_t>(s)];
+    near.own.word.assign(word, word + own), near.own.j.assign(near_j, near_j + own);
+    near.down.word.assign(down_word, down_word + down), near.down.j.assign(down_j, down_j + down);
   };
   // The slabs this thread screens next (add_forces); the slabs below its bands' first ones take what
   // their rows hand down, after a wait (add_forces).

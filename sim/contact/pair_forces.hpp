@@ -129,8 +129,9 @@ class PairForces {
   };
   std::vector<SlabNearPairs> near_pairs_;
   //! A thread's room for all the listed pairs of one slab, where the gathering writes every pair
-  //! (no branch) and keeps the near ones.
-  std::vector<NearPairs> gather_room_;
+  //! (no branch) and keeps the near ones, and for those of them it hands down: the slabs' own lists
+  //! then take only what they keep.
+  std::vector<SlabNearPairs> gather_room_;
   //! The slab next to slab s on the side of larger y (−1: none; with a periodic y the first one is
   //! above the last).
   int slab_above(int s) const { return s + 1 < slabs_ ? s + 1 : (periodic_slabs_ ? 0 : -1); }
