@@ -199,6 +199,10 @@ def main():
             row[f"{side}_all"] = all_rates
         row["ratio_per_core"] = row["flatchute_1_thread"] / row["lammps_1_rank"]
         row["speedup_2_threads"] = row["flatchute_2_thread"] / row["flatchute_1_thread"]
+        # The same ratios round by round: the runs of a round follow each other within a minute, so
+        # a slow spell of minutes, which moves the medians of the sides apart, mostly cancels there.
+        row["ratio_per_core_rounds"] = [a / b for a, b in zip(rates["flatchute_1_thread"], rates["lammps_1_rank"])]
+        row["speedup_2_threads_rounds"] = [a / b for a, b in zip(rates["flatchute_2_thread"], rates["flatchute_1_thread"])]
         # The paper's reproduction (1.5e12 particle-steps, mostly in the steady flow) on the 2 cores.
         row["paper_hours_2_threads"] = PAPER_PARTICLE_STEPS / row["flatchute_2_thread"] / 3600
         row["paper_hours_2_runs"] = PAPER_PARTICLE_STEPS / row["flatchute_2_runs_1_thread"] / 3600
@@ -219,6 +223,11 @@ def main():
         print(f"{name:8} {r['grains']:>6} {r['flatchute_1_thread']:>12.3e} {r['flatchute_2_thread']:>12.3e} "
               f"{r['flatchute_2_runs_1_thread']:>13.3e} {r['lammps_1_rank']:>14.3e} {r['ratio_per_core']:>11.2f} "
               f"{r['speedup_2_threads']:>14.2f} {r['peak_rss_bytes_per_grain']:>8.0f} B")
+    for name, r in result["states"].items():
+        per_core, speedup = r["ratio_per_core_rounds"], r["speedup_2_threads_rounds"]
+        print(f"{name:8} round by round: ours/LAMMPS {statistics.median(per_core):.2f} (rounds {min(per_core):.2f}–"
+              f"{max(per_core):.2f}), 2-thread speed-up {statistics.median(speedup):.2f} (rounds {min(speedup):.2f}–"
+              f"{max(speedup):.2f})")
     flowing = result["states"]["flowing"]
     print(f"(particle-steps per second of the stepping loop; '2 runs×1 thr': two 1-thread runs at once, one a core, "
           f"summed; written to {os.path.join(out, 'latest.json')})")
