@@ -155,8 +155,8 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
     near.own.word.assign(word, word + own), near.own.j.assign(near_j, near_j + own);
     near.down.word.assign(down_word, down_word + down), near.down.j.assign(down_j, down_j + down);
   };
-  // The slabs this thread screens next (add_forces); the slabs below its bands' first ones take what
-  // their rows hand down, after a wait (add_forces).
+  // The slabs this thread screens next (add_forces). What a band's first slab hands down is screened
+  // with the slab below it, which may be another thread's: add_forces waits for every gathering first.
   for (int colour = 0; colour < 2; ++colour) {
     const Team::Block mine = team.slab_block(slabs_of_colour(colour));
     for (std::size_t q = mine.begin; q < mine.end; ++q) gather_slab(colour + 2 * static_cast<int>(q));
@@ -172,7 +172,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
   double started = omp_get_wtime();
   if (plan.gather) {
     gather_near_pairs(list, box, team);
-    // A band's first slab handles pairs that the slab below gathered, which may be another thread's.
+    // A band's last slab handles pairs that the slab above it gathered, which may be another thread's.
     team.worked(omp_get_wtime() - started);
     team.wait();
     started = omp_get_wtime();
