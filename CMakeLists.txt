@@ -74,6 +74,9 @@ add_subdirectory(analysis)
 # The integration pass alone, timed (docs/performance.md, "The integration pass alone").
 add_executable(flatchute-integration-probe pipeline/bench/integration_probe.cpp)
 target_link_libraries(flatchute-integration-probe PRIVATE flatchute_sim)
+add_executable(flatchute-host-gaps pipeline/bench/host_gaps.cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(flatchute-host-gaps PRIVATE Threads::Threads)
 
 enable_testing()
 add_subdirectory(tests)

@@ -12,8 +12,9 @@ add_executable(flatchute_tests
   unit/test_team.cpp
   unit/test_analysis.cpp
   unit/test_fits.cpp
+  unit/test_bench_tools.cpp
   regression/test_channel_flow.cpp)
-target_include_directories(flatchute_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(flatchute_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/pipeline/bench)
 target_link_libraries(flatchute_tests PRIVATE flatchute_sim flatchute_analysis Catch2::Catch2)
 target_compile_definitions(flatchute_tests PRIVATE FLATCHUTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            FLATCHUTE_SIM_BINARY="$<TARGET_FILE:flatchute-sim>")

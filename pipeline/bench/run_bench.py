@@ -11,6 +11,9 @@ MPI rank; --repeats interleaved rounds of the three, the median of each reported
 1 thread, LAMMPS on 1 rank) are pinned to the same core, the first (on this project's VM one core is at
 times 20 % slower than the other; unpinned, each code would land on either). The figure is particle-steps per second of
 the stepping loop (N × steps / seconds). Peak RSS per grain (all included: libraries, grains, lists, output buffers) is measured with GNU time.
+Before each round, flatchute-host-gaps spins a thread on each core for a second and reports the share
+of it each core lost to the host (steps of the clock over 5 µs), and either core, and the pace at which
+each did a fixed piece of arithmetic while it ran: the state of the machine the round ran in.
 Writes build/bench/latest.json and prints the table.
 """
 import argparse
@@ -133,6 +136,11 @@ def time_two_runs(sim, state, steps, out):
     return sum(stepping_rate(text) for text in texts)
 
 
+def host_gaps(gaps_probe):
+    """The share of a second each core (and either) lost to the host, measured just before a round."""
+    return json.loads(run([gaps_probe, "1"]))
+
+
 def time_lammps(lmp, data, grains, steps, side_walls, width):
     p = contact_parameters()
     kt, gn, gt = p["gg"]
@@ -164,6 +172,7 @@ def main():
     args = ap.parse_args()
     args.build = os.path.abspath(args.build)
     sim = os.path.join(args.build, "bin", "flatchute-sim")
+    gaps_probe = os.path.join(args.build, "bin", "flatchute-host-gaps")
     lmp = shutil.which("lmp") or sys.exit("error: LAMMPS (lmp) not found; `make bench` installs the Debian package lammps")
     out = os.path.join(args.build, "bench")
     os.makedirs(out, exist_ok=True)
@@ -188,7 +197,9 @@ def main():
         # every side alike instead of one side's runs.
         rates = {"flatchute_1_thread": [], "flatchute_2_thread": [], "flatchute_2_runs_1_thread": [],
                  "lammps_1_rank": []}
+        row["host_gaps_rounds"] = []
         for _ in range(args.repeats):
+            row["host_gaps_rounds"].append(host_gaps(gaps_probe))
             for threads in (1, 2):
                 rates[f"flatchute_{threads}_thread"].append(
                     time_flatchute(sim, state, args.steps, threads, os.path.join(out, name, f"ours{threads}"))[0])
@@ -228,6 +239,14 @@ def main():
         print(f"{name:8} round by round: ours/LAMMPS {statistics.median(per_core):.2f} (rounds {min(per_core):.2f}–"
               f"{max(per_core):.2f}), 2-thread speed-up {statistics.median(speedup):.2f} (rounds {min(speedup):.2f}–"
               f"{max(speedup):.2f})")
+    for name, r in result["states"].items():
+        cores = [c["lost_fraction"] for g in r["host_gaps_rounds"] for c in g["cpus"]]
+        either = [g["lost_fraction_either"] for g in r["host_gaps_rounds"]]
+        pace = [g["cpus"][-1]["pieces_per_running_second"] / g["cpus"][0]["pieces_per_running_second"]
+                for g in r["host_gaps_rounds"]]
+        print(f"{name:8} host: a core lost {100 * min(cores):.1f}–{100 * max(cores):.1f} % of its time in steps of the clock "
+              f"over 5 µs, either core {100 * min(either):.1f}–{100 * max(either):.1f} %; the last core ran at "
+              f"{min(pace):.2f}–{max(pace):.2f} of the first's pace (flatchute-host-gaps before each round)")
     flowing = result["states"]["flowing"]
     print(f"(particle-steps per second of the stepping loop; '2 runs×1 thr': two 1-thread runs at once, one a core, "
           f"summed; written to {os.path.join(out, 'latest.json')})")
