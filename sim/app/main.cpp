@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS); results do not depend on it")
       ->check(CLI::PositiveNumber);
   app.add_flag("--quiet", quiet, "no progress lines on stderr");
-  app.add_flag("--profile", options.profile, "print the time split (neighbour build, contacts, walls, integration, output)");
+  app.add_flag("--profile", options.profile,
+               "print the time split (neighbour build, contacts, walls, integration, output) and each thread's work");
   app.add_flag("--print-config", print_config, "print the resolved configuration as TOML and exit");
   app.set_version_flag("--version", build_info(), "print the code version, build flags, compiler and library versions");
   app.add_flag("--config-docs", config_docs, "print every config key with default, units and allowed values (Markdown)");

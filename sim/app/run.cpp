@@ -163,6 +163,12 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
     };
     const WorkShares& shares = sim->work_shares();
     fmt::print(stderr, "  threads' shares of the slabs (the grains follow them) {}\n", listed(shares.shares()));
+    std::vector<double> busy;
+    for (double seconds : shares.busy()) busy.push_back(seconds / (wall - output_seconds));
+    fmt::print(stderr,
+               "  threads' work in the stages the shares split, of the stepping time: {} (the rest: waits, list builds, "
+               "reorderings)\n",
+               listed(busy));
   }
   return sim->step_index() - first;
 }

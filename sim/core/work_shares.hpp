@@ -32,6 +32,7 @@ class WorkShares {
     if (static_cast<int>(shares_.size()) == threads) return;
     shares_.assign(static_cast<std::size_t>(threads), 1.0 / threads);
     step_.assign(static_cast<std::size_t>(threads), 0.0);
+    busy_.assign(static_cast<std::size_t>(threads), 0.0);
     least_.assign(static_cast<std::size_t>(threads), never);
     grain_edges_.clear();
     steps_ = 0;
@@ -65,7 +66,13 @@ class WorkShares {
     for (std::size_t t = 1; t < shares_.size(); ++t) grain_edges_[t] = std::min(n, first_grain(static_cast<int>(t)));
   }
   //! Seconds of work (waits excluded) of thread t in the current step.
-  void worked(int t, double seconds) { step_[static_cast<std::size_t>(t)] += seconds; }
+  void worked(int t, double seconds) {
+    step_[static_cast<std::size_t>(t)] += seconds, busy_[static_cast<std::size_t>(t)] += seconds;
+  }
+  //! Each thread's seconds of work in the stages the shares split, since they were started for this
+  //! many threads (for --profile: what a thread did not spend there, it spent waiting, in the list
+  //! builds and reorderings, or in the leader's serial pieces).
+  const std::vector<double>& busy() const { return busy_; }
 
   //! After a step, with the other threads waiting: keeps the least busy times, and adapts the shares
   //! once a window is full. `slab_count` (of a colour) gives the slab parts actually taken.
@@ -108,6 +115,7 @@ class WorkShares {
 
   std::vector<double> shares_;
   std::vector<double> step_, least_;  //!< busy seconds of the current step; least of the window
+  std::vector<double> busy_;          //!< busy seconds since the start
   std::size_t edges_for_ = 0;
   std::vector<std::size_t> grain_edges_;
   int steps_ = 0;

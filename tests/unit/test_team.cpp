@@ -59,3 +59,28 @@ TEST_CASE("team values combine the same way at every step of one region", "[team
   }
   CHECK(wrong == 0);
 }
+
+TEST_CASE("the work shares move half-way to the threads' speeds once a window is full", "[team]") {
+  WorkShares shares;
+  shares.start(2);
+  constexpr std::size_t slabs = 24;
+  // Equal shares, 12 slabs each; thread 1 takes twice as long as thread 0 over its least busy step
+  // (its other steps, slower still, as if preempted, do not count).
+  for (int s = 0; s < WorkShares::window; ++s) {
+    shares.worked(0, 1e-3);
+    shares.worked(1, s == 7 ? 9e-3 : 2e-3);
+    if (s + 1 < WorkShares::window) {
+      shares.end_step(slabs);
+      CHECK(shares.shares()[0] == 0.5);  // nothing moves within a window
+    }
+  }
+  shares.end_step(slabs);
+  // Speeds 0.5 / 1 ms and 0.5 / 2 ms: thread 0 should take 2/3; half-way from 1/2 is 7/12.
+  CHECK(shares.shares()[0] == Approx(7.0 / 12));
+  CHECK(shares.shares()[1] == Approx(5.0 / 12));
+  CHECK(shares.slabs(0, slabs).end == 14);
+  CHECK(shares.slabs(1, slabs).begin == 14);
+  // Every second of work counted, the slow step included (for --profile).
+  CHECK(shares.busy()[0] == Approx(WorkShares::window * 1e-3));
+  CHECK(shares.busy()[1] == Approx((WorkShares::window - 1) * 2e-3 + 9e-3));
+}
