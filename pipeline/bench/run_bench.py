@@ -13,7 +13,8 @@ times 20 % slower than the other; unpinned, each code would land on either). The
 the stepping loop (N × steps / seconds). Peak RSS per grain (all included: libraries, grains, lists, output buffers) is measured with GNU time.
 Before each round, flatchute-host-gaps spins a thread on each core for a second and reports the share
 of it each core lost to the host (steps of the clock over 5 µs), and either core, and the pace at which
-each did a fixed piece of arithmetic while it ran: the state of the machine the round ran in.
+each did a fixed piece of arithmetic while it ran: the state of the machine the round ran in. From
+the 2-thread runs' --profile it keeps each thread's work in the stages the shares split.
 Writes build/bench/latest.json and prints the table.
 """
 import argparse
@@ -119,6 +120,12 @@ def stepping_rate(text):
     return float(re.search(r"([0-9.e+]+) particle-steps/s", text).group(1))
 
 
+def thread_work(text):
+    """Each thread's work in the stages the shares split, as a share of the stepping time (--profile)."""
+    m = re.search(r"threads' work in the stages the shares split, of the stepping time: ([0-9. /]+)", text)
+    return [float(v) for v in m.group(1).split("/")] if m else []
+
+
 def time_flatchute(sim, state, steps, threads, out):
     text = run((ONE_CORE if threads == 1 else []) + flatchute_command(sim, state, steps, threads, out))
     return stepping_rate(text), text
@@ -197,12 +204,15 @@ def main():
         # every side alike instead of one side's runs.
         rates = {"flatchute_1_thread": [], "flatchute_2_thread": [], "flatchute_2_runs_1_thread": [],
                  "lammps_1_rank": []}
+        row["flatchute_2_thread_work_rounds"] = []
         row["host_gaps_rounds"] = []
         for _ in range(args.repeats):
             row["host_gaps_rounds"].append(host_gaps(gaps_probe))
             for threads in (1, 2):
-                rates[f"flatchute_{threads}_thread"].append(
-                    time_flatchute(sim, state, args.steps, threads, os.path.join(out, name, f"ours{threads}"))[0])
+                rate, text = time_flatchute(sim, state, args.steps, threads, os.path.join(out, name, f"ours{threads}"))
+                rates[f"flatchute_{threads}_thread"].append(rate)
+                if threads == 2:
+                    row["flatchute_2_thread_work_rounds"].append(thread_work(text))
             rates["flatchute_2_runs_1_thread"].append(time_two_runs(sim, state, args.steps, os.path.join(out, name, "pair")))
             rates["lammps_1_rank"].append(time_lammps(lmp, data, n, args.steps, True, 68.0)[0])
         for side, all_rates in rates.items():
@@ -247,6 +257,10 @@ def main():
         print(f"{name:8} host: a core lost {100 * min(cores):.1f}–{100 * max(cores):.1f} % of its time in steps of the clock "
               f"over 5 µs, either core {100 * min(either):.1f}–{100 * max(either):.1f} %; the last core ran at "
               f"{min(pace):.2f}–{max(pace):.2f} of the first's pace (flatchute-host-gaps before each round)")
+        work = [w for ws in r["flatchute_2_thread_work_rounds"] for w in ws]
+        if work:
+            print(f"{name:8} 2 threads: each thread worked {100 * min(work):.0f}–{100 * max(work):.0f} % of the stepping time "
+                  f"in the stages the shares split (--profile; the rest: waits, list builds, reorderings)")
     flowing = result["states"]["flowing"]
     print(f"(particle-steps per second of the stepping loop; '2 runs×1 thr': two 1-thread runs at once, one a core, "
           f"summed; written to {os.path.join(out, 'latest.json')})")
