@@ -11,7 +11,7 @@
 #include <pthread.h>
 #include <sched.h>
 
-#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -30,7 +30,7 @@ using Clock = std::chrono::steady_clock;
 //! What one spinning thread saw.
 struct Spun {
   std::vector<ClockGap> gaps;  //!< the steps of the clock longer than the threshold
-  double pieces = 0;      //!< pieces of arithmetic done
+  double pieces = 0;           //!< pieces of arithmetic done
 };
 
 //! Spins for `seconds` on the calling thread.
@@ -93,17 +93,22 @@ int main(int argc, char** argv) {
     if (CPU_ISSET(c, &allowed)) cpus.push_back(c);
   std::vector<Spun> spun(cpus.size());
   std::vector<std::thread> threads;
+  std::atomic<int> unbound{-1};  // a CPU a thread could not be bound to: its figures would be another's
   const Clock::time_point start = Clock::now();
   for (std::size_t t = 0; t < cpus.size(); ++t) {
     threads.emplace_back([&, t] {
       cpu_set_t one;
       CPU_ZERO(&one);
       CPU_SET(cpus[t], &one);
-      pthread_setaffinity_np(pthread_self(), sizeof one, &one);
+      if (pthread_setaffinity_np(pthread_self(), sizeof one, &one) != 0) unbound = cpus[t];
       spun[t] = spin(start, seconds, threshold);
     });
   }
   for (auto& t : threads) t.join();
+  if (unbound >= 0) {
+    std::fprintf(stderr, "error: could not bind a thread to CPU %d\n", unbound.load());
+    return 1;
+  }
   std::vector<ClockGap> all;
   std::printf("{\"seconds\": %g, \"threshold_us\": %g, \"cpus\": [", seconds, threshold * 1e6);
   for (std::size_t t = 0; t < cpus.size(); ++t) {
@@ -111,7 +116,8 @@ int main(int argc, char** argv) {
     double lost = 0;
     for (const ClockGap& g : gaps) lost += g.end - g.begin;
     all.insert(all.end(), gaps.begin(), gaps.end());
-    std::printf("%s{\"cpu\": %d, \"lost_fraction\": %.4f, \"gaps_per_second\": %.0f, \"pieces_per_running_second\": %.4g}",
+    std::printf("%s{\"cpu\": %d, \"lost_fraction\": %.4f, \"gaps_per_second\": %.0f, "
+                "\"pieces_per_running_second\": %.4g}",
                 t ? ", " : "", cpus[t], lost / seconds, static_cast<double>(gaps.size()) / seconds,
                 spun[t].pieces / (seconds - lost));
   }

@@ -22,8 +22,9 @@ namespace flatchute {
 //! those of the slab above only (with a periodic y the first slab is above the last), so slabs two
 //! apart never write to the same grain. Even slabs run first, in parallel, then odd ones. A slab
 //! handles first the pairs of its own grains' rows (the grains in index order, each row in its
-//! order), then the pairs of the rows of the slab above whose partner is in it (in the same order). Each grain therefore receives its contributions in an order
-//! fixed by the state and the list's builds, whatever the thread count. (With slabs twice as wide,
+//! order), then the pairs of the rows of the slab above whose partner is in it (in the same order).
+//! Each grain therefore receives its contributions in an order fixed by the state and the list's
+//! builds, whatever the thread count. (With slabs twice as wide,
 //! each pair handled by i's slab, the threads' bands moved by 1/12 of a colour at a time on the
 //! paper's channel, too coarse to follow two cores of unequal speeds: docs/performance.md.)
 //!
@@ -98,9 +99,9 @@ class PairForces {
  private:
   //! Pairs screened between two checks of the candidate buffers' room.
   static constexpr std::size_t screen_chunk = 1024;
-  //! Room for the pairs that pass, in pairs: a chunk's worth would send each slab's few (a few tens on
-  //! the paper's flowing channel, at 0.08 contacts a grain) through the contact law alone, and the vectorised loop's ends cost at
-  //! every batch; with two, a batch holds many slabs' pairs.
+  //! Room for the pairs that pass, in pairs: a chunk's worth would send each slab's few (a few tens
+  //! on the paper's flowing channel, at 0.08 contacts a grain) through the contact law alone, and
+  //! the vectorised loop's ends cost at every batch; with two, a batch holds many slabs' pairs.
   static constexpr std::size_t candidate_room = 2 * screen_chunk;
   //! Bins the grains by the positions the list was built at.
   void bin_slabs(const Grains& g, const VerletList& list, const Channel& box);
