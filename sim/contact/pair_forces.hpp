@@ -124,7 +124,7 @@ class PairForces {
   };
   //! The near pairs of one slab's rows: those whose partner is in the slab or the one above, which the
   //! slab handles, and those whose partner is in the slab below, which that one handles.
-  struct SlabNearPairs {
+  struct alignas(64) SlabNearPairs {
     NearPairs own, down;
   };
   std::vector<SlabNearPairs> near_pairs_;
@@ -153,7 +153,7 @@ class PairForces {
   //! contact law's loop reads holds 64-bit elements: the vectoriser sizes its lanes by the narrowest
   //! type in the loop, and bytes or 32-bit indices would make it handle 16 or 32 contacts at once, with
   //! most values spilled.
-  struct Candidates {
+  struct alignas(64) Candidates {
     RowSum row;  //!< the row being written back, carried from one batch to the next
     std::vector<std::uint64_t> passed;  //!< (i << 32 | k) of each pair that passed the screen
     std::vector<std::uint32_t> passed_j;  //!< and its j

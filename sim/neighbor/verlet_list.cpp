@@ -52,6 +52,15 @@ Adjacent adjacent(int i, int n, bool periodic) {
   return a;
 }
 
+//! Index of pair (i, j), i < j, in the rows `row_start`, `partner`, or -1 when it is not listed.
+std::int64_t listed_at(const std::vector<std::uint32_t>& row_start, const std::vector<std::uint32_t>& partner,
+                       std::uint32_t i, std::uint32_t j) {
+  if (i + 1 >= row_start.size()) return -1;
+  auto begin = partner.begin() + row_start[i], end = partner.begin() + row_start[i + 1];
+  auto it = std::lower_bound(begin, end, j);
+  return it != end && *it == j ? it - partner.begin() : -1;
+}
+
 }  // namespace
 
 void VerletList::build(const Grains& g, const Channel& box, double skin,
@@ -112,13 +121,18 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
   // rows in its own buffer; the buffers, joined in thread order, are the rows in grain order.
   {
     const Grid c = grid_;
+    // The block's bounds and count in locals, written to the thread's record once: the threads'
+    // records are on one cache line, which every row written there would send to and fro between the
+    // cores (the rows took 1.4 times as long a grain on 2 threads as on one).
     ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
-    mine.count = 0, mine.first = n, mine.end = 0;
+    std::vector<std::uint32_t>& buffer = mine.partner;
+    std::uint32_t first = n, end = 0;
+    std::size_t row_end = 0;
 #pragma omp for schedule(static)
     for (long li = 0; li < static_cast<long>(n); ++li) {
       const auto i = static_cast<std::uint32_t>(li);
-      mine.first = std::min(mine.first, i), mine.end = i + 1;
-      const std::size_t row_begin = mine.count;
+      first = std::min(first, i), end = i + 1;
+      const std::size_t row_begin = row_end;
       const int ix = cell_of_[i] % c.nx, iy = (cell_of_[i] / c.nx) % c.ny, iz = cell_of_[i] / (c.nx * c.ny);
       const Adjacent ax = adjacent(ix, c.nx, true), ay = adjacent(iy, c.ny, box.periodic_y),
                      az = adjacent(iz, c.nz, false);
@@ -139,9 +153,9 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
             if (e > 0 && ax.index[e] == ax.index[e - 1] + 1) runs[run_count - 1].end = r.end;
             else runs[run_count++] = r;
           }
-      if (mine.partner.size() < row_begin + candidates) mine.partner.resize((row_begin + candidates) * 5 / 4);  // grows by a quarter: the buffer is kept
+      if (buffer.size() < row_begin + candidates) buffer.resize((row_begin + candidates) * 5 / 4);  // grows by a quarter: the buffer is kept
       // Every candidate written, the listed ones kept: no branch on the distance.
-      std::uint32_t* row = mine.partner.data();
+      std::uint32_t* row = buffer.data();
       std::size_t count = row_begin;
       const double xi = g.x[i], yi = g.y[i], zi = g.z[i], di = g.diameter[i];
       const double length = box.length, width = box.width;
@@ -166,45 +180,51 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
           }
         }
       std::sort(row + row_begin, row + count);
-      mine.count = count;
+      row_end = count;
       new_row_start_[i + 1] = static_cast<std::uint32_t>(count - row_begin);
     }
+    mine.count = row_end, mine.first = first, mine.end = end;
   }
 #pragma omp single
   {
     for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
     // Sized only: every thread writes all of its rows' entries below.
     new_partner_.resize(new_row_start_[n]), new_spring_.resize(new_row_start_[n]), new_touching_.resize(new_row_start_[n]);
+    if (carry_over && previous_index) new_index_.resize(n);
   }
 
-  // Each thread moves its rows into place and carries the contact history over to them (a pair not
-  // listed before starts with none).
+  // Each thread moves its rows into place with no history, and notes where its grains have gone.
+  const bool reordered = carry_over && previous_index;
   {
     const ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
-    if (mine.first < mine.end)
+    if (mine.first < mine.end) {
+      const std::uint32_t begin = new_row_start_[mine.first], end = new_row_start_[mine.end];
       std::copy(mine.partner.begin(), mine.partner.begin() + static_cast<std::ptrdiff_t>(mine.count),
-                new_partner_.begin() + new_row_start_[mine.first]);
-    for (std::uint32_t i = mine.first; i < mine.end; ++i) {
-      std::uint32_t o = carry_over ? row_start[i] : 0;
-      for (std::uint32_t k = new_row_start_[i]; k < new_row_start_[i + 1]; ++k) {
-        Vec3 kept = Vec3::Zero();
-        std::uint8_t touched = 0;
-        if (carry_over && previous_index) {
-          // The grains were reordered: find each pair under its old indices. The spring is the motion
-          // of the first grain's contact point relative to the second's, so it changes sign with the order.
-          std::uint32_t a = (*previous_index)[i], b = (*previous_index)[new_partner_[k]];
-          const bool flipped = a > b;
-          if (flipped) std::swap(a, b);
-          if (const std::int64_t old = find(a, b); old >= 0)
-            kept = flipped ? Vec3(-spring[old]) : spring[old], touched = touching[old];
-        } else if (carry_over) {
-          // Both lists are sorted by (i, j): a merge finds it.
-          while (o < row_start[i + 1] && partner[o] < new_partner_[k]) ++o;
-          if (o < row_start[i + 1] && partner[o] == new_partner_[k]) kept = spring[o], touched = touching[o];
-        }
-        new_spring_[k] = kept, new_touching_[k] = touched;
-      }
+                new_partner_.begin() + begin);
+      std::fill(new_spring_.begin() + begin, new_spring_.begin() + end, Vec3::Zero());
+      std::fill(new_touching_.begin() + begin, new_touching_.begin() + end, std::uint8_t{0});
+      if (reordered)
+        for (std::uint32_t i = mine.first; i < mine.end; ++i) new_index_[(*previous_index)[i]] = i;
     }
+  }
+  team.wait();
+  // Then each carries the history of the old pairs of its block of old rows that have one: the pairs
+  // that touched at the last evaluation (a pair that does not touch has no spring, tests aside), far
+  // fewer than the listed ones. Two old pairs are never the same new pair: no thread writes another's.
+  if (carry_over) {
+    const std::uint32_t first = static_cast<std::uint32_t>(std::uint64_t{n} * team.thread / team.size),
+                        end = static_cast<std::uint32_t>(std::uint64_t{n} * (team.thread + 1) / team.size);
+    for (std::uint32_t a = first; a < end; ++a)
+      for (std::uint32_t k = row_start[a]; k < row_start[a + 1]; ++k) {
+        if (touching[k] == 0 && spring[k] == Vec3::Zero()) continue;
+        std::uint32_t i = reordered ? new_index_[a] : a, j = reordered ? new_index_[partner[k]] : partner[k];
+        // The spring is the motion of the first grain's contact point relative to the second's, so
+        // it changes sign with the order.
+        const bool flipped = i > j;
+        if (flipped) std::swap(i, j);
+        if (const std::int64_t now = listed_at(new_row_start_, new_partner_, i, j); now >= 0)
+          new_spring_[now] = flipped ? Vec3(-spring[k]) : spring[k], new_touching_[now] = touching[k];
+      }
   }
   team.wait();
 #pragma omp single
@@ -220,7 +240,7 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
 void VerletList::release_build_storage() {
   auto release = [](auto& v) { std::remove_reference_t<decltype(v)>().swap(v); };
   release(new_row_start_), release(new_partner_), release(new_spring_), release(new_touching_);
-  release(cell_x_), release(cell_y_), release(cell_z_), release(cell_d_);
+  release(cell_x_), release(cell_y_), release(cell_z_), release(cell_d_), release(new_index_);
 }
 
 bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {
@@ -243,12 +263,7 @@ bool VerletList::needs_rebuild(const DisplacementRange& moved) const {
   return moved.drift2() > 0.25 * skin_ * skin_;
 }
 
-std::int64_t VerletList::find(std::uint32_t i, std::uint32_t j) const {
-  if (i + 1 >= row_start.size()) return -1;
-  auto begin = partner.begin() + row_start[i], end = partner.begin() + row_start[i + 1];
-  auto it = std::lower_bound(begin, end, j);
-  return it != end && *it == j ? it - partner.begin() : -1;
-}
+std::int64_t VerletList::find(std::uint32_t i, std::uint32_t j) const { return listed_at(row_start, partner, i, j); }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Grains& g, const Channel& box,
                                                                        double skin) {

@@ -68,8 +68,9 @@ class VerletList {
   std::vector<Vec3> new_spring_;
   std::vector<std::uint8_t> new_touching_;
   std::vector<double> cell_x_, cell_y_, cell_z_, cell_d_;
+  std::vector<std::uint32_t> new_index_;  //!< after a reordering: the index each grain had is now this
   //! A thread's rows of a build, those of grains [first, end): the first `count` partners.
-  struct ThreadRows {
+  struct alignas(64) ThreadRows {
     std::vector<std::uint32_t> partner;
     std::size_t count = 0;
     std::uint32_t first = 0, end = 0;

@@ -81,7 +81,7 @@ struct FlatWalls {
   void gather_near_grains(const Grains& g, const Channel& box, const Team& team);
   //! The near grains, one ascending list per thread of the team that gathered them (their blocks of
   //! the grains, in thread order).
-  struct NearGrains {
+  struct alignas(64) NearGrains {
     std::vector<std::uint32_t> grains;  //!< ascending
     std::size_t begin = 0, end = 0;     //!< the block they were gathered from
   };
@@ -92,7 +92,7 @@ struct FlatWalls {
   //! order, and the fixed grains of the thread's block. They carry their own copy of what the profile
   //! bins, so that the thread recording it reads one short array per thread, not the grains another
   //! core has just written.
-  struct Contacts {
+  struct alignas(64) Contacts {
     std::vector<std::uint32_t> pairs;
     std::vector<WallContact> touched, fixed_grains;
   };

@@ -84,6 +84,46 @@ TEST_CASE("contact history survives a rebuild, and pairs of fixed grains are nev
   CHECK(list.needs_rebuild(g, box));
 }
 
+TEST_CASE("contact history follows the grains through a reordering, on any number of threads", "[neighbor]") {
+  const Channel box{6.0, 6.0, true};
+  const Grains g = random_grains(300, box, 3.0, 12);
+  VerletList before;
+  before.build(g, box, 0.3);
+  // A history on every pair but some (those have none to carry), touching or not.
+  for (std::uint32_t i = 0; i + 1 < before.row_start.size(); ++i)
+    for (auto k = before.row_start[i]; k < before.row_start[i + 1]; ++k) {
+      if (k % 5 == 0) continue;
+      before.spring[k] = Vec3(i + 0.001 * before.partner[k], -1.0 - i, 0.5 * k);
+      before.touching[k] = static_cast<std::uint8_t>(k % 2);
+    }
+  // New index i holds old grain order[i]; 7919 is prime to 300, so this is a permutation.
+  std::vector<std::uint32_t> order(g.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = (i * 7919u) % 300u;
+  Grains reordered = g;
+  reordered.permute(order);
+  for (int threads : {1, 3}) {
+    test::ThreadCount t(threads);
+    VerletList after = before;
+    after.build(reordered, box, 0.3, &order);
+    INFO(threads << " threads");
+    REQUIRE(after.pair_count() == before.pair_count());
+    std::size_t carried = 0, mismatched = 0;
+    for (std::uint32_t i = 0; i + 1 < after.row_start.size(); ++i)
+      for (auto k = after.row_start[i]; k < after.row_start[i + 1]; ++k) {
+        std::uint32_t a = order[i], b = order[after.partner[k]];
+        const bool flipped = a > b;  // the spring is the first grain's motion relative to the second's
+        if (flipped) std::swap(a, b);
+        const std::int64_t old = before.find(a, b);
+        REQUIRE(old >= 0);
+        const Vec3 expected = flipped ? Vec3(-before.spring[old]) : before.spring[old];
+        mismatched += static_cast<std::size_t>(after.spring[k] != expected || after.touching[k] != before.touching[old]);
+        carried += static_cast<std::size_t>(expected != Vec3::Zero());
+      }
+    CHECK(mismatched == 0);
+    CHECK(carried > 1000);
+  }
+}
+
 TEST_CASE("the rebuild test follows displacements relative to the flow, and no touching pair is ever missed",
           "[neighbor]") {
   const Channel box{7.5, 9.0, false};
