@@ -31,9 +31,7 @@ class WorkShares {
   void start(int threads) {
     if (static_cast<int>(shares_.size()) == threads) return;
     shares_.assign(static_cast<std::size_t>(threads), 1.0 / threads);
-    step_.assign(static_cast<std::size_t>(threads), 0.0);
-    busy_.assign(static_cast<std::size_t>(threads), 0.0);
-    least_.assign(static_cast<std::size_t>(threads), never);
+    times_.assign(static_cast<std::size_t>(threads), ThreadTimes{});
     grain_edges_.clear();
     steps_ = 0;
   }
@@ -67,20 +65,25 @@ class WorkShares {
   }
   //! Seconds of work (waits excluded) of thread t in the current step.
   void worked(int t, double seconds) {
-    step_[static_cast<std::size_t>(t)] += seconds, busy_[static_cast<std::size_t>(t)] += seconds;
+    ThreadTimes& mine = times_[static_cast<std::size_t>(t)];
+    mine.step += seconds, mine.busy += seconds;
   }
   //! Each thread's seconds of work in the stages the shares split, since they were started for this
   //! many threads (for --profile: what a thread did not spend there, it spent waiting, in the list
   //! builds and reorderings, or in the leader's serial pieces).
-  const std::vector<double>& busy() const { return busy_; }
+  std::vector<double> busy() const {
+    std::vector<double> seconds;
+    for (const ThreadTimes& t : times_) seconds.push_back(t.busy);
+    return seconds;
+  }
 
   //! After a step, with the other threads waiting: keeps the least busy times, and adapts the shares
   //! once a window is full. `slab_count` (of a colour) gives the slab parts actually taken.
   void end_step(std::size_t slab_count) {
-    for (std::size_t t = 0; t < step_.size(); ++t) least_[t] = std::min(least_[t], step_[t]), step_[t] = 0;
+    for (ThreadTimes& t : times_) t.least = std::min(t.least, t.step), t.step = 0;
     if (++steps_ < window) return;
     towards_speeds(slab_count);
-    least_.assign(least_.size(), never);
+    for (ThreadTimes& t : times_) t.least = never;
     steps_ = 0;
   }
   int threads() const { return static_cast<int>(shares_.size()); }
@@ -93,10 +96,11 @@ class WorkShares {
     std::vector<double> speed(shares_.size());
     double team = 0;
     for (std::size_t t = 0; t < shares_.size(); ++t) {
-      if (!(least_[t] > 0) || least_[t] == never) return;  // nothing measured: the shares stay
+      const double least = times_[t].least;
+      if (!(least > 0) || least == never) return;  // nothing measured: the shares stay
       const Range r = slabs(static_cast<int>(t), slab_count);
       const double taken = static_cast<double>(r.end - r.begin) / static_cast<double>(std::max<std::size_t>(slab_count, 1));
-      speed[t] = std::max(taken, 1e-3) / least_[t], team += speed[t];
+      speed[t] = std::max(taken, 1e-3) / least, team += speed[t];
     }
     // No thread below a quarter of an equal share: a slow spell cannot starve one for good.
     const double floor = 0.25 / static_cast<double>(shares_.size());
@@ -114,8 +118,12 @@ class WorkShares {
   }
 
   std::vector<double> shares_;
-  std::vector<double> step_, least_;  //!< busy seconds of the current step; least of the window
-  std::vector<double> busy_;          //!< busy seconds since the start
+  //! A thread's busy seconds: in the current step, the least of the window, since the start. A cache
+  //! line each: every thread adds to its own after each stage, while the others read the shares.
+  struct alignas(64) ThreadTimes {
+    double step = 0, least = never, busy = 0;
+  };
+  std::vector<ThreadTimes> times_;
   std::size_t edges_for_ = 0;
   std::vector<std::size_t> grain_edges_;
   int steps_ = 0;

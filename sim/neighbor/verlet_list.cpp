@@ -128,31 +128,43 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
     std::vector<std::uint32_t>& buffer = mine.partner;
     std::uint32_t first = n, end = 0;
     std::size_t row_end = 0;
+    // The neighbour cells of the last grain's cell as runs of consecutive cells along x (one run a
+    // row unless it wraps): each run's grains are contiguous in cell order. Grains in the spatial
+    // order often share a cell with the one before, and then its runs.
+    struct Run {
+      std::uint32_t begin, end;
+      std::uint32_t cell_end[3];  //!< where each of its cells ends
+      int cells;
+    };
+    Run runs[27];
+    int run_count = 0;
+    std::size_t candidates = 0;
+    std::uint32_t runs_cell = std::numeric_limits<std::uint32_t>::max();
 #pragma omp for schedule(static)
     for (long li = 0; li < static_cast<long>(n); ++li) {
       const auto i = static_cast<std::uint32_t>(li);
       first = std::min(first, i), end = i + 1;
       const std::size_t row_begin = row_end;
-      const int ix = cell_of_[i] % c.nx, iy = (cell_of_[i] / c.nx) % c.ny, iz = cell_of_[i] / (c.nx * c.ny);
-      const Adjacent ax = adjacent(ix, c.nx, true), ay = adjacent(iy, c.ny, box.periodic_y),
-                     az = adjacent(iz, c.nz, false);
-      // The neighbour cells as runs of consecutive cells along x (one run a row unless it wraps):
-      // each run's grains are contiguous in cell order.
-      struct Run {
-        std::uint32_t begin, end;
-      };
-      Run runs[27];
-      int run_count = 0;
-      std::size_t candidates = 0;
-      for (int a = 0; a < az.count; ++a)
-        for (int b = 0; b < ay.count; ++b)
-          for (int e = 0; e < ax.count; ++e) {
-            const std::size_t cell = (static_cast<std::size_t>(az.index[a]) * c.ny + ay.index[b]) * c.nx + ax.index[e];
-            const Run r{cell_start_[cell], cell_start_[cell + 1]};
-            candidates += r.end - r.begin;
-            if (e > 0 && ax.index[e] == ax.index[e - 1] + 1) runs[run_count - 1].end = r.end;
-            else runs[run_count++] = r;
-          }
+      if (cell_of_[i] != runs_cell) {
+        runs_cell = cell_of_[i];
+        const int ix = runs_cell % c.nx, iy = (runs_cell / c.nx) % c.ny, iz = runs_cell / (c.nx * c.ny);
+        const Adjacent ax = adjacent(ix, c.nx, true), ay = adjacent(iy, c.ny, box.periodic_y),
+                       az = adjacent(iz, c.nz, false);
+        run_count = 0, candidates = 0;
+        for (int a = 0; a < az.count; ++a)
+          for (int b = 0; b < ay.count; ++b)
+            for (int e = 0; e < ax.count; ++e) {
+              const std::size_t cell = (static_cast<std::size_t>(az.index[a]) * c.ny + ay.index[b]) * c.nx + ax.index[e];
+              const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
+              candidates += end - begin;
+              if (e > 0 && ax.index[e] == ax.index[e - 1] + 1) {
+                Run& r = runs[run_count - 1];
+                r.end = r.cell_end[r.cells++] = end;
+              } else {
+                runs[run_count++] = Run{begin, end, {end}, 1};
+              }
+            }
+      }
       if (buffer.size() < row_begin + candidates) buffer.resize((row_begin + candidates) * 5 / 4);  // grows by a quarter: the buffer is kept
       // Every candidate written, the listed ones kept: no branch on the distance.
       std::uint32_t* row = buffer.data();
@@ -162,8 +174,17 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
       const bool periodic_y = box.periodic_y;
       const double *__restrict cx = cell_x_.data(), *__restrict cy = cell_y_.data(), *__restrict cz = cell_z_.data(),
                    *__restrict cd = cell_d_.data();
-      for (int q = 0; q < run_count; ++q)
-        for (std::uint32_t from = runs[q].begin; from < runs[q].end; from += reach_chunk) {
+      for (int q = 0; q < run_count; ++q) {
+        // A cell's grains are in ascending index: the leading cells of a run whose last grain is not
+        // after i hold no partner of i's row. In the spatial order (y-major, like the cells' rows)
+        // that is most cells on the side of smaller y.
+        std::uint32_t start = runs[q].begin;
+        for (int e = 0; e < runs[q].cells; ++e) {
+          const std::uint32_t cell_end = runs[q].cell_end[e];
+          if (cell_end > start && cell_grains_[cell_end - 1] > i) break;
+          start = cell_end;
+        }
+        for (std::uint32_t from = start; from < runs[q].end; from += reach_chunk) {
           const std::uint32_t to = std::min(runs[q].end, from + reach_chunk);
           // 64-bit verdicts: the loop then runs as many lanes as it has doubles.
           std::int64_t near[reach_chunk];
@@ -179,6 +200,7 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
             count += static_cast<std::size_t>((near[k - from] != 0) & (j > i) & !both_fixed(g, i, j));
           }
         }
+      }
       std::sort(row + row_begin, row + count);
       row_end = count;
       new_row_start_[i + 1] = static_cast<std::uint32_t>(count - row_begin);

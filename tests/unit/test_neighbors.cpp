@@ -6,6 +6,7 @@
 
 #include "core/random.hpp"
 #include "helpers.hpp"
+#include "neighbor/spatial_sort.hpp"
 #include "neighbor/verlet_list.hpp"
 
 using namespace flatchute;
@@ -44,6 +45,11 @@ TEST_CASE("Verlet list equals brute force on random configurations", "[neighbor]
       const auto expected = brute_force_pairs(g, box, 0.3);
       CHECK(expected.size() > 1000);
       CHECK(listed_pairs(list) == expected);
+      // In the simulation's spatial order, where the build skips the cells of lower indices.
+      Grains sorted = g;
+      sorted.permute(spatial_order(g, box, 1.5));
+      list.build(sorted, box, 0.3);
+      CHECK(listed_pairs(list) == brute_force_pairs(sorted, box, 0.3));
     }
 }
 
