@@ -121,12 +121,11 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
   // rows in its own buffer; the buffers, joined in thread order, are the rows in grain order.
   {
     const Grid c = grid_;
-    // The block's bounds and count in locals, written to the thread's record once: the threads'
-    // records are on one cache line, which every row written there would send to and fro between the
-    // cores (the rows took 1.4 times as long a grain on 2 threads as on one).
+    // The block's bounds and count in locals, written to the thread's record once: the rows' stores
+    // could alias the record's fields, which would then go to memory at every row.
     ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
     std::vector<std::uint32_t>& buffer = mine.partner;
-    std::uint32_t first = n, end = 0;
+    std::uint32_t block_first = n, block_end = 0;
     std::size_t row_end = 0;
     // The neighbour cells of the last grain's cell as runs of consecutive cells along x (one run a
     // row unless it wraps): each run's grains are contiguous in cell order. Grains in the spatial
@@ -143,7 +142,7 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
 #pragma omp for schedule(static)
     for (long li = 0; li < static_cast<long>(n); ++li) {
       const auto i = static_cast<std::uint32_t>(li);
-      first = std::min(first, i), end = i + 1;
+      block_first = std::min(block_first, i), block_end = i + 1;
       const std::size_t row_begin = row_end;
       if (cell_of_[i] != runs_cell) {
         runs_cell = cell_of_[i];
@@ -205,7 +204,7 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
       row_end = count;
       new_row_start_[i + 1] = static_cast<std::uint32_t>(count - row_begin);
     }
-    mine.count = row_end, mine.first = first, mine.end = end;
+    mine.count = row_end, mine.first = block_first, mine.end = block_end;
   }
 #pragma omp single
   {

@@ -69,7 +69,9 @@ class VerletList {
   std::vector<std::uint8_t> new_touching_;
   std::vector<double> cell_x_, cell_y_, cell_z_, cell_d_;
   std::vector<std::uint32_t> new_index_;  //!< after a reordering: the index each grain had is now this
-  //! A thread's rows of a build, those of grains [first, end): the first `count` partners.
+  //! A thread's rows of a build, those of grains [first, end): the first `count` partners. A cache
+  //! line each: with the threads' records on one line, the rows took 1.4 times as long a grain on 2
+  //! threads as on one (docs/performance.md).
   struct alignas(64) ThreadRows {
     std::vector<std::uint32_t> partner;
     std::size_t count = 0;
