@@ -117,15 +117,16 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
     thread_rows_.resize(static_cast<std::size_t>(team.size));
   }
 
-  // Rows in parallel: each thread takes a contiguous block of grains (schedule static) and keeps its
-  // rows in its own buffer; the buffers, joined in thread order, are the rows in grain order.
+  // Rows in parallel: each thread takes its block of grains (the team's, which follows the threads'
+  // speeds and holds the grains the thread integrates) and keeps its rows in its own buffer; the
+  // buffers, joined in thread order, are the rows in grain order.
   {
     const Grid c = grid_;
-    // The block's bounds and count in locals, written to the thread's record once: the rows' stores
-    // could alias the record's fields, which would then go to memory at every row.
+    // The count in a local, written to the thread's record once: the rows' stores could alias the
+    // record's fields, which would then go to memory at every row.
     ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
+    const Team::Block block = team.block(n);
     std::vector<std::uint32_t>& buffer = mine.partner;
-    std::uint32_t block_first = n, block_end = 0;
     std::size_t row_end = 0;
     // The neighbour cells of the last grain's cell as runs of consecutive cells along x (one run a
     // row unless it wraps): each run's grains are contiguous in cell order. Grains in the spatial
@@ -139,10 +140,7 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
     int run_count = 0;
     std::size_t candidates = 0;
     std::uint32_t runs_cell = std::numeric_limits<std::uint32_t>::max();
-#pragma omp for schedule(static)
-    for (long li = 0; li < static_cast<long>(n); ++li) {
-      const auto i = static_cast<std::uint32_t>(li);
-      block_first = std::min(block_first, i), block_end = i + 1;
+    for (auto i = static_cast<std::uint32_t>(block.begin); i < block.end; ++i) {
       const std::size_t row_begin = row_end;
       if (cell_of_[i] != runs_cell) {
         runs_cell = cell_of_[i];
@@ -204,8 +202,9 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
       row_end = count;
       new_row_start_[i + 1] = static_cast<std::uint32_t>(count - row_begin);
     }
-    mine.count = row_end, mine.first = block_first, mine.end = block_end;
+    mine.count = row_end, mine.first = static_cast<std::uint32_t>(block.begin), mine.end = static_cast<std::uint32_t>(block.end);
   }
+  team.wait();
 #pragma omp single
   {
     for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
