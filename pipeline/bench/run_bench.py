@@ -222,8 +222,14 @@ def main():
         row["speedup_2_threads"] = row["flatchute_2_thread"] / row["flatchute_1_thread"]
         # The same ratios round by round: the runs of a round follow each other within a minute, so
         # a slow spell of minutes, which moves the medians of the sides apart, mostly cancels there.
-        row["ratio_per_core_rounds"] = [a / b for a, b in zip(rates["flatchute_1_thread"], rates["lammps_1_rank"])]
-        row["speedup_2_threads_rounds"] = [a / b for a, b in zip(rates["flatchute_2_thread"], rates["flatchute_1_thread"])]
+        def per_round(a, b):
+            return [x / y for x, y in zip(rates[a], rates[b])]
+        row["ratio_per_core_rounds"] = per_round("flatchute_1_thread", "lammps_1_rank")
+        row["speedup_2_threads_rounds"] = per_round("flatchute_2_thread", "flatchute_1_thread")
+        # What the host gives two runs, against one alone, and how much of it the 2-thread run takes:
+        # a 2-thread speed-up can be no better than the first (docs/performance.md).
+        row["two_runs_over_one_rounds"] = per_round("flatchute_2_runs_1_thread", "flatchute_1_thread")
+        row["two_threads_over_two_runs_rounds"] = per_round("flatchute_2_thread", "flatchute_2_runs_1_thread")
         # The paper's reproduction (1.5e12 particle-steps, mostly in the steady flow) on the 2 cores.
         row["paper_hours_2_threads"] = PAPER_PARTICLE_STEPS / row["flatchute_2_thread"] / 3600
         row["paper_hours_2_runs"] = PAPER_PARTICLE_STEPS / row["flatchute_2_runs_1_thread"] / 3600
@@ -249,6 +255,10 @@ def main():
         print(f"{name:8} round by round: ours/LAMMPS {statistics.median(per_core):.2f} (rounds {min(per_core):.2f}–"
               f"{max(per_core):.2f}), 2-thread speed-up {statistics.median(speedup):.2f} (rounds {min(speedup):.2f}–"
               f"{max(speedup):.2f})")
+        host, taken = r["two_runs_over_one_rounds"], r["two_threads_over_two_runs_rounds"]
+        print(f"{name:8} the host: two 1-thread runs at once gave {statistics.median(host):.2f}× one alone (rounds "
+              f"{min(host):.2f}–{max(host):.2f}); the 2-thread run went at {statistics.median(taken):.2f} of them "
+              f"(rounds {min(taken):.2f}–{max(taken):.2f})")
     for name, r in result["states"].items():
         cores = [c["lost_fraction"] for g in r["host_gaps_rounds"] for c in g["cpus"]]
         either = [g["lost_fraction_either"] for g in r["host_gaps_rounds"]]
