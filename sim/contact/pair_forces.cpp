@@ -156,10 +156,11 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
     near.down.word.assign(down_word, down_word + down), near.down.j.assign(down_j, down_j + down);
   };
   // The slabs this thread screens next (add_forces). What a band's first slab hands down is screened
-  // with the slab below it, which may be another thread's: add_forces waits for every gathering first.
+  // with the slab below it, the last of another thread's band, among the odd slabs: after the wait
+  // between the colours, which this thread reaches once its gathering is done.
   for (int colour = 0; colour < 2; ++colour) {
-    const Team::Block mine = team.slab_block(slabs_of_colour(colour));
-    for (std::size_t q = mine.begin; q < mine.end; ++q) gather_slab(colour + 2 * static_cast<int>(q));
+    const SlabSteps mine = band_slabs(team, colour);
+    for (int s = mine.begin; s < mine.end; s += 2) gather_slab(s);
   }
 }
 
@@ -170,13 +171,9 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     bin_slabs(g, list, box);
   }
   double started = omp_get_wtime();
-  if (plan.gather) {
-    gather_near_pairs(list, box, team);
-    // A band's last slab handles pairs that the slab above it gathered, which may be another thread's.
-    team.worked(omp_get_wtime() - started);
-    team.wait();
-    started = omp_get_wtime();
-  }
+  // No wait after a gathering: the even slabs' screen reads the lists of the thread's own band only
+  // (an even slab's and the odd one above it).
+  if (plan.gather) gather_near_pairs(list, box, team);
   const std::size_t mobile = g.mobile_count;
   {
     // Every loop below reads scalars and pointers of the thread's own: through the outlined region's
@@ -316,8 +313,8 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
           }
         }
       };
-      const Team::Block mine = team.slab_block(slabs_of_colour(colour));
-      for (int s = colour + 2 * static_cast<int>(mine.begin); s < colour + 2 * static_cast<int>(mine.end); s += 2) {
+      const SlabSteps mine = band_slabs(team, colour);
+      for (int s = mine.begin; s < mine.end; s += 2) {
         screen(near_pairs[s].own);
         if (const int above = slab_above(s); above >= 0) screen(near_pairs[above].down);
       }

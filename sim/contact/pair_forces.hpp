@@ -66,7 +66,8 @@ class PairForces {
   std::int64_t near_gatherings() const { return near_gatherings_; }
   //! How many near pairs the last gathering kept.
   std::size_t near_pair_count() const;
-  //! Slabs of colour 0 (even) or 1 (odd): the threads share these out (Team::slab_block).
+  //! Slabs of colour 0 (even) or 1 (odd). The threads share out the even ones (Team::slab_block), and
+  //! a thread's band of slabs runs from its first even slab to the next thread's.
   std::size_t slabs_of_colour(int colour) const { return static_cast<std::size_t>((slabs_ - colour + 1) / 2); }
   //! How many mobile grains were binned below slab `s` at the last binning (0 before the first).
   std::size_t mobile_grains_before_slab(std::size_t s) const {
@@ -105,8 +106,17 @@ class PairForces {
   static constexpr std::size_t candidate_room = 2 * screen_chunk;
   //! Bins the grains by the positions the list was built at.
   void bin_slabs(const Grains& g, const VerletList& list, const Channel& box);
-  //! The near pairs of every slab, from the packed positions (every thread of the team).
+  //! The near pairs of the slabs of this thread's band, from the packed positions (every thread of
+  //! the team).
   void gather_near_pairs(const VerletList& list, const Channel& box, const Team& team);
+  //! This thread's slabs of one colour: begin, begin + 2, … before end.
+  struct SlabSteps {
+    int begin, end;
+  };
+  SlabSteps band_slabs(const Team& team, int colour) const {
+    const Team::Block band = team.slab_block(slabs_of_colour(0));
+    return {colour + 2 * static_cast<int>(band.begin), std::min(colour + 2 * static_cast<int>(band.end), slabs_)};
+  }
   int slabs_ = 1;
   std::uint64_t binned_generation_ = 0;  //!< the list build the slabs belong to
   float margin_ = 0;  //!< screen_margin of the last build's positions (D)

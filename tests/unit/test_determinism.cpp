@@ -97,8 +97,8 @@ TEST_CASE("byte-identical output for 1 and 2 threads", "[determinism]") {
 }
 
 TEST_CASE("byte-identical output for 1 and 3 threads when each thread has slabs of its own", "[determinism]") {
-  // 24 D wide: 17 slabs between side walls (9 even, 8 odd: split 3 / 3 / 3 and 3 / 2 / 3 between
-  // three threads), 16 when y is periodic (the last hands pairs to, and takes pairs from, the first
+  // 24 D wide: 17 slabs between side walls (9 even, 8 odd: three threads take 3 / 3 / 3 even slabs
+  // and the odd ones above them, 3 / 3 / 2), 16 when y is periodic (the last hands pairs to, and takes pairs from, the first
   // across the period); the grains in blocks of unequal sizes. The channel of the test above has 5.
   for (const char* walls : {"geometry.side_walls=true", "geometry.side_walls=false"}) {
     std::vector<std::string> o = landed;
