@@ -228,13 +228,13 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
     }
   }
   team.wait();
-  // Then each carries the history of the old pairs of its block of old rows that have one: the pairs
-  // that touched at the last evaluation (a pair that does not touch has no spring, tests aside), far
-  // fewer than the listed ones. Two old pairs are never the same new pair: no thread writes another's.
+  // Then each carries the history of the old pairs of its block of old rows (any split would do) that
+  // have one: the pairs that touched at the last evaluation (a pair that does not touch has no spring,
+  // tests aside), far fewer than the listed ones. Two old pairs are never the same new pair: no
+  // thread writes another's.
   if (carry_over) {
-    const std::uint32_t first = static_cast<std::uint32_t>(std::uint64_t{n} * team.thread / team.size),
-                        end = static_cast<std::uint32_t>(std::uint64_t{n} * (team.thread + 1) / team.size);
-    for (std::uint32_t a = first; a < end; ++a)
+    const Team::Block old_rows = team.block(n);
+    for (auto a = static_cast<std::uint32_t>(old_rows.begin); a < old_rows.end; ++a)
       for (std::uint32_t k = row_start[a]; k < row_start[a + 1]; ++k) {
         if (touching[k] == 0 && spring[k] == Vec3::Zero()) continue;
         std::uint32_t i = reordered ? new_index_[a] : a, j = reordered ? new_index_[partner[k]] : partner[k];
