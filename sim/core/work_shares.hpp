@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <limits>
 #include <vector>
 
 namespace flatchute {
@@ -19,10 +18,12 @@ namespace flatchute {
 //! On the project's virtual machine one core is at times 20–30 % slower than the other for minutes;
 //! with equal shares the faster thread would wait for the slower one at every barrier. So the shares
 //! follow the threads' speeds: every `window` steps, each moves half-way to the thread's share of the
-//! team's speed, a thread's speed being the part of the slabs it took over its least busy time of a
-//! step in the window (the least, so that a step in which the thread was preempted does not count as
-//! slow work). Which thread does which grain or slab never changes the order in which a grain
-//! receives its terms: the results are the same bytes whatever the shares.
+//! team's speed, a thread's speed being the part of the slabs it took over its median busy time of a
+//! step in the window (the median, so that a step in which the thread was preempted does not count as
+//! slow work; with the least, a core whose steps' times spread wider was rated faster than it mostly
+//! was, and kept too large a share: docs/performance.md). Which thread does which grain or slab never
+//! changes the order in which a grain receives its terms: the results are the same bytes whatever
+//! the shares.
 class WorkShares {
  public:
   static constexpr int window = 200;  //!< steps between two adaptations
@@ -32,6 +33,7 @@ class WorkShares {
     if (static_cast<int>(shares_.size()) == threads) return;
     shares_.assign(static_cast<std::size_t>(threads), 1.0 / threads);
     times_.assign(static_cast<std::size_t>(threads), ThreadTimes{});
+    for (ThreadTimes& t : times_) t.window_steps.resize(window);
     grain_edges_.clear();
     steps_ = 0;
   }
@@ -77,30 +79,29 @@ class WorkShares {
     return seconds;
   }
 
-  //! After a step, with the other threads waiting: keeps the least busy times, and adapts the shares
-  //! once a window is full. `slab_count` (of a colour) gives the slab parts actually taken.
+  //! After a step, with the other threads waiting: keeps the busy times, and adapts the shares once
+  //! a window is full. `slab_count` (of a colour) gives the slab parts actually taken.
   void end_step(std::size_t slab_count) {
-    for (ThreadTimes& t : times_) t.least = std::min(t.least, t.step), t.step = 0;
+    for (ThreadTimes& t : times_) t.window_steps[static_cast<std::size_t>(steps_)] = t.step, t.step = 0;
     if (++steps_ < window) return;
     towards_speeds(slab_count);
-    for (ThreadTimes& t : times_) t.least = never;
     steps_ = 0;
   }
   int threads() const { return static_cast<int>(shares_.size()); }
   const std::vector<double>& shares() const { return shares_; }
 
  private:
-  static constexpr double never = std::numeric_limits<double>::infinity();
-
   void towards_speeds(std::size_t slab_count) {
     std::vector<double> speed(shares_.size());
     double team = 0;
     for (std::size_t t = 0; t < shares_.size(); ++t) {
-      const double least = times_[t].least;
-      if (!(least > 0) || least == never) return;  // nothing measured: the shares stay
+      std::vector<double>& steps = times_[t].window_steps;
+      std::nth_element(steps.begin(), steps.begin() + window / 2, steps.end());
+      const double typical = steps[window / 2];
+      if (!(typical > 0)) return;  // nothing measured: the shares stay
       const Range r = slabs(static_cast<int>(t), slab_count);
       const double taken = static_cast<double>(r.end - r.begin) / static_cast<double>(std::max<std::size_t>(slab_count, 1));
-      speed[t] = std::max(taken, 1e-3) / least, team += speed[t];
+      speed[t] = std::max(taken, 1e-3) / typical, team += speed[t];
     }
     // No thread below a quarter of an equal share: a slow spell cannot starve one for good.
     const double floor = 0.25 / static_cast<double>(shares_.size());
@@ -118,10 +119,11 @@ class WorkShares {
   }
 
   std::vector<double> shares_;
-  //! A thread's busy seconds: in the current step, the least of the window, since the start. A cache
-  //! line each: every thread adds to its own after each stage, while the others read the shares.
+  //! A thread's busy seconds: in the current step, in each step of the window, since the start. A
+  //! cache line each: every thread adds to its own after each stage, while the others read the shares.
   struct alignas(64) ThreadTimes {
-    double step = 0, least = never, busy = 0;
+    double step = 0, busy = 0;
+    std::vector<double> window_steps;
   };
   std::vector<ThreadTimes> times_;
   std::size_t edges_for_ = 0;

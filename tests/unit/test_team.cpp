@@ -64,11 +64,12 @@ TEST_CASE("the work shares move half-way to the threads' speeds once a window is
   WorkShares shares;
   shares.start(2);
   constexpr std::size_t slabs = 24;
-  // Equal shares, 12 slabs each; thread 1 takes twice as long as thread 0 over its least busy step
-  // (its other steps, slower still, as if preempted, do not count).
+  // Equal shares, 12 slabs each; thread 1 takes twice as long as thread 0 over its median step: a
+  // tenth of its steps slower still (as if preempted) and a tenth as fast as thread 0's (which the
+  // least busy step would have taken for its speed) do not count.
   for (int s = 0; s < WorkShares::window; ++s) {
     shares.worked(0, 1e-3);
-    shares.worked(1, s == 7 ? 9e-3 : 2e-3);
+    shares.worked(1, s % 10 == 3 ? 9e-3 : (s % 10 == 7 ? 1e-3 : 2e-3));
     if (s + 1 < WorkShares::window) {
       shares.end_step(slabs);
       CHECK(shares.shares()[0] == 0.5);  // nothing moves within a window
@@ -82,5 +83,5 @@ TEST_CASE("the work shares move half-way to the threads' speeds once a window is
   CHECK(shares.slabs(1, slabs).begin == 14);
   // Every second of work counted, the slow step included (for --profile).
   CHECK(shares.busy()[0] == Approx(WorkShares::window * 1e-3));
-  CHECK(shares.busy()[1] == Approx((WorkShares::window - 1) * 2e-3 + 9e-3));
+  CHECK(shares.busy()[1] == Approx(WorkShares::window * (0.8 * 2e-3 + 0.1 * 9e-3 + 0.1 * 1e-3)));
 }
