@@ -51,6 +51,7 @@ void PairForces::bin_slabs(const Grains& g, const VerletList& list, const Channe
     slab_of_.resize(n);
     slab_grains_.resize(n);
     near_pairs_.resize(static_cast<std::size_t>(slabs_));
+    even_done_ = std::vector<EvenSlabDone>(slabs_of_colour(0));
   }
   const double width = box.width / slabs_;
   slab_start_.assign(static_cast<std::size_t>(slabs_) + 1, 0);
@@ -156,8 +157,8 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
     near.down.word.assign(down_word, down_word + down), near.down.j.assign(down_j, down_j + down);
   };
   // The slabs this thread screens next (add_forces). What a band's first slab hands down is screened
-  // with the slab below it, the last of another thread's band, among the odd slabs: after the wait
-  // between the colours, which this thread reaches once its gathering is done.
+  // with the slab below it, the last of another thread's band, among the odd slabs: once this thread
+  // has announced its first even slab done, after its gathering.
   for (int colour = 0; colour < 2; ++colour) {
     const SlabSteps mine = band_slabs(team, colour);
     for (int s = mine.begin; s < mine.end; s += 2) gather_slab(s);
@@ -313,23 +314,36 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
           }
         }
       };
-      const SlabSteps mine = band_slabs(team, colour);
-      for (int s = mine.begin; s < mine.end; s += 2) {
+      const SlabSteps mine = band_slabs(team, colour), evens = band_slabs(team, 0);
+      auto handle_slab = [&](int s) {
         screen(near_pairs[s].own);
         if (const int above = slab_above(s); above >= 0) screen(near_pairs[above].down);
+      };
+      // The pending terms added, the row's sum too: the next slab's rows are other grains'.
+      auto add_pending = [&] {
+        handle_passed(count), count = 0;
+        c.row.add_to(fx, fy, fz, tx, ty, tz), c.row.grain = -1;
+      };
+      for (int s = mine.begin; s < mine.end; s += 2) {
+        const int above = slab_above(s);
+        if (colour == 1 && above >= 0 && (above < evens.begin || above >= evens.end)) {
+          // The next band's first even slab, another thread's: its terms on the grains both touch first.
+          team.worked(omp_get_wtime() - started);
+          team.wait_until(even_done_[static_cast<std::size_t>(above / 2)].evaluation, evaluation_);
+          started = omp_get_wtime();
+        }
+        handle_slab(s);
+        if (colour == 0 && s == mine.begin) {
+          // The slab the band below's top odd slab waits for: its terms added and announced at once.
+          add_pending();
+          std::atomic<std::uint64_t>& done = even_done_[static_cast<std::size_t>(s / 2)].evaluation;
+          done.store(evaluation_, std::memory_order_release);
+          done.notify_all();  // a system call only when a thread sleeps
+        }
       }
-      handle_passed(count);
-      c.row.add_to(fx, fy, fz, tx, ty, tz), c.row.grain = -1;
+      add_pending();
       team.worked(omp_get_wtime() - started);
-      if (colour == 1) break;  // the caller waits for the others
-      team.wait();
       started = omp_get_wtime();
-      // Every thread read the bookkeeping (plan) before this barrier and reads it next after the
-      // next step's first one: one thread writes it in between.
-      if (team.leader()) {
-        closing_since_gathered_ = plan.closing, binned_generation_ = list.generation();
-        near_gatherings_ += plan.gather;
-      }
     }
   }
 }

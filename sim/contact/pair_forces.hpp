@@ -1,4 +1,5 @@
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -20,7 +21,9 @@ namespace flatchute {
 //! binned positions: a touching partner is in the grain's slab or a next one. A pair whose j is in the
 //! slab below i's is handled by that slab, any other by i's slab: a slab writes to its own grains and
 //! those of the slab above only (with a periodic y the first slab is above the last), so slabs two
-//! apart never write to the same grain. Even slabs run first, in parallel, then odd ones. A slab
+//! apart never write to the same grain. Even slabs run first, in parallel, then odd ones; an odd slab
+//! waits only for the even slabs beside it (no barrier between the colours: of these, only the one above
+//! a band's top odd slab is another thread's, the next band's first, which that thread does first). A slab
 //! handles first the pairs of its own grains' rows (the grains in index order, each row in its
 //! order), then the pairs of the rows of the slab above whose partner is in it (in the same order).
 //! Each grain therefore receives its contributions in an order fixed by the state and the list's
@@ -58,9 +61,16 @@ class PairForces {
   Plan plan(const DisplacementRange& drift, const VerletList& list) const;
   //! Evaluates the contact law on every pair that may touch and adds the forces; the springs grow with the
   //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`. Returns once this thread's
-  //! forces are added: the caller waits for the other threads' before it reads or writes any force.
+  //! forces are added: the caller waits for the other threads' before it reads or writes any force,
+  //! and calls end_evaluation in that wait.
   void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
                   VerletList& list, const Plan& plan, const Team& team);
+  //! The bookkeeping the next plan reads, by one thread while the others wait after add_forces.
+  void end_evaluation(const Plan& plan, const VerletList& list) {
+    closing_since_gathered_ = plan.closing, binned_generation_ = list.generation();
+    near_gatherings_ += plan.gather;
+    ++evaluation_;
+  }
   static std::size_t contact_count(const VerletList& list);
   //! Gatherings of the near pairs so far (for --profile).
   std::int64_t near_gatherings() const { return near_gatherings_; }
@@ -138,6 +148,13 @@ class PairForces {
     NearPairs own, down;
   };
   std::vector<SlabNearPairs> near_pairs_;
+  //! Per even slab, the last evaluation whose terms it has added (a cache line each: the thread that
+  //! raises one and the thread that waits for it are different).
+  struct alignas(64) EvenSlabDone {
+    std::atomic<std::uint64_t> evaluation{0};
+  };
+  std::vector<EvenSlabDone> even_done_;
+  std::uint64_t evaluation_ = 1;  //!< the current evaluation (from 1)
   //! A thread's room for all the listed pairs of one slab, where the gathering writes every pair
   //! (no branch) and keeps the near ones, and for those of them it hands down: the slabs' own lists
   //! then take only what they keep.

@@ -1,6 +1,7 @@
 #pragma once
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <omp.h>
@@ -8,6 +9,21 @@
 #include "core/work_shares.hpp"
 
 namespace flatchute {
+
+//! Returns once `done(value)` holds for the value of `word`, another thread's to change: it spins
+//! `spins` pauses, then sleeps until that thread's notify_all (std::atomic::wait). What the other
+//! thread wrote before its release store of the value is then visible.
+template <class Word, class Done>
+void spin_then_sleep(const std::atomic<Word>& word, int spins, Done done) {
+  for (int spin = 0; spin < spins; ++spin) {
+    if (done(word.load(std::memory_order_acquire))) return;
+#if defined(__x86_64__)
+    __builtin_ia32_pause();
+#endif
+  }
+  for (Word seen = word.load(std::memory_order_acquire); !done(seen); seen = word.load(std::memory_order_acquire))
+    word.wait(seen, std::memory_order_acquire);
+}
 
 //! \brief A barrier for the threads of one parallel region that waits by spinning, then by yielding.
 //!
@@ -29,6 +45,8 @@ class SpinBarrier {
     spins_ = threads > omp_get_num_procs() ? spins_when_crowded : spins_before_sleeping;
   }
   int threads() const { return threads_; }
+  //! How many pauses a waiting thread spins before it sleeps.
+  int spins() const { return spins_; }
   //! Returns once all the threads have called it; what each wrote before is then visible to all.
   void wait() {
     wait([] {});
@@ -45,13 +63,7 @@ class SpinBarrier {
       generation_.notify_all();  // a system call only when a thread sleeps (libstdc++ counts them)
       return;
     }
-    for (int spins = 0; spins < spins_; ++spins) {
-      if (generation_.load(std::memory_order_acquire) != generation) return;
-#if defined(__x86_64__)
-      __builtin_ia32_pause();
-#endif
-    }
-    while (generation_.load(std::memory_order_acquire) == generation) generation_.wait(generation, std::memory_order_acquire);
+    spin_then_sleep(generation_, spins_, [generation](unsigned now) { return now != generation; });
   }
 
  private:
@@ -94,6 +106,12 @@ struct Team {
     } else {
 #pragma omp barrier
     }
+  }
+  //! Waits until another thread of the team has stored `value` (or more) in `stamp` (with release order,
+  //! and then notify_all: a system call only when a thread sleeps), spinning as the team's barrier
+  //! does; what that thread wrote before is then visible to this one.
+  void wait_until(const std::atomic<std::uint64_t>& stamp, std::uint64_t value) const {
+    spin_then_sleep(stamp, barrier ? barrier->spins() : 0, [value](std::uint64_t now) { return now >= value; });
   }
   //! The same, with `last_arrived()` called by one thread while all of them are in the barrier.
   template <class Completion>

@@ -137,7 +137,7 @@ void Simulation::sort_grains(const Team& team) {
 }
 
 void Simulation::add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap) {
-  // Both plans before add_forces: their bookkeeping is written in there.
+  // Both plans before add_forces: the walls' bookkeeping is written in there, the pairs' in the wait after.
   const PairForces::Plan pair_plan = pairs_.plan(drift, list_);
   const FlatWalls::Plan wall_plan = walls_.plan(drift);
   pairs_.add_forces(grains_, predicted_, box_, grain_grain_, step_dt, list_, pair_plan, team);
@@ -145,6 +145,7 @@ void Simulation::add_contact_forces(double step_dt, const DisplacementRange& dri
   // thread reads them, and the blocks of grains follow the slabs from the walls on (the next pass
   // takes the same blocks: its grains' wall forces are then its own).
   team.wait([&] {
+    pairs_.end_evaluation(pair_plan, list_);
     shares_.end_step(pairs_.slabs_of_colour(0));
     follow_slabs();
   });
