@@ -148,8 +148,9 @@ class PairForces {
     NearPairs own, down;
   };
   std::vector<SlabNearPairs> near_pairs_;
-  //! Per even slab, the last evaluation whose terms it has added (a cache line each: the thread that
-  //! raises one and the thread that waits for it are different).
+  //! Per even slab, the last evaluation in which it was the first of a band and had added its terms:
+  //! the only even slabs another thread waits for (a cache line each: the thread that raises one and
+  //! the thread that waits for it are different).
   struct alignas(64) EvenSlabDone {
     std::atomic<std::uint64_t> evaluation{0};
   };
