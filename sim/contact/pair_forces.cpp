@@ -342,8 +342,9 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
         }
       }
       add_pending();
-      team.worked(omp_get_wtime() - started);
-      started = omp_get_wtime();
+      const double now = omp_get_wtime();
+      team.worked(now - started);
+      started = now;
     }
   }
 }
