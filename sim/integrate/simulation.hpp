@@ -118,7 +118,8 @@ class Simulation {
   // may do it.
   mutable Grains grains_;
   mutable bool step_open_ = false;
-  PredictedVelocities predicted_;
+  //! The forces the last pass kicked with (the dashpots' predictions), or the ones the next starts.
+  LastForces last_forces_;
   VerletList list_;
   PairForces pairs_;
   FlatWalls walls_;

@@ -75,3 +75,46 @@ TEST_CASE("a grain's mass and moment of inertia are those of a uniform sphere of
     CHECK(grain_inertia(d) == Approx(0.4 * grain_mass(d) * r * r));
   }
 }
+
+TEST_CASE("the integration pass starts the next forces aside, and the last ones predict the end-of-step velocity",
+          "[energy]") {
+  const Channel box{6.0, 6.0, false};
+  Grains g;
+  g.add(0, 1.0, 1, 2, 3, 0.5, -0.25, 1.0, 2.0, 0.0, -1.0);
+  g.add(1, 1.1, 3, 2, 3, -1.0, 0.5, 0.0, 0.0, 3.0, 0.0);
+  g.add(2, 0.9, 5, 2, 0.4);  // a fixed grain of a bumpy base
+  g.mobile_count = 2;
+  const VelocityVerlet pass{1e-3, Vec3(0.3, 0.0, -0.9)};
+  LastForces next;
+  pass.start_first_evaluation(g, next);
+  // The forces of an evaluation: gravity and some contacts.
+  const std::vector<double> force_x{4.0, -7.0, 2.0}, torque_z{-0.5, 0.25, 0.0};
+  g.fx = force_x, g.tz = torque_z;
+  const Grains before = g;
+  const std::vector<double> x0 = g.x, y0 = g.y, z0 = g.z;
+  pass.advance(g, box, true, next, ReferencePositions{x0.data(), y0.data(), z0.data()}, Team{0, 1, nullptr});
+  // The grains' forces are left for the predictions; the next ones start as gravity alone.
+  CHECK(g.fx == force_x);
+  CHECK(g.tz == torque_z);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double m = grain_mass(g.diameter[i]);
+    CHECK(next.fx[i] == m * 0.3);
+    CHECK(next.fz[i] == m * -0.9);
+    CHECK(next.tz[i] == 0.0);
+  }
+  CHECK(next.fx[2] == 0.0);  // a fixed grain collects the contacts only
+  for (std::size_t i = 0; i < 2; ++i) {
+    // Two half kicks by the same forces (the closing one of the last step, the opening one of this).
+    const double kick = 0.5e-3 / grain_mass(g.diameter[i]), spin_kick = 0.5e-3 / grain_inertia(g.diameter[i]);
+    CHECK(g.vx[i] == (before.vx[i] + force_x[i] * kick) + force_x[i] * kick);
+    CHECK(g.wz[i] == (before.wz[i] + torque_z[i] * spin_kick) + torque_z[i] * spin_kick);
+    // The prediction is the closing half kick the step would end with, were the forces the same.
+    Grains closed = g;
+    pass.close_step(closed);
+    CHECK(predicted_velocity(g.vx[i], g.fx[i], kick) == closed.vx[i]);
+    CHECK(predicted_velocity(g.wz[i], g.tz[i], spin_kick) == closed.wz[i]);
+  }
+  next.swap_with(g);
+  CHECK(next.fx == force_x);
+  CHECK(g.fx[0] == grain_mass(g.diameter[0]) * 0.3);
+}
