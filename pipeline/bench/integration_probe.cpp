@@ -34,8 +34,9 @@ double pass_seconds_per_grain(std::size_t n, std::size_t touch) {
   }
   g.mobile_count = n;
   const VelocityVerlet pass{1e-4, Vec3(0.36, 0, -0.93)};
-  LastForces next;
-  pass.start_first_evaluation(g, next);
+  PredictedVelocities predicted;
+  predicted.resize(n);
+  pass.start_first_evaluation(g, predicted);
   const std::vector<double> x0 = g.x, y0 = g.y, z0 = g.z;
   const ReferencePositions reference{x0.data(), y0.data(), z0.data()};
   std::vector<double> other(touch / sizeof(double) + 1, 1.0);
@@ -47,9 +48,8 @@ double pass_seconds_per_grain(std::size_t n, std::size_t touch) {
       // One read per cache line of the other data, outside the timed pass.
       for (std::size_t q = 0; q < other.size(); q += 8) sink += other[q];
       const auto start = std::chrono::steady_clock::now();
-      const DisplacementRange moved = pass.advance(g, box, true, next, reference, Team{0, 1, nullptr});
+      const DisplacementRange moved = pass.advance(g, box, true, predicted, reference, Team{0, 1, nullptr});
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      next.swap_with(g);  // as a step does after every thread's pass
       sink += moved.across2;
     }
     best = std::min(best, seconds / static_cast<double>(passes * n));

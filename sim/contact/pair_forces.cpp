@@ -11,32 +11,16 @@
 namespace flatchute {
 
 namespace {
-//! Raw pointers to the grains' velocities and angular velocities, or to their forces and torques.
-struct Components {
-  const double *x, *y, *z, *rx, *ry, *rz;
+//! Raw pointers to one set of grain velocities and angular velocities.
+struct Velocities {
+  const double *vx, *vy, *vz, *wx, *wy, *wz;
 };
-//! A grain's velocity and angular velocity.
-struct Motion {
-  Triple v, w;
-};
-//! Grain i's half-step motion.
-[[gnu::always_inline]] inline Motion half_step(const Components& v, std::size_t i) {
-  return {{v.x[i], v.y[i], v.z[i]}, {v.rx[i], v.ry[i], v.rz[i]}};
-}
-//! Grain i's motion at the end of the step, predicted from the half-step one and the last forces
-//! (predicted_velocity), with `kick` h/m and `spin_kick` h/I.
-[[gnu::always_inline]] inline Motion predicted(const Components& v, const Components& last, std::size_t i, double kick,
-                                               double spin_kick) {
-  return {{predicted_velocity(v.x[i], last.x[i], kick), predicted_velocity(v.y[i], last.y[i], kick),
-           predicted_velocity(v.z[i], last.z[i], kick)},
-          {predicted_velocity(v.rx[i], last.rx[i], spin_kick), predicted_velocity(v.ry[i], last.ry[i], spin_kick),
-           predicted_velocity(v.rz[i], last.rz[i], spin_kick)}};
-}
 //! Velocity of i's contact point relative to j's: v_i − v_j + (r_i ω_i + r_j ω_j) × n.
-[[gnu::always_inline]] inline Triple contact_point_velocity(const Motion& i, const Motion& j, double ri, double rj,
-                                                            const Triple& n) {
-  const Triple w = ri * i.w + rj * j.w;
-  return i.v - j.v + cross(w, n);
+[[gnu::always_inline]] inline Triple contact_point_velocity(const Velocities& v, std::size_t i, std::size_t j,
+                                                            double ri, double rj, const Triple& n) {
+  const Triple vi{v.vx[i], v.vy[i], v.vz[i]}, vj{v.vx[j], v.vy[j], v.vz[j]};
+  const Triple w = ri * Triple{v.wx[i], v.wy[i], v.wz[i]} + rj * Triple{v.wx[j], v.wy[j], v.wz[j]};
+  return vi - vj + cross(w, n);
 }
 }  // namespace
 
@@ -181,7 +165,7 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
   }
 }
 
-void PairForces::add_forces(Grains& g, const LastForces& last, const Channel& box, const PairLaw& law,
+void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
                             double step_dt, VerletList& list, const Plan& plan, const Team& team) {
   if (plan.bin) {
 #pragma omp single
@@ -198,9 +182,8 @@ void PairForces::add_forces(Grains& g, const LastForces& last, const Channel& bo
     const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data();
     double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *tx = g.tx.data(), *ty = g.ty.data(),
            *tz = g.tz.data();
-    const Components half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
-    const Components last_forces{last.fx.data(), last.fy.data(), last.fz.data(),
-                                 last.tx.data(), last.ty.data(), last.tz.data()};
+    const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
+    const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
     const SlabNearPairs* near_pairs = near_pairs_.data();
     const PackedGrain* packed = packed_.data();
     std::uint8_t* touching = list.touching.data();
@@ -239,12 +222,11 @@ void PairForces::add_forces(Grains& g, const LastForces& last, const Channel& bo
       // The springs as a flat array of doubles (Vec3 holds exactly three): the gathers need plain offsets.
       static_assert(sizeof(Vec3) == 3 * sizeof(double));
       const double* __restrict history = springs->data();
-      const Components v_half = half, f_last = last_forces;
+      const Velocities v_full = full, v_half = half;
       const bool wrap_y = periodic_y;
       const std::size_t fixed_from = mobile;
       const PairLaw pl = pair_law;
-      const double h = dt, kick = 0.5 * dt;
-      const Triple none{0, 0, 0};
+      const double h = dt;
 #pragma omp simd
       for (std::size_t q = 0; q < count; ++q) {
         const std::int64_t i = ci[q], j = cj[q], k = ck[q];
@@ -256,22 +238,16 @@ void PairForces::add_forces(Grains& g, const LastForces& last, const Channel& bo
         const double dist = std::sqrt(dist2);
         // A fixed base grain has infinite mass: the effective mass is the mobile grain's.
         const double mi = grain_mass(diameter[i]), mj = grain_mass(diameter[j]);
-        const bool mobile_j = j < static_cast<std::int64_t>(fixed_from);
-        const double m_eff = mobile_j ? mi * mj / (mi + mj) : mi;
+        const double m_eff = j < static_cast<std::int64_t>(fixed_from) ? mi * mj / (mi + mj) : mi;
         const Triple normal = Triple{dx, dy, dz} / dist;
-        const Triple step_displacement =
-            h * contact_point_velocity(half_step(v_half, i), half_step(v_half, j), ri, rj, normal);
-        // The dashpots' velocities; a fixed grain's is zero.
-        const Motion now_i = predicted(v_half, f_last, i, kick / mi, kick / grain_inertia(diameter[i]));
-        const Motion now_j_if_mobile = predicted(v_half, f_last, j, kick / mj, kick / grain_inertia(diameter[j]));
-        const Motion now_j{select(mobile_j, now_j_if_mobile.v, none), select(mobile_j, now_j_if_mobile.w, none)};
+        const Triple step_displacement = h * contact_point_velocity(v_half, i, j, ri, rj, normal);
         Triple spring{history[3 * k], history[3 * k + 1], history[3 * k + 2]};
         const ContactPush f = linear_spring_dashpot(coefficients(pl, std::sqrt(m_eff)), normal, reach - dist,
-                                                    contact_point_velocity(now_i, now_j, ri, rj, normal),
+                                                    contact_point_velocity(v_full, i, j, ri, rj, normal),
                                                     step_displacement, spring);
         // Not touching (any more): no force, and the history goes.
         touch_out[q] = touch;
-        const Triple force_i = select(touch, f.force_on_i, none);
+        const Triple none{0, 0, 0}, force_i = select(touch, f.force_on_i, none);
         const Triple turn = select(touch, f.torque_per_radius, none), kept = select(touch, spring, none);
         force[0][q] = force_i.x, force[1][q] = force_i.y, force[2][q] = force_i.z;
         torque_i[0][q] = ri * turn.x, torque_i[1][q] = ri * turn.y, torque_i[2][q] = ri * turn.z;

@@ -60,11 +60,10 @@ class PairForces {
   };
   Plan plan(const DisplacementRange& drift, const VerletList& list) const;
   //! Evaluates the contact law on every pair that may touch and adds the forces; the springs grow with the
-  //! grains' (half-step) velocities over `step_dt`, the dashpots use these kicked by the `last` forces
-  //! over step_dt / 2. Returns once this thread's
+  //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`. Returns once this thread's
   //! forces are added: the caller waits for the other threads' before it reads or writes any force,
   //! and calls end_evaluation in that wait.
-  void add_forces(Grains& g, const LastForces& last, const Channel& box, const PairLaw& law, double step_dt,
+  void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
                   VerletList& list, const Plan& plan, const Team& team);
   //! The bookkeeping the next plan reads, by one thread while the others wait after add_forces.
   void end_evaluation(const Plan& plan, const VerletList& list) {

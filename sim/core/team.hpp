@@ -150,13 +150,8 @@ class TeamValues {
   //! team (Team::wait), or it could overwrite a slot another thread is still reading.
   template <class Fold>
   Value combine(const Team& team, const Value& mine, Fold fold) {
-    return combine(team, mine, fold, [] {});
-  }
-  //! The same, with `last_arrived()` called in the wait (Team::wait).
-  template <class Fold, class Completion>
-  Value combine(const Team& team, const Value& mine, Fold fold, Completion&& last_arrived) {
     slots_[static_cast<std::size_t>(team.thread)].value = mine;
-    team.wait(last_arrived);
+    team.wait();
     Value all = slots_[0].value;
     for (int t = 1; t < team.size; ++t) all = fold(all, slots_[static_cast<std::size_t>(t)].value);
     return all;

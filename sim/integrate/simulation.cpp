@@ -18,7 +18,7 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
       grains_(std::move(grains)),
       pairs_(config.near_skin),
       step_(step) {
-  last_forces_.resize(grains_.size());
+  predicted_.resize(grains_.size());
   walls_.side_walls = config.side_walls;
   walls_.near_skin = config.near_skin;
   walls_.resize(grains_.size());
@@ -32,7 +32,7 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
 }
 
 Simulation::Simulation(const Config& config, Grains grains) : Simulation(config, std::move(grains), 0, Restored{}) {
-  integrator_.start_first_evaluation(grains_, last_forces_);
+  integrator_.start_first_evaluation(grains_, predicted_);
   start_region();
 #pragma omp parallel
   {
@@ -95,12 +95,11 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
   if (stopwatch) (*stopwatch)(times_.neighbours);
   const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
   const double started = omp_get_wtime();
-  const DisplacementRange moved = integrator_.advance(grains_, box_, open, last_forces_, built_at, team);
+  const DisplacementRange moved = integrator_.advance(grains_, box_, open, predicted_, built_at, team);
   const DisplacementRange drift = pairs_.pack_positions(grains_, config_.dt, team);
   team.worked(omp_get_wtime() - started);
-  // One wait: every thread then holds the same ranges, over all grains, and the grains the forces
-  // the passes started.
-  const Drifts all = drifts_.combine(team, {moved, drift}, Drifts::joined, [this] { last_forces_.swap_with(grains_); });
+  // One wait: every thread then holds the same ranges, over all grains.
+  const Drifts all = drifts_.combine(team, {moved, drift}, Drifts::joined);
   // Every thread's walls of the step before are done by now (they come before this step's wait), and
   // this step's rewrite the records only after later waits: the leader records them here, its share
   // of the work counting the time.
@@ -141,7 +140,7 @@ void Simulation::add_contact_forces(double step_dt, const DisplacementRange& dri
   // Both plans before add_forces: the walls' bookkeeping is written in there, the pairs' in the wait after.
   const PairForces::Plan pair_plan = pairs_.plan(drift, list_);
   const FlatWalls::Plan wall_plan = walls_.plan(drift);
-  pairs_.add_forces(grains_, last_forces_, box_, grain_grain_, step_dt, list_, pair_plan, team);
+  pairs_.add_forces(grains_, predicted_, box_, grain_grain_, step_dt, list_, pair_plan, team);
   // Every thread's pair forces in before any wall force; the shares adapt inside this wait, where no
   // thread reads them, and the blocks of grains follow the slabs from the walls on (the next pass
   // takes the same blocks: its grains' wall forces are then its own).
@@ -152,7 +151,7 @@ void Simulation::add_contact_forces(double step_dt, const DisplacementRange& dri
   });
   if (lap) (*lap)(times_.pairs);
   const double started = omp_get_wtime();
-  walls_.add_forces(grains_, last_forces_, box_, grain_wall_, step_dt, wall_plan, team);
+  walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team);
   team.worked(omp_get_wtime() - started);
   if (lap) (*lap)(times_.walls);
 }

@@ -118,8 +118,7 @@ class Simulation {
   // may do it.
   mutable Grains grains_;
   mutable bool step_open_ = false;
-  //! The forces the last pass kicked with (the dashpots' predictions), or the ones the next starts.
-  LastForces last_forces_;
+  PredictedVelocities predicted_;
   VerletList list_;
   PairForces pairs_;
   FlatWalls walls_;

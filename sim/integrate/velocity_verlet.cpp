@@ -8,10 +8,12 @@ namespace flatchute {
 namespace {
 
 //! Fixed grains of a bumpy base never move, and collect only the grains' forces (for the base's
-//! force profile): nothing but contacts in the forces `f` start (Grains or LastForces). Grains [begin, end).
-template <class Forces>
-void start_fixed_grains(Forces& f, std::size_t begin, std::size_t end) {
-  for (std::size_t i = begin; i < end; ++i) f.fx[i] = f.fy[i] = f.fz[i] = f.tx[i] = f.ty[i] = f.tz[i] = 0.0;
+//! force profile): nothing predicted, nothing but contacts in their forces. Grains [begin, end).
+void start_fixed_grains(Grains& g, PredictedVelocities& p, std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
+    p.vx[i] = p.vy[i] = p.vz[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
+    g.fx[i] = g.fy[i] = g.fz[i] = g.tx[i] = g.ty[i] = g.tz[i] = 0.0;
+  }
 }
 
 }  // namespace
@@ -39,7 +41,7 @@ namespace {
 // The pass of VelocityVerlet::advance, with the closing half kick compiled in or out (a branch inside
 // the loop would keep it from vectorising).
 template <bool close_last>
-DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const Vec3& gravity, LastForces& next,
+DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const Vec3& gravity, PredictedVelocities& p,
                                  const ReferencePositions& reference, Team::Block mobile) {
   const double h = 0.5 * dt, step = dt, length = box.length, width = box.width;
   const double gx = gravity.x(), gy = gravity.y(), gz = gravity.z();
@@ -48,10 +50,10 @@ DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const
   double *__restrict x = g.x.data(), *__restrict y = g.y.data(), *__restrict z = g.z.data();
   double *__restrict vx = g.vx.data(), *__restrict vy = g.vy.data(), *__restrict vz = g.vz.data();
   double *__restrict wx = g.wx.data(), *__restrict wy = g.wy.data(), *__restrict wz = g.wz.data();
-  const double *__restrict fx = g.fx.data(), *__restrict fy = g.fy.data(), *__restrict fz = g.fz.data();
-  const double *__restrict tx = g.tx.data(), *__restrict ty = g.ty.data(), *__restrict tz = g.tz.data();
-  double *__restrict nfx = next.fx.data(), *__restrict nfy = next.fy.data(), *__restrict nfz = next.fz.data();
-  double *__restrict ntx = next.tx.data(), *__restrict nty = next.ty.data(), *__restrict ntz = next.tz.data();
+  double *__restrict fx = g.fx.data(), *__restrict fy = g.fy.data(), *__restrict fz = g.fz.data();
+  double *__restrict tx = g.tx.data(), *__restrict ty = g.ty.data(), *__restrict tz = g.tz.data();
+  double *__restrict pvx = p.vx.data(), *__restrict pvy = p.vy.data(), *__restrict pvz = p.vz.data();
+  double *__restrict pwx = p.wx.data(), *__restrict pwy = p.wy.data(), *__restrict pwz = p.wz.data();
   std::int64_t *__restrict image_x = g.image_x.data(), *__restrict image_y = g.image_y.data();
   const double* __restrict diameter = g.diameter.data();
   const double *__restrict x0 = reference.x, *__restrict y0 = reference.y, *__restrict z0 = reference.z;
@@ -83,8 +85,10 @@ DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const
     const double dy = periodic_y ? Channel::nearest(dy_raw, width) : dy_raw;
     lowest = std::min(lowest, dx), highest = std::max(highest, dx);
     across2 = std::max(across2, dy * dy + dz * dz);
-    nfx[i] = m * gx, nfy[i] = m * gy, nfz[i] = m * gz;
-    ntx[i] = nty[i] = ntz[i] = 0.0;
+    pvx[i] = v[0] + f[0] * a, pvy[i] = v[1] + f[1] * a, pvz[i] = v[2] + f[2] * a;
+    pwx[i] = w[0] + t[0] * b, pwy[i] = w[1] + t[1] * b, pwz[i] = w[2] + t[2] * b;
+    fx[i] = m * gx, fy[i] = m * gy, fz[i] = m * gz;
+    tx[i] = ty[i] = tz[i] = 0.0;
   }
   DisplacementRange moved{lowest, highest, across2};
   if (g.size() > g.mobile_count) moved.include_resting();
@@ -92,23 +96,24 @@ DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const
 }
 }  // namespace
 
-DisplacementRange VelocityVerlet::advance(Grains& g, const Channel& box, bool close_last, LastForces& next,
+DisplacementRange VelocityVerlet::advance(Grains& g, const Channel& box, bool close_last, PredictedVelocities& p,
                                           const ReferencePositions& reference, const Team& team) const {
   const Team::Block mobile = team.block(g.mobile_count), fixed = team.block(g.size() - g.mobile_count);
-  const DisplacementRange moved = close_last ? advance_grains<true>(g, box, dt, gravity, next, reference, mobile)
-                                             : advance_grains<false>(g, box, dt, gravity, next, reference, mobile);
-  start_fixed_grains(next, g.mobile_count + fixed.begin, g.mobile_count + fixed.end);
+  const DisplacementRange moved = close_last ? advance_grains<true>(g, box, dt, gravity, p, reference, mobile)
+                                             : advance_grains<false>(g, box, dt, gravity, p, reference, mobile);
+  start_fixed_grains(g, p, g.mobile_count + fixed.begin, g.mobile_count + fixed.end);
   return moved;
 }
 
-void VelocityVerlet::start_first_evaluation(Grains& g, LastForces& last) const {
-  last.resize(g.size());
+void VelocityVerlet::start_first_evaluation(Grains& g, PredictedVelocities& p) const {
+  p.resize(g.size());
   for (std::size_t i = 0; i < g.mobile_count; ++i) {
+    p.vx[i] = g.vx[i], p.vy[i] = g.vy[i], p.vz[i] = g.vz[i], p.wx[i] = g.wx[i], p.wy[i] = g.wy[i], p.wz[i] = g.wz[i];
     const double m = grain_mass(g.diameter[i]);
     g.fx[i] = m * gravity.x(), g.fy[i] = m * gravity.y(), g.fz[i] = m * gravity.z();
     g.tx[i] = g.ty[i] = g.tz[i] = 0.0;
   }
-  start_fixed_grains(g, g.mobile_count, g.size());
+  start_fixed_grains(g, p, g.mobile_count, g.size());
 }
 
 }  // namespace flatchute

@@ -48,7 +48,7 @@ FlatWalls::Plan FlatWalls::plan(const DisplacementRange& drift) const {
   return {gather, gather ? 0 : closing};
 }
 
-void FlatWalls::add_forces(Grains& g, const LastForces& last, const Channel& box, const PairLaw& law,
+void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
                            double step_dt, const Plan& plan, const Team& team) {
   // Each thread looks after the grains of its block (those its next integration pass takes): no
   // thread reads what another wrote here, and none waits for another.
@@ -96,14 +96,8 @@ void FlatWalls::add_forces(Grains& g, const LastForces& last, const Channel& box
     }
     touching[w][i] = 1;
     const Vec3& n_w = into_wall[w];
-    // The wall does not move: the contact point's velocity is the grain's, v + ω × (r n), at the end
-    // of the step for the dashpot.
-    const double kick = 0.5 * step_dt / grain_mass(g.diameter[i]), spin_kick = 0.5 * step_dt / grain_inertia(g.diameter[i]);
-    const Vec3 v_end(predicted_velocity(g.vx[i], last.fx[i], kick), predicted_velocity(g.vy[i], last.fy[i], kick),
-                     predicted_velocity(g.vz[i], last.fz[i], kick));
-    const Vec3 w_end(predicted_velocity(g.wx[i], last.tx[i], spin_kick), predicted_velocity(g.wy[i], last.ty[i], spin_kick),
-                     predicted_velocity(g.wz[i], last.tz[i], spin_kick));
-    const Vec3 v_now = v_end + (r * w_end).cross(n_w);
+    // The wall does not move: the contact point's velocity is the grain's, v + ω × (r n).
+    const Vec3 v_now = Vec3(now.vx[i], now.vy[i], now.vz[i]) + (r * Vec3(now.wx[i], now.wy[i], now.wz[i])).cross(n_w);
     const Vec3 v_half = Vec3(g.vx[i], g.vy[i], g.vz[i]) + (r * Vec3(g.wx[i], g.wy[i], g.wz[i])).cross(n_w);
     const ContactGeometry geo{n_w, overlap, v_now, v_half * step_dt};
     const ContactForce f = linear_spring_dashpot(coefficients(law, std::sqrt(grain_mass(g.diameter[i]))), geo, spring[w][i]);

@@ -54,11 +54,10 @@ struct FlatWalls {
   //! Room for `threads` threads (outside a parallel region, before one).
   void reserve(int threads);
   //! Adds the wall forces and torques to the mobile grains' force arrays, and keeps the WallContacts.
-  //! Springs grow with the half-step velocities over `step_dt`; the dashpots use these kicked by the
-  //! `last` forces over step_dt / 2 (predicted_velocity). Called by
+  //! Springs grow with the half-step velocities over `step_dt`; the dashpots use `now`. Called by
   //! every thread of `team` once every thread's pair forces are added (every thread has made its
   //! plan); no thread waits for another here (the next step's first wait, or the region's end, does).
-  void add_forces(Grains& g, const LastForces& last, const Channel& box, const PairLaw& law, double step_dt,
+  void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
                   const Plan& plan, const Team& team);
   std::size_t contact_count(const Grains& g) const;
   //! Follows a reordering of the grains (Grains::permute).
