@@ -83,6 +83,9 @@ class PairForces {
   std::size_t mobile_grains_before_slab(std::size_t s) const {
     return mobile_before_.empty() ? 0 : mobile_before_[std::min(s, mobile_before_.size() - 1)];
   }
+  //! Reorders the packed positions with the grains (Grains::permute), between a pass and the list
+  //! build that follows (the build bins the slabs again).
+  void permute(const std::vector<std::uint32_t>& new_to_old) { reorder(packed_, new_to_old); }
   //! Whether the grains have been binned into slabs yet.
   bool binned() const { return !mobile_before_.empty(); }
 

@@ -162,7 +162,8 @@ const std::vector<KeySpec>& schema() {
                          "the screen visits the listed pairs within this of touching, gathered again once pairs may have "
                          "closed in by as much (speed only: the results are the same bytes for any value)"));
     KeySpec sort{"integration.sort_every", "integer", "steps", "an integer in [0, 10^9]",
-                 "steps between spatial reorderings of the grains in memory (speed only; 0: never)", {}, {}};
+                 "spatial reorderings of the grains in memory: one at the first list build after each multiple of this "
+                 "many steps (speed only; 0: never)", {}, {}};
     sort.read = [](Config& c, const toml::node& n) {
       if (!n.is_integer() || n.value<std::int64_t>().value() < 0 || n.value<std::int64_t>().value() > 1000000000)
         reject("integration.sort_every", node_text(n), "an integer in [0, 10^9] is required");

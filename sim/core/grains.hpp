@@ -12,6 +12,13 @@ namespace flatchute {
 //! Moment of inertia of a grain of diameter d, 2/5 m r² with r = d/2 (m D²).
 [[gnu::always_inline]] inline double grain_inertia(double d) { return 0.1 * d * d * d * d * d; }
 
+//! Reorders one per-grain array: the entry now at i is the one that was at new_to_old[i].
+template <class Array>
+void reorder(Array& a, const std::vector<std::uint32_t>& new_to_old) {
+  const Array old = a;
+  for (std::size_t i = 0; i < new_to_old.size(); ++i) a[i] = old[new_to_old[i]];
+}
+
 //! \brief All grains, one flat array per quantity (structure of arrays), in reduced units.
 //!
 //! Grains [0, mobile_count) move; the rest are the fixed grains of a bumpy base, which take
@@ -30,12 +37,9 @@ struct Grains {
 
   //! Reorders every per-grain array: the grain now at i is the one that was at new_to_old[i].
   void permute(const std::vector<std::uint32_t>& new_to_old) {
-    auto apply = [&](auto& a) {
-      auto old = a;
-      for (std::size_t i = 0; i < new_to_old.size(); ++i) a[i] = old[new_to_old[i]];
-    };
-    apply(id), apply(diameter), apply(image_x), apply(image_y), apply(x_start);
-    for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz}) apply(*a);
+    reorder(id, new_to_old), reorder(diameter, new_to_old), reorder(image_x, new_to_old);
+    reorder(image_y, new_to_old), reorder(x_start, new_to_old);
+    for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz}) reorder(*a, new_to_old);
   }
   //! Appends a grain.
   void add(std::int64_t grain_id, double d, double px, double py, double pz, double pvx = 0, double pvy = 0,

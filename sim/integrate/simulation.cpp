@@ -17,7 +17,8 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
       integrator_{config.dt, gravity_vector(config)},
       grains_(std::move(grains)),
       pairs_(config.near_skin),
-      step_(step) {
+      step_(step),
+      last_reordering_(restored.last_reordering) {
   predicted_.resize(grains_.size());
   walls_.side_walls = config.side_walls;
   walls_.near_skin = config.near_skin;
@@ -91,8 +92,6 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
   std::optional<Lap> lap;
   if (team.leader()) lap.emplace();
   Lap* stopwatch = lap ? &*lap : nullptr;
-  if (config_.sort_every > 0 && step % config_.sort_every == 0) sort_grains(team);
-  if (stopwatch) (*stopwatch)(times_.neighbours);
   const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
   const double started = omp_get_wtime();
   const DisplacementRange moved = integrator_.advance(grains_, box_, open, predicted_, built_at, team);
@@ -110,7 +109,10 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
   }
   if (stopwatch) (*stopwatch)(times_.integrate);
   if (list_.needs_rebuild(all.moved)) {
-    list_.rebuild(grains_, box_, team);
+    if (reordering_due(step + 1))
+      reorder_grains(team, step + 1);
+    else
+      list_.rebuild(grains_, box_, team);
     if (team.leader()) ++rebuilds_;  // read between steps only
   }
   if (stopwatch) (*stopwatch)(times_.neighbours);
@@ -125,14 +127,24 @@ void Simulation::follow_slabs() {
   });
 }
 
-void Simulation::sort_grains(const Team& team) {
-  team.wait();  // every thread's walls of the step before done (no wait between steps)
+bool Simulation::reordering_due(std::int64_t now) const {
+  // A function of the step and of the last reordering's (in the checkpoint), so that a resumed run
+  // reorders where the uninterrupted one does.
+  return config_.sort_every > 0 && last_reordering_ < now / config_.sort_every * config_.sort_every;
+}
+
+void Simulation::reorder_grains(const Team& team, std::int64_t now) {
+  // Every thread is past the wait after its pass: the leader alone touches the grains here.
   if (team.leader()) {
     order_ = spatial_order(grains_, box_, 1.0 + config_.polydispersity + config_.skin);
     grains_.permute(order_);
+    predicted_.permute(order_);
+    pairs_.permute(order_);
     walls_.permute(order_);
   }
   team.wait();
+  // After the wait: every thread has asked reordering_due by now.
+  if (team.leader()) last_reordering_ = now;
   list_.rebuild(grains_, box_, team, &order_);
 }
 

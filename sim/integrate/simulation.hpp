@@ -41,6 +41,7 @@ class Simulation {
   //! resumed run rebuilds (and schedules its pair forces) exactly as the uninterrupted one.
   struct Restored {
     std::vector<double> list_x, list_y, list_z;  //!< VerletList reference positions (D)
+    std::int64_t last_reordering = -1;            //!< the step of the last reordering (−1: none yet)
   };
   Simulation(const Config& config, Grains grains, std::int64_t step, const Restored& restored);
 
@@ -74,6 +75,8 @@ class Simulation {
   std::size_t pair_contact_count() const { return PairForces::contact_count(list_); }
   const FlatWalls& walls() const { return walls_; }
   std::int64_t rebuild_count() const { return rebuilds_; }
+  //! The step at whose list build the grains were last reordered in memory (−1: never), for checkpoints.
+  std::int64_t last_reordering() const { return last_reordering_; }
   //! Gatherings of the near pairs the screen visits (PairForces).
   std::int64_t near_gathering_count() const { return pairs_.near_gatherings(); }
   std::size_t near_pair_count() const { return pairs_.near_pair_count(); }
@@ -105,9 +108,13 @@ class Simulation {
   //! before left its closing half kick to this one. The leader adds the walls' last evaluation (the
   //! step before's) to `profile` (if any) on the way. No thread waits for the others at its end.
   void take_step(const Team& team, std::int64_t step, bool open, WallForceProfile* profile);
-  //! Reorders the grains in space (neighbours close in memory), carrying every contact's history
-  //! (every thread of `team`).
-  void sort_grains(const Team& team);
+  //! Whether the list build at the end of step `now` − 1 reorders the grains: the first build the
+  //! list needs once a multiple of `integration.sort_every` steps is reached (a build of its own
+  //! cost 2.5 % of a flowing run: docs/performance.md).
+  bool reordering_due(std::int64_t now) const;
+  //! Reorders the grains in space (neighbours close in memory) between the pass and the pair forces
+  //! of step `now` − 1, and builds the list, carrying every contact's history (every thread of `team`).
+  void reorder_grains(const Team& team, std::int64_t now);
 
   Config config_;
   Channel box_;
@@ -122,7 +129,7 @@ class Simulation {
   VerletList list_;
   PairForces pairs_;
   FlatWalls walls_;
-  std::int64_t step_ = 0, rebuilds_ = 0;
+  std::int64_t step_ = 0, rebuilds_ = 0, last_reordering_ = -1;
   StageTimes times_;
   //! The displacement ranges of a step, since the list's build and since the last evaluation.
   struct Drifts {

@@ -18,6 +18,10 @@ struct PredictedVelocities {
   void resize(std::size_t grains) {
     for (auto* a : {&vx, &vy, &vz, &wx, &wy, &wz}) a->resize(grains);
   }
+  //! Reorders them with the grains (Grains::permute).
+  void permute(const std::vector<std::uint32_t>& new_to_old) {
+    for (auto* a : {&vx, &vy, &vz, &wx, &wy, &wz}) reorder(*a, new_to_old);
+  }
 };
 
 //! \brief The grain passes of velocity Verlet.

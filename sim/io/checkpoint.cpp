@@ -47,6 +47,7 @@ void write_checkpoint(const std::string& path, const Simulation& sim, std::int64
   const VerletList& list = sim.neighbours();
   f.create_group("/neighbours");
   f.write("/neighbours/reference_position", interleave(list.reference_x(), list.reference_y(), list.reference_z()), 3);
+  f.attribute("/neighbours", "last_reordering_step", sim.last_reordering());
   std::vector<std::int64_t> pairs;
   std::vector<double> springs;
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
@@ -108,7 +109,11 @@ Restart read_checkpoint(const std::string& path, const Config& config) {
   if (!f.exists("/neighbours/reference_position"))
     throw h5::Error(fmt::format("{}: written by an older flatchute (no /neighbours/reference_position), which this "
                                 "version cannot continue bit for bit; rerun without --resume", path));
+  if (!f.has_attribute("/neighbours", "last_reordering_step"))
+    throw h5::Error(fmt::format("{}: written by an older flatchute (no last_reordering_step on /neighbours), which "
+                                "this version cannot continue bit for bit; rerun without --resume", path));
   Simulation::Restored restored;
+  restored.last_reordering = f.attribute_int("/neighbours", "last_reordering_step");
   for (auto* a : {&restored.list_x, &restored.list_y, &restored.list_z}) a->resize(n);
   split(f.read_doubles("/neighbours/reference_position", 3), restored.list_x, restored.list_y, restored.list_z);
   r.simulation = std::make_unique<Simulation>(config, std::move(g), step, restored);

@@ -11,8 +11,9 @@ namespace flatchute {
 //! then z, then y, so that bands in y are runs of consecutive grains), ties by their current index; the fixed grains of a bumpy base stay at the end.
 //! Neighbours then sit close in memory. Returns new_to_old (see Grains::permute).
 //!
-//! The engine reorders at fixed steps (integration.sort_every), never at list rebuilds, so that the
-//! order — and with it every force sum — is a function of the trajectory alone.
+//! The engine reorders at the first list build after each multiple of integration.sort_every steps
+//! (Simulation::reordering_due), so that the order — and with it every force sum — is a function of
+//! the trajectory and of the last reordering's step, which checkpoints keep.
 std::vector<std::uint32_t> spatial_order(const Grains& g, const Channel& box, double cell);
 
 }  // namespace flatchute

@@ -124,11 +124,7 @@ std::size_t FlatWalls::contact_count(const Grains& g) const {
 }
 
 void FlatWalls::permute(const std::vector<std::uint32_t>& new_to_old) {
-  auto apply = [&](auto& a) {
-    const auto old = a;
-    for (std::size_t i = 0; i < new_to_old.size(); ++i) a[i] = old[new_to_old[i]];
-  };
-  for (int w = 0; w < wall_count; ++w) apply(spring[w]), apply(touching[w]);
+  for (int w = 0; w < wall_count; ++w) reorder(spring[w], new_to_old), reorder(touching[w], new_to_old);
   near_valid_ = false;
 }
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
@@ -233,13 +234,18 @@ TEST_CASE("steps taken inside another parallel region (a team of one) give the s
 }
 
 TEST_CASE("a run resumed from a checkpoint gives the bytes of one that never stopped", "[determinism]") {
-  // Spatial sorts (which rebuild the list) at steps that are not those of the checkpoints, or never:
-  // the resumed run must rebuild its list when the uninterrupted one does, not when it restarts.
-  for (auto [walls, sorts] : {std::pair{"geometry.side_walls=true", "integration.sort_every=700"},
-                              std::pair{"geometry.side_walls=false", "integration.sort_every=0"}}) {
+  // Spatial sorts (at the first list build after each multiple of sort_every steps) at steps that
+  // are not those of the checkpoints, or never: the resumed run must rebuild its list and reorder
+  // its grains when the uninterrupted one does, not when it restarts. With a thin skin the list is
+  // built every few tens of steps, so that the checkpoint at step 8000 falls after the window's
+  // reordering (from step 7700): a resumed run that forgot it would reorder again.
+  for (auto [walls, sorts, skin] :
+       {std::tuple{"geometry.side_walls=true", "integration.sort_every=700", "integration.skin=0.3"},
+        std::tuple{"geometry.side_walls=true", "integration.sort_every=700", "integration.skin=0.02"},
+        std::tuple{"geometry.side_walls=false", "integration.sort_every=0", "integration.skin=0.3"}}) {
     // Landed grains (contacts, with their springs, at the checkpoints), checkpoints every 0.4.
     std::vector<std::string> o = landed;
-    o.insert(o.end(), {walls, sorts, "output.checkpoint_every=0.4"});
+    o.insert(o.end(), {walls, sorts, skin, "output.checkpoint_every=0.4"});
     const Config c = channel(o);
     const auto straight = test::scratch_dir("straight"), resumed = test::scratch_dir("resumed");
     run_simulation(c, straight.string(), {.progress = false});
@@ -251,7 +257,7 @@ TEST_CASE("a run resumed from a checkpoint gives the bytes of one that never sto
       test::ThreadCount t(2);  // and a resumed run may use another thread count
       run_simulation(c, resumed.string(), {.resume = true, .progress = false});
     }
-    INFO(walls << ", " << sorts);
+    INFO(walls << ", " << sorts << ", " << skin);
     CHECK(test::tree_bytes(straight) == test::tree_bytes(resumed));
   }
 }
