@@ -9,6 +9,18 @@
 
 namespace flatchute {
 
+namespace {
+//! The order a reordering gives the grains (spatial_order, cells as wide as a list's reach).
+std::vector<std::uint32_t> reordering_of(const Grains& g, const Config& c) {
+  return spatial_order(g, Channel::from(c), 1.0 + c.polydispersity + c.skin);
+}
+//! The grains of a fresh start, reordered for its first list build, the first reordering's (step 0).
+Grains reordered_for_start(const Config& c, Grains g) {
+  if (c.sort_every > 0) g.permute(reordering_of(g, c));
+  return g;
+}
+}  // namespace
+
 Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, const Restored& restored)
     : config_(config),
       box_(Channel::from(config)),
@@ -32,7 +44,9 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
   }
 }
 
-Simulation::Simulation(const Config& config, Grains grains) : Simulation(config, std::move(grains), 0, Restored{}) {
+Simulation::Simulation(const Config& config, Grains grains)
+    : Simulation(config, reordered_for_start(config, std::move(grains)), 0,
+                 Restored{{}, {}, {}, config.sort_every > 0 ? 0 : -1}) {
   integrator_.start_first_evaluation(grains_, predicted_);
   start_region();
 #pragma omp parallel
@@ -136,7 +150,7 @@ bool Simulation::reordering_due(std::int64_t now) const {
 void Simulation::reorder_grains(const Team& team, std::int64_t now) {
   // Every thread is past the wait after its pass: the leader alone touches the grains here.
   if (team.leader()) {
-    order_ = spatial_order(grains_, box_, 1.0 + config_.polydispersity + config_.skin);
+    order_ = reordering_of(grains_, config_);
     grains_.permute(order_);
     predicted_.permute(order_);
     pairs_.permute(order_);

@@ -34,7 +34,8 @@ struct Lap {
 //! \brief The state of a run and its time step. Observers read it through the const accessors.
 class Simulation {
  public:
-  //! Starts from `grains` at step 0: builds the neighbour list and evaluates the first forces.
+  //! Starts from `grains` at step 0: reorders them (unless integration.sort_every = 0), builds the
+  //! neighbour list and evaluates the first forces.
   Simulation(const Config& config, Grains grains);
   //! Continues from a checkpointed state: forces, springs and step are taken as given, and the
   //! neighbour list is built at the positions the interrupted run had last built it at, so that the
