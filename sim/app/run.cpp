@@ -169,8 +169,6 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
                "  threads' work in the stages the shares split, of the stepping time: {} (the rest: waits, list builds, "
                "reorderings)\n",
                listed(busy));
-    fmt::print(stderr, "  wall forces added while waiting for the other threads' pair forces: {:.1f} grains a step\n",
-               static_cast<double>(sim->walls().early_grains()) / steps);
   }
   return sim->step_index() - first;
 }

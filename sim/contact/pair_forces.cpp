@@ -349,17 +349,6 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
   }
 }
 
-SlabBand PairForces::own_terms(const Team& team) const {
-  if (!binned()) return {};
-  // A band runs from its first even slab to the next band's (SlabSteps): its slabs of both colours.
-  const Team::Block band = team.slab_block(slabs_of_colour(0));
-  const int first = 2 * static_cast<int>(band.begin), end = std::min(2 * static_cast<int>(band.end), slabs_);
-  if (first >= end) return {};
-  const int below = slab_below(first);
-  const bool below_is_mine = below < 0 || (below >= first && below < end);
-  return {slab_of_.data(), static_cast<std::uint32_t>(below_is_mine ? first : first + 1), static_cast<std::uint32_t>(end)};
-}
-
 std::size_t PairForces::near_pair_count() const {
   std::size_t count = 0;
   for (const auto& near : near_pairs_) count += near.own.word.size() + near.down.word.size();

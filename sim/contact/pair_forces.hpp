@@ -4,7 +4,6 @@
 #include <vector>
 
 #include "contact/pair_law.hpp"
-#include "contact/slab_band.hpp"
 #include "core/channel.hpp"
 #include "core/grains.hpp"
 #include "core/team.hpp"
@@ -89,10 +88,6 @@ class PairForces {
   void permute(const std::vector<std::uint32_t>& new_to_old) { reorder(packed_, new_to_old); }
   //! Whether the grains have been binned into slabs yet.
   bool binned() const { return !mobile_before_.empty(); }
-  //! The grains whose pair terms are all in once this thread's add_forces has returned: those binned
-  //! in its band of slabs, but for the band's first slab when the slab below it (whose pairs write to
-  //! it) is another thread's. None before the first binning.
-  SlabBand own_terms(const Team& team) const;
 
   //! Positions and radius in single precision, packed in 16 bytes: the screen of the listed pairs
   //! (most of which do not touch) reads one aligned block per partner.

@@ -55,14 +55,6 @@ class SpinBarrier {
   //! every thread wrote before, and every thread sees what it writes.
   template <class Completion>
   void wait(Completion&& last_arrived) {
-    wait(last_arrived, [] { return false; });
-  }
-  //! The same, and a thread that is not the last to arrive calls `while_waiting()` until it returns
-  //! false (nothing left to do) or the last has arrived, before it waits. What it does there must
-  //! not touch what the other threads read or write after the wait, nor what `last_arrived` reads
-  //! or writes (it may run meanwhile); what it writes is seen by the others after their next wait.
-  template <class Completion, class Work>
-  void wait(Completion&& last_arrived, Work&& while_waiting) {
     const unsigned generation = generation_.load(std::memory_order_relaxed);
     if (arrived_.fetch_add(1, std::memory_order_acq_rel) == threads_ - 1) {
       last_arrived();
@@ -70,8 +62,6 @@ class SpinBarrier {
       generation_.store(generation + 1, std::memory_order_release);
       generation_.notify_all();  // a system call only when a thread sleeps (libstdc++ counts them)
       return;
-    }
-    while (generation_.load(std::memory_order_relaxed) == generation && while_waiting()) {
     }
     spin_then_sleep(generation_, spins_, [generation](unsigned now) { return now != generation; });
   }
@@ -126,17 +116,10 @@ struct Team {
   //! The same, with `last_arrived()` called by one thread while all of them are in the barrier.
   template <class Completion>
   void wait(Completion&& last_arrived) const {
-    wait(last_arrived, [] { return false; });
-  }
-  //! The same, and the threads that arrive before the last one call `while_waiting()` until it
-  //! returns false or the last one has come (SpinBarrier::wait); with one thread, or OpenMP's
-  //! barrier, no thread calls it.
-  template <class Completion, class Work>
-  void wait(Completion&& last_arrived, Work&& while_waiting) const {
     if (size == 1) {
       last_arrived();
     } else if (barrier && barrier->threads() == size) {
-      barrier->wait(last_arrived, while_waiting);
+      barrier->wait(last_arrived);
     } else {
 #pragma omp barrier
 #pragma omp single

@@ -88,8 +88,6 @@ class WorkShares {
     steps_ = 0;
   }
   int threads() const { return static_cast<int>(shares_.size()); }
-  //! Whether the next end_step adapts the shares (and so moves the blocks of grains).
-  bool adapts_at_next_end_step() const { return steps_ + 1 >= window; }
   const std::vector<double>& shares() const { return shares_; }
 
  private:

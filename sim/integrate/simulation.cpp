@@ -53,7 +53,7 @@ Simulation::Simulation(const Config& config, Grains grains)
   {
     const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_, &barrier_};
     const Drifts none{{}, pairs_.pack_positions(grains_, 0.0, team)};
-    add_contact_forces(0.0, drifts_.combine(team, none, Drifts::joined).drift, team, nullptr, step_);
+    add_contact_forces(0.0, drifts_.combine(team, none, Drifts::joined).drift, team, nullptr);
   }
 }
 
@@ -130,7 +130,7 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
     if (team.leader()) ++rebuilds_;  // read between steps only
   }
   if (stopwatch) (*stopwatch)(times_.neighbours);
-  add_contact_forces(config_.dt, all.drift, team, stopwatch, step + 1);
+  add_contact_forces(config_.dt, all.drift, team, stopwatch);
 }
 
 void Simulation::follow_slabs() {
@@ -162,44 +162,22 @@ void Simulation::reorder_grains(const Team& team, std::int64_t now) {
   list_.rebuild(grains_, box_, team, &order_);
 }
 
-void Simulation::add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap,
-                                    std::int64_t evaluation) {
+void Simulation::add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap) {
   // Both plans before add_forces: the walls' bookkeeping is written in there, the pairs' in the wait after.
   const PairForces::Plan pair_plan = pairs_.plan(drift, list_);
   const FlatWalls::Plan wall_plan = walls_.plan(drift);
   pairs_.add_forces(grains_, predicted_, box_, grain_grain_, step_dt, list_, pair_plan, team);
-  // A thread that is done before the others adds, while it waits, the wall forces of those of its
-  // grains whose pair terms are all in: the phases on either side of the waits are then shared out
-  // more evenly (which of the threads is quicker at the pairs, and which at the pass, changes with
-  // the host: docs/performance.md). Not when this wait moves the blocks of grains (a new binning,
-  // or the shares adapting): the block it works on must be the one its walls and pass take after.
-  const bool blocks_stay = !pair_plan.bin && !shares_.adapts_at_next_end_step();
-  const Team::Block own = team.block(grains_.mobile_count);
-  const SlabBand ready = pairs_.own_terms(team);
-  double worked_waiting = 0;
-  // Every thread's pair forces in before any other wall force; the shares adapt inside this wait,
-  // where no thread reads them, and the blocks of grains follow the slabs from the walls on (the next
-  // pass takes the same blocks: its grains' wall forces are then its own).
-  team.wait(
-      [&] {
-        pairs_.end_evaluation(pair_plan, list_);
-        shares_.end_step(pairs_.slabs_of_colour(0));
-        follow_slabs();
-      },
-      [&] {
-        if (!blocks_stay) return false;
-        const double started = omp_get_wtime();
-        const bool more = walls_.add_early_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, own,
-                                                  team.thread, evaluation, ready);
-        worked_waiting += omp_get_wtime() - started;
-        return more;
-      });
-  // Counted after the wait (in the next step's share of the work): the shares' records of this step
-  // are read and reset inside it.
-  team.worked(worked_waiting);
+  // Every thread's pair forces in before any wall force; the shares adapt inside this wait, where no
+  // thread reads them, and the blocks of grains follow the slabs from the walls on (the next pass
+  // takes the same blocks: its grains' wall forces are then its own).
+  team.wait([&] {
+    pairs_.end_evaluation(pair_plan, list_);
+    shares_.end_step(pairs_.slabs_of_colour(0));
+    follow_slabs();
+  });
   if (lap) (*lap)(times_.pairs);
   const double started = omp_get_wtime();
-  walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team, evaluation);
+  walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team);
   team.worked(omp_get_wtime() - started);
   if (lap) (*lap)(times_.walls);
 }

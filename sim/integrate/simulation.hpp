@@ -98,9 +98,7 @@ class Simulation {
   //! (gravity). The dashpots see the predicted velocities; `step_dt` is the time since the last
   //! evaluation, over which the tangential springs grow (0 for the very first evaluation), and
   //! `drift` the range of the grains' displacements over it. Called by every thread of `team`.
-  //! The forces of evaluation number `evaluation` (the step it ends: 0 for the first).
-  void add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap,
-                          std::int64_t evaluation);
+  void add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap);
   //! Sizes the per-thread room of the stages for the next parallel region.
   void start_region();
   //! The threads' blocks of mobile grains from their bands of slabs (WorkShares::follow_slabs), from

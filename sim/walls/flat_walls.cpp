@@ -24,13 +24,13 @@ void FlatWalls::reserve(int threads) {
   if (contacts_.size() < static_cast<std::size_t>(threads)) contacts_.resize(static_cast<std::size_t>(threads));
 }
 
-void FlatWalls::gather_if_due(const Grains& g, const Channel& box, const Plan& plan, Team::Block own, int thread) {
-  NearGrains& mine = near_[static_cast<std::size_t>(thread)];
-  if (!plan.gather && mine.begin == own.begin && mine.end == own.end) return;
+void FlatWalls::gather_near_grains(const Grains& g, const Channel& box, const Team& team) {
+  NearGrains& mine = near_[static_cast<std::size_t>(team.thread)];
   std::vector<std::uint32_t>& near = mine.grains;
   near.clear();
   const std::uint8_t *on_base = touching[base_wall].data(), *on_left = touching[left_wall].data(),
                      *on_right = touching[right_wall].data();
+  const Team::Block own = team.block(g.mobile_count);
   mine.begin = own.begin, mine.end = own.end;
   for (std::size_t i = own.begin; i < own.end; ++i) {
     const double reach = 0.5 * g.diameter[i] + near_skin + rounding_margin;
@@ -48,68 +48,19 @@ FlatWalls::Plan FlatWalls::plan(const DisplacementRange& drift) const {
   return {gather, gather ? 0 : closing};
 }
 
-bool FlatWalls::add_early_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
-                                 double step_dt, const Plan& plan, Team::Block own, int thread,
-                                 std::int64_t evaluation, const SlabBand& ready) {
-  // A few near grains a call: the thread looks again whether the others have come between two.
-  constexpr std::size_t grains_a_call = 64;
-  Contacts& mine = contacts_[static_cast<std::size_t>(thread)];
-  Records& records = mine.records[evaluation & 1];
-  if (mine.early_evaluation != evaluation) {
-    gather_if_due(g, box, plan, own, thread);
-    mine.early_evaluation = evaluation, mine.looked_early = 0;
-    records.early.clear();
-  }
-  const std::vector<std::uint32_t>& near = near_[static_cast<std::size_t>(thread)].grains;
-  if (mine.taken_early.size() < near.size()) mine.taken_early.resize(near.size());
-  const std::size_t from = mine.looked_early, to = std::min(near.size(), from + grains_a_call);
-  mine.grains.clear();
-  for (std::size_t q = from; q < to; ++q) {
-    const bool taken = ready.holds(near[q]);
-    mine.taken_early[q] = taken;
-    if (taken) mine.grains.push_back(near[q]);
-  }
-  mine.looked_early = to, mine.early_grains += static_cast<std::int64_t>(mine.grains.size());
-  add_contacts(mine.grains, g, now, box, law, step_dt, mine.pairs, records.early);
-  return to < near.size();
-}
-
 void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
-                           double step_dt, const Plan& plan, const Team& team, std::int64_t evaluation) {
+                           double step_dt, const Plan& plan, const Team& team) {
   // Each thread looks after the grains of its block (those its next integration pass takes): no
   // thread reads what another wrote here, and none waits for another.
-  Contacts& mine = contacts_[static_cast<std::size_t>(team.thread)];
-  Records& records = mine.records[evaluation & 1];
-  const bool began_early = mine.early_evaluation == evaluation;
-  if (!began_early) {
-    gather_if_due(g, box, plan, team.block(g.mobile_count), team.thread);
-    mine.looked_early = 0;
-    records.early.clear();
-  }
+  // A thread whose block has changed since it gathered (the shares follow the threads' speeds)
+  // gathers its near grains again, whatever the plan.
+  const NearGrains& gathered = near_[static_cast<std::size_t>(team.thread)];
+  const Team::Block own = team.block(g.mobile_count);
+  if (plan.gather || gathered.begin != own.begin || gathered.end != own.end) gather_near_grains(g, box, team);
   if (team.leader()) {
     near_valid_ = true, gathered_for_ = team.size, closing_since_gathered_ = plan.closing;
     near_gatherings_ += plan.gather;
-    latest_evaluation_ = evaluation;
   }
-  // The near grains add_early_forces did not take.
-  const std::vector<std::uint32_t>& near = near_[static_cast<std::size_t>(team.thread)].grains;
-  mine.grains.clear();
-  for (std::size_t q = 0; q < near.size(); ++q)
-    if (q >= mine.looked_early || !mine.taken_early[q]) mine.grains.push_back(near[q]);
-  records.late.clear();
-  add_contacts(mine.grains, g, now, box, law, step_dt, mine.pairs, records.late);
-  // A bumpy base's grains, with the forces the mobile grains exerted on them: every pair force is in
-  // by now, and the next step's pass sets them to zero.
-  const Team::Block fixed = team.block(g.size() - g.mobile_count);
-  records.fixed_grains.clear();
-  for (std::size_t i = g.mobile_count + fixed.begin; i < g.mobile_count + fixed.end; ++i)
-    records.fixed_grains.push_back({static_cast<std::uint32_t>(i), base_wall, Vec3(g.x[i], g.y[i], g.z[i]),
-                                    Vec3(g.fx[i], g.fy[i], g.fz[i])});
-}
-
-void FlatWalls::add_contacts(const std::vector<std::uint32_t>& grains, Grains& g, const PredictedVelocities& now,
-                             const Channel& box, const PairLaw& law, double step_dt, std::vector<std::uint32_t>& pairs,
-                             std::vector<WallContact>& records) {
   const int walls = side_walls ? wall_count : 1;
   // The unit normal pointing into the wall.
   static const Vec3 into_wall[wall_count] = {Vec3(0, 0, -1), Vec3(0, -1, 0), Vec3(0, 1, 0)};
@@ -119,20 +70,24 @@ void FlatWalls::add_contacts(const std::vector<std::uint32_t>& grains, Grains& g
     return w == base_wall ? g.z[i] : (w == left_wall ? g.y[i] : box.width - g.y[i]);
   };
   // First the (grain, wall) pairs that touch or touched at the last evaluation, from a screen of the
-  // grains without a branch (most of them touch no wall), as i << 2 | wall, in grain then wall order.
-  if (pairs.size() < wall_count * grains.size()) pairs.resize(wall_count * grains.size());
+  // near grains without a branch (most of them touch no wall), as i << 2 | wall, in grain then wall order.
+  const std::vector<std::uint32_t>& near = gathered.grains;
+  Contacts& mine = contacts_[static_cast<std::size_t>(team.thread)];
+  std::vector<std::uint32_t>& contacts = mine.pairs;
+  if (contacts.size() < wall_count * near.size()) contacts.resize(wall_count * near.size());
   std::size_t count = 0;
-  for (const std::uint32_t i : grains) {
+  for (const std::uint32_t i : near) {
     const double r = 0.5 * g.diameter[i];
     for (int w = 0; w < walls; ++w) {
-      pairs[count] = i << 2 | static_cast<std::uint32_t>(w);
+      contacts[count] = i << 2 | static_cast<std::uint32_t>(w);
       count += static_cast<std::size_t>((r - distance(i, w) > 0) | (touching[w][i] != 0));
     }
   }
+  mine.touched.clear();
   // Each grain's wall forces are its own, so the order between grains does not matter.
   for (std::size_t q = 0; q < count; ++q) {
-    const std::uint32_t i = pairs[q] >> 2;
-    const int w = static_cast<int>(pairs[q] & 3);
+    const std::uint32_t i = contacts[q] >> 2;
+    const int w = static_cast<int>(contacts[q] & 3);
     const double r = 0.5 * g.diameter[i], overlap = r - distance(i, w);
     if (overlap <= 0) {  // it touched at the last evaluation and does no more: the history goes
       spring[w][i].setZero();
@@ -149,8 +104,15 @@ void FlatWalls::add_contacts(const std::vector<std::uint32_t>& grains, Grains& g
     g.fx[i] += f.force_on_i.x(), g.fy[i] += f.force_on_i.y(), g.fz[i] += f.force_on_i.z();
     g.tx[i] += r * f.torque_per_radius.x(), g.ty[i] += r * f.torque_per_radius.y(),
         g.tz[i] += r * f.torque_per_radius.z();
-    records.push_back({i, w, Vec3(g.x[i], g.y[i], g.z[i]), -f.force_on_i});
+    mine.touched.push_back({i, w, Vec3(g.x[i], g.y[i], g.z[i]), -f.force_on_i});
   }
+  // A bumpy base's grains, with the forces the mobile grains exerted on them: every pair force is in
+  // by now, and the next step's pass sets them to zero.
+  const Team::Block fixed = team.block(g.size() - g.mobile_count);
+  mine.fixed_grains.clear();
+  for (std::size_t i = g.mobile_count + fixed.begin; i < g.mobile_count + fixed.end; ++i)
+    mine.fixed_grains.push_back({static_cast<std::uint32_t>(i), base_wall, Vec3(g.x[i], g.y[i], g.z[i]),
+                                 Vec3(g.fx[i], g.fy[i], g.fz[i])});
 }
 
 std::size_t FlatWalls::contact_count(const Grains& g) const {

@@ -3,7 +3,6 @@
 #include <vector>
 
 #include "contact/pair_law.hpp"
-#include "contact/slab_band.hpp"
 #include "core/channel.hpp"
 #include "core/grains.hpp"
 #include "core/team.hpp"
@@ -54,63 +53,32 @@ struct FlatWalls {
   Plan plan(const DisplacementRange& drift) const;
   //! Room for `threads` threads (outside a parallel region, before one).
   void reserve(int threads);
-  //! Adds the wall forces and torques to the mobile grains' force arrays, and keeps the WallContacts
-  //! of evaluation number `evaluation` (the step it ends). Springs grow with the half-step velocities
-  //! over `step_dt`; the dashpots use `now`. Called by every thread of `team` once every thread's pair
-  //! forces are added (every thread has made its plan), for the near grains of its block that
-  //! add_early_forces left; no thread waits for another here (the next step's first wait, or the
-  //! region's end, does).
+  //! Adds the wall forces and torques to the mobile grains' force arrays, and keeps the WallContacts.
+  //! Springs grow with the half-step velocities over `step_dt`; the dashpots use `now`. Called by
+  //! every thread of `team` once every thread's pair forces are added (every thread has made its
+  //! plan); no thread waits for another here (the next step's first wait, or the region's end, does).
   void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
-                  const Plan& plan, const Team& team, std::int64_t evaluation);
-  //! The same, before the other threads' pair forces are in, for the next few of this thread's near
-  //! grains (block `own`, which must be the block add_forces will have) that `ready` holds: those whose
-  //! pair terms are all in (PairForces::own_terms). A thread calls it while it waits for the others
-  //! (Team::wait), with no other call of the evaluation before; returns whether near grains are left.
-  //! Each grain's wall terms still come after all its pair terms, so the forces are the same bytes
-  //! however many grains went through here.
-  bool add_early_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
-                        double step_dt, const Plan& plan, Team::Block own, int thread, std::int64_t evaluation,
-                        const SlabBand& ready);
+                  const Plan& plan, const Team& team);
   std::size_t contact_count(const Grains& g) const;
   //! Follows a reordering of the grains (Grains::permute).
   void permute(const std::vector<std::uint32_t>& new_to_old);
   //! Gatherings of the near grains so far (for --profile).
   std::int64_t near_gatherings() const { return near_gatherings_; }
-  //! Near grains whose wall forces went through add_early_forces so far (for --profile and tests).
-  std::int64_t early_grains() const {
-    std::int64_t n = 0;
-    for (const Contacts& c : contacts_) n += c.early_grains;
-    return n;
-  }
   //! Calls `visit(contact)` for each WallContact of the last add_forces: the walls' contacts in grain
   //! order and, for one grain, in wall order, then the fixed grains in grain order (the threads'
   //! blocks of grains are in thread order). It reads only what add_forces wrote for it, not the
   //! grains: it may run while the next step moves them, until that step's add_forces.
   template <class Visit>
   void for_each_contact(Visit visit) const {
-    const auto parity = static_cast<std::size_t>(latest_evaluation_ & 1);
-    for (int t = 0; t < gathered_for_; ++t) {
-      // A thread's grains went through add_early_forces or add_forces, each in grain order: merged.
-      const Records& r = contacts_[static_cast<std::size_t>(t)].records[parity];
-      auto early = r.early.begin(), late = r.late.begin();
-      while (early != r.early.end() || late != r.late.end()) {
-        const bool take_early = late == r.late.end() || (early != r.early.end() && early->grain < late->grain);
-        visit(*(take_early ? early++ : late++));
-      }
-    }
     for (int t = 0; t < gathered_for_; ++t)
-      for (const WallContact& fixed : contacts_[static_cast<std::size_t>(t)].records[parity].fixed_grains) visit(fixed);
+      for (const WallContact& touched : contacts_[static_cast<std::size_t>(t)].touched) visit(touched);
+    for (int t = 0; t < gathered_for_; ++t)
+      for (const WallContact& fixed : contacts_[static_cast<std::size_t>(t)].fixed_grains) visit(fixed);
   }
 
  private:
-  //! The near grains of block `own`, into thread `thread`'s list, when `plan` asks for it or the
-  //! block is not the one they were gathered from (another team, or other shares).
-  void gather_if_due(const Grains& g, const Channel& box, const Plan& plan, Team::Block own, int thread);
-  //! The (grain, wall) contacts of `grains`, in that order: their forces added, their WallContacts
-  //! appended to `records`.
-  void add_contacts(const std::vector<std::uint32_t>& grains, Grains& g, const PredictedVelocities& now,
-                    const Channel& box, const PairLaw& law, double step_dt, std::vector<std::uint32_t>& pairs,
-                    std::vector<WallContact>& records);
+  //! The near grains of this thread's block of the team, into its list.
+  void gather_near_grains(const Grains& g, const Channel& box, const Team& team);
   //! The near grains, one ascending list per thread of the team that gathered them (their blocks of
   //! the grains, in thread order).
   struct alignas(64) NearGrains {
@@ -119,27 +87,16 @@ struct FlatWalls {
   };
   std::vector<NearGrains> near_;
   int gathered_for_ = 0;  //!< the size of that team
-  //! An evaluation's WallContacts of one thread: the walls' contacts of the grains that went through
-  //! add_early_forces and of those that went through add_forces, and the fixed grains of its block.
-  //! They carry their own copy of what the profile bins, so that the thread recording it reads short
-  //! arrays, not the grains another core has just written.
-  struct Records {
-    std::vector<WallContact> early, late, fixed_grains;
-  };
-  //! Per thread: room for the (grain, wall) pairs that touch or touched before, as i << 2 | wall (the
-  //! screen's) and for a list of grains; which near grains add_early_forces looked at, and which of
-  //! them it took; and the Records of the last two evaluations (by the evaluation's parity: a thread
-  //! may write the next one's while the leader records the last one's).
+  //! Per thread: room for the (grain, wall) pairs that touch or touched before, as i << 2 | wall
+  //! (the screen's), and the last evaluation's WallContacts: those pairs that touched, in the same
+  //! order, and the fixed grains of the thread's block. They carry their own copy of what the profile
+  //! bins, so that the thread recording it reads one short array per thread, not the grains another
+  //! core has just written.
   struct alignas(64) Contacts {
-    std::vector<std::uint32_t> pairs, grains;
-    std::vector<std::uint8_t> taken_early;  //!< per near grain looked at early: 1 if taken
-    std::size_t looked_early = 0;           //!< near grains looked at early in `early_evaluation`
-    std::int64_t early_evaluation = -1;
-    std::int64_t early_grains = 0;
-    Records records[2];
+    std::vector<std::uint32_t> pairs;
+    std::vector<WallContact> touched, fixed_grains;
   };
   std::vector<Contacts> contacts_;
-  std::int64_t latest_evaluation_ = -1;  //!< written by the leader after its add_forces
   bool near_valid_ = false;
   double closing_since_gathered_ = 0;  //!< (D)
   std::int64_t near_gatherings_ = 0;

@@ -135,9 +135,6 @@ TEST_CASE("the threads' shares of the work change no byte", "[determinism]") {
     contact_steps += sim.pair_contact_count();
   }
   CHECK(contact_steps > 30000);  // 57,186 measured
-  // The thread with the smaller share is done first at most steps, and adds wall forces while it
-  // waits for the other's pair forces (Simulation::add_contact_forces).
-  CHECK(sim.walls().early_grains() > 20000);
   check_same_grains(sim.grains(), one_thread);
 }
 
@@ -209,8 +206,6 @@ TEST_CASE("the walls' force profile recorded inside a region is the one recorded
   WallForceProfile in_regions = fresh();
   for (const int run : {1, 2, 999, 3000, 1, 15997}) sim.advance(run, &in_regions);
   CHECK(in_regions.steps == steps);
-  // Some grains' wall forces were added while their thread waited: their records are merged in.
-  CHECK(sim.walls().early_grains() > 0);
   for (int w = 0; w < wall_count; ++w) {
     INFO("wall " << w);
     CHECK(in_regions.normal[w] == step_by_step.normal[w]);

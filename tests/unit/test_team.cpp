@@ -85,39 +85,3 @@ TEST_CASE("the work shares move half-way to the threads' speeds once a window is
   CHECK(shares.busy()[0] == Approx(WorkShares::window * 1e-3));
   CHECK(shares.busy()[1] == Approx(WorkShares::window * (0.8 * 2e-3 + 0.1 * 9e-3 + 0.1 * 1e-3)));
 }
-
-TEST_CASE("threads that arrive early work while they wait, and the last one does not wait for that work", "[team]") {
-  omp_set_dynamic(0);
-  constexpr int threads = 2, rounds = 2000;
-  SpinBarrier barrier;
-  barrier.start(threads);
-  std::vector<long> completions(rounds, 0), worked_by_last(rounds, 0), worked(threads, 0);
-  std::vector<int> last(rounds, -1);
-#pragma omp parallel num_threads(threads)
-  {
-    const Team team{omp_get_thread_num(), omp_get_num_threads(), nullptr, &barrier};
-    for (int r = 0; r < rounds; ++r) {
-      // Thread 1 comes late at every round; the work is endless (it never says it is done), so the
-      // wait must end when the last thread arrives, not when the work does.
-      if (team.thread == 1) {
-        const double until = omp_get_wtime() + 2e-6;
-        while (omp_get_wtime() < until) {
-        }
-      }
-      bool working = false;
-      team.wait([&] { ++completions[static_cast<std::size_t>(r)], last[static_cast<std::size_t>(r)] = team.thread; },
-                [&] {
-                  working = true, ++worked[static_cast<std::size_t>(team.thread)];
-                  return true;
-                });
-      if (working && last[static_cast<std::size_t>(r)] == team.thread) ++worked_by_last[static_cast<std::size_t>(r)];
-      team.wait();
-    }
-  }
-  for (int r = 0; r < rounds; ++r) {
-    CHECK(completions[static_cast<std::size_t>(r)] == 1);
-    CHECK(worked_by_last[static_cast<std::size_t>(r)] == 0);  // the last to arrive has nothing to wait for
-  }
-  // Thread 0 mostly arrives first (thread 1 dawdles 2 µs) and works many times a round meanwhile.
-  CHECK(worked[0] > rounds);
-}
