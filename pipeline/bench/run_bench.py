@@ -30,6 +30,8 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "pipeline"))
+from lammps_model import contact_parameters, write_lammps_data_from_snapshot  # noqa: E402
 THETA = 21.0
 # The performance issue's estimate of the paper's reproduction: 11 angles × 10,400 grains × 1.3e7 steps.
 PAPER_PARTICLE_STEPS = 1.5e12
@@ -69,41 +71,6 @@ def make_state(sim, name, sets, out_root):
     shutil.copy(os.path.join(run_dir, "snapshots", snaps[-1]), final)
     shutil.rmtree(run_dir)
     return final
-
-
-def contact_parameters():
-    """LAMMPS's damping is γ·m_eff with a constant γ (1/time); ours is c·sqrt(m_eff) so that every pair
-    restitutes e exactly. Matching them at the mean pair (m_eff = 1/2 for grains, 1 for a wall) gives the
-    same law for grains of diameter D."""
-    def law(kn, en, et, m_eff):
-        ln_en, ln_et = math.log(en), math.log(et)
-        kt = 2 * kn * (math.pi ** 2 + ln_et ** 2) / (7 * (math.pi ** 2 + ln_en ** 2))
-        root = math.sqrt(kn / (math.pi ** 2 + ln_en ** 2))
-        gn = 2 * (-ln_en) * root * math.sqrt(m_eff) / m_eff
-        gt = (4 / 7) * (-ln_et) * root * math.sqrt(m_eff) / m_eff
-        return kt, gn, gt
-    return {"gg": law(2e5, 0.972, 0.25, 0.5), "gw": law(2e5, 0.8, 0.35, 1.0)}
-
-
-def write_lammps_data(snapshot, path, length, width, side_walls):
-    import h5py
-    with h5py.File(snapshot, "r") as f:
-        d = f["/grains/diameter"][:]
-        x = f["/grains/position"][:]
-        v = f["/grains/velocity"][:]
-        w = f["/grains/angular_velocity"][:]
-    top = max(40.0, float(x[:, 2].max()) + 5)
-    lines = ["flatchute state for the benchmark", "", f"{len(d)} atoms", "1 atom types", "",
-             f"0 {length} xlo xhi", f"0 {width} ylo yhi", f"0 {top} zlo zhi", "", "Atoms # sphere", ""]
-    density = 6 / math.pi  # a grain of diameter D has mass 1
-    for i in range(len(d)):
-        lines.append(f"{i + 1} 1 {d[i]!r} {density!r} {x[i, 0]!r} {x[i, 1]!r} {x[i, 2]!r}")
-    lines += ["", "Velocities", ""]
-    for i in range(len(d)):
-        lines.append(f"{i + 1} {v[i, 0]!r} {v[i, 1]!r} {v[i, 2]!r} {w[i, 0]!r} {w[i, 1]!r} {w[i, 2]!r}")
-    with open(path, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    return len(d)
 
 
 def flatchute_command(sim, state, steps, threads, out):
@@ -198,7 +165,7 @@ def main():
     result["lammps"] = run([lmp, "-h"]).splitlines()[1].strip() if run([lmp, "-h"]) else ""
     for name, state in states.items():
         data = os.path.join(out, name, "state.data")
-        n = write_lammps_data(state, data, 20.0, 68.0, True)
+        n = write_lammps_data_from_snapshot(state, data, 20.0, 68.0)
         row = {"grains": n}
         # Interleaved rounds (ours on 1 thread, on 2, LAMMPS): a slow spell of the machine then hits
         # every side alike instead of one side's runs.

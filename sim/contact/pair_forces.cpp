@@ -198,8 +198,9 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
 
     // The pairs that passed the screen, in the order they were met: first their contacts, each on
     // its own (a loop without stores to shared grains, which the compiler vectorises), then the
-    // history written back and the forces added, in that same order.
-    auto handle_passed = [&](std::size_t count) {
+    // history written back and the forces added, in that same order. Compiled once for each reading of
+    // the tangential spring (TangentialRules); `handle_passed` picks the law's.
+    auto handle_passed_as = [&]<TangentialRules rules>(std::size_t count) {
       // The screen wrote (i, k) and j of each pair; the contact law's lanes want each index in 64 bits.
       {
         const std::uint64_t* __restrict passed = c.passed.data();
@@ -222,7 +223,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       // The springs as a flat array of doubles (Vec3 holds exactly three): the gathers need plain offsets.
       static_assert(sizeof(Vec3) == 3 * sizeof(double));
       const double* __restrict history = springs->data();
-      const Velocities v_full = full, v_half = half;
+      const Velocities v_half = half, v_dashpot = pair_law.dashpot_half_step ? half : full;
       const bool wrap_y = periodic_y;
       const std::size_t fixed_from = mobile;
       const PairLaw pl = pair_law;
@@ -242,9 +243,10 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
         const Triple normal = Triple{dx, dy, dz} / dist;
         const Triple step_displacement = h * contact_point_velocity(v_half, i, j, ri, rj, normal);
         Triple spring{history[3 * k], history[3 * k + 1], history[3 * k + 2]};
-        const ContactPush f = linear_spring_dashpot(coefficients(pl, std::sqrt(m_eff)), normal, reach - dist,
-                                                    contact_point_velocity(v_full, i, j, ri, rj, normal),
-                                                    step_displacement, spring);
+        const ContactPush f = linear_spring_dashpot<rules>(coefficients(pl, m_eff, std::sqrt(m_eff)), normal,
+                                                           reach - dist,
+                                                           contact_point_velocity(v_dashpot, i, j, ri, rj, normal),
+                                                           step_displacement, spring);
         // Not touching (any more): no force, and the history goes.
         touch_out[q] = touch;
         const Triple none{0, 0, 0}, force_i = select(touch, f.force_on_i, none);
@@ -283,6 +285,10 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
         gtx[j] += torque_j[0][q], gty[j] += torque_j[1][q], gtz[j] += torque_j[2][q];
       }
       c.row = row;
+    };
+    auto handle_passed = [&](std::size_t count) {
+      with_tangential_rules(pair_law.rules,
+                            [&]<TangentialRules rules>() { handle_passed_as.template operator()<rules>(count); });
     };
     for (int colour = 0; colour < 2; ++colour) {
       // A band of slabs per thread, in the order of the grains (the sort is y-major), close to the

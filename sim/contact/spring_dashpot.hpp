@@ -54,13 +54,15 @@ struct ContactPush {
 //! velocity, v_t the tangential part of the contact-point velocity and s = ∫ v_t dt the tangential
 //! spring. The normal law is left unclamped (it may pull slightly at the end of a collision) so
 //! that a binary collision restitutes exactly e_n. Coulomb: if |k_t s + γ_t v_t| > μ|F_n| the
-//! contact slides, F_t = μ|F_n| along the trial force and the spring is set on the cone,
-//! k_t s = F_t, so that |k_t s| ≤ μ|F_n| always (docs/model.md).
-//! Updates only `spring`, which is first turned into the current tangent plane, keeping its length,
-//! then grows by the tangential part of the contact points' relative displacement over the step.
-//! Arguments as in ContactGeometry.
+//! contact slides, F_t = μ|F_n| along the trial force and the spring is set back: by default on the
+//! cone, k_t s = F_t, so that |k_t s| ≤ μ|F_n| always (the paper's "|s| ≤ |F_t|/k_t"); with
+//! `spring_excludes_dashpot`, k_t s = F_t − γ_t v_t (LAMMPS).
+//! Updates only `spring`, which is taken into the current tangent plane (by default turned keeping its
+//! length, then grown by the tangential part of the contact points' relative displacement over the
+//! step; with `spring_projected`, grown, then projected) (docs/model.md). Arguments as in ContactGeometry.
 // Always inlined, and written with selects instead of branches, so that a loop over contacts
 // vectorises (every lane does the scalar operations: the bytes are those of a scalar evaluation).
+template <TangentialRules rules>
 [[gnu::always_inline]] inline ContactPush linear_spring_dashpot(const ContactCoefficients& c, const Triple& n,
                                                                 double overlap, const Triple& contact_velocity,
                                                                 const Triple& step_displacement, Triple& spring) {
@@ -68,32 +70,52 @@ struct ContactPush {
   const Triple v_t = contact_velocity - v_n * n;
   const double f_n = c.k_n * overlap + c.gamma_n * v_n;
 
-  // The contact frame turns as the grains roll; a spring left out of the tangent plane would push
-  // along n. It is turned into the plane keeping its length (a zero spring stays as it is).
-  const double s2 = dot(spring, spring);
-  const Triple in_plane = spring - dot(spring, n) * n;
-  const double p2 = dot(in_plane, in_plane);
-  const double keep = std::sqrt(s2 / p2);
-  spring = select(s2 > 0, select(p2 > 0, keep * in_plane, Triple{0, 0, 0}), spring);
-  spring = spring + (step_displacement - dot(step_displacement, n) * n);
+  // The contact frame turns as the grains roll; a spring left out of the tangent plane would push along n.
+  const Triple growth = step_displacement - dot(step_displacement, n) * n;
+  if constexpr (rules.spring_projected) {
+    const Triple grown = spring + growth;
+    spring = grown - dot(grown, n) * n;
+  } else {
+    const double s2 = dot(spring, spring);
+    const Triple in_plane = spring - dot(spring, n) * n;
+    const double p2 = dot(in_plane, in_plane);
+    const double keep = std::sqrt(s2 / p2);
+    spring = select(s2 > 0, select(p2 > 0, keep * in_plane, Triple{0, 0, 0}), spring);
+    spring = spring + growth;
+  }
 
-  const Triple trial = c.k_t * spring + c.gamma_t * v_t;
+  const Triple dashpot = c.gamma_t * v_t;
+  const Triple trial = c.k_t * spring + dashpot;
   const double limit = c.mu * std::abs(f_n);
   const double ft2 = dot(trial, trial);
   const bool slides = ft2 > limit * limit;
   const Triple f_t = select(slides, (limit / std::sqrt(ft2)) * trial, trial);
-  spring = select(slides, f_t / c.k_t, spring);
+  if constexpr (rules.spring_excludes_dashpot)
+    spring = select(slides, (f_t - dashpot) / c.k_t, spring);
+  else
+    spring = select(slides, f_t / c.k_t, spring);
   const Triple on_j = f_n * n + f_t;
   return {-on_j, -cross(n, f_t)};
 }
 
 //! The same law on Eigen vectors (walls, tests).
+template <TangentialRules rules = TangentialRules{}>
 inline ContactForce linear_spring_dashpot(const ContactCoefficients& c, const ContactGeometry& g, Vec3& spring) {
   Triple s = triple(spring);
-  const ContactPush p = linear_spring_dashpot(c, triple(g.normal), g.overlap, triple(g.contact_velocity),
-                                              triple(g.step_displacement), s);
+  const ContactPush p = linear_spring_dashpot<rules>(c, triple(g.normal), g.overlap, triple(g.contact_velocity),
+                                                     triple(g.step_displacement), s);
   spring = vec3(s);
   return {vec3(p.force_on_i), vec3(p.torque_per_radius)};
+}
+
+//! Calls `body.template operator()<R>()` with R the compile-time copy of `rules`: the contact loops
+//! are compiled once for each reading of the spring, and the choice is made once per loop.
+template <class Body>
+decltype(auto) with_tangential_rules(TangentialRules rules, Body&& body) {
+  constexpr TangentialRules ours{false, false}, sliding{true, false}, turn{false, true}, lammps{true, true};
+  if (rules.spring_excludes_dashpot)
+    return rules.spring_projected ? body.template operator()<lammps>() : body.template operator()<sliding>();
+  return rules.spring_projected ? body.template operator()<turn>() : body.template operator()<ours>();
 }
 
 }  // namespace flatchute

@@ -120,6 +120,24 @@ void add_contact_keys(std::vector<KeySpec>& keys, const std::string& table,
                           "Coulomb friction coefficient μ, " + who));
 }
 
+//! The readings of the contact law (ContactModel), each a choice between flatchute's and LAMMPS's.
+void add_contact_model_keys(std::vector<KeySpec>& keys) {
+  auto key = [&](const std::string& name, bool ContactModel::*field, const std::string& ours,
+                 const std::string& lammps, const std::string& meaning) {
+    keys.push_back(choice_key<bool>("contact.model." + name,
+                                    [field](Config& c) -> bool& { return c.contact_model.*field; },
+                                    {{ours, false}, {lammps, true}}, meaning + " (\"" + lammps + "\": LAMMPS's)"));
+  };
+  key("sliding_spring", &ContactModel::spring_excludes_dashpot, "whole_force", "force_minus_dashpot",
+      "when a contact slides, the tangential spring holds the whole capped force, or the capped force minus the dashpot");
+  key("spring_turn", &ContactModel::spring_projected, "rotate", "project",
+      "the tangential spring is turned into the tangent plane keeping its length, or projected onto it (shortened)");
+  key("dashpot_velocity", &ContactModel::dashpot_half_step, "predicted", "half_step",
+      "the dashpots see the velocity predicted at the force's time, or the half-step velocity");
+  key("damping", &ContactModel::damping_proportional_to_mass, "restitution", "mean_pair",
+      "dashpots scaled so that every pair restitutes e exactly (∝ sqrt(m_eff)), or ∝ m_eff, exact for the mean pair");
+}
+
 const std::vector<KeySpec>& schema() {
   static const std::vector<KeySpec> keys = [] {
     std::vector<KeySpec> k;
@@ -153,6 +171,7 @@ const std::vector<KeySpec>& schema() {
                          {0, 1, false, true}, "", "p: diameters uniform in [D(1-p), D(1+p)]"));
     add_contact_keys(k, "contact.grain_grain", &Config::grain_grain, "grain-grain");
     add_contact_keys(k, "contact.grain_wall", &Config::grain_wall, "grain-wall (base and side walls)");
+    add_contact_model_keys(k);
     k.push_back(real_key("integration.dt", [](Config& c) -> double& { return c.dt; }, {0, inf, true, true},
                          "sqrt(D/g)", "time step of the velocity-Verlet scheme (at most 1/20 of the contact duration)"));
     k.push_back(real_key("integration.skin", [](Config& c) -> double& { return c.skin; }, {0, inf, true, true},

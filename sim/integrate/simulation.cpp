@@ -24,8 +24,8 @@ Grains reordered_for_start(const Config& c, Grains g) {
 Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, const Restored& restored)
     : config_(config),
       box_(Channel::from(config)),
-      grain_grain_(derive_pair_law(config.grain_grain)),
-      grain_wall_(derive_pair_law(config.grain_wall)),
+      grain_grain_(derive_pair_law(config.grain_grain, config.contact_model, 0.5)),
+      grain_wall_(derive_pair_law(config.grain_wall, config.contact_model, 1.0)),
       integrator_{config.dt, gravity_vector(config)},
       grains_(std::move(grains)),
       pairs_(config.near_skin),

@@ -99,8 +99,11 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
     // The wall does not move: the contact point's velocity is the grain's, v + ω × (r n).
     const Vec3 v_now = Vec3(now.vx[i], now.vy[i], now.vz[i]) + (r * Vec3(now.wx[i], now.wy[i], now.wz[i])).cross(n_w);
     const Vec3 v_half = Vec3(g.vx[i], g.vy[i], g.vz[i]) + (r * Vec3(g.wx[i], g.wy[i], g.wz[i])).cross(n_w);
-    const ContactGeometry geo{n_w, overlap, v_now, v_half * step_dt};
-    const ContactForce f = linear_spring_dashpot(coefficients(law, std::sqrt(grain_mass(g.diameter[i]))), geo, spring[w][i]);
+    const ContactGeometry geo{n_w, overlap, law.dashpot_half_step ? v_half : v_now, v_half * step_dt};
+    const double m = grain_mass(g.diameter[i]);
+    const ContactCoefficients k = coefficients(law, m, std::sqrt(m));
+    const ContactForce f = with_tangential_rules(
+        law.rules, [&]<TangentialRules rules>() { return linear_spring_dashpot<rules>(k, geo, spring[w][i]); });
     g.fx[i] += f.force_on_i.x(), g.fy[i] += f.force_on_i.y(), g.fz[i] += f.force_on_i.z();
     g.tx[i] += r * f.torque_per_radius.x(), g.ty[i] += r * f.torque_per_radius.y(),
         g.tz[i] += r * f.torque_per_radius.z();
