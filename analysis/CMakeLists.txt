@@ -1,8 +1,6 @@
 add_library(flatchute_analysis STATIC
   io/table.cpp
   io/run_data.cpp
-  cg/sphere_weights.cpp
-  cg/fields.cpp
   profiles/window.cpp
   profiles/flow_profiles.cpp
   profiles/regime.cpp

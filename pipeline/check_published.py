@@ -55,7 +55,9 @@ tm = theta_min(main)
 row("θ_min, side walls (°)", t["value"], tm, None, f"±{t['tolerance']}", None if tm is None else abs(tm - t["value"]) <= t["tolerance"])
 
 reg = pub["regimes"]
-for label, angles in (("unidirectional", reg["unidirectional"]), ("oscillating", reg["oscillating"]), ("convective", reg["convective"])):
+# The paper's unidirectional flows are layered ("grains form ordered layers"): that is the label asked for.
+for label, angles in (("unidirectional-layered", reg["unidirectional"]), ("oscillating", reg["oscillating"]),
+                      ("convective", reg["convective"])):
     for a in angles:
         s = by_angle.get(a)
         ours = None if s is None else s["regime"][2]
@@ -63,7 +65,7 @@ for label, angles in (("unidirectional", reg["unidirectional"]), ("oscillating",
             near = [by_angle[b]["regime"][2] for b in (a - 1, a, a + 1) if b in by_angle]
             ok = None if s is None else "oscillating" in near
         else:
-            ok = None if s is None else ours.startswith(label)
+            ok = None if s is None else ours == label
         row(f"regime at {a}°", label, ours, None, "label (±1° for oscillating)", ok)
 
 uni = [s for _, _, _, s in main if s["regime"][2].startswith("unidirectional")]

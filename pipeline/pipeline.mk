@@ -62,7 +62,7 @@ MAIN_SUMMARIES := $(call summaries,main)
 # plot: one target per figure of the paper, PNG and PDF (paper_figures/NAME.py).
 FIGURES := kinetic_energy packing_fraction_z packing_fraction_map wall_friction_z pressure_z base_pressure_y \
   velocity_y velocity_z bagnold_collapse temperature_z temperature_y flow_temperature_map inertial_number_z \
-  bagnold_ratio mu_i wall_friction_table
+  bagnold_ratio mu_i wall_friction_table regime_diagram
 FIGURE_FILES := $(foreach f,$(FIGURES),$(FIG_DIR)/$(f).png)
 FIGURE_ARGS = --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv --layered $(PRESET_LAYERED) \
   --convective $(PRESET_CONVECTIVE)
@@ -95,3 +95,16 @@ bench: build
 	$(PY) pipeline/bench/run_bench.py --build $(BUILD)
 
 .PHONY: bench
+
+# compare-lammps: the two codes from the same states, and each contact-model reading alone
+# (docs/fidelity.md). Runs what is missing (resumable; MINUTES sets a deadline), then the report.
+LAMMPS_DEPS := command -v lmp >/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq lammps; }; \
+  $(PY) -c "import h5py, matplotlib" 2>/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; \
+  $$sudo apt-get install -y -qq python3-h5py python3-matplotlib python3-numpy; }
+MINUTES ?= 0
+compare-lammps: build
+	@$(LAMMPS_DEPS)
+	$(PY) pipeline/compare_lammps.py run --deadline-minutes $(MINUTES)
+	$(PY) pipeline/compare_lammps.py report
+
+.PHONY: compare-lammps

@@ -20,14 +20,15 @@ def num(x, fmt=".3g"):
 
 print(f"\nfigures: {os.path.abspath(args.figures)}/  ({len([f for f in os.listdir(args.figures) if f.endswith('.png')])} PNG + PDF)")
 print(f"tables:  {os.path.abspath(args.results)}/")
-print(f"\n{'run':12} {'group':11} {'θ':>5} {'regime':24} {'steady':6} {'KE mgD':>8} {'H_p D':>6} {'μ̂_W':>6} {'<I>':>6} {'V_s':>6}")
+print(f"\n{'run':12} {'group':11} {'θ':>5} {'regime':24} {'steady':6} {'KE mgD':>8} {'H_p D':>6} {'μ̂_W':>6} {'<I>':>6} {'V_s':>6} {'rolls √gD':>14} {'layers':>6}")
 for name, group, angle, s in r.runs:
     if s is None:
         print(f"{name:12} {group:11} {angle:5g} (not analysed)")
         continue
     v = lambda q: s[q][0] if q in s else None
     print(f"{name:12} {group:11} {angle:5g} {s['regime'][2]:24} {'yes' if v('steady') else 'no':6} {num(v('kinetic_energy')):>8} "
-          f"{num(v('hydrostatic_height')):>6} {num(v('wall_friction')):>6} {num(v('mean_inertial_number')):>6} {num(v('sliding_velocity')):>6}")
+          f"{num(v('hydrostatic_height')):>6} {num(v('wall_friction')):>6} {num(v('mean_inertial_number')):>6} {num(v('sliding_velocity')):>6} "
+          f"{num(v('roll_amplitude')) + ' ± ' + num(s['roll_amplitude'][1] if 'roll_amplitude' in s else None):>14} {num(v('layering')):>6}")
 f = r.fits("main")
 for branch in ("unidirectional", "convective"):
     if f.get(f"{branch}.mu_s") and math.isfinite(f[f"{branch}.mu_s"][0]):

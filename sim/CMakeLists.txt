@@ -6,6 +6,10 @@ add_library(flatchute_sim STATIC
   contact/pair_forces.cpp
   walls/flat_walls.cpp
   walls/wall_force_profile.cpp
+  average/sphere_weights.cpp
+  average/moment_sums.cpp
+  average/window_sums.cpp
+  average/steady_state.cpp
   integrate/velocity_verlet.cpp
   integrate/simulation.cpp
   io/hdf5_file.cpp

@@ -23,18 +23,18 @@ double block_error(const std::vector<FlowProfiles>& blocks, const std::string& n
 RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   const RunData run = open_run(run_dir);
   const Config& c = run.config;
-  const TimeWindow window = choose_window(run, opt.window, opt.from);
+  const TimeWindow window = choose_window(run, opt.window, opt.from, opt.blocks);
   const GridYZ grid(c.width, opt.profiles.height, opt.profiles.cell, !c.side_walls);
 
   // One pass over the snapshots: each goes into its block; the window is the blocks merged.
   const int n_blocks = std::max(1, std::min<int>(opt.blocks, static_cast<int>(window.snapshots.size())));
-  std::vector<WindowSums> block_sums(n_blocks, WindowSums(grid, c.length));
+  std::vector<WindowSums> block_sums(n_blocks, WindowSums(grid, c.length, opt.profiles.z_basal));
   for (std::size_t q = 0; q < window.snapshots.size(); ++q) {
     const Snapshot s = read_snapshot(run.snapshots[window.snapshots[q]]);
     if (s.grain_count() == 0) throw std::runtime_error(fmt::format("{}: no grains", run.snapshots[window.snapshots[q]]));
-    block_sums[q * n_blocks / window.snapshots.size()].add(s, opt.profiles.z_basal);
+    add_snapshot(block_sums[q * n_blocks / window.snapshots.size()], s);
   }
-  WindowSums total(grid, c.length);
+  WindowSums total(grid, c.length, opt.profiles.z_basal);
   std::vector<FlowProfiles> blocks;
   for (const auto& b : block_sums) {
     total.merge(b);
@@ -105,12 +105,22 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   scalar("basal_temperature", "gD", "T of the grains with centres below z_basal");
   scalar("deviator_relative_difference", "", "max over the bulk of (|⟨γ̇⟩| − |dev ⟨γ̇⟩|)/|⟨γ̇⟩|");
   s.add("regime", 0, 0, "", regime.label);
-  s.add("roll_strength", regime.roll_strength, regime.roll_noise, "sqrt(gD)", "mean |(v_y, v_z)| in the bulk; error = noise");
-  s.add("roll_ratio", regime.roll_noise > 0 ? regime.roll_strength / regime.roll_noise : std::nan(""), 0, "", "");
-  s.add("vorticity_left", regime.vorticity_left, 0, "sqrt(g/D)", "");
-  s.add("vorticity_right", regime.vorticity_right, 0, "sqrt(g/D)", "");
-  s.add("counter_rotating", regime.counter_rotating ? 1 : 0, 0, "", "");
-  s.add("layering", regime.layering, 0, "", "ν(z) amplitude about its ±1D mean in the bulk");
+  const RollMeasure& rolls = regime.rolls;
+  s.add("roll_amplitude", rolls.amplitude, rolls.error, "sqrt(gD)",
+        c.side_walls ? "the map's projection on one roll pair of unit RMS speed; > 0: up along the walls (the paper's)"
+                     : fmt::format("amplitude of v_z's transverse mode k = {} ({} rolls)", rolls.mode, 2 * rolls.mode));
+  s.add("roll_mode", rolls.mode, 0, "", c.side_walls ? "1: one pair across the width" : "wavelengths across the width");
+  s.add("roll_blocks_same_sign", rolls.blocks_same_sign, 0, "", fmt::format("of {} blocks", rolls.blocks));
+  s.add("roll_persistence", rolls.persistence, 0, "", "mean correlation of successive blocks' bulk maps");
+  s.add("rolls_present", rolls.present ? 1 : 0, 0, "",
+        fmt::format("beyond {} standard errors, same sign in every block", opt.criteria.significance));
+  s.add("layering", regime.layers.amplitude, regime.layers.error, "",
+        fmt::format("amplitude of ν(z)'s layers in the bulk ({} D < z < H_p − 1 D)", opt.criteria.layer_bottom));
+  s.add("layer_spacing", regime.layers.wavelength, 0, "D", "wavelength of the layering peak");
+  double least_block = window.block_fluctuation.empty() ? 0 : window.block_fluctuation[0];
+  for (double f : window.block_fluctuation) least_block = std::min(least_block, f);
+  s.add("kinetic_energy_block_fluctuation", least_block, 0, "", "least block's RMS about the window's trend / mean");
+  s.add("kinetic_energy_trend_crossings", window.trend_crossings, 0, "", "");
   return a;
 }
 

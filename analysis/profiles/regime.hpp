@@ -7,24 +7,54 @@
 
 namespace flatchute::analysis {
 
-//! \brief The measured criteria that label a run's regime (docs/analysis.md explains each threshold).
+//! \brief The thresholds that turn the measures into a label (docs/analysis.md gives the reasons).
 struct RegimeCriteria {
   double stopped_energy = 1e-3;  //!< mean kinetic energy per grain below this: stopped (mgD)
-  double oscillation_cv = 0.10;  //!< kinetic-energy standard deviation / mean above this: oscillating
-  double roll_ratio = 5.0;       //!< transverse circulation over its noise above this: convective
-  double layering = 0.02;        //!< amplitude of the ν(z) layering above this: layered
+  double oscillation_cv = 0.10;  //!< kinetic-energy fluctuation about the window's trend / mean above this
+  double significance = 3.0;     //!< a roll mode counts beyond this many standard errors of its block mean
+  double layering = 0.02;        //!< ν(z) amplitude of the bulk's layers above this: layered
+  double layer_bottom = 2.5;     //!< the layering is measured above this height: the base orders the grains below (D)
 };
 
-//! \brief The regime and the numbers it was decided on.
+//! \brief The transverse circulation of the x-averaged map: its roll mode, measured in each block.
+//!
+//! Side walls: the projection of (v̄_y, v̄_z) on one pair of counter-rotating rolls spanning the width
+//! and the bulk's depth, of unit RMS speed, oriented as the paper's: up along both walls, down in the
+//! centre. Periodic y: the dominant Fourier mode k of v̄_z across the width (k wavelengths: 2k rolls),
+//! each block's amplitude projected on the window's phase.
+struct RollMeasure {
+  double amplitude = 0;  //!< the mode's amplitude over the window (sqrt(gD)); < 0: the reverse pair
+  double error = 0;      //!< standard error of the blocks' amplitudes (sqrt(gD))
+  int mode = 0;          //!< 1: the side walls' pair; k ≥ 1 with periodic y
+  int blocks = 0;
+  int blocks_same_sign = 0;   //!< blocks whose amplitude has the window's sign
+  double persistence = 0;     //!< mean correlation of the bulk maps of successive blocks
+  bool present = false;       //!< beyond its noise and with the same sign in every block
+};
+
+//! \brief Grains ordered in planes through the bulk: the peak of ν(z) about its smooth profile at a
+//! wavelength near one diameter, between `layer_bottom` and 1 D below the flow's height H_p.
+struct LayeringMeasure {
+  double amplitude = 0;   //!< amplitude of the peak (volume fraction)
+  double error = 0;       //!< standard error of the blocks' amplitudes at the same wavelength
+  double wavelength = 0;  //!< the spacing of the layers (D)
+  bool present = false;
+};
+
+//! \brief The regime and the measures it was decided on.
 struct Regime {
   std::string label;  //!< stopped | oscillating | convective | unidirectional-layered | unidirectional
-  double kinetic_energy = 0, kinetic_energy_cv = 0;
-  double roll_strength = 0;  //!< mean |(v_y, v_z)| over the bulk (sqrt(gD))
-  double roll_noise = 0;     //!< its standard error from the blocks (sqrt(gD))
-  double vorticity_left = 0, vorticity_right = 0;  //!< mean ω_x over each half of the bulk (sqrt(g/D))
-  bool counter_rotating = false;
-  double layering = 0;       //!< amplitude of ν(z) about its ±1D running mean in the bulk
+  RollMeasure rolls;
+  LayeringMeasure layers;
+  bool oscillating = false;
 };
+
+RollMeasure measure_rolls(const FlowProfiles& all, const std::vector<FlowProfiles>& blocks, const Config& c,
+                          const AnalysisOptions& o, const RegimeCriteria& criteria);
+LayeringMeasure measure_layering(const FlowProfiles& all, const std::vector<FlowProfiles>& blocks,
+                                 const RegimeCriteria& criteria);
+//! Fluctuations of the kinetic energy about the window's trend, in every block, and oscillating about it.
+bool oscillates(const TimeWindow& window, const RegimeCriteria& criteria);
 
 Regime classify(const TimeWindow& window, const FlowProfiles& all, const std::vector<FlowProfiles>& blocks,
                 const Config& c, const AnalysisOptions& o, const RegimeCriteria& criteria);

@@ -4,8 +4,9 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <gsl/gsl_fit.h>
 #include <gsl/gsl_statistics_double.h>
+
+#include "average/steady_state.hpp"
 
 namespace flatchute::analysis {
 
@@ -30,7 +31,26 @@ std::pair<double, double> block_mean(const std::vector<double>& v, int blocks) {
   return {mean, standard_error(means)};
 }
 
-TimeWindow choose_window(const RunData& run, double length, double from) {
+namespace {
+
+//! The fluctuation of the kinetic energy about the window's trend c0 + c1 t, block by block, and how
+//! often it crosses the trend.
+void describe_fluctuation(TimeWindow& w, const std::vector<double>& t, const std::vector<double>& ke, double c0,
+                          double c1, int blocks) {
+  blocks = std::min<int>(blocks, static_cast<int>(t.size()));
+  for (int b = 0; b < blocks; ++b) {
+    const std::size_t lo = t.size() * b / blocks, hi = t.size() * (b + 1) / blocks;
+    double sum2 = 0;
+    for (std::size_t k = lo; k < hi; ++k) sum2 += std::pow(ke[k] - (c0 + c1 * t[k]), 2);
+    w.block_fluctuation.push_back(w.kinetic_energy > 0 ? std::sqrt(sum2 / (hi - lo)) / w.kinetic_energy : 0);
+  }
+  for (std::size_t k = 1; k < t.size(); ++k)
+    w.trend_crossings += (ke[k] - (c0 + c1 * t[k])) * (ke[k - 1] - (c0 + c1 * t[k - 1])) < 0;
+}
+
+}  // namespace
+
+TimeWindow choose_window(const RunData& run, double length, double from, int blocks) {
   const Series& s = run.series;
   if (s.time.size() < 2) throw std::runtime_error(fmt::format("{}: the time series has fewer than 2 rows", run.dir));
   TimeWindow w;
@@ -45,13 +65,12 @@ TimeWindow choose_window(const RunData& run, double length, double from) {
   if (t.size() < 3) throw std::runtime_error(fmt::format("{}: fewer than 3 series rows in the window [{}, {}]", run.dir, w.start, w.end));
   auto [mean, error] = block_mean(ke, 5);
   w.kinetic_energy = mean, w.kinetic_energy_error = error;
-  double c0, c1, cov00, cov01, cov11, sumsq;
-  gsl_fit_linear(t.data(), 1, ke.data(), 1, t.size(), &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
   // Fluctuations about the linear trend: a flow still accelerating is not an oscillating one.
-  const double sd = std::sqrt(sumsq / static_cast<double>(t.size()));
-  w.kinetic_energy_cv = mean > 0 ? sd / mean : 0;
-  w.drift = std::abs(c1) * (w.end - w.start);
-  w.steady = w.drift < 2 * sd || w.drift < 0.02 * mean;
+  const EnergyTrend trend = energy_trend(t.data(), ke.data(), t.size());
+  w.kinetic_energy_cv = mean > 0 ? trend.rms / mean : 0;
+  w.drift = trend.drift;
+  w.steady = trend.steady();
+  describe_fluctuation(w, t, ke, trend.intercept, trend.slope, blocks);
   for (std::size_t k = 0; k < run.snapshots.size(); ++k)
     if (run.snapshot_times[k] > 0 && run.snapshot_times[k] - run.config.snapshot_every >= w.start - 1e-9)
       w.snapshots.push_back(k);
@@ -61,45 +80,12 @@ TimeWindow choose_window(const RunData& run, double length, double from) {
   return w;
 }
 
-WindowSums::WindowSums(const GridYZ& grid, double length) : all(grid, length), basal(grid, length) {}
-
-void WindowSums::add(const Snapshot& s, double z_basal) {
-  all.add(s);
-  basal.add(s, z_basal);
-  if (wall_steps == 0) {
-    wall_bin_width = s.wall_bin_width;
-    for (int w = 0; w < 3; ++w) {
-      wall_normal[w].assign(s.wall_normal[w].size(), 0.0);
-      wall_tangential[w].assign(s.wall_tangential[w].size(), 0.0);
-    }
-  }
+void add_snapshot(WindowSums& sums, const Snapshot& s) {
+  for (std::size_t i = 0; i < s.grain_count(); ++i)
+    sums.add_grain(s.position[3 * i + 1], s.position[3 * i + 2], 0.5 * s.diameter[i], &s.velocity[3 * i]);
+  sums.end_sample();
   const double steps = static_cast<double>(s.wall_steps);
-  for (int w = 0; w < 3; ++w) {
-    if (s.wall_normal[w].size() != wall_normal[w].size())
-      throw std::runtime_error("snapshots of one run have different wall binnings");
-    for (std::size_t k = 0; k < wall_normal[w].size(); ++k) {
-      wall_normal[w][k] += s.wall_normal[w][k] * steps;
-      wall_tangential[w][k] += s.wall_tangential[w][k] * steps;
-    }
-  }
-  wall_steps += steps;
-}
-
-void WindowSums::merge(const WindowSums& o) {
-  all.merge(o.all);
-  basal.merge(o.basal);
-  if (wall_steps == 0) {
-    wall_normal = o.wall_normal, wall_tangential = o.wall_tangential, wall_bin_width = o.wall_bin_width;
-  } else {
-    for (int w = 0; w < 3; ++w)
-      for (std::size_t k = 0; k < wall_normal[w].size(); ++k)
-        wall_normal[w][k] += o.wall_normal[w][k], wall_tangential[w][k] += o.wall_tangential[w][k];
-  }
-  wall_steps += o.wall_steps;
-}
-
-double WindowSums::wall_mean(bool normal, int w, std::size_t b, int a) const {
-  return (normal ? wall_normal : wall_tangential)[w][3 * b + a] / wall_steps;
+  sums.add_walls(s.wall_normal, s.wall_tangential, steps, steps, s.wall_bin_width);
 }
 
 }  // namespace flatchute::analysis

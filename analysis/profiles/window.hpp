@@ -3,7 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "cg/fields.hpp"
+#include "average/window_sums.hpp"
+#include "io/snapshot.hpp"
 #include "io/run_data.hpp"
 
 namespace flatchute::analysis {
@@ -20,10 +21,13 @@ struct TimeWindow {
   double kinetic_energy = 0, kinetic_energy_error = 0;  //!< window mean and block-averaged error (mgD)
   double kinetic_energy_cv = 0;   //!< RMS fluctuation about the linear trend / mean over the window
   double drift = 0;               //!< |slope| × length (mgD)
+  //! RMS fluctuation about the window's linear trend / mean, in each of `blocks` blocks of the window
+  std::vector<double> block_fluctuation;
+  int trend_crossings = 0;        //!< times the kinetic energy crosses the window's linear trend
   std::vector<std::size_t> snapshots;  //!< indices into RunData::snapshots whose wall interval lies inside
 };
 
-TimeWindow choose_window(const RunData& run, double length, double from = -1);
+TimeWindow choose_window(const RunData& run, double length, double from = -1, int blocks = 5);
 
 //! Standard error of the mean of the finite entries of v (NaN with fewer than two).
 double standard_error(const std::vector<double>& v);
@@ -31,20 +35,8 @@ double standard_error(const std::vector<double>& v);
 //! Mean and block-averaged standard error of v over `blocks` consecutive blocks.
 std::pair<double, double> block_mean(const std::vector<double>& v, int blocks);
 
-//! \brief Everything a set of snapshots adds up to: the moment sums of all grains and of the basal
-//! layer (centres below z_basal), and the wall forces weighted by the steps they were averaged over.
-struct WindowSums {
-  MomentSums all, basal;
-  std::array<std::vector<double>, 3> wall_normal, wall_tangential;  //!< Σ mean force × steps (mg)
-  double wall_steps = 0;
-  double wall_bin_width = 0;
-
-  WindowSums(const GridYZ& grid, double length);
-  void add(const Snapshot& s, double z_basal);
-  void merge(const WindowSums& o);
-  //! Mean force of the grains on wall w, bin b, component a (mg).
-  double wall_mean(bool normal, int w, std::size_t b, int a) const;
-  std::size_t wall_bins(int w) const { return wall_normal[w].size() / 3; }
-};
+//! Adds one snapshot: its grains as one sampled instant, its wall forces (the means over the
+//! interval that ends at it) weighted by that interval's steps.
+void add_snapshot(WindowSums& sums, const Snapshot& s);
 
 }  // namespace flatchute::analysis

@@ -19,7 +19,6 @@ Writes build/bench/latest.json and prints the table.
 """
 import argparse
 import json
-import math
 import os
 import platform
 import re
@@ -31,7 +30,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "pipeline"))
-from lammps_model import contact_parameters, write_lammps_data_from_snapshot  # noqa: E402
+from lammps_model import lammps_variables, write_lammps_data_from_snapshot  # noqa: E402
 THETA = 21.0
 # The performance issue's estimate of the paper's reproduction: 11 angles × 10,400 grains × 1.3e7 steps.
 PAPER_PARTICLE_STEPS = 1.5e12
@@ -116,19 +115,13 @@ def host_gaps(gaps_probe):
 
 
 def time_lammps(lmp, data, grains, steps, side_walls, width):
-    p = contact_parameters()
-    kt, gn, gt = p["gg"]
-    ktw, gnw, gtw = p["gw"]
-    th = math.radians(THETA)
-    walls = (f"fix sidewalls all wall/gran hooke/history 2e5 {ktw!r} {gnw!r} {gtw!r} 0.596 1 yplane 0.0 {width}"
-             if side_walls else "")
-    cmd = ONE_CORE + ["mpirun", "--allow-run-as-root", "--bind-to", "none", "-np", "1", lmp, "-in", os.path.join(ROOT, "pipeline/bench/channel.lmp"),
-           "-log", "none", "-screen", "log.screen",
-           "-var", "data", data, "-var", "ybound", "f" if side_walls else "p", "-var", "skin", "0.3",
-           "-var", "kn", "2e5", "-var", "kt", repr(kt), "-var", "gn", repr(gn), "-var", "gt", repr(gt), "-var", "mu", "0.33",
-           "-var", "ktw", repr(ktw), "-var", "gnw", repr(gnw), "-var", "gtw", repr(gtw), "-var", "muw", "0.596",
-           "-var", "gx", repr(math.sin(th)), "-var", "gz", repr(-math.cos(th)), "-var", "sidewalls", walls,
-           "-var", "dt", "1e-4", "-var", "steps", str(steps)]
+    cmd = ONE_CORE + ["mpirun", "--allow-run-as-root", "--bind-to", "none", "-np", "1", lmp,
+                      "-in", os.path.join(ROOT, "pipeline/lammps/channel.lmp"), "-log", "none", "-screen", "log.screen",
+                      "-var", "data", data, "-var", "model", os.path.join(ROOT, "pipeline/lammps/model.lmp"),
+                      "-var", "ybound", "f" if side_walls else "p", "-var", "width", repr(width), "-var", "skin", "0.3",
+                      "-var", "dt", "1e-4", "-var", "steps", str(steps), "-var", "series_every", str(steps),
+                      "-var", "series", os.path.join(os.path.dirname(data), "lammps-series.csv")]
+    cmd += lammps_variables(THETA)
     env = dict(os.environ, OMP_NUM_THREADS="1")
     run(cmd, env=env, cwd=os.path.dirname(data))
     text = open(os.path.join(os.path.dirname(data), "log.screen")).read()

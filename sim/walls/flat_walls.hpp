@@ -7,14 +7,11 @@
 #include "core/grains.hpp"
 #include "core/team.hpp"
 #include "core/vec3.hpp"
+#include "core/walls.hpp"
 #include "integrate/velocity_verlet.hpp"
 #include "neighbor/displacement_range.hpp"
 
 namespace flatchute {
-
-//! The flat frictional planes: the base z = 0 and the side walls y = 0 ("left") and y = W ("right").
-enum WallId { base_wall = 0, left_wall = 1, right_wall = 2 };
-constexpr int wall_count = 3;
 
 //! A grain touching a wall at the last evaluation, or a fixed grain of a bumpy base, as the walls'
 //! force profile wants it.

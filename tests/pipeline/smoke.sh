@@ -8,7 +8,7 @@ rm -rf "$build/runs/smoke" "$build/results/smoke" "$build/figures/smoke" "$build
 make --no-print-directory figures PRESET=smoke BUILD="$build"
 for f in kinetic_energy packing_fraction_z packing_fraction_map wall_friction_z pressure_z base_pressure_y velocity_y \
          velocity_z bagnold_collapse temperature_z temperature_y flow_temperature_map inertial_number_z bagnold_ratio mu_i \
-         wall_friction_table; do
+         wall_friction_table regime_diagram; do
   for ext in png pdf; do
     test -s "$build/figures/smoke/$f.$ext" || { echo "missing figure $f.$ext"; exit 1; }
   done

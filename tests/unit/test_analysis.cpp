@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <numbers>
 
 #include "app/analyze.hpp"
@@ -98,35 +99,78 @@ TEST_CASE("random thermal velocities give T = a^2/2", "[analysis]") {
   CHECK(r.summary.get("basal_temperature").value == Approx(a * a / 2).epsilon(0.06));
 }
 
-TEST_CASE("a prescribed pair of rolls is convective, and fixed layers are layered", "[analysis]") {
-  const double W = 12, H = 8.5;
-  auto rolls = [W, H](double amplitude) {
-    return [=](double y, double z, std::uint64_t id, int k) {
-      // Stream function ψ = A sin(2π y/W) sin(π z/H): two counter-rotating rolls across the width.
-      const double vy = amplitude * std::sin(2 * M_PI * y / W) * std::cos(M_PI * z / H) * M_PI / H;
-      const double vz = -amplitude * std::cos(2 * M_PI * y / W) * std::sin(M_PI * z / H) * 2 * M_PI / W;
-      return test::Velocity{3 + 0.2 * test::noise(id, k, 0), vy + 0.2 * test::noise(id, k, 1), vz + 0.2 * test::noise(id, k, 2)};
-    };
-  };
-  const auto conv = test::scratch_dir("analysis_rolls"), layer = test::scratch_dir("analysis_layers");
-  test::SyntheticRun run;
-  run.config = synthetic_config(true, 8, W);
-  run.velocity = rolls(1.0);
-  run.write(conv);
-  const RunAnalysis c = analyse_run(conv.string(), options());
-  INFO("roll ratio " << c.summary.get("roll_ratio").value << ", vorticity " << c.summary.get("vorticity_left").value
-                     << " / " << c.summary.get("vorticity_right").value);
-  CHECK(c.summary.get("regime").note == "convective");
-  CHECK(c.summary.get("counter_rotating").value == 1);
+namespace {
 
-  run.layered = true;
-  run.velocity = rolls(0.0);
-  run.write(layer);
-  const RunAnalysis l = analyse_run(layer.string(), options());
-  INFO("layering " << l.summary.get("layering").value << ", roll ratio " << l.summary.get("roll_ratio").value);
-  CHECK(l.summary.get("regime").note == "unidirectional-layered");
-  CHECK(l.summary.get("layering").value > 0.1);
-  CHECK(c.summary.get("layering").value < 0.02);
+//! Velocities of a roll pattern ψ = −A sin(2π k y/W) sin(π z/H) (A > 0: up along the walls, the
+//! paper's orientation, for k = 1) on a plug flow of 3 sqrt(gD), with noise of amplitude `noise` per
+//! grain and component.
+test::VelocityField rolls(double amplitude, double width, double height, int k = 1, double noise = 0.2) {
+  return [=](double y, double z, std::uint64_t id, int snap) {
+    const double q = 2 * M_PI * k / width;
+    const double vy = -amplitude * std::sin(q * y) * std::cos(M_PI * z / height) * M_PI / height;
+    const double vz = amplitude * std::cos(q * y) * std::sin(M_PI * z / height) * q;
+    return test::Velocity{3 + noise * test::noise(id, snap, 0), vy + noise * test::noise(id, snap, 1),
+                          vz + noise * test::noise(id, snap, 2)};
+  };
+}
+
+Summary analyse_synthetic(const std::string& name, bool side_walls, double width, const test::VelocityField& v,
+                          bool layered = false) {
+  const auto dir = test::scratch_dir(name);
+  test::SyntheticRun run;
+  run.config = synthetic_config(side_walls, 8, width);
+  run.velocity = v;
+  run.layered = layered;
+  run.write(dir);
+  return analyse_run(dir.string(), options()).summary;
+}
+
+}  // namespace
+
+TEST_CASE("a roll pair is found with its orientation, weak rolls at 3 sigma, none in pure noise", "[analysis][regime]") {
+  const double W = 12, H = 8.5;
+  for (double sign : {1.0, -1.0}) {
+    const Summary s = analyse_synthetic("rolls_pair", true, W, rolls(sign * 1.0, W, H));
+    INFO("orientation " << sign << ": amplitude " << s.get("roll_amplitude").value << " ± " << s.get("roll_amplitude").error);
+    CHECK(s.get("regime").note == "convective");
+    CHECK(s.get("roll_amplitude").value * sign > 0);
+    CHECK(s.get("roll_blocks_same_sign").value == 5);
+    CHECK(s.get("roll_persistence").value > 0.9);
+  }
+  // Rolls a tenth as strong as the noise of a single grain: found, beyond three standard errors.
+  const Summary weak = analyse_synthetic("rolls_weak", true, W, rolls(0.05, W, H));
+  INFO("weak: " << weak.get("roll_amplitude").value << " ± " << weak.get("roll_amplitude").error);
+  CHECK(weak.get("rolls_present").value == 1);
+  CHECK(weak.get("roll_amplitude").value > 3 * weak.get("roll_amplitude").error);
+  const Summary noise = analyse_synthetic("rolls_noise", true, W, rolls(0.0, W, H));
+  INFO("noise: " << noise.get("roll_amplitude").value << " ± " << noise.get("roll_amplitude").error);
+  CHECK(noise.get("rolls_present").value == 0);
+  CHECK(noise.get("regime").note != "convective");
+  CHECK(std::abs(noise.get("roll_persistence").value) < 0.3);
+}
+
+TEST_CASE("periodic y: the rolls' dominant transverse mode, with any count of rolls", "[analysis][regime]") {
+  const double W = 16, H = 8.5;
+  const Summary four = analyse_synthetic("rolls_periodic", false, W, rolls(0.5, W, H, 2));
+  CHECK(four.get("regime").note == "convective");
+  CHECK(four.get("roll_mode").value == 2);
+  const Summary noise = analyse_synthetic("rolls_periodic_noise", false, W, rolls(0.0, W, H, 2));
+  INFO("noise: mode " << noise.get("roll_mode").value << ", " << noise.get("roll_amplitude").value << " ± "
+                      << noise.get("roll_amplitude").error);
+  CHECK(noise.get("rolls_present").value == 0);
+}
+
+TEST_CASE("layers fixed in planes one diameter apart are layered, a uniform bulk is not", "[analysis][regime]") {
+  const double W = 12, H = 8.5;
+  const Summary layers = analyse_synthetic("layers_fixed", true, W, rolls(0.0, W, H), true);
+  INFO("layering " << layers.get("layering").value << " at " << layers.get("layer_spacing").value << " D");
+  CHECK(layers.get("regime").note == "unidirectional-layered");
+  CHECK(layers.get("layering").value > 0.1);
+  CHECK(layers.get("layer_spacing").value == Approx(1.0).margin(0.02));
+  const Summary uniform = analyse_synthetic("layers_uniform", true, W, rolls(0.0, W, H));
+  INFO("uniform: layering " << uniform.get("layering").value);
+  CHECK(uniform.get("layering").value < 0.02);
+  CHECK(uniform.get("regime").note == "unidirectional");
 }
 
 TEST_CASE("stopped and oscillating runs are labelled from the kinetic energy", "[analysis]") {
@@ -142,6 +186,19 @@ TEST_CASE("stopped and oscillating runs are labelled from the kinetic energy", "
   const auto s = analyse_run(dir.string(), options()).summary;
   CHECK(s.get("regime").note == "oscillating");
   CHECK(s.get("kinetic_energy_cv").value == Approx(0.4 / std::sqrt(2)).epsilon(0.1));
+  // A slow transient, curved about its trend as much as that oscillation fluctuates, is not one; nor
+  // an oscillation that dies out within the window.
+  for (auto transient : {std::function<double(double)>([](double t) { return 50 * (1 + 3 * std::exp(-t / 25)); }),
+                         std::function<double(double)>([](double t) { return 50 * (1 + 0.8 * std::exp(-t / 15) * std::sin(t / 3)); })}) {
+    std::filesystem::remove_all(dir);
+    run.kinetic_energy = transient;
+    run.write(dir);
+    const auto t = analyse_run(dir.string(), options()).summary;
+    INFO("cv " << t.get("kinetic_energy_cv").value << ", least block " << t.get("kinetic_energy_block_fluctuation").value
+               << ", crossings " << t.get("kinetic_energy_trend_crossings").value);
+    CHECK(t.get("kinetic_energy_cv").value > 0.1);
+    CHECK(t.get("regime").note != "oscillating");
+  }
 }
 
 TEST_CASE("wall friction, base pressure and the walls' share of the force balance", "[analysis]") {

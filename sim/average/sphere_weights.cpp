@@ -1,9 +1,9 @@
-#include "cg/sphere_weights.hpp"
+#include "average/sphere_weights.hpp"
 
 #include <cmath>
 #include <numbers>
 
-namespace flatchute::analysis {
+namespace flatchute {
 
 GridYZ::GridYZ(double width_, double height_, double cell, bool periodic)
     : width(width_), height(height_), periodic_y(periodic) {
@@ -51,4 +51,4 @@ void sphere_weights(const GridYZ& grid, double y, double z, double r, std::vecto
   }
 }
 
-}  // namespace flatchute::analysis
+}  // namespace flatchute

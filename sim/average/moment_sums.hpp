@@ -2,25 +2,26 @@
 #include <array>
 #include <vector>
 
-#include "cg/sphere_weights.hpp"
-#include "io/snapshot.hpp"
+#include "average/sphere_weights.hpp"
 
-namespace flatchute::analysis {
+namespace flatchute {
 
 //! \brief Time sums of the kernel-weighted moments on the (y, z) grid, averaged over x:
 //! ⟨Σ k_i⟩, ⟨Σ v_i k_i⟩ and ⟨Σ |v_i|² k_i⟩ (Paper, "Mean velocity and fluctuations").
-//! Compute and average are separate: add() accumulates one snapshot, the accessors divide.
+//! Compute and average are separate: add_grain() accumulates, end_sample() counts one instant, the
+//! accessors divide. The one implementation for the run's online averages and the analysis of snapshots.
 struct MomentSums {
   GridYZ grid;
   double length;       //!< L, the period along x (D)
-  int snapshots = 0;
+  int snapshots = 0;   //!< instants sampled
   std::vector<double> volume;                   //!< Σ V_i,cell (D³)
   std::array<std::vector<double>, 3> momentum;  //!< Σ V v (D³ sqrt(gD))
   std::vector<double> speed2;                   //!< Σ V |v|²
 
   MomentSums(const GridYZ& g, double length_);
-  //! Adds the grains of one snapshot whose centre satisfies `select(z)` (all by default).
-  void add(const Snapshot& s, double z_below = 1e300);
+  //! Adds one grain of radius r at (y, z) with velocity v (sqrt(gD)); `weights` is scratch space.
+  void add_grain(double y, double z, double r, const double v[3], std::vector<CellWeight>& weights);
+  void end_sample() { ++snapshots; }
   void merge(const MomentSums& other);
 
   //! ν = ⟨Σ V⟩ / (L dy dz) of one cell.
@@ -31,4 +32,4 @@ struct MomentSums {
   double temperature(std::size_t c) const;
 };
 
-}  // namespace flatchute::analysis
+}  // namespace flatchute

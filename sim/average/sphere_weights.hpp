@@ -1,7 +1,7 @@
 #pragma once
 #include <vector>
 
-namespace flatchute::analysis {
+namespace flatchute {
 
 //! \brief A regular (y, z) grid of cells, each a column spanning the whole period along x.
 struct GridYZ {
@@ -32,4 +32,4 @@ struct CellWeight {
 //! exactly); the parts outside the grid (below z = 0, above the top) are then dropped.
 void sphere_weights(const GridYZ& grid, double y, double z, double r, std::vector<CellWeight>& out);
 
-}  // namespace flatchute::analysis
+}  // namespace flatchute

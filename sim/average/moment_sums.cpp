@@ -1,9 +1,9 @@
-#include "cg/fields.hpp"
+#include "average/moment_sums.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace flatchute::analysis {
+namespace flatchute {
 
 MomentSums::MomentSums(const GridYZ& g, double length_) : grid(g), length(length_) {
   volume.assign(grid.size(), 0.0);
@@ -11,21 +11,14 @@ MomentSums::MomentSums(const GridYZ& g, double length_) : grid(g), length(length
   speed2.assign(grid.size(), 0.0);
 }
 
-void MomentSums::add(const Snapshot& s, double z_below) {
-  std::vector<CellWeight> w;
-  for (std::size_t i = 0; i < s.grain_count(); ++i) {
-    const double z = s.position[3 * i + 2];
-    if (!(z < z_below)) continue;
-    sphere_weights(grid, s.position[3 * i + 1], z, 0.5 * s.diameter[i], w);
-    const double* v = &s.velocity[3 * i];
-    const double v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    for (const auto& cw : w) {
-      volume[cw.cell] += cw.volume;
-      for (int a = 0; a < 3; ++a) momentum[a][cw.cell] += cw.volume * v[a];
-      speed2[cw.cell] += cw.volume * v2;
-    }
+void MomentSums::add_grain(double y, double z, double r, const double v[3], std::vector<CellWeight>& weights) {
+  sphere_weights(grid, y, z, r, weights);
+  const double v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  for (const auto& cw : weights) {
+    volume[cw.cell] += cw.volume;
+    for (int a = 0; a < 3; ++a) momentum[a][cw.cell] += cw.volume * v[a];
+    speed2[cw.cell] += cw.volume * v2;
   }
-  ++snapshots;
 }
 
 void MomentSums::merge(const MomentSums& o) {
@@ -53,4 +46,4 @@ double MomentSums::temperature(std::size_t c) const {
   return 0.5 * (speed2[c] / volume[c] - mean2);
 }
 
-}  // namespace flatchute::analysis
+}  // namespace flatchute

@@ -1,0 +1,259 @@
+#!/usr/bin/python3
+"""make compare-lammps: flatchute against LAMMPS from the same states, and each contact-model reading alone.
+
+The same grains are given to both codes: a pack settled at θ = 0 (from the paper's drop, two seeds),
+tilted to 14° and 16°, and a developed 21° flow. flatchute runs with its default readings of the
+contact law ("flatchute"), with all four of LAMMPS's ("lammps": the variant that follows LAMMPS's own
+trajectories to round-off, tests/unit/test_lammps_variant.cpp), and with each of LAMMPS's alone; LAMMPS
+(Debian's `lmp`, pipeline/lammps/channel.lmp) runs where its cost allows. Every run writes its series
+(time, translational kinetic energy per grain, mean v_x); `report` reduces them to the table and the
+figure of docs/fidelity.md, from the series committed under docs/fidelity/series/.
+
+    pipeline/compare_lammps.py run [--only NAME ...] [--deadline-minutes M] [--jobs 2]
+    pipeline/compare_lammps.py report
+    pipeline/compare_lammps.py list
+
+`run` runs what is missing, two simulations at a time on one thread each, resuming unfinished ones
+from their checkpoints (a run stopped by the deadline loses at most its last 10 time units). Runs live
+in build/compare-lammps/; each finished one's series is copied, decimated to one row per time unit,
+to docs/fidelity/series/NAME.csv. Units: time sqrt(D/g), energy mgD per grain, velocity sqrt(gD).
+"""
+import argparse
+import csv
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "pipeline"))
+from lammps_model import lammps_variables, write_lammps_data_from_snapshot  # noqa: E402
+
+SIM = os.path.join(ROOT, "build", "bin", "flatchute-sim")
+WORK = os.path.join(ROOT, "build", "compare-lammps")
+SERIES = os.path.join(ROOT, "docs", "fidelity", "series")
+CHANNEL = os.path.join(ROOT, "data", "presets", "channel.toml")
+
+# The readings of contact.model: flatchute's default and LAMMPS's (docs/model.md).
+LAMMPS_READING = {"sliding_spring": "force_minus_dashpot", "spring_turn": "project",
+                  "dashpot_velocity": "half_step", "damping": "mean_pair"}
+MODELS = {"flatchute": {}, "lammps": LAMMPS_READING}
+MODELS.update({f"only-{k}": {k: v} for k, v in LAMMPS_READING.items()})
+
+# The starting states, made by flatchute from the paper's drop: settled at θ = 0 (the grains at rest
+# after 30 time units), and a flow developed at 21° from a slow plug flow (the quick preset's start).
+STATES = {
+    "settled-s1": ["geometry.angle_deg=0", "run.seed=1", "run.duration=30", "initial.drop_height=0.7"],
+    "settled-s2": ["geometry.angle_deg=0", "run.seed=2", "run.duration=30", "initial.drop_height=0.7"],
+    "developed-21": ["geometry.angle_deg=21", "run.seed=1", "run.duration=200", "initial.stream_velocity=8.0"],
+}
+
+
+def run_list():
+    """Every comparison run, in the order `run` takes them (the decisive ones first)."""
+    runs = []
+
+    def add(angle, state, model, duration, code="flatchute", snapshot_every=10):
+        name = f"a{angle}-{state}-{'lammps-code' if code == 'lammps' else model}"
+        runs.append({"name": name, "angle": angle, "state": state, "model": model, "duration": duration,
+                     "code": code, "snapshot_every": snapshot_every})
+    # Snapshots every time unit at 21°, for the roll pair's maps (docs/analysis.md).
+    add(21, "developed-21", "flatchute", 100, snapshot_every=1)
+    add(21, "developed-21", "lammps", 100, snapshot_every=1)
+    add(21, "developed-21", "lammps", 20, code="lammps")
+    for state in ("settled-s1", "settled-s2"):
+        add(16, state, "lammps", 500)
+        add(16, state, "flatchute", 500)
+    for model in ("only-sliding_spring", "only-damping", "only-dashpot_velocity", "only-spring_turn"):
+        add(16, "settled-s1", model, 500)
+    for state in ("settled-s1", "settled-s2"):
+        add(14, state, "lammps", 500)
+        add(14, state, "flatchute", 500)
+    add(16, "settled-s1", "lammps", 500, code="lammps")
+    add(14, "settled-s1", "lammps", 500, code="lammps")
+    return runs
+
+
+def state_file(name):
+    return os.path.join(WORK, "states", f"{name}.h5")
+
+
+def sim_command(out, sets, resume):
+    cmd = [SIM, "--config", CHANNEL, "--out", out, "--threads", "1", "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    return cmd + (["--resume"] if resume else [])
+
+
+def state_job(name):
+    out = os.path.join(WORK, "states", name)
+    duration = float(next(s for s in STATES[name] if s.startswith("run.duration=")).split("=")[1])
+    sets = STATES[name] + [f"output.snapshot_every={duration / 2}", f"output.checkpoint_every={duration / 2}"]
+    return {"name": f"state {name}", "out": out, "sets": sets, "product": state_file(name),
+            "finish": lambda: shutil.copy(os.path.join(out, "snapshots", sorted(os.listdir(os.path.join(out, "snapshots")))[-1]),
+                                          state_file(name))}
+
+
+def run_job(r):
+    out = os.path.join(WORK, r["name"])
+    if r["code"] == "lammps":
+        return {"name": r["name"], "out": out, "lammps": r, "product": os.path.join(SERIES, f"{r['name']}.csv")}
+    sets = [f"geometry.angle_deg={r['angle']}", "initial.kind=\"file\"", f"initial.file=\"{state_file(r['state'])}\"",
+            f"run.duration={r['duration']}", "output.checkpoint_every=10", f"output.snapshot_every={r['snapshot_every']}",
+            "output.series_every=0.1"]
+    sets += [f"contact.model.{k}=\"{v}\"" for k, v in MODELS[r["model"]].items()]
+    return {"name": r["name"], "out": out, "sets": sets, "product": os.path.join(SERIES, f"{r['name']}.csv"),
+            "finish": lambda: decimate(os.path.join(out, "series.csv"), os.path.join(SERIES, f"{r['name']}.csv"),
+                                       "step,time,kinetic_energy,mean_vx")}
+
+
+def decimate(source, target, header):
+    """Our series.csv, one row per time unit (time, kinetic energy, mean v_x), with the units stated."""
+    os.makedirs(os.path.dirname(target), exist_ok=True)
+    rows = [r for r in csv.DictReader(l for l in open(source) if not l.startswith("#"))]
+    with open(target + ".part", "w") as f:
+        f.write("# units: time sqrt(D/g); kinetic_energy: mean translational kinetic energy per grain (mgD); "
+                "mean_vx sqrt(gD)\n# source: flatchute-sim series.csv, every 1 time unit\ntime,kinetic_energy,mean_vx\n")
+        for r in rows:
+            t = float(r["time"])
+            if abs(t - round(t)) < 1e-6:
+                f.write(f"{round(t)},{float(r['kinetic_energy']):.6g},{float(r['mean_vx']):.6g}\n")
+    os.replace(target + ".part", target)
+
+
+def lammps_command(r, out):
+    data = os.path.join(out, "state.data")
+    write_lammps_data_from_snapshot(state_file(r["state"]), data, 20.0, 68.0)
+    steps = round(r["duration"] / 1e-4)
+    cmd = ["mpirun", "--allow-run-as-root", "--bind-to", "none", "-np", "1", shutil.which("lmp") or "lmp",
+           "-in", os.path.join(ROOT, "pipeline", "lammps", "channel.lmp"), "-log", "none", "-screen", "none",
+           "-var", "data", data, "-var", "model", os.path.join(ROOT, "pipeline", "lammps", "model.lmp"),
+           "-var", "ybound", "f", "-var", "width", "68.0", "-var", "skin", "0.3", "-var", "dt", "1e-4",
+           "-var", "steps", str(steps), "-var", "series_every", "10000", "-var", "series", os.path.join(out, "series.csv")]
+    return cmd + lammps_variables(r["angle"])
+
+
+def lammps_finish(out, target):
+    rows = list(csv.DictReader(l.lstrip("# ") for l in open(os.path.join(out, "series.csv"))))
+    os.makedirs(os.path.dirname(target), exist_ok=True)
+    with open(target + ".part", "w") as f:
+        f.write("# units: time sqrt(D/g); kinetic_energy: mean translational kinetic energy per grain (mgD); "
+                "mean_vx sqrt(gD)\n# source: LAMMPS 20220106 (pipeline/lammps/channel.lmp), every 1 time unit\n"
+                "time,kinetic_energy,mean_vx\n")
+        for r in rows:
+            f.write(f"{round(float(r['time']))},{float(r['kinetic_energy']):.6g},{float(r['vx']):.6g}\n")
+    os.replace(target + ".part", target)
+
+
+def start(job):
+    """The job's process, started; None when it is done already."""
+    if os.path.exists(job["product"]):
+        return None
+    os.makedirs(job["out"], exist_ok=True)
+    log = open(os.path.join(job["out"], "stdout.log"), "a")
+    if "lammps" in job:
+        cmd = lammps_command(job["lammps"], job["out"])
+        env = dict(os.environ, OMP_NUM_THREADS="1")
+    else:
+        resume = os.path.exists(os.path.join(job["out"], "checkpoint.h5"))
+        cmd = sim_command(job["out"], job["sets"], resume)
+        if not resume:
+            shutil.rmtree(job["out"]), os.makedirs(job["out"])
+            log = open(os.path.join(job["out"], "stdout.log"), "a")
+        env = dict(os.environ)
+    print(f"[{time.strftime('%H:%M:%S')}] start {job['name']}", flush=True)
+    return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=job["out"])
+
+
+def finish(job, code):
+    if code != 0:
+        print(f"[{time.strftime('%H:%M:%S')}] {job['name']} FAILED (exit {code}); see {job['out']}/stdout.log", flush=True)
+        return False
+    if "lammps" in job:
+        lammps_finish(job["out"], job["product"])
+    else:
+        job["finish"]()
+    print(f"[{time.strftime('%H:%M:%S')}] done {job['name']}", flush=True)
+    return True
+
+
+def run_queue(jobs, parallel, deadline):
+    pending, running, failed = list(jobs), [], 0
+    while pending or running:
+        while pending and len(running) < parallel and time.time() < deadline:
+            job = pending.pop(0)
+            p = start(job)
+            if p is not None:
+                running.append((job, p))
+        if not running:
+            break
+        time.sleep(5)
+        for job, p in list(running):
+            if p.poll() is not None:
+                running.remove((job, p))
+                failed += not finish(job, p.returncode)
+        if time.time() >= deadline:
+            for job, p in running:
+                print(f"[{time.strftime('%H:%M:%S')}] deadline: {job['name']} stopped, resumable", flush=True)
+                p.send_signal(signal.SIGTERM)
+                p.wait()
+            return failed, True
+    return failed, bool(pending)
+
+
+def cmd_run(args):
+    deadline = time.time() + 60 * args.deadline_minutes if args.deadline_minutes else float("inf")
+    runs = [r for r in run_list() if not args.only or r["name"] in args.only]
+    needed = sorted({r["state"] for r in runs})
+    os.makedirs(os.path.join(WORK, "states"), exist_ok=True)
+    failed, stopped = run_queue([state_job(s) for s in needed], args.jobs, deadline)
+    if failed or stopped:
+        sys.exit("the starting states are not all made")
+    failed, stopped = run_queue([run_job(r) for r in runs], args.jobs, deadline)
+    print(f"{failed} failed; {'stopped at the deadline' if stopped else 'all done'}")
+    sys.exit(1 if failed else 0)
+
+
+def read_series(name):
+    path = os.path.join(SERIES, f"{name}.csv")
+    if not os.path.exists(path):
+        return None
+    rows = list(csv.DictReader(l for l in open(path) if not l.startswith("#")))
+    return [(float(r["time"]), float(r["kinetic_energy"]), float(r["mean_vx"])) for r in rows]
+
+
+def window_mean(series, t0, t1, column):
+    values = [row[column] for row in series if t0 <= row[0] <= t1]
+    return sum(values) / len(values) if values else None
+
+
+def cmd_report(args):
+    from fidelity_report import write_report  # noqa: E402  (matplotlib only where a report is drawn)
+    write_report(run_list(), read_series, window_mean, os.path.join(ROOT, "docs", "fidelity"))
+
+
+def cmd_list(args):
+    for r in run_list():
+        print(f"{r['name']:45s} {'done' if read_series(r['name']) else 'to run'}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run the missing comparison runs")
+    r.add_argument("--only", nargs="*", help="run names (see `list`)")
+    r.add_argument("--deadline-minutes", type=float, default=0, help="stop (resumably) after this many minutes")
+    r.add_argument("--jobs", type=int, default=2, help="simulations at once, one thread each")
+    r.set_defaults(func=cmd_run)
+    sub.add_parser("report", help="table and figure of docs/fidelity.md from the committed series").set_defaults(func=cmd_report)
+    sub.add_parser("list", help="the runs and whether their series is in").set_defaults(func=cmd_list)
+    args = ap.parse_args()
+    if not os.path.exists(SIM):
+        sys.exit(f"error: {SIM} not found; run `make build` first")
+    args.func(args)
+
+
+if __name__ == "__main__":
+    main()

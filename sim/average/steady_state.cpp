@@ -1,0 +1,28 @@
+#include "average/steady_state.hpp"
+
+#include <cmath>
+
+namespace flatchute {
+
+EnergyTrend energy_trend(const double* t, const double* ke, std::size_t count) {
+  EnergyTrend e;
+  const double n = static_cast<double>(count);
+  double t_mean = 0;
+  for (std::size_t k = 0; k < count; ++k) t_mean += t[k], e.mean += ke[k];
+  t_mean /= n, e.mean /= n;
+  // Centred sums, as GSL's gsl_fit_linear computes them.
+  double stt = 0, ste = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double dt = t[k] - t_mean;
+    stt += dt * dt, ste += dt * (ke[k] - e.mean);
+  }
+  e.slope = stt > 0 ? ste / stt : 0;
+  e.intercept = e.mean - e.slope * t_mean;
+  double sum2 = 0;
+  for (std::size_t k = 0; k < count; ++k) sum2 += std::pow(ke[k] - (e.intercept + e.slope * t[k]), 2);
+  e.rms = std::sqrt(sum2 / n);
+  e.drift = std::abs(e.slope) * (t[count - 1] - t[0]);
+  return e;
+}
+
+}  // namespace flatchute

@@ -1,0 +1,20 @@
+#pragma once
+#include <cstddef>
+
+namespace flatchute {
+
+//! \brief The least-squares line through a stretch of the kinetic-energy series, and what the
+//! steady-state test of docs/analysis.md makes of it.
+struct EnergyTrend {
+  double mean = 0;        //!< mean kinetic energy over the stretch (mgD)
+  double intercept = 0, slope = 0;  //!< KE ≈ intercept + slope t (mgD, mgD per sqrt(D/g))
+  double rms = 0;         //!< RMS residual about the line (mgD)
+  double drift = 0;       //!< |slope| × the stretch's duration (mgD)
+  //! Steady: the drift below twice the fluctuations about the line, or below 2 % of the mean.
+  bool steady() const { return drift < 2 * rms || drift < 0.02 * mean; }
+};
+
+//! The trend of `count` rows (times t, kinetic energies ke); at least two rows.
+EnergyTrend energy_trend(const double* t, const double* ke, std::size_t count);
+
+}  // namespace flatchute
