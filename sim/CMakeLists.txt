@@ -10,6 +10,7 @@ add_library(flatchute_sim STATIC
   average/moment_sums.cpp
   average/window_sums.cpp
   average/steady_state.cpp
+  average/time_averages.cpp
   integrate/velocity_verlet.cpp
   integrate/simulation.cpp
   io/hdf5_file.cpp
@@ -18,6 +19,7 @@ add_library(flatchute_sim STATIC
   io/snapshot.cpp
   io/series.cpp
   io/checkpoint.cpp
+  io/averages_file.cpp
   io/xdmf.cpp
   app/run.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)

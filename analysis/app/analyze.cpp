@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "io/averages_file.hpp"
 #include "io/provenance.hpp"
 #include "io/run_data.hpp"
 #include "io/snapshot.hpp"
@@ -18,25 +19,64 @@ double block_error(const std::vector<FlowProfiles>& blocks, const std::string& n
   return standard_error(v);
 }
 
+//! The window and its blocks' sums, from averages.h5 or from snapshots, and what the provenance says of them.
+struct WindowBlocks {
+  TimeWindow window;
+  std::vector<WindowSums> blocks;
+  std::string description;
+  AveragesFile averages;  //!< when they come from averages.h5
+  bool from_averages = false;
+};
+
+WindowBlocks blocks_from_averages(const RunData& run, const std::string& path) {
+  WindowBlocks w;
+  w.averages = read_averages(path);
+  w.from_averages = true;
+  if (w.averages.blocks.empty())
+    throw std::runtime_error(fmt::format("{}: no block of the time averages is closed yet (state: {}); analyse the "
+                                         "snapshots with --source snapshots", path, w.averages.state));
+  for (auto& b : w.averages.blocks) w.blocks.push_back(std::move(b.sums));
+  const double start = w.averages.blocks.front().start, end = w.averages.blocks.back().end;
+  w.window = energy_window(run, start, end, static_cast<int>(w.blocks.size()));
+  w.description = fmt::format("window [{}, {}] sqrt(D/g) from averages.h5 ({} blocks, {} samples, {})", start, end,
+                              w.blocks.size(), w.blocks.size() * static_cast<std::size_t>(w.blocks.front().all.snapshots),
+                              w.averages.started_steady ? "started on the steady-state test" : "started at a fixed time");
+  return w;
+}
+
+WindowBlocks blocks_from_snapshots(const RunData& run, const AnalyzeOptions& opt) {
+  const Config& c = run.config;
+  WindowBlocks w;
+  w.window = choose_window(run, opt.window, opt.from, opt.blocks);
+  const GridYZ grid(c.width, opt.profiles.height, opt.profiles.cell, !c.side_walls);
+  // One pass over the snapshots: each goes into its block; the window is the blocks merged.
+  const auto& snaps = w.window.snapshots;
+  const int n_blocks = std::max(1, std::min<int>(opt.blocks, static_cast<int>(snaps.size())));
+  w.blocks.assign(n_blocks, WindowSums(grid, c.length, opt.profiles.z_basal));
+  for (std::size_t q = 0; q < snaps.size(); ++q) {
+    const Snapshot s = read_snapshot(run.snapshots[snaps[q]]);
+    if (s.grain_count() == 0) throw std::runtime_error(fmt::format("{}: no grains", run.snapshots[snaps[q]]));
+    add_snapshot(w.blocks[q * n_blocks / snaps.size()], s);
+  }
+  w.description = fmt::format("window [{}, {}] sqrt(D/g), {} snapshots in {} blocks", w.window.start, w.window.end,
+                              snaps.size(), n_blocks);
+  return w;
+}
+
 }  // namespace
 
 RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   const RunData run = open_run(run_dir);
   const Config& c = run.config;
-  const TimeWindow window = choose_window(run, opt.window, opt.from, opt.blocks);
-  const GridYZ grid(c.width, opt.profiles.height, opt.profiles.cell, !c.side_walls);
-
-  // One pass over the snapshots: each goes into its block; the window is the blocks merged.
-  const int n_blocks = std::max(1, std::min<int>(opt.blocks, static_cast<int>(window.snapshots.size())));
-  std::vector<WindowSums> block_sums(n_blocks, WindowSums(grid, c.length, opt.profiles.z_basal));
-  for (std::size_t q = 0; q < window.snapshots.size(); ++q) {
-    const Snapshot s = read_snapshot(run.snapshots[window.snapshots[q]]);
-    if (s.grain_count() == 0) throw std::runtime_error(fmt::format("{}: no grains", run.snapshots[window.snapshots[q]]));
-    add_snapshot(block_sums[q * n_blocks / window.snapshots.size()], s);
-  }
-  WindowSums total(grid, c.length, opt.profiles.z_basal);
+  const std::string averages_path = (std::filesystem::path(run_dir) / "averages.h5").string();
+  const bool use_averages = opt.source == AverageSource::averages ||
+                            (opt.source == AverageSource::automatic && std::filesystem::exists(averages_path));
+  WindowBlocks w = use_averages ? blocks_from_averages(run, averages_path) : blocks_from_snapshots(run, opt);
+  const TimeWindow& window = w.window;
+  const GridYZ& grid = w.blocks.front().all.grid;
+  WindowSums total(grid, c.length, w.blocks.front().basal_height);
   std::vector<FlowProfiles> blocks;
-  for (const auto& b : block_sums) {
+  for (const auto& b : w.blocks) {
     total.merge(b);
     blocks.push_back(derive_profiles(b, c, opt.profiles));
   }
@@ -45,9 +85,7 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
 
   RunAnalysis a;
   a.provenance = provenance_comment("flatchute-analysis", c) +
-                 fmt::format("# analysis: window [{}, {}] sqrt(D/g), {} snapshots in {} blocks, cell {} D, z0 {} D\n",
-                             window.start, window.end, window.snapshots.size(), n_blocks, opt.profiles.cell,
-                             opt.profiles.z0);
+                 fmt::format("# analysis: {}, cell {} D, z0 {} D\n", w.description, grid.dy, opt.profiles.z0);
   a.profile_z.add("z", "D", p.z)
       .add("packing_fraction", "", p.nu_z)
       .add("packing_fraction_smoothed", "", p.nu_z_smooth)
@@ -89,7 +127,16 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   s.add("bumpy_base", c.base == BaseKind::bumpy ? 1 : 0, 0, "", "1: fixed grains on the base");
   s.add("window_start", window.start, 0, "sqrt(D/g)", "");
   s.add("window_end", window.end, 0, "sqrt(D/g)", "");
-  s.add("snapshots", static_cast<double>(window.snapshots.size()), 0, "", "in the window");
+  s.add("snapshots", static_cast<double>(window.snapshots.size()), 0, "", "in the window (0: from averages.h5)");
+  s.add("from_averages", w.from_averages ? 1 : 0, 0, "", "1: the run's online averages (averages.h5), 0: snapshots");
+  s.add("blocks", static_cast<double>(w.blocks.size()), 0, "", "blocks of the window (the error bars)");
+  if (w.from_averages) {
+    s.add("window_started_steady", w.averages.started_steady ? 1 : 0, 0, "",
+          w.averages.started_steady
+              ? fmt::format("the energy was flat over the {} sqrt(D/g) before the window", c.averaging.steady_interval)
+              : "not steady by averaging.latest_start, or a fixed start");
+    s.add("averaging_complete", w.averages.state == "complete" ? 1 : 0, 0, "", "state when written: " + w.averages.state);
+  }
   s.add("steady", window.steady ? 1 : 0, 0, "", fmt::format("drift {:.4g} mgD over the window", window.drift));
   s.add("kinetic_energy", window.kinetic_energy, window.kinetic_energy_error, "mgD", "mean per grain over the window");
   s.add("kinetic_energy_cv", window.kinetic_energy_cv, 0, "", "RMS fluctuation about the linear trend / mean over the window");

@@ -7,12 +7,16 @@
 
 namespace flatchute::analysis {
 
+//! Where the window's sums come from: the run's online averages (averages.h5) when it has them, or its snapshots.
+enum class AverageSource { automatic, averages, snapshots };
+
 struct AnalyzeOptions {
   AnalysisOptions profiles;
+  AverageSource source = AverageSource::automatic;
   RegimeCriteria criteria;
   double window = 500;  //!< length of the averaging window at the end of the run (sqrt(D/g))
   double from = -1;     //!< start of the window instead (sqrt(D/g)); -1: use `window`
-  int blocks = 5;       //!< blocks of snapshots for the error bars
+  int blocks = 5;       //!< blocks of snapshots for the error bars (averages.h5 has its own)
 };
 
 //! \brief Everything flatchute-analyze writes for one run (docs/analysis.md).

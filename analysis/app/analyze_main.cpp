@@ -22,6 +22,11 @@ int main(int argc, char** argv) {
   app.add_option("--window", o.window, "averaging window at the end of the run, sqrt(D/g) (paper: 500)")->check(CLI::PositiveNumber);
   app.add_option("--from", o.from, "start the window at this time instead, sqrt(D/g)")->check(CLI::NonNegativeNumber);
   app.add_option("--blocks", o.blocks, "blocks of snapshots for the error bars")->check(CLI::Range(1, 1000));
+  std::string source = "auto";
+  app.add_option("--source", source,
+                 "auto: the run's online averages (averages.h5) when it has them, else its snapshots; or averages; "
+                 "or snapshots (--window, --from, --blocks, --cell and --height apply to snapshots)")
+      ->check(CLI::IsMember({"auto", "averages", "snapshots"}));
   app.add_option("--cell", o.profiles.cell, "grid spacing in y and z, D")->check(CLI::PositiveNumber);
   app.add_option("--height", o.profiles.height, "top of the analysis grid, D")->check(CLI::PositiveNumber);
   app.set_version_flag("--version", flatchute::build_info() + analysis_build_info(),
@@ -32,6 +37,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (out_dir.empty()) out_dir = run_dir + "/analysis";
+  o.source = source == "averages" ? AverageSource::averages
+             : source == "snapshots" ? AverageSource::snapshots : AverageSource::automatic;
   try {
     const RunAnalysis a = analyse_run(run_dir, o);
     write_run_analysis(out_dir, a);

@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "average/steady_state.hpp"
 #include "profiles/flow_profiles.hpp"
 #include "profiles/window.hpp"
 
@@ -9,7 +10,7 @@ namespace flatchute::analysis {
 
 //! \brief The thresholds that turn the measures into a label (docs/analysis.md gives the reasons).
 struct RegimeCriteria {
-  double stopped_energy = 1e-3;  //!< mean kinetic energy per grain below this: stopped (mgD)
+  double stopped_energy = stopped_kinetic_energy;  //!< mean kinetic energy per grain below this: stopped (mgD)
   double oscillation_cv = 0.10;  //!< kinetic-energy fluctuation about the window's trend / mean above this
   double significance = 3.0;     //!< a roll mode counts beyond this many standard errors of its block mean
   double layering = 0.02;        //!< ν(z) amplitude of the bulk's layers above this: layered

@@ -50,18 +50,16 @@ void describe_fluctuation(TimeWindow& w, const std::vector<double>& t, const std
 
 }  // namespace
 
-TimeWindow choose_window(const RunData& run, double length, double from, int blocks) {
+TimeWindow energy_window(const RunData& run, double start, double end, int blocks) {
   const Series& s = run.series;
-  if (s.time.size() < 2) throw std::runtime_error(fmt::format("{}: the time series has fewer than 2 rows", run.dir));
   TimeWindow w;
-  w.end = s.time.back();
-  w.start = from >= 0 ? from : std::max(0.0, w.end - length);
+  w.start = start, w.end = end;
   if (!(w.start < w.end))
     throw std::runtime_error(fmt::format("{}: the time window [{}, {}] is empty (the run ends at t = {})", run.dir,
-                                         w.start, w.end, w.end));
+                                         w.start, w.end, s.time.empty() ? 0.0 : s.time.back()));
   std::vector<double> t, ke;
   for (std::size_t k = 0; k < s.time.size(); ++k)
-    if (s.time[k] >= w.start - 1e-9) t.push_back(s.time[k]), ke.push_back(s.kinetic_energy[k]);
+    if (s.time[k] >= w.start - 1e-9 && s.time[k] <= w.end + 1e-9) t.push_back(s.time[k]), ke.push_back(s.kinetic_energy[k]);
   if (t.size() < 3) throw std::runtime_error(fmt::format("{}: fewer than 3 series rows in the window [{}, {}]", run.dir, w.start, w.end));
   auto [mean, error] = block_mean(ke, 5);
   w.kinetic_energy = mean, w.kinetic_energy_error = error;
@@ -71,6 +69,13 @@ TimeWindow choose_window(const RunData& run, double length, double from, int blo
   w.drift = trend.drift;
   w.steady = trend.steady();
   describe_fluctuation(w, t, ke, trend.intercept, trend.slope, blocks);
+  return w;
+}
+
+TimeWindow choose_window(const RunData& run, double length, double from, int blocks) {
+  if (run.series.time.size() < 2) throw std::runtime_error(fmt::format("{}: the time series has fewer than 2 rows", run.dir));
+  const double end = run.series.time.back();
+  TimeWindow w = energy_window(run, from >= 0 ? from : std::max(0.0, end - length), end, blocks);
   for (std::size_t k = 0; k < run.snapshots.size(); ++k)
     if (run.snapshot_times[k] > 0 && run.snapshot_times[k] - run.config.snapshot_every >= w.start - 1e-9)
       w.snapshots.push_back(k);

@@ -28,6 +28,8 @@ struct TimeWindow {
 };
 
 TimeWindow choose_window(const RunData& run, double length, double from = -1, int blocks = 5);
+//! The kinetic-energy part of a window [start, end] given by the run's time averages (no snapshots).
+TimeWindow energy_window(const RunData& run, double start, double end, int blocks);
 
 //! Standard error of the mean of the finite entries of v (NaN with fewer than two).
 double standard_error(const std::vector<double>& v);

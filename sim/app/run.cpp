@@ -10,6 +10,7 @@
 
 #include "core/initial.hpp"
 #include "integrate/simulation.hpp"
+#include "io/averages_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/provenance.hpp"
@@ -56,11 +57,57 @@ std::string duration_text(double seconds) {
   return fmt::format("{}s", s);
 }
 
+//! The averaging's part of the progress line: waiting, or k of n blocks since t.
+std::string averaging_progress(const TimeAverages& a, const Config& c) {
+  switch (a.state()) {
+    case TimeAverages::State::waiting: return " averaging: waiting for the steady state";
+    case TimeAverages::State::averaging:
+      return fmt::format(" averaging: since t={:g}{}, {} of {} blocks", a.window_start(),
+                         a.started_steady() ? " (steady)" : "", a.closed_blocks(),
+                         std::lround(c.averaging.window / c.averaging.block));
+    case TimeAverages::State::complete: return " averaging: complete";
+    case TimeAverages::State::stopped: return " averaging: the flow stopped";
+  }
+  return "";
+}
+
+//! The (time, kinetic energy) rows of series.csv from time `from` on: the trailing interval a resumed
+//! run's steady-state test needs.
+std::vector<std::pair<double, double>> series_energy(const fs::path& path, double from) {
+  std::ifstream in(path);
+  std::vector<std::pair<double, double>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 's') continue;  // comments and the header
+    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1), c3 = line.find(',', c2 + 1);
+    const double t = std::stod(line.substr(c1 + 1, c2 - c1 - 1));
+    if (t >= from - 1e-9) rows.emplace_back(t, std::stod(line.substr(c2 + 1, c3 - c2 - 1)));
+  }
+  return rows;
+}
+
+//! The closed blocks of a resumed run: those of averages.h5 that the checkpoint counts (a block
+//! written after the checkpoint is written again, identically).
+std::vector<AverageBlock> closed_blocks(const fs::path& path, int count) {
+  std::vector<AverageBlock> blocks;
+  if (count == 0) return blocks;
+  AveragesFile file = read_averages(path.string());
+  if (static_cast<int>(file.blocks.size()) < count)
+    throw h5::Error(fmt::format("'{}' holds {} blocks, the checkpoint {}: the run directory is damaged", path.string(),
+                                file.blocks.size(), count));
+  for (int b = 0; b < count; ++b) blocks.push_back(std::move(file.blocks[static_cast<std::size_t>(b)]));
+  return blocks;
+}
+
+bool averaging_over(const TimeAverages& a) {
+  return a.state() == TimeAverages::State::complete || a.state() == TimeAverages::State::stopped;
+}
+
 }  // namespace
 
 std::int64_t run_simulation(const Config& c, const std::string& out_dir, const RunOptions& options) {
   const fs::path dir(out_dir);
-  const fs::path checkpoint = dir / "checkpoint.h5", series_path = dir / "series.csv";
+  const fs::path checkpoint = dir / "checkpoint.h5", series_path = dir / "series.csv", averages_path = dir / "averages.h5";
   const bool has_run = fs::exists(checkpoint) || fs::exists(series_path);
   if (has_run && !options.resume)
     throw ConfigError(fmt::format("'{}' already holds a run; use --resume to continue it, or choose another --out",
@@ -74,7 +121,11 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
   if (total % snapshot_every != 0)
     throw ConfigError(fmt::format("config key 'run.duration' = {} is not allowed: it must be a multiple of "
                                   "output.snapshot_every = {}", c.duration, c.snapshot_every));
-  WallForceProfile profile(c.width, c.wall_bin_width, c.wall_bin_height);
+  // The walls' forces of each stretch of steps between two outputs go to the next snapshot and to
+  // the open block of the time averages.
+  WallForceProfile stretch(c.width, c.wall_bin_width, c.wall_bin_height), snapshot_walls = stretch;
+  TimeAverages averages(c);
+  std::vector<AverageBlock> blocks;
 
   std::ofstream series;
   if (options.resume && fs::exists(checkpoint)) {
@@ -85,6 +136,15 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
       throw h5::Error(fmt::format("'{}' is shorter than the checkpoint says; the run directory is damaged",
                                   series_path.string()));
     fs::resize_file(series_path, static_cast<std::uintmax_t>(r.series_bytes));
+    if (averages.enabled()) {
+      if (!r.averaging)
+        throw ConfigError(fmt::format("{}: the checkpoint holds no time averages; resume with the config it was "
+                                      "written with", checkpoint.string()));
+      averages.restore(r.averaging->first, std::move(r.averaging->second));
+      for (const auto& [t, ke] : series_energy(series_path, sim->time() - c.averaging.steady_interval))
+        averages.observe_energy(t, ke);
+      blocks = closed_blocks(averages_path, averages.closed_blocks());
+    }
     series.open(series_path, std::ios::binary | std::ios::app);
     if (options.progress)
       fmt::print(stderr, "resuming {} at step {} (t = {})\n", out_dir, sim->step_index(), sim->time());
@@ -95,9 +155,11 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
     fs::create_directories(dir / "snapshots");
     write_text_atomically(dir / "config.toml", to_toml(c));
     series.open(series_path, std::ios::binary | std::ios::trunc);
-    series << provenance_comment("flatchute-series", c) << series_header() << format_series_row(measure_series(*sim));
+    const SeriesRow first_row = measure_series(*sim);
+    series << provenance_comment("flatchute-series", c) << series_header() << format_series_row(first_row);
+    averages.observe_energy(first_row.time, first_row.kinetic_energy);
     sim->release_build_storage();
-    write_snapshot((dir / snapshot_name(0)).string(), make_snapshot(*sim, profile), c);
+    write_snapshot((dir / snapshot_name(0)).string(), make_snapshot(*sim, snapshot_walls), c);
     update_xdmf(dir, c, 0, sim->grains().mobile_count);
   }
 
@@ -106,38 +168,61 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
   double output_seconds = 0;
   auto last_report = started;
   const std::int64_t first = sim->step_index();
-  while (sim->step_index() < total) {
+  auto finished = [&] { return sim->step_index() >= total || (c.stop_when_averaged && averaging_over(averages)); };
+  if (finished() && options.progress)
+    fmt::print(stderr, "{} is complete at t = {} (nothing to run; a longer run.duration extends a run that ran to "
+                       "its duration)\n", out_dir, sim->time());
+  while (!finished()) {
     // The steps up to the next output (at most one chunk) in one go: one parallel region for all of them.
     const std::int64_t at = sim->step_index();
     std::int64_t next = std::min({total, (at / series_every + 1) * series_every, (at / snapshot_every + 1) * snapshot_every,
-                                  at + steps_between_reports});
+                                  at + steps_between_reports, averages.next_sample(at)});
     if (options.stop_after_step > at) next = std::min(next, options.stop_after_step);
-    sim->advance(next - at, &profile);
+    sim->advance(next - at, &stretch);
+    snapshot_walls.add(stretch);
+    averages.add_walls(stretch);
+    stretch.reset();
     const std::int64_t step = sim->step_index();
     const auto output_start = clock::now();
-    if (step % series_every == 0) series << format_series_row(measure_series(*sim));
-    if (step % snapshot_every == 0) {
+    if (step % series_every == 0) {
+      const SeriesRow row = measure_series(*sim);
+      series << format_series_row(row);
+      averages.observe_energy(row.time, row.kinetic_energy);
+    }
+    if (averages.is_sample(step))
+      if (auto closed = averages.sample(step, sim->grains())) {
+        const double end = static_cast<double>(step) * c.dt;
+        blocks.push_back({end - c.averaging.block, end, std::move(closed->second)});
+        write_averages(averages_path.string(), c, averages, blocks);
+      }
+    const bool stop_now = c.stop_when_averaged && averaging_over(averages);
+    if (step % snapshot_every == 0 || stop_now) {
       sim->release_build_storage();  // the writes below are the run's peak of memory
-      write_snapshot((dir / snapshot_name(step / snapshot_every)).string(), make_snapshot(*sim, profile), c);
-      profile.reset();
-      update_xdmf(dir, c, step, sim->grains().mobile_count);
-      if (step % checkpoint_every == 0 || step == total) {
+      if (step % snapshot_every == 0) {
+        write_snapshot((dir / snapshot_name(step / snapshot_every)).string(), make_snapshot(*sim, snapshot_walls), c);
+        snapshot_walls.reset();
+        update_xdmf(dir, c, step, sim->grains().mobile_count);
+      }
+      if (step % checkpoint_every == 0 || step == total || stop_now) {
         series.flush();
         if (!series) throw h5::Error(fmt::format("cannot write '{}'", series_path.string()));
-        write_checkpoint(checkpoint.string(), *sim, static_cast<std::int64_t>(fs::file_size(series_path)));
+        write_checkpoint(checkpoint.string(), *sim, static_cast<std::int64_t>(fs::file_size(series_path)), &averages);
       }
     }
+    if (stop_now && averages.state() == TimeAverages::State::stopped && blocks.empty())
+      write_averages(averages_path.string(), c, averages, blocks);  // the file says the flow stopped
     const auto now = clock::now();
     output_seconds += std::chrono::duration<double>(now - output_start).count();
     if (step == options.stop_after_step) return step - first;
-    if (options.progress && (now - last_report > std::chrono::seconds(5) || step == total)) {
+    if (options.progress && (now - last_report > std::chrono::seconds(5) || finished())) {
       last_report = now;
       const double wall = std::chrono::duration<double>(now - started).count();
       const double rate = static_cast<double>(step - first) / std::max(wall, 1e-9);
       const SeriesRow row = measure_series(*sim);
-      fmt::print(stderr, "step {}/{} t={:.2f} ({:.1f}%) {:.0f} steps/s ETA {} KE={:.4g} mgD contacts={}\n", step, total,
+      fmt::print(stderr, "step {}/{} t={:.2f} ({:.1f}%) {:.0f} steps/s ETA {} KE={:.4g} mgD contacts={}{}\n", step, total,
                  sim->time(), 100.0 * static_cast<double>(step) / static_cast<double>(total), rate,
-                 duration_text(static_cast<double>(total - step) / rate), row.kinetic_energy, row.pair_contacts);
+                 duration_text(static_cast<double>(total - step) / rate), row.kinetic_energy, row.pair_contacts,
+                 averages.enabled() ? averaging_progress(averages, c) : std::string());
     }
   }
   series.flush();

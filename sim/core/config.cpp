@@ -138,6 +138,48 @@ void add_contact_model_keys(std::vector<KeySpec>& keys) {
       "dashpots scaled so that every pair restitutes e exactly (∝ sqrt(m_eff)), or ∝ m_eff, exact for the mean pair");
 }
 
+//! [averaging]: the run's online time averages (AveragingInputs).
+void add_averaging_keys(std::vector<KeySpec>& k) {
+  auto real = [&](const std::string& name, double AveragingInputs::*field, Range range, const std::string& units,
+                  const std::string& meaning) {
+    k.push_back(real_key("averaging." + name, [field](Config& c) -> double& { return c.averaging.*field; }, range,
+                         units, meaning));
+  };
+  real("sample_every", &AveragingInputs::sample_every, {0, inf, false, true}, "sqrt(D/g)",
+       "interval between two samples of the grains' moments into the time averages (a multiple of "
+       "output.series_every); 0: no online averages");
+  real("block", &AveragingInputs::block, {0, inf, true, true}, "sqrt(D/g)",
+       "length of a block of the averaging window (a multiple of sample_every): the error bars' unit, written to "
+       "averages.h5 when it closes");
+  KeySpec start{"averaging.start", "string or float", "sqrt(D/g)", "\"steady\" or a number in [0, inf)",
+                "when the window starts: once the kinetic energy passes the steady-state test over the trailing "
+                "steady_interval, or at this time", {}, {}};
+  start.read = [](Config& c, const toml::node& n) {
+    if (n.is_string() && n.value<std::string>().value() == "steady") {
+      c.averaging.start_steady = true;
+      return;
+    }
+    if (!n.is_number() || !(n.value<double>().value() >= 0))
+      reject("averaging.start", node_text(n), "\"steady\" or a number in [0, inf) is required");
+    c.averaging.start_steady = false, c.averaging.start_time = n.value<double>().value();
+  };
+  start.print = [](const Config& c) {
+    return c.averaging.start_steady ? std::string("\"steady\"") : real_literal(c.averaging.start_time);
+  };
+  k.push_back(start);
+  real("window", &AveragingInputs::window, {0, inf, true, true}, "sqrt(D/g)",
+       "duration averaged, in whole blocks (the paper's 500)");
+  real("latest_start", &AveragingInputs::latest_start, {0, inf, false, true}, "sqrt(D/g)",
+       "with start = \"steady\": the window starts here at the latest, flagged not steady (the paper's 800)");
+  real("steady_interval", &AveragingInputs::steady_interval, {0, inf, true, true}, "sqrt(D/g)",
+       "trailing interval of the steady-state test (long enough to tell a plateau from a slow decay: >= 200 "
+       "near the smallest angles)");
+  real("cell", &AveragingInputs::cell, {0, inf, true, true}, "D", "grid spacing of the averages in y and z");
+  real("height", &AveragingInputs::height, {0, inf, true, true}, "D", "top of the averages' grid");
+  real("basal_height", &AveragingInputs::basal_height, {0, inf, false, true}, "D",
+       "grains with centres below this are the basal layer (its own sums)");
+}
+
 const std::vector<KeySpec>& schema() {
   static const std::vector<KeySpec> keys = [] {
     std::vector<KeySpec> k;
@@ -151,7 +193,10 @@ const std::vector<KeySpec>& schema() {
     seed.print = [](const Config& c) { return fmt::format("{}", c.seed); };
     k.push_back(seed);
     k.push_back(real_key("run.duration", [](Config& c) -> double& { return c.duration; }, {0, inf, true, true},
-                         "sqrt(D/g)", "simulated time of the whole run"));
+                         "sqrt(D/g)", "simulated time of the whole run (its upper bound with run.stop_when_averaged)"));
+    k.push_back(bool_key("run.stop_when_averaged", [](Config& c) -> bool& { return c.stop_when_averaged; },
+                         "end the run once its averaging window is complete, or once a flow waiting for its steady "
+                         "state has stopped"));
     k.push_back(real_key("geometry.length", [](Config& c) -> double& { return c.length; }, {0, inf, true, true},
                          "D", "period L of the channel along the flow (x)"));
     k.push_back(real_key("geometry.width", [](Config& c) -> double& { return c.width; }, {0, inf, true, true},
@@ -220,6 +265,7 @@ const std::vector<KeySpec>& schema() {
                          {0, inf, true, true}, "D", "bin width of the wall-force profiles (z on side walls, y on the base)"));
     k.push_back(real_key("output.wall_bin_height", [](Config& c) -> double& { return c.wall_bin_height; },
                          {0, inf, true, true}, "D", "side-wall force profiles cover 0 <= z < this height"));
+    add_averaging_keys(k);
     return k;
   }();
   return keys;
@@ -351,7 +397,24 @@ void validate(const Config& c) {
   if (c.initial == InitialKind::file && c.initial_file.empty())
     throw ConfigError("config key 'initial.file' is empty: it is required when initial.kind = \"file\"");
   c.total_steps();
-  c.steps_per(c.series_every, "output.series_every");
+  const auto series = c.steps_per(c.series_every, "output.series_every");
+  if (c.averaging.sample_every > 0) {
+    const auto sample = c.steps_per(c.averaging.sample_every, "averaging.sample_every");
+    if (sample % series != 0)
+      throw ConfigError(fmt::format("config key 'averaging.sample_every' = {} is not allowed: it must be a multiple "
+                                    "of output.series_every = {}", c.averaging.sample_every, c.series_every));
+    if (c.steps_per(c.averaging.block, "averaging.block") % sample != 0)
+      throw ConfigError(fmt::format("config key 'averaging.block' = {} is not allowed: it must be a multiple of "
+                                    "averaging.sample_every = {}", c.averaging.block, c.averaging.sample_every));
+    const double blocks = c.averaging.window / c.averaging.block;
+    if (std::abs(blocks - std::round(blocks)) > 1e-9 * blocks || std::round(blocks) < 3)
+      throw ConfigError(fmt::format("config key 'averaging.window' = {} is not allowed: it must be a whole number, at "
+                                    "least 3, of averaging.block = {} (the blocks give the error bars)",
+                                    c.averaging.window, c.averaging.block));
+  }
+  if (c.stop_when_averaged && !(c.averaging.sample_every > 0))
+    throw ConfigError("config key 'run.stop_when_averaged' = true needs averaging.sample_every > 0 (no averages, "
+                      "nothing to wait for)");
   auto snap = c.steps_per(c.snapshot_every, "output.snapshot_every");
   auto ckpt = c.steps_per(c.checkpoint_every, "output.checkpoint_every");
   if (ckpt % snap != 0)

@@ -38,6 +38,20 @@ struct ContactModel {
   bool damping_proportional_to_mass = false;
 };
 
+//! \brief The run's online time averages ([averaging], docs/analysis.md "Online averages").
+struct AveragingInputs {
+  double sample_every = 0;      //!< sqrt(D/g) between two samples of the grains' moments; 0: no averages
+  double block = 100;           //!< sqrt(D/g): a block of the window, written to averages.h5 when it closes
+  bool start_steady = true;     //!< the window starts once the flow is steady (else at start_time)
+  double start_time = 0;        //!< sqrt(D/g), when !start_steady
+  double window = 500;          //!< sqrt(D/g) averaged (the paper's 500)
+  double latest_start = 800;    //!< sqrt(D/g): the window starts here at the latest, flagged not steady
+  double steady_interval = 200; //!< sqrt(D/g): the trailing interval of the steady-state test
+  double cell = 0.25;           //!< grid spacing in y and z (D)
+  double height = 40;           //!< top of the grid (D)
+  double basal_height = 1.0;    //!< grains with centres below are the basal layer (D)
+};
+
 enum class BaseKind { flat, bumpy };
 enum class InitialKind { drop, file };
 
@@ -45,7 +59,8 @@ enum class InitialKind { drop, file };
 struct Config {
   // [run]
   std::uint64_t seed = 1;
-  double duration = 100.0;  //!< simulated time of the whole run, sqrt(D/g)
+  double duration = 100.0;  //!< simulated time of the whole run, sqrt(D/g) (an upper bound with stop_when_averaged)
+  bool stop_when_averaged = false;  //!< end the run once its averaging window is complete (or the flow stopped)
   // [geometry]
   double length = 20.0;     //!< period L along x (D)
   double width = 68.0;      //!< gap W between the side walls, or period along y (D)
@@ -73,6 +88,8 @@ struct Config {
   double drop_velocity = 0.1;      //!< amplitude of the random initial velocity components, sqrt(gD)
   double drop_jitter = 0.1;        //!< amplitude of the random position jitter (D)
   double stream_velocity = 0.0;    //!< mean velocity along the flow (x) at release, sqrt(gD)
+  // [averaging]
+  AveragingInputs averaging;
   // [output]
   double snapshot_every = 10.0;    //!< sqrt(D/g)
   double series_every = 0.1;       //!< sqrt(D/g)

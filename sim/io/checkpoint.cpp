@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "integrate/simulation.hpp"
+#include "io/averages_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/provenance.hpp"
 #include "io/snapshot.hpp"
@@ -23,7 +24,8 @@ void split(const std::vector<double>& in, std::vector<double>& a, std::vector<do
 
 }  // namespace
 
-void write_checkpoint(const std::string& path, const Simulation& sim, std::int64_t series_bytes) {
+void write_checkpoint(const std::string& path, const Simulation& sim, std::int64_t series_bytes,
+                      const TimeAverages* averages) {
   const Grains& g = sim.grains();
   auto f = h5::File::create(path);
   write_provenance(f, "flatchute-checkpoint", sim.config());
@@ -72,6 +74,7 @@ void write_checkpoint(const std::string& path, const Simulation& sim, std::int64
     f.write(group + "/grain", grains);
     f.write(group + "/spring", s, 3);
   }
+  if (averages && averages->enabled()) write_averaging_state(f, *averages);
   f.commit();
 }
 
@@ -138,6 +141,7 @@ Restart read_checkpoint(const std::string& path, const Config& config) {
       walls.touching[w][grains[q]] = 1;
     }
   }
+  r.averaging = read_averaging_state(f, config);
   return r;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "average/time_averages.hpp"
 #include "core/config.hpp"
 
 namespace flatchute {
@@ -12,13 +14,16 @@ class Simulation;
 //! \brief Everything an exact restart needs: grains (with forces, wrap counts, start positions),
 //! step, the tangential springs of every pair and wall contact, the positions the neighbour list was
 //! built at, and how far the time series had got.
+//! With the run's time averages (if any): their state and the open block's sums.
 //! Written through a temporary file and a rename, so a crash never leaves a corrupt checkpoint.
-void write_checkpoint(const std::string& path, const Simulation& sim, std::int64_t series_bytes);
+void write_checkpoint(const std::string& path, const Simulation& sim, std::int64_t series_bytes,
+                      const TimeAverages* averages = nullptr);
 
 struct Restart {
   std::unique_ptr<Simulation> simulation;
   std::int64_t series_bytes = 0;
   std::string config_toml;  //!< the configuration the checkpoint was written with
+  std::optional<std::pair<TimeAverages::Saved, WindowSums>> averaging;  //!< the time averages' state, if any
 };
 //! Restores a checkpoint under `config`, which must equal the stored one except for run.duration.
 Restart read_checkpoint(const std::string& path, const Config& config);

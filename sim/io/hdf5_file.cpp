@@ -1,5 +1,6 @@
 #include "io/hdf5_file.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -44,6 +45,15 @@ void write_dataset(hid_t file, const std::string& path, const std::string& name,
   hsize_t dims[2] = {data.size() / columns, columns};
   Handle space(H5Screate_simple(columns == 1 ? 1 : 2, dims, nullptr), H5Sclose);
   Handle dcpl = no_timestamps(H5P_DATASET_CREATE);
+  if (!data.empty()) {
+    // Chunks of at most 2^16 values, shuffled and deflated (the averages' empty cells and the grains'
+    // smooth columns compress well), each with a Fletcher-32 checksum that every read verifies.
+    hsize_t chunk[2] = {std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 65536 / columns)), columns};
+    H5Pset_chunk(dcpl, columns == 1 ? 1 : 2, chunk);
+    H5Pset_fletcher32(dcpl);
+    H5Pset_shuffle(dcpl);
+    H5Pset_deflate(dcpl, 4);
+  }
   Handle set(H5Dcreate2(file, name.c_str(), file_type<T>(), space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose);
   if (set.get() < 0) throw Error(fmt::format("{}: cannot create dataset '{}'", path, name));
   if (!data.empty() && H5Dwrite(set, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
@@ -64,7 +74,8 @@ std::vector<T> read_dataset(hid_t file, const std::string& path, const std::stri
     throw Error(fmt::format("{}: dataset '{}' has {} columns, expected {}", path, name, cols, columns));
   std::vector<T> out(dims[0] * cols);
   if (!out.empty() && H5Dread(set, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    throw Error(fmt::format("{}: cannot read dataset '{}' (truncated file?)", path, name));
+    throw Error(fmt::format("{}: cannot read dataset '{}': the file is damaged (its checksum does not match, or it "
+                            "is truncated)", path, name));
   return out;
 }
 

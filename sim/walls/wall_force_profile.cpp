@@ -20,6 +20,13 @@ void WallForceProfile::reset() {
   steps = 0;
 }
 
+void WallForceProfile::add(const WallForceProfile& other) {
+  for (int w = 0; w < wall_count; ++w)
+    for (std::size_t k = 0; k < normal[w].size(); ++k)
+      normal[w][k] += other.normal[w][k], tangential[w][k] += other.tangential[w][k];
+  steps += other.steps;
+}
+
 void WallForceProfile::record(const FlatWalls& walls) {
   // The wall's normal axis: z for the base, y for the side walls.
   static const int normal_axis[wall_count] = {2, 1, 1};

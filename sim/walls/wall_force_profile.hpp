@@ -24,6 +24,8 @@ struct WallForceProfile {
   WallForceProfile(double width, double bin_width, double side_height);
   //! Adds the forces of the walls' last evaluation (FlatWalls::for_each_contact).
   void record(const FlatWalls& walls);
+  //! Adds another profile of the same binning (its steps follow this one's).
+  void add(const WallForceProfile& other);
   void reset();
   std::size_t bins(int wall) const { return wall == base_wall ? base_bins : side_bins; }
 };

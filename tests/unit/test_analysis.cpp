@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "app/analyze.hpp"
+#include "app/run.hpp"
 #include "io/run_data.hpp"
 #include "unit/synthetic_run.hpp"
 
@@ -259,4 +260,55 @@ TEST_CASE("bad run directories give clear errors", "[analysis]") {
   CHECK_THROWS_WITH(analyse_run(dir.string(), options()), Contains("not a flatchute series header"));
   std::filesystem::remove(dir / "config.toml");
   CHECK_THROWS_WITH(analyse_run(dir.string(), options()), Contains("no config.toml"));
+}
+
+namespace {
+//! Largest difference between two tables' columns of the same name, relative to the column's scale.
+double table_difference(const Table& a, const Table& b) {
+  double worst = 0;
+  for (const auto& col : a.columns) {
+    const auto& other = b.column(col.name);
+    REQUIRE(other.size() == col.values.size());
+    double scale = 1e-300;
+    for (double v : col.values)
+      if (std::isfinite(v)) scale = std::max(scale, std::abs(v));
+    for (std::size_t k = 0; k < other.size(); ++k) {
+      INFO(col.name << " row " << k);
+      REQUIRE(std::isfinite(col.values[k]) == std::isfinite(other[k]));
+      if (std::isfinite(other[k])) worst = std::max(worst, std::abs(col.values[k] - other[k]) / scale);
+    }
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("a real run's online averages give the tables of its snapshots taken at the sampling times", "[analysis][averaging]") {
+  // Grains poured on a 20° base, sampled every 0.1 and snapshot at the same instants: the window
+  // (1, 2.5] in three blocks from averages.h5, and from the 15 snapshots in three blocks of five.
+  const Config c = test::config_with(
+      {"geometry.length=6", "geometry.width=10", "grains.mass_holdup=2", "initial.drop_height=0.7",
+       "geometry.angle_deg=20", "run.duration=2.5", "output.snapshot_every=0.1", "output.checkpoint_every=0.5",
+       "output.series_every=0.05", "averaging.sample_every=0.1", "averaging.block=0.5", "averaging.window=1.5",
+       "averaging.start=1.0", "averaging.height=20"});
+  const auto dir = test::scratch_dir("averages_vs_snapshots");
+  run_simulation(c, (dir / "run").string(), {.progress = false});
+  AnalyzeOptions from_averages = options();
+  from_averages.source = AverageSource::averages;
+  AnalyzeOptions from_snapshots = options();
+  from_snapshots.source = AverageSource::snapshots;
+  from_snapshots.from = 1.0, from_snapshots.blocks = 3;
+  const RunAnalysis a = analyse_run((dir / "run").string(), from_averages);
+  const RunAnalysis s = analyse_run((dir / "run").string(), from_snapshots);
+  CHECK(a.summary.get("from_averages").value == 1);
+  CHECK(s.summary.get("snapshots").value == 15);
+  CHECK(table_difference(a.profile_z, s.profile_z) < 1e-12);
+  CHECK(table_difference(a.profile_y, s.profile_y) < 1e-12);
+  CHECK(table_difference(a.map_yz, s.map_yz) < 1e-12);
+  CHECK(table_difference(a.wall_z, s.wall_z) < 1e-12);
+  for (const auto& e : s.summary.entries) {
+    if (e.quantity == "snapshots" || e.quantity == "from_averages" || !std::isfinite(e.value)) continue;
+    INFO(e.quantity);
+    CHECK(a.summary.get(e.quantity).value == Approx(e.value).epsilon(1e-10).margin(1e-12));
+    if (std::isfinite(e.error)) CHECK(a.summary.get(e.quantity).error == Approx(e.error).epsilon(1e-8).margin(1e-12));
+  }
 }

@@ -330,3 +330,52 @@ TEST_CASE("the near skin changes no byte of the trajectory", "[determinism]") {
     }
   }
 }
+
+namespace {
+//! Landed grains with online averages: the window starts at t = 1.3 at the latest (the pile is not
+//! steady), blocks of 0.4 sampled every 0.02, the run ends when three are done (t = 2.5).
+Config averaged(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> o = landed;
+  o.insert(o.end(), {"averaging.sample_every=0.02", "averaging.block=0.4", "averaging.window=1.2",
+                     "averaging.steady_interval=0.5", "averaging.latest_start=1.3", "run.stop_when_averaged=true",
+                     "output.checkpoint_every=0.4"});
+  o.insert(o.end(), extra.begin(), extra.end());
+  return channel(o);
+}
+}  // namespace
+
+TEST_CASE("the online averages are the same bytes for 1 and 2 threads", "[determinism][averaging]") {
+  const Config c = averaged();
+  const auto one = test::scratch_dir("averages_1"), two = test::scratch_dir("averages_2");
+  {
+    test::ThreadCount t(1);
+    run_simulation(c, one.string(), {.progress = false});
+  }
+  {
+    test::ThreadCount t(2);
+    run_simulation(c, two.string(), {.progress = false});
+  }
+  REQUIRE(std::filesystem::exists(one / "averages.h5"));
+  CHECK(test::file_bytes(one / "averages.h5") == test::file_bytes(two / "averages.h5"));
+  CHECK(test::tree_bytes(one) == test::tree_bytes(two));
+}
+
+TEST_CASE("a run killed in the middle of a block and resumed writes the same averages", "[determinism][averaging]") {
+  const Config c = averaged();
+  const auto straight = test::scratch_dir("averages_straight"), resumed = test::scratch_dir("averages_resumed");
+  run_simulation(c, straight.string(), {.progress = false});
+  // Killed at t = 2.05: after the checkpoint at 2.0, inside the second block (1.7, 2.1], with the
+  // first block written; the resume goes back to 2.0 with the open block's sums of (1.7, 2.0].
+  run_simulation(c, resumed.string(), {.progress = false, .stop_after_step = 20500});
+  CHECK(test::tree_bytes(straight) != test::tree_bytes(resumed));
+  {
+    test::ThreadCount t(2);
+    run_simulation(c, resumed.string(), {.resume = true, .progress = false});
+  }
+  CHECK(test::file_bytes(straight / "averages.h5") == test::file_bytes(resumed / "averages.h5"));
+  CHECK(test::tree_bytes(straight) == test::tree_bytes(resumed));
+  // A finished run resumed again runs nothing and changes nothing.
+  const auto before = test::tree_bytes(resumed);
+  CHECK(run_simulation(c, resumed.string(), {.resume = true, .progress = false}) == 0);
+  CHECK(test::tree_bytes(resumed) == before);
+}
