@@ -1,4 +1,5 @@
 // flatchute-sim: the DEM engine's command line.
+#include <csignal>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -12,13 +13,20 @@
 #include "io/hdf5_file.hpp"
 #include "io/provenance.hpp"
 
+namespace {
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void request_stop(int signal) { stop_signal = signal; }
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace flatchute;
   CLI::App app{
       "flatchute-sim: DEM simulation of a granular flow down a flat frictional channel (Brodu, Richard & Delannay).\n"
       "Reduced units: D (mean diameter), m (mass of a grain of diameter D), g; time in sqrt(D/g).\n"
       "Writes DIR/config.toml, DIR/series.csv, DIR/snapshots/snap_NNNNNN.h5 (+ snapshots.xdmf for ParaView)\n"
-      "and DIR/checkpoint.h5. Every config key is listed in docs/config.md (or --config-docs).\n"
+      "and DIR/checkpoint.h5 (and DIR/averages.h5 with [averaging]). Every config key is listed in docs/config.md\n"
+      "(or --config-docs). On SIGTERM or SIGINT the run finishes its stretch of steps (at most 1,000), writes a\n"
+      "checkpoint and exits 0: --resume continues it, to the same bytes as a run that never stopped.\n"
       "Example: flatchute-sim --config data/presets/channel.toml --set geometry.angle_deg=21 --out runs/a21"};
   std::string config_path, out_dir;
   std::vector<std::string> overrides;
@@ -60,6 +68,9 @@ int main(int argc, char** argv) {
     }
     if (threads > 0) omp_set_num_threads(threads);
     options.progress = !quiet;
+    options.stop_requested = &stop_signal;
+    std::signal(SIGTERM, request_stop);
+    std::signal(SIGINT, request_stop);
     run_simulation(c, out_dir, options);
   } catch (const ConfigError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

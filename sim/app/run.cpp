@@ -136,6 +136,7 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
       throw h5::Error(fmt::format("'{}' is shorter than the checkpoint says; the run directory is damaged",
                                   series_path.string()));
     fs::resize_file(series_path, static_cast<std::uintmax_t>(r.series_bytes));
+    if (r.snapshot_walls) snapshot_walls = std::move(*r.snapshot_walls);
     if (averages.enabled()) {
       if (!r.averaging)
         throw ConfigError(fmt::format("{}: the checkpoint holds no time averages; resume with the config it was "
@@ -175,8 +176,10 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
   while (!finished()) {
     // The steps up to the next output (at most one chunk) in one go: one parallel region for all of them.
     const std::int64_t at = sim->step_index();
+    // Every stretch ends on a multiple of one of these periods: a run stopped at the end of any stretch
+    // and resumed there takes the same stretches, hence the same sums of the walls' forces.
     std::int64_t next = std::min({total, (at / series_every + 1) * series_every, (at / snapshot_every + 1) * snapshot_every,
-                                  at + steps_between_reports, averages.next_sample(at)});
+                                  (at / steps_between_reports + 1) * steps_between_reports, averages.next_sample(at)});
     if (options.stop_after_step > at) next = std::min(next, options.stop_after_step);
     sim->advance(next - at, &stretch);
     snapshot_walls.add(stretch);
@@ -214,6 +217,16 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
     const auto now = clock::now();
     output_seconds += std::chrono::duration<double>(now - output_start).count();
     if (step == options.stop_after_step) return step - first;
+    if (options.stop_requested && *options.stop_requested && !finished()) {
+      series.flush();
+      if (!series) throw h5::Error(fmt::format("cannot write '{}'", series_path.string()));
+      write_checkpoint(checkpoint.string(), *sim, static_cast<std::int64_t>(fs::file_size(series_path)), &averages,
+                       &snapshot_walls);
+      if (options.progress)
+        fmt::print(stderr, "stopped on request at step {} (t = {}): checkpoint written; continue with --resume\n",
+                   step, sim->time());
+      return step - first;
+    }
     if (options.progress && (now - last_report > std::chrono::seconds(5) || finished())) {
       last_report = now;
       const double wall = std::chrono::duration<double>(now - started).count();

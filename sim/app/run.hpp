@@ -1,4 +1,5 @@
 #pragma once
+#include <csignal>
 #include <cstdint>
 #include <string>
 
@@ -12,6 +13,9 @@ struct RunOptions {
   bool progress = true;               //!< progress lines on stderr
   std::int64_t stop_after_step = -1;  //!< stop there as if killed (tests of restart); -1: never
   bool profile = false;               //!< print the time split of the stages at the end
+  //! Checked between stretches of steps (at most 1,000): when it reads true, the run writes a checkpoint
+  //! and returns, to be resumed later (flatchute-sim sets it on SIGTERM and SIGINT).
+  const volatile std::sig_atomic_t* stop_requested = nullptr;
 };
 
 //! \brief Runs a simulation into `out_dir`: config.toml, series.csv, snapshots/snap_NNNNNN.h5 with

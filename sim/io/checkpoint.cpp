@@ -25,7 +25,7 @@ void split(const std::vector<double>& in, std::vector<double>& a, std::vector<do
 }  // namespace
 
 void write_checkpoint(const std::string& path, const Simulation& sim, std::int64_t series_bytes,
-                      const TimeAverages* averages) {
+                      const TimeAverages* averages, const WallForceProfile* snapshot_walls) {
   const Grains& g = sim.grains();
   auto f = h5::File::create(path);
   write_provenance(f, "flatchute-checkpoint", sim.config());
@@ -75,6 +75,16 @@ void write_checkpoint(const std::string& path, const Simulation& sim, std::int64
     f.write(group + "/spring", s, 3);
   }
   if (averages && averages->enabled()) write_averaging_state(f, *averages);
+  if (snapshot_walls && snapshot_walls->steps > 0) {
+    f.create_group("/snapshot_walls");
+    f.attribute("/snapshot_walls", "steps", snapshot_walls->steps);
+    for (int w = 0; w < wall_count; ++w) {
+      const std::string g = std::string("/snapshot_walls/") + wall_name(w);
+      f.create_group(g);
+      f.write(g + "/normal_force_sum", snapshot_walls->normal[w], 3);
+      f.write(g + "/tangential_force_sum", snapshot_walls->tangential[w], 3);
+    }
+  }
   f.commit();
 }
 
@@ -142,6 +152,18 @@ Restart read_checkpoint(const std::string& path, const Config& config) {
     }
   }
   r.averaging = read_averaging_state(f, config);
+  if (f.exists("/snapshot_walls")) {
+    WallForceProfile p(config.width, config.wall_bin_width, config.wall_bin_height);
+    p.steps = f.attribute_int("/snapshot_walls", "steps");
+    for (int w = 0; w < wall_count; ++w) {
+      const std::string g = std::string("/snapshot_walls/") + wall_name(w);
+      p.normal[w] = f.read_doubles(g + "/normal_force_sum", 3);
+      p.tangential[w] = f.read_doubles(g + "/tangential_force_sum", 3);
+      if (p.normal[w].size() != 3 * p.bins(w))
+        throw h5::Error(fmt::format("{}: '{}' has another binning than the config's", path, g));
+    }
+    r.snapshot_walls = std::move(p);
+  }
   return r;
 }
 

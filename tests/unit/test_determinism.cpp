@@ -379,3 +379,21 @@ TEST_CASE("a run killed in the middle of a block and resumed writes the same ave
   CHECK(run_simulation(c, resumed.string(), {.resume = true, .progress = false}) == 0);
   CHECK(test::tree_bytes(resumed) == before);
 }
+
+TEST_CASE("a run stopped on request between two snapshots resumes to the same bytes", "[determinism][averaging]") {
+  // Killed inside the second block (1.7, 2.1], resumed from the checkpoint at t = 1.6 and stopped on
+  // request at the end of its first stretch of steps, between snapshots: that checkpoint holds the
+  // walls' forces since the last snapshot and the open block's sums.
+  const Config c = averaged();
+  const auto straight = test::scratch_dir("stop_straight"), stopped = test::scratch_dir("stop_resumed");
+  run_simulation(c, straight.string(), {.progress = false});
+  run_simulation(c, stopped.string(), {.progress = false, .stop_after_step = 18050});
+  volatile std::sig_atomic_t stop = 1;
+  const std::int64_t done = run_simulation(c, stopped.string(), {.resume = true, .progress = false, .stop_requested = &stop});
+  INFO("steps before the stop: " << done);
+  CHECK(done > 0);
+  CHECK(done < 1000);  // a stop between snapshots (every 1,000 steps here)
+  stop = 0;
+  run_simulation(c, stopped.string(), {.resume = true, .progress = false});
+  CHECK(test::tree_bytes(straight) == test::tree_bytes(stopped));
+}
