@@ -12,6 +12,8 @@ RES_DIR := $(if $(COMMITTED),data/results/$(PRESET),$(BUILD)/results/$(PRESET))
 STEP = $(PY) pipeline/step.py --log $(EVENTS) --binaries $(BUILD)/bin
 # OpenMP threads per simulation (results do not depend on it); with `make -j2`, SIM_THREADS=1.
 SIM_THREADS ?= $(JOBS)
+# --quiet: no progress lines from the simulations (set SIM_PROGRESS= to see them).
+SIM_PROGRESS ?= --quiet
 
 -include $(RUNS_DIR)/runs.mk
 
@@ -32,7 +34,8 @@ $(SIM_DIR)/%.done: $(RUNS_DIR)/%.toml | $(SIM)
 	@mkdir -p $(SIM_DIR)
 	@if [ -e $@ ]; then echo "$*: its description changed since it finished: rerunning it"; rm -rf $(SIM_DIR)/$* $@; fi
 	$(STEP) --name simulate:$* --in $< --out-dir $(SIM_DIR)/$* --config $(SIM_DIR)/$*/config.toml \
-	  --keep-on-failure --touch $@ -- $(SIM) --config $< --out $(SIM_DIR)/$* --resume --quiet --threads $(SIM_THREADS)
+	  --keep-on-failure --touch $@ --done-file $(SIM_DIR)/$*/finished.txt -- \
+	  $(SIM) --config $< --out $(SIM_DIR)/$* --resume $(SIM_PROGRESS) --threads $(SIM_THREADS)
 
 # Every run's marker, named here so that Make does not take the markers for intermediate files: it
 # keeps them, and a deleted one is simulated again, and what follows from it redone. (A bare
@@ -108,3 +111,16 @@ compare-lammps: build
 	$(PY) pipeline/compare_lammps.py report
 
 .PHONY: compare-lammps
+
+# campaign: a preset's simulations in resumable chunks of HOURS, two at a time, each analysed when it
+# finishes; campaign-commit copies the results and the unfinished runs' checkpoints into data/.
+HOURS ?= 1
+campaign: build runs
+	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures
+	$(PY) pipeline/campaign.py run --preset $(PRESET) --build $(BUILD) --hours $(HOURS)
+campaign-status:
+	@$(PY) pipeline/campaign.py status --preset $(PRESET) --build $(BUILD)
+campaign-commit:
+	$(PY) pipeline/campaign.py commit --preset $(PRESET) --build $(BUILD)
+
+.PHONY: campaign campaign-status campaign-commit

@@ -2,12 +2,15 @@
 """Run one pipeline step and append one event to the append-only JSON Lines log.
 
   step.py --log LOG --name NAME [--in PATH]... [--out PATH]... [--out-dir DIR]... [--config FILE]
-          [--keep-on-failure] [--touch MARKER] -- COMMAND ARGS...
+          [--keep-on-failure] [--touch MARKER] [--done-file PATH] -- COMMAND ARGS...
 
 The event records: id, step name, the exact command (argv), the resolved config and seed (--config),
 the code version (git commit + dirty flag), build flags, compiler and library versions, the SHA-256 of
 every input and output file, start and end time (UTC) and the exit status. A failed step is logged as
 failed and its outputs are removed (--keep-on-failure keeps a simulation's checkpoint for --resume).
+A SIGTERM or SIGINT is passed on to the command (a simulation checkpoints and exits 0); a command
+that exits 0 without writing its --done-file (a simulation stopped before its end) is logged as
+interrupted, keeps its outputs for --resume and makes this script exit 75 (EX_TEMPFAIL): no marker.
 Steps run with SOURCE_DATE_EPOCH=0 so that figures carry no creation date.
 """
 import argparse
@@ -17,6 +20,7 @@ import hashlib
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tomllib
@@ -93,16 +97,25 @@ def main():
     ap.add_argument("--binaries", default="build/bin")
     ap.add_argument("--keep-on-failure", action="store_true")
     ap.add_argument("--touch", help="marker file written on success (the Make target of a step with an output directory)")
+    ap.add_argument("--done-file", help="a file the command writes when its work is complete (flatchute-sim: finished.txt)")
     args = ap.parse_args(sys.argv[1:split])
     command = sys.argv[split + 1:]
     env = dict(os.environ, SOURCE_DATE_EPOCH="0")
     event = {"step": args.name, "command": command, "cwd": os.path.relpath(os.getcwd(), ROOT),
              "build": build_info(args.binaries), "inputs": hashes(args.inputs), "start": now()}
     print(f"[{args.name}] {' '.join(command)}", flush=True)
-    status = subprocess.run(command, env=env).returncode
+    if args.done_file and os.path.exists(args.done_file):
+        os.remove(args.done_file)
+    child = subprocess.Popen(command, env=env)
+    # A stop asked of this step is the command's to carry out (a simulation checkpoints first).
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, lambda number, frame: child.send_signal(number))
+    status = child.wait()
     event["end"] = now()
     event["exit_status"] = status
     event["status"] = "ok" if status == 0 else "failed"
+    if status == 0 and args.done_file and not os.path.isfile(args.done_file):
+        event["status"] = "interrupted"
     if status == 0:
         missing = [p for p in args.outputs if not os.path.isfile(p)]
         if missing:
@@ -119,6 +132,8 @@ def main():
     if event["status"] == "ok":
         event["outputs"] = hashes(args.outputs, args.out_dirs)
         event["output_dirs"] = args.out_dirs
+    elif event["status"] == "interrupted":
+        event["outputs"] = {}
     else:
         event["outputs"] = {}
         if not args.keep_on_failure:
@@ -135,6 +150,9 @@ def main():
     if event["status"] == "ok" and args.touch:
         with open(args.touch, "w") as f:
             f.write(f"event {event['id']} of {args.log}\n")
+    if event["status"] == "interrupted":
+        print(f"[{args.name}] interrupted before its end (resumable); logged in {args.log}", file=sys.stderr)
+        sys.exit(75)
     if event["status"] != "ok":
         print(f"[{args.name}] FAILED (exit status {event['exit_status']}); logged in {args.log}", file=sys.stderr)
         sys.exit(event["exit_status"] or 1)

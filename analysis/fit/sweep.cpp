@@ -67,14 +67,14 @@ SweepFits fit_sweep(const std::vector<std::string>& dirs, double z0) {
     const BagnoldFit bf = fit_bagnold(r.profile.column("z"), r.profile.column("vx"), r.value("hydrostatic_height"), z0);
     const double cos_t = std::cos(r.angle * M_PI / 180);
     const double pred = bagnold_prediction(r.value("mean_inertial_number"), r.value("bulk_packing_fraction"), cos_t);
-    const double pred_e = pred * std::hypot(r.error("mean_inertial_number") / r.value("mean_inertial_number"),
+    const double pred_e = std::abs(pred) * std::hypot(r.error("mean_inertial_number") / r.value("mean_inertial_number"),
                                             0.5 * r.error("bulk_packing_fraction") / r.value("bulk_packing_fraction"));
     b_angle.push_back(r.angle), b_A.push_back(bf.A), b_Ae.push_back(bf.A_error);
     b_vs.push_back(bf.sliding_velocity), b_vse.push_back(bf.sliding_velocity_error);
     b_vsm.push_back(r.value("sliding_velocity")), b_vsme.push_back(r.error("sliding_velocity"));
     b_h.push_back(bf.h_prime), b_r2.push_back(bf.r2), b_rms.push_back(bf.rms);
     b_pred.push_back(pred), b_prede.push_back(pred_e), b_ratio.push_back(bf.A / pred);
-    b_ratioe.push_back(bf.A / pred * std::hypot(bf.A_error / bf.A, pred_e / pred));
+    b_ratioe.push_back(std::abs(bf.A / pred) * std::hypot(bf.A_error / bf.A, pred_e / pred));  // an error is ≥ 0, whatever the sign of A
     const auto& z = r.profile.column("z");
     const auto& vx = r.profile.column("vx");
     for (std::size_t k = 0; k < z.size(); ++k)

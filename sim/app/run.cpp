@@ -173,6 +173,7 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
   if (finished() && options.progress)
     fmt::print(stderr, "{} is complete at t = {} (nothing to run; a longer run.duration extends a run that ran to "
                        "its duration)\n", out_dir, sim->time());
+  if (!finished()) fs::remove(dir / "finished.txt");
   while (!finished()) {
     // The steps up to the next output (at most one chunk) in one go: one parallel region for all of them.
     const std::int64_t at = sim->step_index();
@@ -239,6 +240,12 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
     }
   }
   series.flush();
+  write_text_atomically(dir / "finished.txt",
+                        fmt::format("finished at t = {} sqrt(D/g) (step {}): {}\n", sim->time(), sim->step_index(),
+                                    sim->step_index() >= total ? "run.duration reached"
+                                    : averages.state() == TimeAverages::State::stopped
+                                        ? "the flow stopped before its steady state"
+                                        : "the averaging window is complete"));
   if (options.profile) {
     const StageTimes& t = sim->stage_times();
     const double wall = std::chrono::duration<double>(clock::now() - started).count();

@@ -1,0 +1,278 @@
+#!/usr/bin/python3
+"""make campaign / campaign-status: a preset's simulations in resumable chunks, and what is committed.
+
+    campaign.py run    --preset paper --hours H [--jobs 2]
+    campaign.py status --preset paper
+    campaign.py commit --preset paper
+
+`run` restores the committed progress (data/campaign/PRESET/NAME/: checkpoint, series, averages) of every
+unfinished run into build/runs/PRESET/, then simulates what is not done, `--jobs` runs at a time on one
+thread each, each through the event log (pipeline/step.py). At the deadline (H hours from now) every
+running simulation is sent SIGTERM: it finishes its stretch of steps, writes a checkpoint and exits,
+to be resumed by the next chunk. A run that finishes is analysed at once. `commit` then copies, for
+each finished run, its analysis tables, averages.h5, series.csv and event-log lines to
+data/results/PRESET/NAME/, and for each unfinished one its checkpoint, series and averages to
+data/campaign/PRESET/NAME/ (removed once the run is finished): `git add data/` and commit.
+`status` prints each run's state, simulated time and the hours left at its measured speed.
+"""
+import argparse
+import csv
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PY = "/usr/bin/python3"
+
+
+class Preset:
+    def __init__(self, name, build, data):
+        self.name, self.build = name, os.path.abspath(build)
+        self.runs_dir = os.path.join(ROOT, "data", "runs", name)
+        manifest = os.path.join(self.runs_dir, "manifest.csv")
+        if not os.path.exists(manifest):
+            sys.exit(f"error: {manifest} is missing: `make runs PRESET={name}` writes it")
+        with open(manifest) as f:
+            self.runs = [r["name"] for r in csv.DictReader(f)]
+        self.sim_dir = os.path.join(self.build, "runs", name)
+        self.results = os.path.join(self.build, "results", name)
+        self.committed_results = os.path.join(data, "results", name)
+        self.committed_progress = os.path.join(data, "campaign", name)
+        self.events = os.path.join(self.build, f"events-{name}.jsonl")
+        self.speeds = os.path.join(self.build, f"campaign-{name}.jsonl")
+
+    def run_dir(self, run):
+        return os.path.join(self.sim_dir, run)
+
+    def done(self, run):
+        return os.path.exists(os.path.join(self.sim_dir, f"{run}.done")) or \
+            os.path.exists(os.path.join(self.committed_results, run, "summary.csv"))
+
+
+def toml_value(path, section, key, default=None):
+    import tomllib
+    with open(path, "rb") as f:
+        return tomllib.load(f).get(section, {}).get(key, default)
+
+
+def last_time(series):
+    """The last row's time of a series.csv (sqrt(D/g)), 0 when it has none."""
+    if not os.path.exists(series):
+        return 0.0
+    with open(series, "rb") as f:
+        f.seek(0, 2)
+        f.seek(max(0, f.tell() - 4096))
+        lines = [l for l in f.read().decode(errors="replace").splitlines() if l and l[0].isdigit()]
+    return float(lines[-1].split(",")[1]) if lines else 0.0
+
+
+def averaging_state(run_dir):
+    """(state, window start, closed blocks) from averages.h5, or the checkpoint's /averaging."""
+    try:
+        import h5py
+    except ImportError:
+        return None
+    for name, group in (("averages.h5", "/"), ("checkpoint.h5", "/averaging")):
+        path = os.path.join(run_dir, name)
+        if os.path.exists(path):
+            try:
+                with h5py.File(path, "r") as f:
+                    if group not in f:
+                        continue
+                    a = f[group].attrs
+                    if name == "averages.h5":
+                        return a["state"].decode() if isinstance(a["state"], bytes) else str(a["state"]), \
+                            float(a["window_start"]), int(a["blocks"])
+                    states = ["waiting", "averaging", "complete", "stopped"]
+                    return states[int(a["state"])], float(a["window_start"]), int(a["closed_blocks"])
+            except OSError:
+                continue
+    return None
+
+
+def restore(preset, run):
+    """Committed progress of an unfinished run into its build directory (when the build has none)."""
+    source, target = os.path.join(preset.committed_progress, run), preset.run_dir(run)
+    if not os.path.exists(os.path.join(source, "checkpoint.h5")) or os.path.exists(os.path.join(target, "checkpoint.h5")):
+        return False
+    os.makedirs(os.path.join(target, "snapshots"), exist_ok=True)
+    for name in os.listdir(source):
+        shutil.copy2(os.path.join(source, name), os.path.join(target, name))
+    return True
+
+
+def simulate_command(preset, run):
+    cfg = os.path.join(preset.runs_dir, f"{run}.toml")
+    out = preset.run_dir(run)
+    return [PY, os.path.join(ROOT, "pipeline", "step.py"), "--log", preset.events, "--binaries",
+            os.path.join(preset.build, "bin"), "--name", f"simulate:{run}", "--in", cfg, "--out-dir", out,
+            "--config", os.path.join(out, "config.toml"), "--keep-on-failure",
+            "--touch", os.path.join(preset.sim_dir, f"{run}.done"), "--done-file", os.path.join(out, "finished.txt"),
+            "--", os.path.join(preset.build, "bin", "flatchute-sim"), "--config", cfg, "--out", out, "--resume",
+            "--quiet", "--threads", "1"]
+
+
+def log_speed(preset, run, t0, t1, seconds):
+    with open(preset.speeds, "a") as f:
+        f.write(json.dumps({"run": run, "from": t0, "to": t1, "seconds": seconds}) + "\n")
+
+
+def analyse(preset, run):
+    subprocess.run(["make", "--no-print-directory", f"PRESET={preset.name}", f"BUILD={preset.build}",
+                    os.path.join(preset.results, run, "summary.csv")], cwd=ROOT, check=False)
+
+
+def cmd_run(args):
+    preset = Preset(args.preset, args.build, args.data)
+    deadline = time.time() + 3600 * args.hours
+    os.makedirs(preset.sim_dir, exist_ok=True)
+    for run in preset.runs:
+        if not preset.done(run) and restore(preset, run):
+            print(f"{run}: resumed from data/campaign/{preset.name}/{run}", flush=True)
+    pending = [r for r in preset.runs if not preset.done(r)]
+    running = {}
+    print(f"campaign {preset.name}: {len(pending)} of {len(preset.runs)} runs to do, {args.jobs} at a time, "
+          f"until {time.strftime('%H:%M', time.localtime(deadline))}", flush=True)
+    while pending or running:
+        while pending and len(running) < args.jobs and time.time() < deadline:
+            run = pending.pop(0)
+            log = open(os.path.join(preset.sim_dir, f"{run}.log"), "a")
+            p = subprocess.Popen(simulate_command(preset, run), stdout=log, stderr=subprocess.STDOUT, cwd=ROOT,
+                                 start_new_session=True)
+            running[run] = (p, time.time(), last_time(os.path.join(preset.run_dir(run), "series.csv")))
+            print(f"[{time.strftime('%H:%M:%S')}] start {run} at t = {running[run][2]:g}", flush=True)
+        time.sleep(1)
+        if time.time() >= deadline:
+            for run, (p, _, _) in running.items():
+                p.send_signal(signal.SIGTERM)  # step.py passes it on; the simulation checkpoints
+        for run, (p, started, t0) in list(running.items()):
+            if p.poll() is None:
+                continue
+            del running[run]
+            t1 = last_time(os.path.join(preset.run_dir(run), "series.csv"))
+            log_speed(preset, run, t0, t1, time.time() - started)
+            state = {0: "done", 75: "stopped at the deadline"}.get(p.returncode, f"FAILED (exit {p.returncode})")
+            print(f"[{time.strftime('%H:%M:%S')}] {run}: {state} at t = {t1:g}", flush=True)
+            if p.returncode == 0:
+                analyse(preset, run)
+        if time.time() >= deadline and not running:
+            break
+    cmd_status(args)
+
+
+def speeds(preset):
+    """Measured simulated time units per wall-clock hour, per run (its chunks together)."""
+    total = {}
+    if os.path.exists(preset.speeds):
+        for line in open(preset.speeds):
+            e = json.loads(line)
+            t, s = total.get(e["run"], (0.0, 0.0))
+            total[e["run"]] = (t + max(0.0, e["to"] - e["from"]), s + e["seconds"])
+    return {run: 3600 * t / s for run, (t, s) in total.items() if s > 0 and t > 0}
+
+
+def run_status(preset, run, speed):
+    cfg = os.path.join(preset.runs_dir, f"{run}.toml")
+    duration = toml_value(cfg, "run", "duration", 100.0)
+    window = toml_value(cfg, "averaging", "window", 500.0)
+    latest = toml_value(cfg, "averaging", "latest_start", 800.0)
+    run_dir = preset.run_dir(run)
+    if os.path.exists(os.path.join(preset.committed_results, run, "summary.csv")) and not os.path.exists(run_dir):
+        return "done (committed)", None, 0.0
+    t = last_time(os.path.join(run_dir, "series.csv"))
+    if not os.path.exists(os.path.join(run_dir, "series.csv")):
+        t = last_time(os.path.join(preset.committed_progress, run, "series.csv"))
+        source = preset.committed_progress
+    else:
+        source = preset.sim_dir
+    finished = os.path.exists(os.path.join(run_dir, "finished.txt"))
+    a = averaging_state(os.path.join(source, run))
+    if finished:
+        state = "stopped" if a and a[0] == "stopped" else "done"
+        left = 0.0
+    elif a is None or t == 0:
+        state, left = ("waiting" if t == 0 else "running"), duration - t
+    elif a[0] == "waiting":
+        state, left = "running, not steady yet", min(duration, latest + window) - t
+    elif a[0] == "averaging":
+        blocks = round(window / toml_value(cfg, "averaging", "block", 100.0))
+        state = f"steady since t = {a[1]:g}, averaging {a[2]} of {blocks} blocks"
+        left = a[1] + window - t
+    else:
+        state, left = a[0], 0.0
+    hours = left / speed if speed else None
+    return state, t, hours
+
+
+def cmd_status(args):
+    preset = Preset(args.preset, args.build, args.data)
+    measured = speeds(preset)
+    typical = sorted(measured.values())[len(measured) // 2] if measured else None
+    print(f"{'run':16} {'t sqrt(D/g)':>11} {'hours left':>10}  state")
+    total_hours, unknown = 0.0, 0
+    for run in preset.runs:
+        state, t, hours = run_status(preset, run, measured.get(run, typical))
+        if hours is None and not state.startswith("done") and state != "stopped":
+            unknown += 1
+        total_hours += hours or 0.0
+        print(f"{run:16} {'' if t is None else f'{t:11.1f}'} {'' if hours is None else f'{hours:10.1f}'}  {state}")
+    done = sum(1 for r in preset.runs if preset.done(r))
+    print(f"\n{done} of {len(preset.runs)} runs done; about {total_hours:.1f} run-hours left at the measured speeds"
+          + (f" ({unknown} runs without a measured speed yet)" if unknown else "")
+          + f", {total_hours / max(1, args.jobs):.1f} h with {args.jobs} at a time")
+
+
+def copy_files(source, target, names):
+    os.makedirs(target, exist_ok=True)
+    for name in names:
+        path = os.path.join(source, name)
+        if os.path.exists(path):
+            shutil.copy2(path, os.path.join(target, name))
+
+
+def cmd_commit(args):
+    preset = Preset(args.preset, args.build, args.data)
+    events = [json.loads(l) for l in open(preset.events)] if os.path.exists(preset.events) else []
+    for run in preset.runs:
+        run_dir, results = preset.run_dir(run), os.path.join(preset.results, run)
+        finished = os.path.exists(os.path.join(preset.sim_dir, f"{run}.done")) and \
+            os.path.exists(os.path.join(results, "summary.csv"))
+        if finished:
+            target = os.path.join(preset.committed_results, run)
+            copy_files(results, target, sorted(os.listdir(results)))
+            copy_files(run_dir, target, ["averages.h5", "series.csv", "config.toml", "finished.txt"])
+            with open(os.path.join(target, "events.jsonl"), "w") as f:
+                for e in events:
+                    if e["step"] in (f"simulate:{run}", f"analyse:{run}"):
+                        f.write(json.dumps(e) + "\n")
+            shutil.rmtree(os.path.join(preset.committed_progress, run), ignore_errors=True)
+            print(f"{run}: results in data/results/{preset.name}/{run}")
+        elif os.path.exists(os.path.join(run_dir, "checkpoint.h5")):
+            copy_files(run_dir, os.path.join(preset.committed_progress, run),
+                       ["checkpoint.h5", "series.csv", "averages.h5", "config.toml"])
+            print(f"{run}: progress (t = {last_time(os.path.join(run_dir, 'series.csv')):g}) in "
+                  f"data/campaign/{preset.name}/{run}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True)
+    for name, func in (("run", cmd_run), ("status", cmd_status), ("commit", cmd_commit)):
+        p = sub.add_parser(name)
+        p.add_argument("--preset", required=True)
+        p.add_argument("--build", default=os.path.join(ROOT, "build"))
+        p.add_argument("--jobs", type=int, default=2, help="simulations at once, one thread each")
+        p.add_argument("--data", default=os.path.join(ROOT, "data"), help="where results and progress are committed")
+        p.set_defaults(func=func)
+        if name == "run":
+            p.add_argument("--hours", type=float, required=True, help="stop (resumably) after this many hours")
+    args = ap.parse_args()
+    args.func(args)
+
+
+if __name__ == "__main__":
+    main()

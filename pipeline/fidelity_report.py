@@ -1,0 +1,58 @@
+"""The table and the figure of docs/fidelity.md from the comparison runs' series (pipeline/compare_lammps.py)."""
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+WINDOWS = [(0, 20), (20, 50), (90, 110), (190, 210), (290, 310), (390, 410), (450, 500)]
+STYLE = {"flatchute": ("tab:blue", "-"), "lammps": ("tab:red", "-"), "lammps-code": ("k", "--"),
+         "only-sliding_spring": ("tab:orange", ":"), "only-damping": ("tab:green", ":"),
+         "only-dashpot_velocity": ("tab:purple", ":"), "only-spring_turn": ("tab:brown", ":")}
+
+
+def label(r):
+    return "lammps-code" if r["code"] == "lammps" else r["model"]
+
+
+def write_report(runs, read_series, window_mean, out_dir):
+    os.makedirs(out_dir, exist_ok=True)
+    rows = []
+    header = "| run | code / contact.model | end t | " + " | ".join(f"KE, v_x over [{a}, {b}]" for a, b in WINDOWS) + " |"
+    rows.append(header)
+    rows.append("|" + "---|" * (3 + len(WINDOWS)))
+    for r in runs:
+        s = read_series(r["name"])
+        if s is None:
+            continue
+        cells = []
+        for a, b in WINDOWS:
+            ke, vx = window_mean(s, a, b, 1), window_mean(s, a, b, 2)
+            cells.append("–" if ke is None else f"{ke:.3g}, {vx:.3g}")
+        who = "LAMMPS 20220106" if r["code"] == "lammps" else f"flatchute {r['model']}"
+        rows.append(f"| a{r['angle']} {r['state']} | {who} | {s[-1][0]:g} | " + " | ".join(cells) + " |")
+    with open(os.path.join(out_dir, "table.md"), "w") as f:
+        f.write("Mean translational kinetic energy per grain (mgD) and mean v_x (sqrt(gD)) over time windows "
+                "(sqrt(D/g)), from docs/fidelity/series/ (pipeline/compare_lammps.py report).\n\n")
+        f.write("\n".join(rows) + "\n")
+    angles = sorted({r["angle"] for r in runs})
+    fig, axes = plt.subplots(1, len(angles), figsize=(4 * len(angles), 3.4), squeeze=False)
+    for ax, angle in zip(axes[0], angles):
+        for r in runs:
+            s = read_series(r["name"]) if r["angle"] == angle else None
+            if s is None:
+                continue
+            colour, ls = STYLE[label(r)]
+            alpha = 1.0 if r["state"] != "settled-s2" else 0.5
+            ax.plot([p[0] for p in s], [p[2] for p in s], color=colour, ls=ls, lw=1, alpha=alpha,
+                    label=f"{label(r)} ({r['state']})")
+        ax.set_title(f"θ = {angle}°", fontsize=9)
+        ax.set_xlabel("t  ($\\sqrt{D/g}$)")
+        ax.set_ylabel("mean $v_x$  ($\\sqrt{gD}$)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "vx_t.png"), dpi=130, metadata={"Software": None})
+    plt.close(fig)
+    print(f"wrote {out_dir}/table.md and {out_dir}/vx_t.png")
