@@ -1,5 +1,10 @@
 #!/usr/bin/python3
-"""Replay the logged events from a clean build and check every output's SHA-256.
+"""Check the files the event log names against their logged SHA-256, then replay the logged events
+from a clean build and check every output's SHA-256 again.
+
+First, every output of the latest successful event of each step must be on disk with the logged
+SHA-256 (an edited table, a damaged figure or snapshot is named); `--verify-only` (make verify) stops
+there.
 
 The code is built afresh in BUILD/audit-build; every successful event of the log (the latest event of
 each step) is re-run in log order with `BUILD/bin/` mapped to the fresh binaries and every other path
@@ -19,6 +24,7 @@ from step import sha256  # noqa: E402  (one hashing function for the log and the
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("--log", required=True)
 ap.add_argument("--build", default="build")
+ap.add_argument("--verify-only", action="store_true", help="only check the files on disk against the log")
 args = ap.parse_args()
 if not os.path.exists(args.log):
     sys.exit(f"error: no event log {args.log}: run `make figures` with the same PRESET first")
@@ -33,6 +39,20 @@ for e in events:
 chosen = sorted(latest.values(), key=lambda e: e["id"])
 if not chosen:
     sys.exit(f"error: {args.log} holds no successful event")
+
+on_disk = []
+for e in chosen:
+    for p, digest in e["outputs"].items():
+        if not os.path.exists(p):
+            on_disk.append(f"{e['step']} (event {e['id']}): {p} is missing")
+        elif sha256(p) != digest:
+            on_disk.append(f"{e['step']} (event {e['id']}): {p} differs from the logged SHA-256")
+files = sum(len(e["outputs"]) for e in chosen)
+print(f"files on disk: {files - len(on_disk)} of {files} named by {args.log} as logged")
+for line in on_disk:
+    print(f"  {line}")
+if args.verify_only:
+    sys.exit(1 if on_disk else 0)
 
 print(f"building the code afresh in {fresh} ...", flush=True)
 shutil.rmtree(fresh, ignore_errors=True)
@@ -78,4 +98,6 @@ for eid, step, n, verdict, bad in results:
         print(f"{'':>5}  {'':{width}}  {'':>7}    {b}")
 mismatches = sum(1 for r in results if r[3] != "match")
 print(f"\naudit of {args.log}: {len(results) - mismatches} of {len(results)} events reproduced bit for bit")
-sys.exit(1 if mismatches else 0)
+if on_disk:
+    print(f"{len(on_disk)} files on disk differ from the log (above)")
+sys.exit(1 if mismatches or on_disk else 0)

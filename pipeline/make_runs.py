@@ -59,7 +59,9 @@ def main():
         with open(path, "rb") as f:
             preset = tomllib.load(f)
     except FileNotFoundError:
-        sys.exit(f"error: no preset '{args.preset}' ({path} does not exist)")
+        known = sorted(f[:-5] for f in os.listdir(os.path.join(args.root, "data", "presets"))
+                       if f.endswith(".toml") and f != "channel.toml")
+        sys.exit(f"error: no preset '{args.preset}' ({path} does not exist); the presets are: {', '.join(known)}")
     except tomllib.TOMLDecodeError as e:
         sys.exit(f"error: {path}: {e}")
     base = preset.get("base", {})

@@ -15,7 +15,12 @@ SIM_THREADS ?= $(JOBS)
 # --quiet: no progress lines from the simulations (set SIM_PROGRESS= to see them).
 SIM_PROGRESS ?= --quiet
 
--include $(RUNS_DIR)/runs.mk
+ifeq ($(wildcard data/presets/$(PRESET).toml),)
+$(error no preset '$(PRESET)' (data/presets/$(PRESET).toml); the presets are: $(filter-out channel,$(basename $(notdir $(wildcard data/presets/*.toml)))))
+endif
+# Not -include: a preset that cannot be turned into runs (bad TOML, a name used twice, no such preset)
+# must stop make, not leave it on a stale run list.
+include $(RUNS_DIR)/runs.mk
 
 SIM := $(BUILD)/bin/flatchute-sim
 ANALYZE := $(BUILD)/bin/flatchute-analyze
@@ -28,11 +33,12 @@ $(RUNS_DIR)/runs.mk: data/presets/$(PRESET).toml pipeline/make_runs.py
 
 runs: $(RUNS_DIR)/runs.mk
 
-# simulate: the run directory, resumed from its checkpoint after a crash. A finished run whose
-# description has changed since is out of date: it is redone from the start.
+# simulate: the run directory, resumed from its checkpoint after a crash or a stop. A finished run whose
+# description has changed since, or whose marker NAME.done was deleted, is redone from the start.
 $(SIM_DIR)/%.done: $(RUNS_DIR)/%.toml | $(SIM)
 	@mkdir -p $(SIM_DIR)
 	@if [ -e $@ ]; then echo "$*: its description changed since it finished: rerunning it"; rm -rf $(SIM_DIR)/$* $@; fi
+	@if [ -e $(SIM_DIR)/$*/finished.txt ]; then echo "$*: its marker was deleted: rerunning it from the start"; rm -rf $(SIM_DIR)/$*; fi
 	$(STEP) --name simulate:$* --in $< --out-dir $(SIM_DIR)/$* --config $(SIM_DIR)/$*/config.toml \
 	  --keep-on-failure --touch $@ --done-file $(SIM_DIR)/$*/finished.txt -- \
 	  $(SIM) --config $< --out $(SIM_DIR)/$* --resume $(SIM_PROGRESS) --threads $(SIM_THREADS)
@@ -88,7 +94,11 @@ check-published: figures
 audit: build
 	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD)
 
-.PHONY: runs simulations figures figure-deps check-published audit
+# verify: only the files on disk against the event log's SHA-256 (fast).
+verify:
+	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --verify-only
+
+.PHONY: runs simulations figures figure-deps check-published audit verify
 
 # bench: flatchute against LAMMPS on the paper's channel (docs/performance.md).
 bench: build

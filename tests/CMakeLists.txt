@@ -14,6 +14,7 @@ add_executable(flatchute_tests
   unit/test_fits.cpp
   unit/test_bench_tools.cpp
   unit/test_lammps_variant.cpp
+  unit/test_reliability.cpp
   regression/test_channel_flow.cpp)
 target_include_directories(flatchute_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/pipeline/bench)
 target_link_libraries(flatchute_tests PRIVATE flatchute_sim flatchute_analysis Catch2::Catch2)
@@ -39,3 +40,5 @@ set_tests_properties(pipeline_smoke_end_to_end PROPERTIES TIMEOUT 1200 RUN_SERIA
 # installed (`make compare-lammps` and `make bench` install it), skipped otherwise.
 add_test(NAME lammps_reference_dumps COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/lammps/make_reference.py --check)
 set_tests_properties(lammps_reference_dumps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+add_test(NAME simulator_stops_on_sigterm COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/signals.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(simulator_stops_on_sigterm PROPERTIES TIMEOUT 300)

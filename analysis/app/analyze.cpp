@@ -26,6 +26,7 @@ struct WindowBlocks {
   std::string description;
   AveragesFile averages;  //!< when they come from averages.h5
   bool from_averages = false;
+  std::vector<std::string> warnings;  //!< what the window lacks
 };
 
 WindowBlocks blocks_from_averages(const RunData& run, const std::string& path) {
@@ -60,6 +61,15 @@ WindowBlocks blocks_from_snapshots(const RunData& run, const AnalyzeOptions& opt
   }
   w.description = fmt::format("window [{}, {}] sqrt(D/g), {} snapshots in {} blocks", w.window.start, w.window.end,
                               snaps.size(), n_blocks);
+  // What the window lacks, said on stderr and in the summary: a run shorter than the window asked for,
+  // snapshots missing inside it.
+  if (opt.from < 0 && w.window.end - w.window.start < opt.window - 1e-9)
+    w.warnings.push_back(fmt::format("the window asked for is the last {} sqrt(D/g), the run holds only [0, {}]: the "
+                                     "window is clipped to [{}, {}]", opt.window, w.window.end, w.window.start, w.window.end));
+  const auto expected = std::lround((w.window.end - w.window.start) / c.snapshot_every);
+  if (static_cast<long>(snaps.size()) < expected)
+    w.warnings.push_back(fmt::format("{} of the {} snapshots the window [{}, {}] should hold are missing", expected -
+                                     static_cast<long>(snaps.size()), expected, w.window.start, w.window.end));
   return w;
 }
 
@@ -130,6 +140,12 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   s.add("snapshots", static_cast<double>(window.snapshots.size()), 0, "", "in the window (0: from averages.h5)");
   s.add("from_averages", w.from_averages ? 1 : 0, 0, "", "1: the run's online averages (averages.h5), 0: snapshots");
   s.add("blocks", static_cast<double>(w.blocks.size()), 0, "", "blocks of the window (the error bars)");
+  std::string warnings;
+  for (const auto& text : w.warnings) {
+    fmt::print(stderr, "warning: {}: {}\n", run_dir, text);
+    warnings += (warnings.empty() ? "" : "; ") + text;
+  }
+  s.add("warnings", static_cast<double>(w.warnings.size()), 0, "", warnings);
   if (w.from_averages) {
     s.add("window_started_steady", w.averages.started_steady ? 1 : 0, 0, "",
           w.averages.started_steady

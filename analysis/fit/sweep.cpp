@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include <fmt/format.h>
@@ -29,6 +30,51 @@ std::vector<double> usable_errors(const std::vector<double>& e) {
   return e;
 }
 
+//! The keys of a run's configuration that a sweep must share (all but the angle, and what only
+//! drives the run: seed, durations, outputs, the start, the averaging), from the `# config:` lines of
+//! its summary.csv: "table.key" → value.
+std::map<std::string, std::string> shared_physics(const std::string& summary_path) {
+  std::ifstream in(summary_path);
+  std::map<std::string, std::string> keys;
+  std::string table;
+  for (std::string line; std::getline(in, line);) {
+    const std::string tag = "# config: ";
+    if (line.rfind(tag, 0) != 0) continue;
+    const std::string text = line.substr(tag.size());
+    if (text.size() > 2 && text.front() == '[') {
+      table = text.substr(1, text.size() - 2);
+      continue;
+    }
+    const auto eq = text.find(" = ");
+    if (eq == std::string::npos) continue;
+    const std::string key = table + "." + text.substr(0, eq);
+    const bool shared = (table == "geometry" && key != "geometry.angle_deg") || table == "grains" ||
+                        table.rfind("contact", 0) == 0 || key == "integration.dt";
+    if (shared) keys[key] = text.substr(eq + 3);
+  }
+  return keys;
+}
+
+//! A sweep is fitted over runs that differ in their angle alone, each given once.
+void refuse_mixed_runs(const std::vector<std::string>& dirs) {
+  std::map<std::string, std::string> seen;
+  std::map<std::string, std::string> first;
+  for (const auto& d : dirs) {
+    const std::string path = std::filesystem::weakly_canonical(d).string();
+    if (!seen.emplace(path, d).second)
+      throw FitError(fmt::format("the run {} is given twice (as {} and {}): each run counts once", path, seen[path], d));
+    const auto keys = shared_physics((std::filesystem::path(d) / "summary.csv").string());
+    if (d == dirs.front()) {
+      first = keys;
+      continue;
+    }
+    for (const auto& [key, value] : keys)
+      if (first.count(key) && first.at(key) != value)
+        throw FitError(fmt::format("{} and {} differ in {} ({} and {}): a sweep is fitted over runs that differ in their "
+                                   "angle alone; fit them as separate groups", dirs.front(), d, key, first.at(key), value));
+  }
+}
+
 }  // namespace
 
 int branch_of(const std::string& regime) {
@@ -39,6 +85,7 @@ int branch_of(const std::string& regime) {
 
 SweepFits fit_sweep(const std::vector<std::string>& dirs, double z0) {
   if (dirs.empty()) throw FitError("no analysis directories given");
+  refuse_mixed_runs(dirs);
   std::vector<RunPoint> runs;
   for (const auto& d : dirs) {
     RunPoint p;

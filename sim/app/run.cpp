@@ -1,12 +1,16 @@
 #include "app/run.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "core/initial.hpp"
 #include "integrate/simulation.hpp"
@@ -71,6 +75,26 @@ std::string averaging_progress(const TimeAverages& a, const Config& c) {
   return "";
 }
 
+//! An exclusive lock on a run directory for the life of the run: a second flatchute-sim on the same
+//! directory is refused (the lock goes with the process, also when it is killed).
+class RunLock {
+ public:
+  explicit RunLock(const fs::path& path) : fd_(::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)) {
+    if (fd_ < 0) throw ConfigError(fmt::format("cannot create the lock file '{}'", path.string()));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw ConfigError(fmt::format("'{}' is in use by another flatchute-sim (it holds the lock '{}'); wait for it to "
+                                    "end, or stop it (SIGTERM checkpoints it)", path.parent_path().string(), path.string()));
+    }
+  }
+  ~RunLock() { ::close(fd_); }
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  int fd_;
+};
+
 //! The (time, kinetic energy) rows of series.csv from time `from` on: the trailing interval a resumed
 //! run's steady-state test needs.
 std::vector<std::pair<double, double>> series_energy(const fs::path& path, double from) {
@@ -99,6 +123,17 @@ std::vector<AverageBlock> closed_blocks(const fs::path& path, int count) {
   return blocks;
 }
 
+//! Stops the run at a non-finite position, velocity or force rather than write NaN (grains that
+//! overlapped at the start, a time step too long for the contacts).
+void refuse_non_finite(const Simulation& sim, const fs::path& checkpoint) {
+  const Grains& g = sim.positions_and_forces();
+  if (const auto bad = first_non_finite(g))
+    throw std::runtime_error(fmt::format(
+        "step {} (t = {}): grain id {} has a non-finite {} ({}); the run stops here without writing it. The last "
+        "good state is the checkpoint '{}'{}", sim.step_index(), sim.time(), g.id[bad->grain], bad->quantity,
+        bad->value, checkpoint.string(), fs::exists(checkpoint) ? "" : " (none written yet)"));
+}
+
 bool averaging_over(const TimeAverages& a) {
   return a.state() == TimeAverages::State::complete || a.state() == TimeAverages::State::stopped;
 }
@@ -112,6 +147,8 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
   if (has_run && !options.resume)
     throw ConfigError(fmt::format("'{}' already holds a run; use --resume to continue it, or choose another --out",
                                   out_dir));
+  fs::create_directories(dir);
+  const RunLock lock(dir / ".lock");
 
   std::unique_ptr<Simulation> sim;
   const std::int64_t total = c.total_steps();
@@ -183,6 +220,7 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
                                   (at / steps_between_reports + 1) * steps_between_reports, averages.next_sample(at)});
     if (options.stop_after_step > at) next = std::min(next, options.stop_after_step);
     sim->advance(next - at, &stretch);
+    refuse_non_finite(*sim, checkpoint);
     snapshot_walls.add(stretch);
     averages.add_walls(stretch);
     stretch.reset();

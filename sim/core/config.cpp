@@ -1,6 +1,7 @@
 #include "core/config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -341,6 +342,9 @@ Config parse_config(const std::string& toml_text, const std::vector<std::string>
 }
 
 Config load_config(const std::string& toml_path, const std::vector<std::string>& overrides) {
+  if (!std::filesystem::is_regular_file(toml_path))
+    throw ConfigError(fmt::format("config file '{}' {}", toml_path,
+                                  std::filesystem::exists(toml_path) ? "is not a regular file (a directory?)" : "does not exist"));
   std::ifstream in(toml_path);
   if (!in) throw ConfigError(fmt::format("cannot read config file '{}'", toml_path));
   std::stringstream ss;
@@ -359,6 +363,13 @@ std::string to_toml(const Config& c) {
     }
     out += k.key.substr(dot + 1) + " = " + k.print(c) + "\n";
   }
+  return out;
+}
+
+std::vector<std::string> differing_keys(const Config& a, const Config& b) {
+  std::vector<std::string> out;
+  for (const auto& k : schema())
+    if (k.print(a) != k.print(b)) out.push_back(fmt::format("{} = {} (not {})", k.key, k.print(b), k.print(a)));
   return out;
 }
 

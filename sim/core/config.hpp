@@ -114,6 +114,8 @@ Config parse_config(const std::string& toml_text, const std::vector<std::string>
                     const std::string& origin = "<string>");
 //! The resolved configuration as TOML text, every key present; parse_config(to_toml(c)) == c.
 std::string to_toml(const Config& c);
+//! The keys whose values differ, as "key = value in b (not value in a)".
+std::vector<std::string> differing_keys(const Config& a, const Config& b);
 //! Every key with its default, units and allowed values, in file order (docs/config.md is made from this).
 std::vector<ConfigKeyDoc> config_key_docs();
 //! Checks relations between keys (time step against the contact duration, periods against the grain size).

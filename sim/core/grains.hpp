@@ -1,6 +1,8 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <cmath>
+#include <optional>
 #include <vector>
 
 namespace flatchute {
@@ -54,5 +56,21 @@ struct Grains {
     x_start.push_back(px);
   }
 };
+
+//! \brief A mobile grain whose position, velocity or force is not a finite number.
+struct NonFinite {
+  std::size_t grain;     //!< its index
+  const char* quantity;  //!< "position", "velocity" or "force"
+  double value;
+};
+//! The first such grain, if any.
+inline std::optional<NonFinite> first_non_finite(const Grains& g) {
+  for (std::size_t i = 0; i < g.mobile_count; ++i) {
+    const double values[] = {g.x[i], g.y[i], g.z[i], g.vx[i], g.vy[i], g.vz[i], g.fx[i], g.fy[i], g.fz[i]};
+    for (int k = 0; k < 9; ++k)
+      if (!std::isfinite(values[k])) return NonFinite{i, k < 3 ? "position" : (k < 6 ? "velocity" : "force"), values[k]};
+  }
+  return std::nullopt;
+}
 
 }  // namespace flatchute

@@ -96,11 +96,12 @@ Restart read_checkpoint(const std::string& path, const Config& config) {
   r.config_toml = f.attribute_string("/", "config");
   Config stored = parse_config(r.config_toml, {}, path);
   stored.duration = config.duration;  // a run may be extended; anything else would change the physics
-  if (to_toml(stored) != to_toml(config))
-    throw ConfigError(fmt::format(
-        "{}: the checkpoint was written with another configuration; --resume needs the same config "
-        "(only run.duration may change).\n--- checkpoint ---\n{}--- requested ---\n{}",
-        path, r.config_toml, to_toml(config)));
+  if (const auto keys = differing_keys(stored, config); !keys.empty()) {
+    std::string list;
+    for (const auto& k : keys) list += "\n  " + k;
+    throw ConfigError(fmt::format("{}: the checkpoint was written with another configuration; --resume needs the same "
+                                  "config (only run.duration may change). The requested config has:{}", path, list));
+  }
   const std::int64_t step = f.attribute_int("/", "step");
   r.series_bytes = f.attribute_int("/", "series_bytes");
 

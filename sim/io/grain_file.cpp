@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "core/channel.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace flatchute {
@@ -104,6 +105,46 @@ Grains read_hdf5(const std::string& path) {
   }
 }
 
+//! Grains binned in columns of cells at least a largest diameter wide: a touching partner is in the
+//! grain's cell or a neighbouring one.
+void refuse_overlaps(const Grains& g, const Config& c, const std::string& path) {
+  double d_max = 0;
+  for (double d : g.diameter) d_max = std::max(d_max, d);
+  const int nx = std::max(1, static_cast<int>(c.length / d_max)), ny = std::max(1, static_cast<int>(c.width / d_max));
+  const double cx = c.length / nx, cy = c.width / ny;
+  auto cell_of = [&](std::size_t i) {
+    return std::pair{std::clamp(static_cast<int>(g.x[i] / cx), 0, nx - 1), std::clamp(static_cast<int>(g.y[i] / cy), 0, ny - 1)};
+  };
+  std::map<std::pair<int, int>, std::vector<std::size_t>> cells;
+  for (std::size_t i = 0; i < g.size(); ++i) cells[cell_of(i)].push_back(i);
+  auto where = [&](std::size_t i) { return fmt::format("grain {} (id {})", i, g.id[i]); };
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double r = 0.5 * g.diameter[i];
+    const double into_base = r - g.z[i], into_side = c.side_walls ? r - std::min(g.y[i], c.width - g.y[i]) : 0;
+    if (std::max(into_base, into_side) > start_overlap_tolerance)
+      throw ConfigError(fmt::format("grain file '{}': {} overlaps the {} by {:.3g} D (at most {} D is allowed at the "
+                                    "start)", path, where(i), into_base > into_side ? "base" : "side wall",
+                                    std::max(into_base, into_side), start_overlap_tolerance));
+    const auto [ci, cj] = cell_of(i);
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj) {
+        const int a = (ci + di + nx) % nx, b = c.side_walls ? cj + dj : (cj + dj + ny) % ny;
+        const auto it = cells.find({a, b});
+        if (it == cells.end()) continue;
+        for (const std::size_t j : it->second) {
+          if (j <= i) continue;
+          const double dx = Channel::nearest(g.x[j] - g.x[i], c.length), dz = g.z[j] - g.z[i];
+          const double dy = c.side_walls ? g.y[j] - g.y[i] : Channel::nearest(g.y[j] - g.y[i], c.width);
+          const double overlap = 0.5 * (g.diameter[i] + g.diameter[j]) - std::sqrt(dx * dx + dy * dy + dz * dz);
+          if (overlap > start_overlap_tolerance)
+            throw ConfigError(fmt::format("grain file '{}': {} and {} overlap by {:.3g} D (at most {} D is allowed at "
+                                          "the start: a pack at rest overlaps by ~1e-4 D)", path, where(i), where(j),
+                                          overlap, start_overlap_tolerance));
+        }
+      }
+  }
+}
+
 }  // namespace
 
 Grains read_grain_file(const std::string& path, const Config& c) {
@@ -125,6 +166,7 @@ Grains read_grain_file(const std::string& path, const Config& c) {
     if (!c.side_walls) g.y[i] = wrap(g.y[i], c.width);
     g.x_start[i] = g.x[i];
   }
+  refuse_overlaps(g, c, path);
   return g;
 }
 

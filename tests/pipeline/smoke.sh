@@ -19,6 +19,14 @@ events=$(wc -l < "$build/events-smoke.jsonl")
 make --no-print-directory figures PRESET=smoke BUILD="$build" > /dev/null
 test "$(wc -l < "$build/events-smoke.jsonl")" -eq "$events" || { echo "make figures reran up-to-date steps"; exit 1; }
 make --no-print-directory audit PRESET=smoke BUILD="$build"
+# A file edited after the fact is named by make verify (and make audit), which then fail.
+make --no-print-directory verify PRESET=smoke BUILD="$build"
+summary="$build/results/smoke/a15/summary.csv"
+cp "$summary" "$build/summary.saved"
+sed -i 's/^kinetic_energy,[^,]*/kinetic_energy,1234/' "$summary"
+if out=$(make --no-print-directory verify PRESET=smoke BUILD="$build" 2>&1); then echo "make verify passed an edited table"; exit 1; fi
+grep -q "a15/summary.csv differs" <<<"$out" || { echo "make verify did not name the edited table: $out"; exit 1; }
+mv "$build/summary.saved" "$summary"
 # The checker must report every published quantity; the smoke numbers are not expected to agree.
 out=$(make --no-print-directory check-published PRESET=smoke BUILD="$build" 2>&1 || true)
 echo "$out"

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# flatchute-sim on SIGTERM: finishes its stretch of steps, checkpoints, exits 0 with a message; --resume
+# then gives the bytes of a run that never stopped. Run by CTest.
+set -euo pipefail
+build=$1
+sim="$build/bin/flatchute-sim"
+work="$build/test-scratch/signals"
+rm -rf "$work" && mkdir -p "$work"
+args=(--set geometry.length=6 --set geometry.width=8 --set geometry.angle_deg=21 --set run.duration=40
+      --set output.snapshot_every=0.5 --set output.checkpoint_every=1 --set output.series_every=0.05
+      --set initial.drop_height=0.8 --threads 1)
+"$sim" "${args[@]}" --out "$work/straight" --quiet
+"$sim" "${args[@]}" --out "$work/stopped" 2> "$work/stderr" &
+pid=$!
+sleep 0.6
+kill -TERM "$pid"
+status=0
+wait "$pid" || status=$?
+test "$status" -eq 0 || { echo "exit status $status on SIGTERM, expected 0"; exit 1; }
+grep -q "stopped on request at step" "$work/stderr" || { echo "no message on SIGTERM:"; cat "$work/stderr"; exit 1; }
+test ! -e "$work/stopped/finished.txt" || { echo "the run finished before the signal: make it longer"; exit 1; }
+"$sim" "${args[@]}" --out "$work/stopped" --resume --quiet
+diff -r "$work/straight" "$work/stopped" > /dev/null || { echo "the resumed run differs from the straight one"; exit 1; }
+echo "SIGTERM: checkpoint, exit 0, and the resumed run is the same bytes"

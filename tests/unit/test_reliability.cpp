@@ -1,0 +1,140 @@
+// Bad input and faults: each gives a clear error or warning, and nothing half-written (docs/reliability.md).
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "app/analyze.hpp"
+#include "app/run.hpp"
+#include "fit/sweep.hpp"
+#include "helpers.hpp"
+#include "io/grain_file.hpp"
+#include "io/hdf5_file.hpp"
+
+using namespace flatchute;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+Config small(std::vector<std::string> extra = {}) {
+  std::vector<std::string> o = {"geometry.length=6", "geometry.width=8", "geometry.angle_deg=21", "run.duration=0.4",
+                                "output.snapshot_every=0.1", "output.checkpoint_every=0.2", "output.series_every=0.01",
+                                "initial.drop_height=0.8"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return test::config_with(o);
+}
+
+fs::path grain_file(const std::string& name, const std::string& rows) {
+  const auto dir = test::scratch_dir("grain_files");
+  const auto path = dir / (name + ".csv");
+  std::ofstream(path) << "diameter,x,y,z\n" << rows;
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("a grain file whose grains overlap each other or a wall is refused, naming them", "[reliability]") {
+  const Config c = small();
+  CHECK_THROWS_WITH(read_grain_file(grain_file("same", "1,2,4,3\n1,2,4,3\n").string(), c),
+                    Contains("grain 0 (id 0) and grain 1 (id 1) overlap by 1 D"));
+  CHECK_THROWS_WITH(read_grain_file(grain_file("deep", "1,2,4,3\n1,2.7,4,3\n").string(), c), Contains("overlap by 0.3 D"));
+  CHECK_THROWS_WITH(read_grain_file(grain_file("wall", "1,2,0.2,3\n").string(), c), Contains("overlaps the side wall"));
+  CHECK_THROWS_WITH(read_grain_file(grain_file("base", "1,2,4,0.3\n").string(), c), Contains("overlaps the base"));
+  // Across the periodic x boundary too; a pack at rest (overlaps ~1e-4 D) is accepted.
+  CHECK_THROWS_WITH(read_grain_file(grain_file("period", "1,0.2,4,3\n1,5.6,4,3\n").string(), c), Contains("overlap by 0.4 D"));
+  CHECK(read_grain_file(grain_file("resting", "1,2,4,0.5\n1,2.9999,4,0.5\n").string(), c).size() == 2);
+}
+
+TEST_CASE("a non-finite position, velocity or force is found and named", "[reliability]") {
+  Grains g = test::grains_of({{1.0, 1, 2, 3, 0, 0, 0}, {1.0, 3, 2, 3, 0, 0, 0}});
+  CHECK_FALSE(first_non_finite(g));
+  g.fz[1] = std::nan("");
+  const auto bad = first_non_finite(g);
+  REQUIRE(bad);
+  CHECK(bad->grain == 1);
+  CHECK(std::string(bad->quantity) == "force");
+}
+
+TEST_CASE("a damaged checkpoint is refused on resume, with its name", "[reliability]") {
+  const Config c = small();
+  const auto dir = test::scratch_dir("damaged_checkpoint");
+  run_simulation(c, dir.string(), {.progress = false, .stop_after_step = 3000});
+  const auto checkpoint = dir / "checkpoint.h5";
+  const auto size = fs::file_size(checkpoint);
+  {
+    std::fstream f(checkpoint, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(size / 2));
+    const std::string junk(64, '\x5a');
+    f.write(junk.data(), 64);
+  }
+  CHECK_THROWS_WITH(run_simulation(c, dir.string(), {.resume = true, .progress = false}), Contains("checkpoint.h5"));
+}
+
+TEST_CASE("a config path that is a directory is refused", "[reliability]") {
+  CHECK_THROWS_WITH(load_config(test::scratch_dir("a_directory").string(), {}), Contains("not a regular file"));
+  CHECK_THROWS_WITH(load_config("/nonexistent/run.toml", {}), Contains("does not exist"));
+}
+
+TEST_CASE("a run directory in use by another run is refused, and left as it is", "[reliability]") {
+  const Config c = small();
+  const auto dir = test::scratch_dir("locked");
+  run_simulation(c, dir.string(), {.progress = false, .stop_after_step = 3000});
+  const auto before = test::tree_bytes(dir);
+  const int fd = ::open((dir / ".lock").c_str(), O_RDWR);
+  REQUIRE(fd >= 0);
+  REQUIRE(::flock(fd, LOCK_EX | LOCK_NB) == 0);  // another flatchute-sim holds it
+  CHECK_THROWS_WITH(run_simulation(c, dir.string(), {.resume = true, .progress = false}), Contains("in use"));
+  ::close(fd);
+  CHECK(test::tree_bytes(dir) == before);
+  run_simulation(c, dir.string(), {.resume = true, .progress = false});  // free again
+}
+
+TEST_CASE("a resume under a changed key names the key", "[reliability]") {
+  const Config c = small();
+  const auto dir = test::scratch_dir("changed_key");
+  run_simulation(c, dir.string(), {.progress = false, .stop_after_step = 3000});
+  Config other = c;
+  other.angle_deg = 22;
+  CHECK_THROWS_WITH(run_simulation(other, dir.string(), {.resume = true, .progress = false}),
+                    Contains("geometry.angle_deg = 22.0 (not 21.0)"));
+}
+
+TEST_CASE("the analysis warns of a clipped window and of missing snapshots", "[reliability]") {
+  const auto dir = test::scratch_dir("analysis_window");
+  run_simulation(small(), dir.string(), {.progress = false});
+  analysis::AnalyzeOptions o;
+  o.window = 100;
+  o.profiles.height = 20;
+  const auto clipped = analysis::analyse_run(dir.string(), o).summary.get("warnings");
+  CHECK(clipped.value == 1);
+  CHECK_THAT(clipped.note, Contains("clipped to [0, 0.4]"));
+  fs::remove(dir / "snapshots" / "snap_000002.h5");
+  const auto missing = analysis::analyse_run(dir.string(), o).summary.get("warnings");
+  CHECK(missing.value == 2);
+  CHECK_THAT(missing.note, Contains("1 of the 4 snapshots"));
+  o.from = 0.35;  // no snapshot's interval lies inside [0.35, 0.4]
+  CHECK_THROWS_WITH(analysis::analyse_run(dir.string(), o), Contains("no snapshot"));
+}
+
+TEST_CASE("a fit refuses a run given twice and runs of different geometry or contacts", "[reliability]") {
+  const auto root = test::scratch_dir("fit_inputs");
+  analysis::AnalyzeOptions o;
+  o.window = 0.3;
+  o.profiles.height = 20;
+  auto analysed = [&](const std::string& name, std::vector<std::string> extra) {
+    run_simulation(small(extra), (root / name).string(), {.progress = false});
+    analysis::write_run_analysis((root / (name + "-analysis")).string(), analysis::analyse_run((root / name).string(), o));
+    return (root / (name + "-analysis")).string();
+  };
+  const auto a = analysed("a", {}), b = analysed("b", {"geometry.angle_deg=23"}),
+             w = analysed("w", {"geometry.width=9"}), mu = analysed("mu", {"contact.grain_wall.friction=0.4"});
+  CHECK_THROWS_WITH(analysis::fit_sweep({a, b, a}), Contains("given twice"));
+  CHECK_THROWS_WITH(analysis::fit_sweep({a, w}), Contains("geometry.width"));
+  CHECK_THROWS_WITH(analysis::fit_sweep({a, mu}), Contains("contact.grain_wall.friction"));
+}
