@@ -184,6 +184,7 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
       blocks = closed_blocks(averages_path, averages.closed_blocks());
     }
     series.open(series_path, std::ios::binary | std::ios::app);
+    write_text_atomically(dir / "config.toml", to_toml(c));  // a longer run.duration is what the run now is
     if (options.progress)
       fmt::print(stderr, "resuming {} at step {} (t = {})\n", out_dir, sim->step_index(), sim->time());
   } else {

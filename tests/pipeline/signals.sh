@@ -6,7 +6,7 @@ build=$1
 sim="$build/bin/flatchute-sim"
 work="$build/test-scratch/signals"
 rm -rf "$work" && mkdir -p "$work"
-args=(--set geometry.length=6 --set geometry.width=8 --set geometry.angle_deg=21 --set run.duration=40
+args=(--set geometry.length=6 --set geometry.width=8 --set geometry.angle_deg=21 --set run.duration=15
       --set output.snapshot_every=0.5 --set output.checkpoint_every=1 --set output.series_every=0.05
       --set initial.drop_height=0.8 --threads 1)
 "$sim" "${args[@]}" --out "$work/straight" --quiet

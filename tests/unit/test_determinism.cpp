@@ -288,6 +288,7 @@ TEST_CASE("a finished run can be extended with --resume and a longer duration", 
     return rows;
   };
   CHECK(data_rows(test::file_bytes(straight / "series.csv")) == data_rows(test::file_bytes(extended / "series.csv")));
+  CHECK(test::file_bytes(straight / "config.toml") == test::file_bytes(extended / "config.toml"));  // says the new duration
   // A resume under another physics is refused.
   Config other = c;
   other.angle_deg = 22;
