@@ -251,11 +251,23 @@ def cmd_commit(args):
                         f.write(json.dumps(e) + "\n")
             shutil.rmtree(os.path.join(preset.committed_progress, run), ignore_errors=True)
             print(f"{run}: results in data/results/{preset.name}/{run}")
-        elif os.path.exists(os.path.join(run_dir, "checkpoint.h5")):
+        elif os.path.exists(os.path.join(run_dir, "checkpoint.h5")) and not preset.done(run):
             copy_files(run_dir, os.path.join(preset.committed_progress, run),
                        ["checkpoint.h5", "series.csv", "averages.h5", "config.toml"])
             print(f"{run}: progress (t = {last_time(os.path.join(run_dir, 'series.csv')):g}) in "
                   f"data/campaign/{preset.name}/{run}")
+    commit_fits(preset)
+
+
+def commit_fits(preset):
+    """The fits of each group whose runs are all done, once they are (`make figures` then uses them)."""
+    if not all(preset.done(r) for r in preset.runs) or not os.path.isdir(preset.results):
+        return
+    for name in sorted(os.listdir(preset.results)):
+        if name.startswith("fits-"):
+            source = os.path.join(preset.results, name)
+            copy_files(source, os.path.join(preset.committed_results, name), sorted(os.listdir(source)))
+            print(f"{name}: in data/results/{preset.name}/{name}")
 
 
 def main():

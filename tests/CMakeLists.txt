@@ -15,7 +15,8 @@ add_executable(flatchute_tests
   unit/test_bench_tools.cpp
   unit/test_lammps_variant.cpp
   unit/test_reliability.cpp
-  regression/test_channel_flow.cpp)
+  regression/test_channel_flow.cpp
+  regression/test_regimes.cpp)
 target_include_directories(flatchute_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/pipeline/bench)
 target_link_libraries(flatchute_tests PRIVATE flatchute_sim flatchute_analysis Catch2::Catch2)
 target_compile_definitions(flatchute_tests PRIVATE FLATCHUTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

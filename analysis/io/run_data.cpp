@@ -57,7 +57,8 @@ RunData open_run(const std::string& dir) {
       const std::string file = e.path().filename().string();
       if (std::regex_match(file, m, name)) found.emplace_back(std::stol(m[1]), e.path().string());
     }
-  if (found.empty()) throw std::runtime_error(fmt::format("'{}/snapshots' holds no snapshot", dir));
+  if (found.empty() && !fs::exists(d / "averages.h5"))
+    throw std::runtime_error(fmt::format("'{}/snapshots' holds no snapshot, and the run has no averages.h5", dir));
   std::sort(found.begin(), found.end());
   for (const auto& [index, path] : found) {
     r.snapshots.push_back(path);

@@ -198,9 +198,8 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
 
     // The pairs that passed the screen, in the order they were met: first their contacts, each on
     // its own (a loop without stores to shared grains, which the compiler vectorises), then the
-    // history written back and the forces added, in that same order. Compiled once for each reading of
-    // the tangential spring (TangentialRules); `handle_passed` picks the law's.
-    auto handle_passed_as = [&]<TangentialRules rules>(std::size_t count) {
+    // history written back and the forces added, in that same order.
+    auto handle_passed = [&](std::size_t count) {
       // The screen wrote (i, k) and j of each pair; the contact law's lanes want each index in 64 bits.
       {
         const std::uint64_t* __restrict passed = c.passed.data();
@@ -227,6 +226,8 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       const bool wrap_y = periodic_y;
       const std::size_t fixed_from = mobile;
       const PairLaw pl = pair_law;
+      const double proportional_above = holds_above(pair_law.damping_proportional_to_mass);
+      const LaneRules rules = lane_rules(pair_law.rules);
       const double h = dt;
 #pragma omp simd
       for (std::size_t q = 0; q < count; ++q) {
@@ -243,7 +244,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
         const Triple normal = Triple{dx, dy, dz} / dist;
         const Triple step_displacement = h * contact_point_velocity(v_half, i, j, ri, rj, normal);
         Triple spring{history[3 * k], history[3 * k + 1], history[3 * k + 2]};
-        const ContactPush f = linear_spring_dashpot<rules>(coefficients(pl, m_eff, std::sqrt(m_eff)), normal,
+        const ContactPush f = linear_spring_dashpot(rules, coefficients(pl, damping_scale(m_eff, proportional_above)), normal,
                                                            reach - dist,
                                                            contact_point_velocity(v_dashpot, i, j, ri, rj, normal),
                                                            step_displacement, spring);
@@ -285,10 +286,6 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
         gtx[j] += torque_j[0][q], gty[j] += torque_j[1][q], gtz[j] += torque_j[2][q];
       }
       c.row = row;
-    };
-    auto handle_passed = [&](std::size_t count) {
-      with_tangential_rules(pair_law.rules,
-                            [&]<TangentialRules rules>() { handle_passed_as.template operator()<rules>(count); });
     };
     for (int colour = 0; colour < 2; ++colour) {
       // A band of slabs per thread, in the order of the grains (the sort is y-major), close to the

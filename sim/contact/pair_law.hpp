@@ -1,17 +1,30 @@
 #pragma once
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/config.hpp"
 
 namespace flatchute {
 
-//! \brief How the tangential spring is kept: a compile-time choice, so that the contact loop carries
-//! no branch for the readings it does not use (ContactModel documents both).
+//! \brief How the tangential spring is kept (ContactModel documents both readings).
 struct TangentialRules {
   bool spring_excludes_dashpot = false;  //!< sliding: k_t s = F_t − γ_t v_t instead of F_t
   bool spring_projected = false;         //!< projected after growing, instead of turned keeping its length
 };
+
+//! \brief A reading as a threshold that each lane compares its own overlap (or mass) with: −∞ when the
+//! reading holds (every finite value lies above), +∞ when not. GCC's vectoriser rejects a select on a
+//! loop-invariant bool, but not on a comparison of each lane's own value; either select is exact.
+inline double holds_above(bool reading) {
+  return reading ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+}
+struct LaneRules {
+  double excludes_dashpot, projected;  //!< holds_above(TangentialRules::...)
+};
+inline LaneRules lane_rules(const TangentialRules& r) {
+  return {holds_above(r.spring_excludes_dashpot), holds_above(r.spring_projected)};
+}
 
 //! \brief Run constants of one pair type, derived once from the physical inputs (k_n, e_n, e_t, μ).
 //!
@@ -61,12 +74,15 @@ inline PairLaw derive_pair_law(const ContactInputs& in, const ContactModel& mode
   return law;
 }
 
-//! The coefficients of a contact of effective mass m_eff (both it and its square root are given: the
-//! caller has the root already).
-[[gnu::always_inline]] inline ContactCoefficients coefficients(const PairLaw& law, double effective_mass,
-                                                                double sqrt_effective_mass) {
-  const double scale = law.damping_proportional_to_mass ? effective_mass : sqrt_effective_mass;
-  return {law.k_n, law.k_t, law.gamma_n_factor * scale, law.gamma_t_factor * scale, law.mu};
+//! The coefficients of a contact whose dashpots scale by `damping_scale`: sqrt(m_eff), or m_eff with
+//! damping_proportional_to_mass (damping_scale() picks it).
+[[gnu::always_inline]] inline ContactCoefficients coefficients(const PairLaw& law, double damping_scale) {
+  return {law.k_n, law.k_t, law.gamma_n_factor * damping_scale, law.gamma_t_factor * damping_scale, law.mu};
+}
+//! sqrt(m_eff), or m_eff where `proportional_above` = holds_above(damping_proportional_to_mass) says so.
+[[gnu::always_inline]] inline double damping_scale(double m_eff, double proportional_above) {
+  const double root = std::sqrt(m_eff);
+  return m_eff > proportional_above ? m_eff : root;
 }
 
 //! Duration t_c of a normal collision (time during which δ > 0) for effective mass m_eff.

@@ -60,10 +60,11 @@ struct ContactPush {
 //! Updates only `spring`, which is taken into the current tangent plane (by default turned keeping its
 //! length, then grown by the tangential part of the contact points' relative displacement over the
 //! step; with `spring_projected`, grown, then projected) (docs/model.md). Arguments as in ContactGeometry.
-// Always inlined, and written with selects instead of branches, so that a loop over contacts
-// vectorises (every lane does the scalar operations: the bytes are those of a scalar evaluation).
-template <TangentialRules rules>
-[[gnu::always_inline]] inline ContactPush linear_spring_dashpot(const ContactCoefficients& c, const Triple& n,
+// Always inlined, and written with selects instead of branches (the readings included), so that a
+// loop over contacts vectorises (every lane does the scalar operations: the bytes are those of a
+// scalar evaluation).
+[[gnu::always_inline]] inline ContactPush linear_spring_dashpot(const LaneRules& rules,
+                                                                const ContactCoefficients& c, const Triple& n,
                                                                 double overlap, const Triple& contact_velocity,
                                                                 const Triple& step_displacement, Triple& spring) {
   const double v_n = dot(contact_velocity, n);
@@ -72,17 +73,14 @@ template <TangentialRules rules>
 
   // The contact frame turns as the grains roll; a spring left out of the tangent plane would push along n.
   const Triple growth = step_displacement - dot(step_displacement, n) * n;
-  if constexpr (rules.spring_projected) {
-    const Triple grown = spring + growth;
-    spring = grown - dot(grown, n) * n;
-  } else {
-    const double s2 = dot(spring, spring);
-    const Triple in_plane = spring - dot(spring, n) * n;
-    const double p2 = dot(in_plane, in_plane);
-    const double keep = std::sqrt(s2 / p2);
-    spring = select(s2 > 0, select(p2 > 0, keep * in_plane, Triple{0, 0, 0}), spring);
-    spring = spring + growth;
-  }
+  const Triple grown = spring + growth;
+  const Triple projected = grown - dot(grown, n) * n;
+  const double s2 = dot(spring, spring);
+  const Triple in_plane = spring - dot(spring, n) * n;
+  const double p2 = dot(in_plane, in_plane);
+  const double keep = std::sqrt(s2 / p2);
+  const Triple turned = select(s2 > 0, select(p2 > 0, keep * in_plane, Triple{0, 0, 0}), spring) + growth;
+  spring = select(overlap > rules.projected, projected, turned);
 
   const Triple dashpot = c.gamma_t * v_t;
   const Triple trial = c.k_t * spring + dashpot;
@@ -90,32 +88,19 @@ template <TangentialRules rules>
   const double ft2 = dot(trial, trial);
   const bool slides = ft2 > limit * limit;
   const Triple f_t = select(slides, (limit / std::sqrt(ft2)) * trial, trial);
-  if constexpr (rules.spring_excludes_dashpot)
-    spring = select(slides, (f_t - dashpot) / c.k_t, spring);
-  else
-    spring = select(slides, f_t / c.k_t, spring);
+  spring = select(slides, select(overlap > rules.excludes_dashpot, f_t - dashpot, f_t) / c.k_t, spring);
   const Triple on_j = f_n * n + f_t;
   return {-on_j, -cross(n, f_t)};
 }
 
 //! The same law on Eigen vectors (walls, tests).
-template <TangentialRules rules = TangentialRules{}>
-inline ContactForce linear_spring_dashpot(const ContactCoefficients& c, const ContactGeometry& g, Vec3& spring) {
+inline ContactForce linear_spring_dashpot(const ContactCoefficients& c, const ContactGeometry& g, Vec3& spring,
+                                          const TangentialRules& rules = {}) {
   Triple s = triple(spring);
-  const ContactPush p = linear_spring_dashpot<rules>(c, triple(g.normal), g.overlap, triple(g.contact_velocity),
-                                                     triple(g.step_displacement), s);
+  const ContactPush p = linear_spring_dashpot(lane_rules(rules), c, triple(g.normal), g.overlap, triple(g.contact_velocity),
+                                              triple(g.step_displacement), s);
   spring = vec3(s);
   return {vec3(p.force_on_i), vec3(p.torque_per_radius)};
-}
-
-//! Calls `body.template operator()<R>()` with R the compile-time copy of `rules`: the contact loops
-//! are compiled once for each reading of the spring, and the choice is made once per loop.
-template <class Body>
-decltype(auto) with_tangential_rules(TangentialRules rules, Body&& body) {
-  constexpr TangentialRules ours{false, false}, sliding{true, false}, turn{false, true}, lammps{true, true};
-  if (rules.spring_excludes_dashpot)
-    return rules.spring_projected ? body.template operator()<lammps>() : body.template operator()<sliding>();
-  return rules.spring_projected ? body.template operator()<turn>() : body.template operator()<ours>();
 }
 
 }  // namespace flatchute

@@ -138,7 +138,7 @@ void refuse_overlaps(const Grains& g, const Config& c, const std::string& path) 
           const double overlap = 0.5 * (g.diameter[i] + g.diameter[j]) - std::sqrt(dx * dx + dy * dy + dz * dz);
           if (overlap > start_overlap_tolerance)
             throw ConfigError(fmt::format("grain file '{}': {} and {} overlap by {:.3g} D (at most {} D is allowed at "
-                                          "the start: a pack at rest overlaps by ~1e-4 D)", path, where(i), where(j),
+                                          "the start: a pack at rest overlaps by ~1e-4 D, a flow by ~0.005 D)", path, where(i), where(j),
                                           overlap, start_overlap_tolerance));
         }
       }

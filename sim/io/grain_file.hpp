@@ -13,7 +13,8 @@ namespace flatchute {
 //! more than start_overlap_tolerance are refused, named. Throws ConfigError naming the file, line and column.
 Grains read_grain_file(const std::string& path, const Config& c);
 
-//! The largest overlap (D) a grain file may start with: a pack at rest under gravity overlaps by ~1e-4 D.
-constexpr double start_overlap_tolerance = 1e-3;
+//! The largest overlap (D) a grain file may start with: a pack at rest overlaps by ~1e-4 D, collisions in a
+//! flowing state by up to ~0.005 D.
+constexpr double start_overlap_tolerance = 0.02;
 
 }  // namespace flatchute

@@ -19,7 +19,7 @@ TEST_CASE("derived stiffness satisfies the paper's equal-duration relation", "[c
   CHECK(7 * law.k_t * (pi2 + ln_en * ln_en) == Approx(2 * in.stiffness_normal * (pi2 + ln_et * ln_et)));
   // Normal and tangential damped oscillators (masses m and 2m/7) have the same half period.
   const double m = 0.5;
-  const ContactCoefficients c = coefficients(law, m, std::sqrt(m));
+  const ContactCoefficients c = coefficients(law, std::sqrt(m));
   const double wn = std::sqrt(c.k_n / m - std::pow(c.gamma_n / (2 * m), 2));
   const double mt = 2 * m / 7;
   const double wt = std::sqrt(c.k_t / mt - std::pow(c.gamma_t / (2 * mt), 2));
