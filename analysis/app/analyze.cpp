@@ -174,9 +174,11 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
                      : fmt::format("amplitude of v_z's transverse mode k = {} ({} rolls)", rolls.mode, 2 * rolls.mode));
   s.add("roll_mode", rolls.mode, 0, "", c.side_walls ? "1: one pair across the width" : "wavelengths across the width");
   s.add("roll_blocks_same_sign", rolls.blocks_same_sign, 0, "", fmt::format("of {} blocks", rolls.blocks));
+  s.add("roll_threshold", rolls.threshold, 0, "", "standard errors the amplitude must exceed to count");
   s.add("roll_persistence", rolls.persistence, 0, "", "mean correlation of successive blocks' bulk maps");
   s.add("rolls_present", rolls.present ? 1 : 0, 0, "",
-        fmt::format("beyond {} standard errors, same sign in every block", opt.criteria.significance));
+        fmt::format("beyond {:.3g} standard errors ({}% two-sided, {} blocks), same sign in every block",
+                    rolls.threshold, 100 * opt.criteria.confidence, rolls.blocks));
   s.add("layering", regime.layers.amplitude, regime.layers.error, "",
         fmt::format("amplitude of ν(z)'s layers in the bulk ({} D < z < H_p − 1 D)", opt.criteria.layer_bottom));
   s.add("layer_spacing", regime.layers.wavelength, 0, "D", "wavelength of the layering peak");

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <complex>
 
+#include <gsl/gsl_cdf.h>
+
 #include "profiles/smoothing.hpp"
 
 namespace flatchute::analysis {
@@ -128,7 +130,8 @@ RollMeasure measure_rolls(const FlowProfiles& all, const std::vector<FlowProfile
   double correlation = 0;
   for (std::size_t b = 0; b + 1 < blocks.size(); ++b) correlation += map_correlation(blocks[b], blocks[b + 1], cells);
   r.persistence = correlation / static_cast<double>(blocks.size() - 1);
-  r.present = std::abs(r.amplitude) > criteria.significance * r.error && r.blocks_same_sign == r.blocks;
+  r.threshold = gsl_cdf_tdist_Pinv(1 - 0.5 * (1 - criteria.confidence), static_cast<double>(blocks.size() - 1));
+  r.present = std::abs(r.amplitude) > r.threshold * r.error && r.blocks_same_sign == r.blocks;
   return r;
 }
 

@@ -12,7 +12,9 @@ namespace flatchute::analysis {
 struct RegimeCriteria {
   double stopped_energy = stopped_kinetic_energy;  //!< mean kinetic energy per grain below this: stopped (mgD)
   double oscillation_cv = 0.10;  //!< kinetic-energy fluctuation about the window's trend / mean above this
-  double significance = 3.0;     //!< a roll mode counts beyond this many standard errors of its block mean
+  //! A roll mode counts when its block mean differs from zero at this two-sided confidence (Student's t
+  //! with blocks − 1 degrees of freedom: 4.60 standard errors for 5 blocks, 3.25 for 10)
+  double confidence = 0.99;
   double layering = 0.02;        //!< ν(z) amplitude of the bulk's layers above this: layered
   double layer_bottom = 2.5;     //!< the layering is measured above this height: the base orders the grains below (D)
 };
@@ -29,8 +31,9 @@ struct RollMeasure {
   int mode = 0;          //!< 1: the side walls' pair; k ≥ 1 with periodic y
   int blocks = 0;
   int blocks_same_sign = 0;   //!< blocks whose amplitude has the window's sign
+  double threshold = 0;       //!< the standard errors |amplitude| must exceed (RegimeCriteria::confidence)
   double persistence = 0;     //!< mean correlation of the bulk maps of successive blocks
-  bool present = false;       //!< beyond its noise and with the same sign in every block
+  bool present = false;       //!< beyond `threshold` errors and with the same sign in every block
 };
 
 //! \brief Grains ordered in planes through the bulk: the peak of ν(z) about its smooth profile at a

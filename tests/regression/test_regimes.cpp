@@ -28,6 +28,7 @@ TEST_CASE("a real 21 degree run from a developed flow is convective and not laye
   INFO("layering " << s.get("layering").value << ", rolls " << s.get("roll_amplitude").value << " ± "
                    << s.get("roll_amplitude").error << " in " << s.get("roll_blocks_same_sign").value << " blocks");
   CHECK(s.get("regime").note == "convective");
-  CHECK(s.get("roll_amplitude").value > 3 * s.get("roll_amplitude").error);  // the paper's orientation
+  CHECK(s.get("rolls_present").value == 1);
+  CHECK(s.get("roll_amplitude").value > 0);  // the paper's orientation: up along the walls
   CHECK(s.get("layering").value < 0.02);
 }
