@@ -55,8 +55,8 @@ def run_list():
     """Every comparison run, in the order `run` takes them (the decisive ones first)."""
     runs = []
 
-    def add(angle, state, model, duration, code="flatchute", snapshot_every=10):
-        name = f"a{angle}-{state}-{'lammps-code' if code == 'lammps' else model}"
+    def add(angle, state, model, duration, code="flatchute", snapshot_every=10, suffix=""):
+        name = f"a{angle}-{state}-{'lammps-code' if code == 'lammps' else model}{suffix}"
         runs.append({"name": name, "angle": angle, "state": state, "model": model, "duration": duration,
                      "code": code, "snapshot_every": snapshot_every})
     # Snapshots every time unit at 21°, for the roll pair's maps (docs/analysis.md).
@@ -71,6 +71,7 @@ def run_list():
     for state in ("settled-s1", "settled-s2"):
         add(14, state, "lammps", 500)
         add(14, state, "flatchute", 500)
+    add(21, "developed-21", "lammps", 100, code="lammps", suffix="-100")
     add(16, "settled-s1", "lammps", 500, code="lammps")
     add(14, "settled-s1", "lammps", 500, code="lammps")
     return runs
@@ -109,7 +110,7 @@ def run_job(r):
                                        "step,time,kinetic_energy,mean_vx")}
 
 
-def decimate(source, target, header):
+def decimate(source, target, header=""):
     """Our series.csv, one row per time unit (time, kinetic energy, mean v_x), with the units stated."""
     os.makedirs(os.path.dirname(target), exist_ok=True)
     rows = [r for r in csv.DictReader(l for l in open(source) if not l.startswith("#"))]
@@ -217,11 +218,14 @@ def cmd_run(args):
 
 
 def read_series(name):
+    """A run's committed series: the finished one, or else the part of a run still going (.partial.csv)."""
     path = os.path.join(SERIES, f"{name}.csv")
+    if not os.path.exists(path):
+        path = os.path.join(SERIES, f"{name}.partial.csv")
     if not os.path.exists(path):
         return None
     rows = list(csv.DictReader(l for l in open(path) if not l.startswith("#")))
-    return [(float(r["time"]), float(r["kinetic_energy"]), float(r["mean_vx"])) for r in rows]
+    return [(float(r["time"]), float(r["kinetic_energy"]), float(r["mean_vx"])) for r in rows] or None
 
 
 def window_mean(series, t0, t1, column):
@@ -231,12 +235,22 @@ def window_mean(series, t0, t1, column):
 
 def cmd_report(args):
     from fidelity_report import write_report  # noqa: E402  (matplotlib only where a report is drawn)
+    # The runs still going (or stopped at a deadline) are reported as far as they got.
+    for r in run_list():
+        done = os.path.join(SERIES, f"{r['name']}.csv")
+        ours = os.path.join(WORK, r["name"], "series.csv")
+        if not os.path.exists(done) and r["code"] == "flatchute" and os.path.exists(ours):
+            decimate(ours, os.path.join(SERIES, f"{r['name']}.partial.csv"), "")
+        elif os.path.exists(done) and os.path.exists(os.path.join(SERIES, f"{r['name']}.partial.csv")):
+            os.remove(os.path.join(SERIES, f"{r['name']}.partial.csv"))
     write_report(run_list(), read_series, window_mean, os.path.join(ROOT, "docs", "fidelity"))
 
 
 def cmd_list(args):
     for r in run_list():
-        print(f"{r['name']:45s} {'done' if read_series(r['name']) else 'to run'}")
+        done = os.path.exists(os.path.join(SERIES, f"{r['name']}.csv"))
+        partial = read_series(r["name"])
+        print(f"{r['name']:45s} {'done' if done else (f'to t = {partial[-1][0]:g}' if partial else 'to run')}")
 
 
 def main():

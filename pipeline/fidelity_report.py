@@ -31,7 +31,8 @@ def write_report(runs, read_series, window_mean, out_dir):
             ke, vx = window_mean(s, a, b, 1), window_mean(s, a, b, 2)
             cells.append("–" if ke is None else f"{ke:.3g}, {vx:.3g}")
         who = "LAMMPS 20220106" if r["code"] == "lammps" else f"flatchute {r['model']}"
-        rows.append(f"| a{r['angle']} {r['state']} | {who} | {s[-1][0]:g} | " + " | ".join(cells) + " |")
+        end = f"{s[-1][0]:g}" + ("" if s[-1][0] >= r["duration"] else " (running)")
+        rows.append(f"| a{r['angle']} {r['state']} | {who} | {end} | " + " | ".join(cells) + " |")
     with open(os.path.join(out_dir, "table.md"), "w") as f:
         f.write("Mean translational kinetic energy per grain (mgD) and mean v_x (sqrt(gD)) over time windows "
                 "(sqrt(D/g)), from docs/fidelity/series/ (pipeline/compare_lammps.py report).\n\n")
