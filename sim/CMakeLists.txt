@@ -21,6 +21,7 @@ add_library(flatchute_sim STATIC
   io/checkpoint.cpp
   io/averages_file.cpp
   io/xdmf.cpp
+  io/trajectory_export.cpp
   app/run.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 add_dependencies(flatchute_sim flatchute_version)
@@ -32,3 +33,6 @@ target_link_libraries(flatchute_sim PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::
 
 add_executable(flatchute-sim app/main.cpp)
 target_link_libraries(flatchute-sim PRIVATE flatchute_sim CLI11::CLI11)
+
+add_executable(flatchute-export app/export_main.cpp)
+target_link_libraries(flatchute-export PRIVATE flatchute_sim CLI11::CLI11)

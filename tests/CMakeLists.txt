@@ -21,7 +21,7 @@ target_include_directories(flatchute_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} $
 target_link_libraries(flatchute_tests PRIVATE flatchute_sim flatchute_analysis Catch2::Catch2)
 target_compile_definitions(flatchute_tests PRIVATE FLATCHUTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            FLATCHUTE_SIM_BINARY="$<TARGET_FILE:flatchute-sim>")
-add_dependencies(flatchute_tests flatchute-sim)
+add_dependencies(flatchute_tests flatchute-sim flatchute-export)
 catch_discover_tests(flatchute_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 # CTest splits a discovered name at ';', and the halves match no test case: such a case would never
 # run while CTest reports it passed.
@@ -43,3 +43,6 @@ add_test(NAME lammps_reference_dumps COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR
 set_tests_properties(lammps_reference_dumps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 add_test(NAME simulator_stops_on_sigterm COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/signals.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(simulator_stops_on_sigterm PROPERTIES TIMEOUT 300)
+# flatchute-export read back by readers of the test's own, against the snapshots (h5py).
+add_test(NAME export_read_back COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/export_check.py ${CMAKE_BINARY_DIR})
+set_tests_properties(export_read_back PROPERTIES TIMEOUT 300)

@@ -1,0 +1,49 @@
+// flatchute-export: a run's snapshots as one trajectory file that OVITO (or ASE, ParaView) opens.
+#include <filesystem>
+#include <regex>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "io/hdf5_file.hpp"
+#include "io/provenance.hpp"
+#include "io/trajectory_export.hpp"
+
+int main(int argc, char** argv) {
+  using namespace flatchute;
+  namespace fs = std::filesystem;
+  CLI::App app{
+      "flatchute-export: writes the snapshots of a run directory as one trajectory: a LAMMPS text dump\n"
+      "(OVITO opens it as a trajectory: ids, types, positions, velocities, angular velocities, radii, the\n"
+      "channel's box) or extended XYZ (ASE, OVITO). Reduced units: D, sqrt(gD), sqrt(g/D).\n"
+      "Example: flatchute-export runs/a21 --format lammps-dump --every 5"};
+  std::string run_dir, format = "lammps-dump", out;
+  int every = 1;
+  app.add_option("run_dir", run_dir, "run directory written by flatchute-sim")->required();
+  app.add_option("--format", format, "lammps-dump or xyz")->check(CLI::IsMember({"lammps-dump", "xyz"}));
+  app.add_option("--out", out, "output file (default RUN_DIR/trajectory.dump or RUN_DIR/trajectory.xyz)");
+  app.add_option("--every", every, "export every n-th snapshot")->check(CLI::PositiveNumber);
+  app.set_version_flag("--version", build_info(), "print the code version, build flags, compiler and library versions");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const fs::path snapshots = fs::path(run_dir) / "snapshots";
+    if (!fs::is_directory(snapshots)) throw h5::Error(fmt::format("'{}' holds no snapshots/ folder", run_dir));
+    std::vector<std::string> paths;
+    const std::regex name(R"(snap_(\d{6})\.h5)");
+    for (const auto& e : fs::directory_iterator(snapshots))
+      if (std::regex_match(e.path().filename().string(), name)) paths.push_back(e.path().string());
+    std::sort(paths.begin(), paths.end());
+    if (paths.empty()) throw h5::Error(fmt::format("'{}' holds no snapshot", snapshots.string()));
+    std::vector<Snapshot> frames;
+    for (std::size_t k = 0; k < paths.size(); k += static_cast<std::size_t>(every)) frames.push_back(read_snapshot(paths[k]));
+    const Config c = parse_config(frames.front().config_toml, {}, paths.front());
+    const bool dump = format == "lammps-dump";
+    if (out.empty()) out = (fs::path(run_dir) / (dump ? "trajectory.dump" : "trajectory.xyz")).string();
+    export_trajectory(frames, c, dump ? TrajectoryFormat::lammps_dump : TrajectoryFormat::extended_xyz, out);
+    fmt::print("{}: {} frames of {} grains\n", out, frames.size(), frames.front().grain_count());
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,91 @@
+#!/usr/bin/python3
+"""flatchute-export's trajectories read back by readers of their own (not the writer's code), against
+the snapshots read with h5py: every frame, every grain's id, position, velocity, angular velocity,
+radius; the box. Run by CTest: export_check.py BUILD_DIR."""
+import os
+import shutil
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+build = sys.argv[1]
+work = os.path.join(build, "test-scratch", "export")
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+run = os.path.join(work, "run")
+subprocess.run([os.path.join(build, "bin", "flatchute-sim"), "--out", run, "--quiet", "--threads", "1",
+                "--set", "geometry.length=6", "--set", "geometry.width=8", "--set", "geometry.base=\"bumpy\"",
+                "--set", "geometry.angle_deg=23", "--set", "run.duration=0.4", "--set", "output.snapshot_every=0.1",
+                "--set", "output.checkpoint_every=0.2", "--set", "initial.drop_height=0.8"], check=True)
+
+
+def read_lammps_dump(path):
+    """Frames as {step, box, columns: name -> array}: the header names the columns."""
+    frames, lines, k = [], open(path).read().splitlines(), 0
+    while k < len(lines):
+        assert lines[k] == "ITEM: TIMESTEP", lines[k]
+        step, n = int(lines[k + 1]), int(lines[k + 3])
+        assert lines[k + 4].startswith("ITEM: BOX BOUNDS")
+        box = [tuple(map(float, lines[k + 5 + a].split())) for a in range(3)]
+        names = lines[k + 8].split()[2:]
+        table = np.array([[float(v) for v in l.split()] for l in lines[k + 9:k + 9 + n]])
+        frames.append({"step": step, "box": box, "bounds": lines[k + 4].split()[3:],
+                       "columns": {name: table[:, c] for c, name in enumerate(names)}})
+        k += 9 + n
+    return frames
+
+
+def read_extended_xyz(path):
+    """Frames as {info, columns}: the Properties key says each column's name, type and width."""
+    frames, lines, k = [], open(path).read().splitlines(), 0
+    while k < len(lines):
+        n = int(lines[k])
+        info = {}
+        for item in __import__("shlex").split(lines[k + 1]):
+            key, _, value = item.partition("=")
+            info[key] = value
+        fields = info["Properties"].split(":")
+        columns, c = {}, 0
+        rows = [l.split() for l in lines[k + 2:k + 2 + n]]
+        for name, kind, width in zip(fields[0::3], fields[1::3], fields[2::3]):
+            width = int(width)
+            values = [[r[c + j] for j in range(width)] for r in rows]
+            columns[name] = values if kind == "S" else np.array(values, dtype=float if kind == "R" else int)
+            c += width
+        frames.append({"info": info, "columns": columns})
+        k += 2 + n
+    return frames
+
+
+snaps = sorted(os.listdir(os.path.join(run, "snapshots")))
+for fmt, ext in (("lammps-dump", "dump"), ("xyz", "xyz")):
+    subprocess.run([os.path.join(build, "bin", "flatchute-export"), run, "--format", fmt], check=True)
+    frames = (read_lammps_dump if ext == "dump" else read_extended_xyz)(os.path.join(run, f"trajectory.{ext}"))
+    assert len(frames) == len(snaps), (len(frames), len(snaps))
+    for frame, name in zip(frames, snaps):
+        with h5py.File(os.path.join(run, "snapshots", name)) as f:
+            ids, d = f["/grains/id"][:], f["/grains/diameter"][:]
+            x, v, w = f["/grains/position"][:], f["/grains/velocity"][:], f["/grains/angular_velocity"][:]
+        order = np.argsort(ids)
+        c = frame["columns"]
+        if ext == "dump":
+            mobile = c["type"] == 1
+            got_id, got_x = c["id"][mobile], np.stack([c["x"], c["y"], c["z"]], 1)[mobile]
+            got_v = np.stack([c["vx"], c["vy"], c["vz"]], 1)[mobile]
+            got_w = np.stack([c["omegax"], c["omegay"], c["omegaz"]], 1)[mobile]
+            got_r = c["radius"][mobile]
+            assert frame["box"][0] == (0.0, 6.0) and frame["box"][1] == (0.0, 8.0), frame["box"]
+            assert frame["bounds"] == ["pp", "ff", "ff"], frame["bounds"]
+            assert int((c["type"] == 2).sum()) > 0, "the bumpy base's grains are missing"
+        else:
+            mobile = np.array([s[0] == "G" for s in c["species"]])
+            got_id, got_x, got_v, got_w = c["id"][mobile][:, 0], c["pos"][mobile], c["velo"][mobile], c["omega"][mobile]
+            got_r = c["radius"][mobile][:, 0]
+            assert frame["info"]["pbc"] == "T F F" and frame["info"]["Lattice"].split()[:5:4] == ["6", "8"]
+        assert np.array_equal(got_id, ids[order]), "ids"
+        for got, want, what in ((got_x, x, "position"), (got_v, v, "velocity"), (got_w, w, "angular velocity")):
+            assert np.array_equal(got, want[order]), what
+        assert np.array_equal(got_r, 0.5 * d[order]), "radius"
+    print(f"{fmt}: {len(frames)} frames read back, every grain as in its snapshot")
