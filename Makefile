@@ -20,7 +20,8 @@ build: $(BUILD)/CMakeCache.txt
 deps:
 	pipeline/install-deps.sh
 
-test: build
+# The tests draw figures and read HDF5 from Python (Debian's /usr/bin/python3 with matplotlib, numpy, h5py).
+test: build figure-deps
 	cd $(BUILD) && OMP_NUM_THREADS=1 ctest --output-on-failure -j $(JOBS)
 
 include pipeline/pipeline.mk

@@ -115,8 +115,8 @@ def decimate(source, target, header=""):
     os.makedirs(os.path.dirname(target), exist_ok=True)
     rows = [r for r in csv.DictReader(l for l in open(source) if not l.startswith("#"))]
     with open(target + ".part", "w") as f:
-        f.write("# units: time sqrt(D/g); kinetic_energy: mean translational kinetic energy per grain (mgD); "
-                "mean_vx sqrt(gD)\n# source: flatchute-sim series.csv, every 1 time unit\ntime,kinetic_energy,mean_vx\n")
+        f.write("time,kinetic_energy,mean_vx\n# units: time sqrt(D/g); kinetic_energy: mean translational kinetic energy "
+                "per grain (mgD); mean_vx sqrt(gD)\n# source: flatchute-sim series.csv, every 1 time unit\n")
         for r in rows:
             t = float(r["time"])
             if abs(t - round(t)) < 1e-6:
@@ -140,9 +140,9 @@ def lammps_finish(out, target):
     rows = list(csv.DictReader(l.lstrip("# ") for l in open(os.path.join(out, "series.csv"))))
     os.makedirs(os.path.dirname(target), exist_ok=True)
     with open(target + ".part", "w") as f:
-        f.write("# units: time sqrt(D/g); kinetic_energy: mean translational kinetic energy per grain (mgD); "
-                "mean_vx sqrt(gD)\n# source: LAMMPS 20220106 (pipeline/lammps/channel.lmp), every 1 time unit\n"
-                "time,kinetic_energy,mean_vx\n")
+        f.write("time,kinetic_energy,mean_vx\n# units: time sqrt(D/g); kinetic_energy: mean translational kinetic energy "
+                "per grain (mgD); mean_vx sqrt(gD)\n# source: LAMMPS 20220106 (pipeline/lammps/channel.lmp), every 1 time "
+                "unit\n")
         for r in rows:
             f.write(f"{round(float(r['time']))},{float(r['kinetic_energy']):.6g},{float(r['vx']):.6g}\n")
     os.replace(target + ".part", target)

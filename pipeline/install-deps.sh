@@ -4,8 +4,9 @@
 set -euo pipefail
 packages=(cmake g++ make pkg-config git libeigen3-dev libhdf5-dev libgsl-dev libnlopt-dev libnlopt-cxx-dev
           libfmt-dev catch2 libtomlplusplus-dev libcli11-dev librandom123-dev)
-# --figures: the Debian Python that draws the figures (/usr/bin/python3 with matplotlib and numpy).
-[ "${1:-}" = "--figures" ] && packages=(python3 python3-matplotlib python3-numpy python3-h5py)
+# --figures: the Debian Python that draws the figures and reads the files in the tests (/usr/bin/python3
+# with matplotlib, numpy, h5py and pandas).
+[ "${1:-}" = "--figures" ] && packages=(python3 python3-matplotlib python3-numpy python3-h5py python3-pandas)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -85,7 +85,7 @@ figures: $(FIGURE_FILES) $(FITS)
 	@$(PY) pipeline/summary.py --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv --figures $(FIG_DIR)
 
 figure-deps:
-	@$(PY) -c "import matplotlib, numpy" 2>/dev/null || pipeline/install-deps.sh --figures
+	@$(PY) -c "import matplotlib, numpy, h5py, pandas" 2>/dev/null || pipeline/install-deps.sh --figures
 
 check-published: figures
 	$(PY) pipeline/check_published.py --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv \

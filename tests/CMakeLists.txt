@@ -43,6 +43,6 @@ add_test(NAME lammps_reference_dumps COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR
 set_tests_properties(lammps_reference_dumps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 add_test(NAME simulator_stops_on_sigterm COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/signals.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(simulator_stops_on_sigterm PROPERTIES TIMEOUT 300)
-# flatchute-export read back by readers of the test's own, against the snapshots (h5py).
-add_test(NAME export_read_back COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/export_check.py ${CMAKE_BINARY_DIR})
-set_tests_properties(export_read_back PROPERTIES TIMEOUT 300)
+# Trajectories, HDF5 and CSV files read by other programs' readers (h5py, numpy, pandas).
+add_test(NAME files_open_in_other_tools COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/interchange_check.py ${CMAKE_BINARY_DIR})
+set_tests_properties(files_open_in_other_tools PROPERTIES TIMEOUT 300)

@@ -1,5 +1,6 @@
 #include "io/table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -84,14 +85,16 @@ const Summary::Entry& Summary::get(const std::string& quantity) const {
   throw std::runtime_error(fmt::format("summary has no quantity '{}'", quantity));
 }
 
+// The header first, then the provenance comments: numpy.genfromtxt(names=True) takes the first line
+// for the names, pandas.read_csv(comment="#") skips comment lines wherever they are.
 void write_table(const std::string& path, const Table& t, const std::string& provenance) {
-  std::string out = provenance + "# units:";
-  for (const auto& c : t.columns) out += " " + c.name + " [" + (c.units.empty() ? "1" : c.units) + "];";
-  out += "\n";
+  std::string out;
   for (std::size_t k = 0; k < t.columns.size(); ++k) {
     if (k) out += ',';
     out += t.columns[k].name;
   }
+  out += "\n" + provenance + "# units:";
+  for (const auto& c : t.columns) out += " " + c.name + " [" + (c.units.empty() ? "1" : c.units) + "];";
   out += "\n";
   for (std::size_t r = 0; r < t.rows(); ++r) {
     for (std::size_t k = 0; k < t.columns.size(); ++k) {
@@ -104,9 +107,13 @@ void write_table(const std::string& path, const Table& t, const std::string& pro
 }
 
 void write_summary(const std::string& path, const Summary& s, const std::string& provenance) {
-  std::string out = provenance + "quantity,value,error,units,note\n";
-  for (const auto& e : s.entries)
-    out += fmt::format("{},{},{},{},\"{}\"\n", e.quantity, number(e.value), number(e.error), e.units, e.note);
+  std::string out = "quantity,value,error,units,note\n" + provenance;
+  // Notes without commas (they become ';'): numpy.genfromtxt, which knows no quotes, reads the file too.
+  for (const auto& e : s.entries) {
+    std::string note = e.note;
+    std::replace(note.begin(), note.end(), ',', ';');
+    out += fmt::format("{},{},{},{},\"{}\"\n", e.quantity, number(e.value), number(e.error), e.units, note);
+  }
   write_atomically(path, out);
 }
 

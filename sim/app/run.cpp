@@ -195,7 +195,8 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
     write_text_atomically(dir / "config.toml", to_toml(c));
     series.open(series_path, std::ios::binary | std::ios::trunc);
     const SeriesRow first_row = measure_series(*sim);
-    series << provenance_comment("flatchute-series", c) << series_header() << format_series_row(first_row);
+    // The header first (numpy.genfromtxt(names=True) reads it there), then the provenance comments.
+    series << series_header() << provenance_comment("flatchute-series", c) << format_series_row(first_row);
     averages.observe_energy(first_row.time, first_row.kinetic_energy);
     sim->release_build_storage();
     write_snapshot((dir / snapshot_name(0)).string(), make_snapshot(*sim, snapshot_walls), c);

@@ -9,13 +9,16 @@ namespace flatchute {
 namespace {
 
 const char* moment_names[] = {"volume", "momentum_x", "momentum_y", "momentum_z", "speed2"};
+const char* moment_units[] = {"D^3 (summed over the samples)", "D^3 sqrt(gD) (summed over the samples)",
+                              "D^3 sqrt(gD) (summed over the samples)", "D^3 sqrt(gD) (summed over the samples)",
+                              "D^3 gD (summed over the samples)"};
 
 void write_moments(h5::File& f, const std::string& group, const MomentSums& m) {
   f.create_group(group);
   f.attribute(group, "samples", static_cast<std::int64_t>(m.snapshots));
   const std::vector<double>* arrays[] = {&m.volume, &m.momentum[0], &m.momentum[1], &m.momentum[2], &m.speed2};
   for (int a = 0; a < 5; ++a)
-    f.write(group + "/" + moment_names[a], *arrays[a], static_cast<std::size_t>(m.grid.ny));
+    f.write(group + "/" + moment_names[a], moment_units[a], *arrays[a], static_cast<std::size_t>(m.grid.ny));
 }
 
 void read_moments(const h5::File& f, const std::string& group, MomentSums& m) {
@@ -43,8 +46,8 @@ void write_window_sums(h5::File& f, const std::string& group, const WindowSums& 
     if (s.wall_normal[w].empty()) continue;
     const std::string g = group + "/" + wall_name(w);
     f.create_group(g);
-    f.write(g + "/normal_force_sum", s.wall_normal[w], 3);
-    f.write(g + "/tangential_force_sum", s.wall_tangential[w], 3);
+    f.write(g + "/normal_force_sum", "mg (summed over the steps)", s.wall_normal[w], 3);
+    f.write(g + "/tangential_force_sum", "mg (summed over the steps)", s.wall_tangential[w], 3);
   }
 }
 

@@ -33,22 +33,22 @@ void write_checkpoint(const std::string& path, const Simulation& sim, std::int64
   f.attribute("/", "series_bytes", series_bytes);
   f.attribute("/", "mobile_count", static_cast<std::int64_t>(g.mobile_count));
   f.create_group("/grains");
-  f.write("/grains/id", g.id);
-  f.write("/grains/diameter", g.diameter);
-  f.write("/grains/position", interleave(g.x, g.y, g.z), 3);
-  f.write("/grains/velocity", interleave(g.vx, g.vy, g.vz), 3);
-  f.write("/grains/angular_velocity", interleave(g.wx, g.wy, g.wz), 3);
-  f.write("/grains/force", interleave(g.fx, g.fy, g.fz), 3);
-  f.write("/grains/torque", interleave(g.tx, g.ty, g.tz), 3);
+  f.write("/grains/id", "1", g.id);
+  f.write("/grains/diameter", "D", g.diameter);
+  f.write("/grains/position", "D", interleave(g.x, g.y, g.z), 3);
+  f.write("/grains/velocity", "sqrt(gD)", interleave(g.vx, g.vy, g.vz), 3);
+  f.write("/grains/angular_velocity", "sqrt(g/D)", interleave(g.wx, g.wy, g.wz), 3);
+  f.write("/grains/force", "mg", interleave(g.fx, g.fy, g.fz), 3);
+  f.write("/grains/torque", "mgD", interleave(g.tx, g.ty, g.tz), 3);
   std::vector<std::int64_t> images;
   for (std::size_t i = 0; i < g.size(); ++i) images.insert(images.end(), {g.image_x[i], g.image_y[i]});
-  f.write("/grains/image", images, 2);
-  f.write("/grains/x_start", g.x_start);
+  f.write("/grains/image", "1 (periods crossed along x, y)", images, 2);
+  f.write("/grains/x_start", "D", g.x_start);
 
   // The history of the touching pair and wall contacts (the others have none).
   const VerletList& list = sim.neighbours();
   f.create_group("/neighbours");
-  f.write("/neighbours/reference_position", interleave(list.reference_x(), list.reference_y(), list.reference_z()), 3);
+  f.write("/neighbours/reference_position", "D", interleave(list.reference_x(), list.reference_y(), list.reference_z()), 3);
   f.attribute("/neighbours", "last_reordering_step", sim.last_reordering());
   std::vector<std::int64_t> pairs;
   std::vector<double> springs;
@@ -59,8 +59,8 @@ void write_checkpoint(const std::string& path, const Simulation& sim, std::int64
         springs.insert(springs.end(), {list.spring[k].x(), list.spring[k].y(), list.spring[k].z()});
       }
   f.create_group("/contacts");
-  f.write("/contacts/pairs", pairs, 2);
-  f.write("/contacts/spring", springs, 3);
+  f.write("/contacts/pairs", "1 (grain indices)", pairs, 2);
+  f.write("/contacts/spring", "D", springs, 3);
   for (int w = 0; w < wall_count; ++w) {
     std::vector<std::int64_t> grains;
     std::vector<double> s;
@@ -71,8 +71,8 @@ void write_checkpoint(const std::string& path, const Simulation& sim, std::int64
       }
     const std::string group = std::string("/contacts/") + wall_name(w);
     f.create_group(group);
-    f.write(group + "/grain", grains);
-    f.write(group + "/spring", s, 3);
+    f.write(group + "/grain", "1 (grain index)", grains);
+    f.write(group + "/spring", "D", s, 3);
   }
   if (averages && averages->enabled()) write_averaging_state(f, *averages);
   if (snapshot_walls && snapshot_walls->steps > 0) {
@@ -81,8 +81,8 @@ void write_checkpoint(const std::string& path, const Simulation& sim, std::int64
     for (int w = 0; w < wall_count; ++w) {
       const std::string g = std::string("/snapshot_walls/") + wall_name(w);
       f.create_group(g);
-      f.write(g + "/normal_force_sum", snapshot_walls->normal[w], 3);
-      f.write(g + "/tangential_force_sum", snapshot_walls->tangential[w], 3);
+      f.write(g + "/normal_force_sum", "mg (summed over the steps)", snapshot_walls->normal[w], 3);
+      f.write(g + "/tangential_force_sum", "mg (summed over the steps)", snapshot_walls->tangential[w], 3);
     }
   }
   f.commit();

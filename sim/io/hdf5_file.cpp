@@ -160,11 +160,15 @@ bool File::exists(const std::string& name) const {
   return H5Lexists(file_, name.c_str(), H5P_DEFAULT) > 0;
 }
 
-void File::write(const std::string& name, const std::vector<double>& data, std::size_t columns) {
+void File::write(const std::string& name, const std::string& units, const std::vector<double>& data,
+                 std::size_t columns) {
   write_dataset(file_, path_, name, data, columns);
+  attribute(name, "units", units);
 }
-void File::write(const std::string& name, const std::vector<std::int64_t>& data, std::size_t columns) {
+void File::write(const std::string& name, const std::string& units, const std::vector<std::int64_t>& data,
+                 std::size_t columns) {
   write_dataset(file_, path_, name, data, columns);
+  attribute(name, "units", units);
 }
 std::vector<double> File::read_doubles(const std::string& name, std::size_t columns) const {
   return read_dataset<double>(file_, path_, name, columns);
@@ -183,15 +187,15 @@ std::size_t File::rows(const std::string& name) const {
 }
 
 void File::attribute(const std::string& object, const std::string& name, const std::string& value) {
+  // A variable-length UTF-8 string: h5py, pandas and ParaView read it as text, not as bytes.
   Handle obj = open_attribute_target(file_, path_, object);
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type, value.empty() ? 1 : value.size());
-  H5Tset_strpad(type, H5T_STR_NULLPAD);
+  H5Tset_size(type, H5T_VARIABLE);
   H5Tset_cset(type, H5T_CSET_UTF8);
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  std::string padded = value.empty() ? std::string(1, '\0') : value;
-  if (attr.get() < 0 || H5Awrite(attr, type, padded.data()) < 0)
+  const char* text = value.c_str();
+  if (attr.get() < 0 || H5Awrite(attr, type, &text) < 0)
     throw Error(fmt::format("{}: cannot write attribute '{}' on '{}'", path_, name, object));
 }
 void File::attribute(const std::string& object, const std::string& name, double value) {
@@ -208,6 +212,16 @@ std::string File::attribute_string(const std::string& object, const std::string&
   Handle type(H5Aget_type(attr), H5Tclose);
   if (H5Tget_class(type) != H5T_STRING)
     throw Error(fmt::format("{}: attribute '{}' on '{}' is not a string", path_, name, object));
+  if (H5Tis_variable_str(type) > 0) {
+    Handle space(H5Aget_space(attr), H5Sclose);
+    char* text = nullptr;
+    if (H5Aread(attr, type, &text) < 0)
+      throw Error(fmt::format("{}: cannot read attribute '{}' on '{}'", path_, name, object));
+    std::string out = text ? text : "";
+    H5Dvlen_reclaim(type, space, H5P_DEFAULT, &text);
+    return out;
+  }
+  // Fixed-length strings: the files of earlier versions.
   std::string out(H5Tget_size(type), '\0');
   Handle mem(H5Tcopy(type), H5Tclose);
   if (H5Aread(attr, mem, out.data()) < 0)

@@ -55,8 +55,10 @@ class File {
   void create_group(const std::string& name);
   bool exists(const std::string& name) const;
 
-  void write(const std::string& name, const std::vector<double>& data, std::size_t columns = 1);
-  void write(const std::string& name, const std::vector<std::int64_t>& data, std::size_t columns = 1);
+  //! A dataset with its `units` attribute (reduced units; "1" for counts and indices).
+  void write(const std::string& name, const std::string& units, const std::vector<double>& data, std::size_t columns = 1);
+  void write(const std::string& name, const std::string& units, const std::vector<std::int64_t>& data,
+             std::size_t columns = 1);
   std::vector<double> read_doubles(const std::string& name, std::size_t expected_columns = 1) const;
   std::vector<std::int64_t> read_ints(const std::string& name, std::size_t expected_columns = 1) const;
   //! Rows of a dataset (its first dimension).

@@ -22,9 +22,9 @@ SeriesRow measure_series(const Simulation& sim) {
 }
 
 std::string series_header() {
-  return "# columns: step; time (sqrt(D/g)); kinetic_energy: mean translational kinetic energy per grain (mgD);\n"
-         "#   mean_vx (sqrt(gD)); mean_distance_x: mean distance travelled along x (D); pair_contacts; wall_contacts\n"
-         "step,time,kinetic_energy,mean_vx,mean_distance_x,pair_contacts,wall_contacts\n";
+  return "step,time,kinetic_energy,mean_vx,mean_distance_x,pair_contacts,wall_contacts\n"
+         "# columns: step; time (sqrt(D/g)); kinetic_energy: mean translational kinetic energy per grain (mgD);\n"
+         "#   mean_vx (sqrt(gD)); mean_distance_x: mean distance travelled along x (D); pair_contacts; wall_contacts\n";
 }
 
 std::string format_series_row(const SeriesRow& r) {

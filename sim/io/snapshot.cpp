@@ -46,15 +46,15 @@ void write_snapshot(const std::string& path, const Snapshot& s, const Config& c)
   f.attribute("/", "step", s.step);
   f.attribute("/", "time", s.time);
   f.create_group("/grains");
-  f.write("/grains/id", s.id);
-  f.write("/grains/diameter", s.diameter);
-  f.write("/grains/position", s.position, 3);
-  f.write("/grains/velocity", s.velocity, 3);
-  f.write("/grains/angular_velocity", s.angular_velocity, 3);
+  f.write("/grains/id", "1", s.id);
+  f.write("/grains/diameter", "D", s.diameter);
+  f.write("/grains/position", "D", s.position, 3);
+  f.write("/grains/velocity", "sqrt(gD)", s.velocity, 3);
+  f.write("/grains/angular_velocity", "sqrt(g/D)", s.angular_velocity, 3);
   if (!s.base_grain_diameter.empty()) {
     f.create_group("/base_grains");
-    f.write("/base_grains/diameter", s.base_grain_diameter);
-    f.write("/base_grains/position", s.base_grain_position, 3);
+    f.write("/base_grains/diameter", "D", s.base_grain_diameter);
+    f.write("/base_grains/position", "D", s.base_grain_position, 3);
   }
   f.create_group("/walls");
   f.attribute("/walls", "bin_width", s.wall_bin_width);
@@ -63,8 +63,8 @@ void write_snapshot(const std::string& path, const Snapshot& s, const Config& c)
     const std::string g = std::string("/walls/") + wall_name(w);
     f.create_group(g);
     f.attribute(g, "binned_along", std::string(w == base_wall ? "y" : "z"));
-    f.write(g + "/normal_force", s.wall_normal[w], 3);
-    f.write(g + "/tangential_force", s.wall_tangential[w], 3);
+    f.write(g + "/normal_force", "mg (mean over the interval)", s.wall_normal[w], 3);
+    f.write(g + "/tangential_force", "mg (mean over the interval)", s.wall_tangential[w], 3);
   }
   f.commit();
 }

@@ -37,7 +37,7 @@ struct SyntheticRun {
     std::filesystem::create_directories(dir / "snapshots");
     std::ofstream(dir / "config.toml") << to_toml(config);
     std::ofstream series(dir / "series.csv");
-    series << provenance_comment("flatchute-series", config) << series_header();
+    series << series_header() << provenance_comment("flatchute-series", config);
     const double every = config.snapshot_every;
     for (int row = 0; row <= snapshots * 10; ++row) {
       const double t = row * every / 10;

@@ -1,7 +1,12 @@
 #!/usr/bin/python3
-"""flatchute-export's trajectories read back by readers of their own (not the writer's code), against
-the snapshots read with h5py: every frame, every grain's id, position, velocity, angular velocity,
-radius; the box. Run by CTest: export_check.py BUILD_DIR."""
+"""What other programs open, checked with their readers (Debian's h5py, numpy, pandas) on a real run:
+- flatchute-export's trajectories, read back by readers of this script's own (not the writer's code),
+  against the snapshots read with h5py: every frame, every grain's id, position, velocity, angular
+  velocity, radius; the box;
+- every HDF5 dataset has a `units` attribute, and string attributes read as text (str), not bytes;
+- every CSV table reads with pandas.read_csv(path, comment="#") and numpy.genfromtxt(path,
+  delimiter=",", names=True), with the header's columns and every row.
+Run by CTest: interchange_check.py BUILD_DIR."""
 import os
 import shutil
 import subprocess
@@ -11,7 +16,7 @@ import h5py
 import numpy as np
 
 build = sys.argv[1]
-work = os.path.join(build, "test-scratch", "export")
+work = os.path.join(build, "test-scratch", "interchange")
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
 run = os.path.join(work, "run")
@@ -89,3 +94,25 @@ for fmt, ext in (("lammps-dump", "dump"), ("xyz", "xyz")):
             assert np.array_equal(got, want[order]), what
         assert np.array_equal(got_r, 0.5 * d[order]), "radius"
     print(f"{fmt}: {len(frames)} frames read back, every grain as in its snapshot")
+
+for name in ["snapshots/" + snaps[-1], "checkpoint.h5"]:
+    with h5py.File(os.path.join(run, name)) as f:
+        missing = []
+        f.visititems(lambda n, o: missing.append(n) if isinstance(o, h5py.Dataset) and "units" not in o.attrs else None)
+        assert not missing, f"{name}: datasets without units: {missing}"
+        assert isinstance(f.attrs["format"], str) and isinstance(f["/grains/position"].attrs["units"], str), name
+print("HDF5: every dataset has its units; string attributes are text")
+
+import pandas  # noqa: E402
+analysis = os.path.join(work, "analysis")
+subprocess.run([os.path.join(build, "bin", "flatchute-analyze"), run, "--window", "0.3", "--out", analysis], check=True)
+tables = [os.path.join(analysis, f) for f in sorted(os.listdir(analysis)) if f.endswith(".csv")]
+tables.append(os.path.join(run, "series.csv"))
+for path in tables:
+    header = next(l for l in open(path) if not l.startswith("#")).strip().split(",")
+    rows = sum(1 for l in open(path) if not l.startswith("#")) - 1
+    frame = pandas.read_csv(path, comment="#")
+    assert list(frame.columns) == header and len(frame) == rows, (path, list(frame.columns), len(frame))
+    array = np.genfromtxt(path, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    assert list(array.dtype.names) == header and array.size == rows, (path, array.dtype.names, array.size)
+print(f"CSV: {len(tables)} tables read by pandas and numpy.genfromtxt with their headers and every row")
