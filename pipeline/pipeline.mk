@@ -134,3 +134,10 @@ campaign-commit:
 	$(PY) pipeline/campaign.py commit --preset $(PRESET) --build $(BUILD)
 
 .PHONY: campaign campaign-status campaign-commit
+
+# crate: the event log's provenance as an RO-Crate 1.1 (ro-crate-metadata.json at the repository root).
+crate:
+	$(PY) pipeline/crate.py --log $(EVENTS)
+	$(PY) pipeline/crate.py --log $(EVENTS) --check
+
+.PHONY: crate

@@ -27,6 +27,8 @@ sed -i 's/^kinetic_energy,[^,]*/kinetic_energy,1234/' "$summary"
 if out=$(make --no-print-directory verify PRESET=smoke BUILD="$build" 2>&1); then echo "make verify passed an edited table"; exit 1; fi
 grep -q "a15/summary.csv differs" <<<"$out" || { echo "make verify did not name the edited table: $out"; exit 1; }
 mv "$build/summary.saved" "$summary"
+# The provenance as an RO-Crate 1.1, validated against the specification's requirements and the files.
+make --no-print-directory crate PRESET=smoke BUILD="$build"
 # The checker must report every published quantity; the smoke numbers are not expected to agree.
 out=$(make --no-print-directory check-published PRESET=smoke BUILD="$build" 2>&1 || true)
 echo "$out"
