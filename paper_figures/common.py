@@ -82,6 +82,25 @@ def save(fig, out):
     plt.close(fig)
 
 
+def readable_log(axis):
+    """A log axis (ax.xaxis, ax.yaxis, or a colour bar's) labelled at 1, 2 and 5 of each decade in plain
+    numbers: a range within one decade would otherwise show a single label."""
+    axis.set_major_locator(matplotlib.ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
+def quiver_with_key(ax, x, y, u, v, colour="w", where=(0.86, 1.04)):
+    """Arrows of (u, v) with a key: an arrow of a round speed near the largest ones, labelled in sqrt(gD)."""
+    speed = np.hypot(u, v)
+    top = np.nanpercentile(speed, 95) if np.isfinite(speed).any() else 1.0
+    key = float(f"{top:.0e}") if top > 0 else 1.0
+    q = ax.quiver(x, y, u, v, color=colour, width=0.002, scale=20 * key, scale_units="width")
+    ax.quiverkey(q, where[0], where[1], key, f"{key:g} $\\sqrt{{gD}}$", labelpos="E", coordinates="axes",
+                 color="k", fontproperties={"size": 7})
+    return q
+
+
 def finite(x):
     return x is not None and math.isfinite(x)
 

@@ -6,6 +6,7 @@ def setup(ax):
     # The experimental chute of Louge & Keast is 3 m long: 3000 mm / 2.968 mm ≈ 1011 D.
     ax.axvline(3000 / 2.968, color="k", ls="--", lw=0.8)
     ax.set_yscale("log")
+    readable_log(ax.yaxis)
 
 
 per_angle(arguments(__doc__), "energy.csv", "distance", "kinetic_energy", "mean distance travelled along x  ($D$)",

@@ -8,12 +8,12 @@ fig, (a, b) = plt.subplots(1, 2, figsize=(7, 3.0))
 styles = {0: ("o", "C0", "unidirectional"), 1: ("s", "C3", "convective")}
 for branch, (marker, colour, name) in styles.items():
     k = p["branch"] == branch
+    if not k.any():
+        continue  # a branch without a run is not in the legend
     a.errorbar(p["inertial_number"][k], p["effective_friction"][k], xerr=p["inertial_number_error"][k],
                yerr=p["effective_friction_error"][k], fmt=marker, color=colour, ms=4, label=name)
     b.errorbar(p["inertial_number"][k], p["packing_fraction"][k], xerr=p["inertial_number_error"][k],
                yerr=p["packing_fraction_error"][k], fmt=marker, color=colour, ms=4, label=name)
-    if not k.any():
-        continue
     i = np.linspace(max(1e-3, 0.8 * p["inertial_number"][k].min()), 1.2 * p["inertial_number"][k].max(), 100)
     mu_s, mu_2, i_0 = (par.get(f"{name}.{q}", (np.nan,))[0] for q in ("mu_s", "mu_2", "I_0"))
     if all(map(finite, (mu_s, mu_2, i_0))):

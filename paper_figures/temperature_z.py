@@ -12,6 +12,7 @@ def basal_point(ax, run, angle, colour):
 
 def setup(ax):
     ax.set_xscale("log")
+    readable_log(ax.xaxis)
     ax.set_ylim(0, 15)
 
 

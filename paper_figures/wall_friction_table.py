@@ -22,9 +22,10 @@ with open(args.out + ".md", "w") as f:
     f.write("|---|" + "---|" * len(rows) + "\n")
     f.write("| μ̂_W (ours) | " + " | ".join(f"{v:.3f} ± {e:.3f}" for _, v, e, _ in rows) + " |\n")
     f.write("| μ̂_W (paper) | " + " | ".join("–" if p is None else f"{p:.2f}" for *_, p in rows) + " |\n")
-fig, ax = plt.subplots(figsize=(1.2 + 0.8 * len(rows), 1.2))
+fig, ax = plt.subplots(figsize=(1.2 + 0.8 * len(rows), 1.5))
 ax.axis("off")
 cells = [[f"{v:.3f}±{e:.3f}" for _, v, e, _ in rows], ["–" if p is None else f"{p:.2f}" for *_, p in rows]]
 ax.table(cellText=cells, rowLabels=["ours", "paper"], colLabels=[f"{a:g}°" for a, *_ in rows], loc="center")
-ax.set_title(r"global effective wall friction $\hat\mu_W = |F_t|/|F_n|$", fontsize=8)
+fig.suptitle(r"global effective wall friction $\hat\mu_W = |F_t|/|F_n|$", fontsize=8, y=0.95)
+fig.subplots_adjust(top=0.8)
 save(fig, args.out)

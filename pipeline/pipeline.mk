@@ -12,8 +12,8 @@ RES_DIR := $(if $(COMMITTED),data/results/$(PRESET),$(BUILD)/results/$(PRESET))
 STEP = $(PY) pipeline/step.py --log $(EVENTS) --binaries $(BUILD)/bin
 # OpenMP threads per simulation (results do not depend on it); with `make -j2`, SIM_THREADS=1.
 SIM_THREADS ?= $(JOBS)
-# --quiet: no progress lines from the simulations (set SIM_PROGRESS= to see them).
-SIM_PROGRESS ?= --quiet
+# A progress line per simulation every 30 s, labelled with the run's name (SIM_PROGRESS=--quiet: none).
+SIM_PROGRESS ?= --progress-every 30
 
 ifeq ($(wildcard data/presets/$(PRESET).toml),)
 $(error no preset '$(PRESET)' (data/presets/$(PRESET).toml); the presets are: $(filter-out channel,$(basename $(notdir $(wildcard data/presets/*.toml)))))
@@ -41,7 +41,7 @@ $(SIM_DIR)/%.done: $(RUNS_DIR)/%.toml | $(SIM)
 	@if [ -e $(SIM_DIR)/$*/finished.txt ]; then echo "$*: its marker was deleted: rerunning it from the start"; rm -rf $(SIM_DIR)/$*; fi
 	$(STEP) --name simulate:$* --in $< --out-dir $(SIM_DIR)/$* --config $(SIM_DIR)/$*/config.toml \
 	  --keep-on-failure --touch $@ --done-file $(SIM_DIR)/$*/finished.txt -- \
-	  $(SIM) --config $< --out $(SIM_DIR)/$* --resume $(SIM_PROGRESS) --threads $(SIM_THREADS)
+	  $(SIM) --config $< --out $(SIM_DIR)/$* --resume $(SIM_PROGRESS) --label $* --threads $(SIM_THREADS)
 
 # Every run's marker, named here so that Make does not take the markers for intermediate files: it
 # keeps them, and a deleted one is simulated again, and what follows from it redone. (A bare

@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS); results do not depend on it")
       ->check(CLI::PositiveNumber);
   app.add_flag("--quiet", quiet, "no progress lines on stderr");
+  app.add_option("--progress-every", options.progress_every, "seconds between two progress lines (default 5)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--label", options.label, "put [LABEL] before each progress line (runs side by side)");
   app.add_flag("--profile", options.profile,
                "print the time split (neighbour build, contacts, walls, integration, output) and each thread's work");
   app.add_flag("--print-config", print_config, "print the resolved configuration as TOML and exit");

@@ -268,12 +268,14 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
                    step, sim->time());
       return step - first;
     }
-    if (options.progress && (now - last_report > std::chrono::seconds(5) || finished())) {
+    if (options.progress && (now - last_report > std::chrono::duration<double>(options.progress_every) || finished())) {
       last_report = now;
       const double wall = std::chrono::duration<double>(now - started).count();
       const double rate = static_cast<double>(step - first) / std::max(wall, 1e-9);
       const SeriesRow row = measure_series(*sim);
-      fmt::print(stderr, "step {}/{} t={:.2f} ({:.1f}%) {:.0f} steps/s ETA {} KE={:.4g} mgD contacts={}{}\n", step, total,
+      // One write per line: the lines of runs side by side do not interleave.
+      fmt::print(stderr, "{}step {}/{} t={:.2f} ({:.1f}%) {:.0f} steps/s ETA {} KE={:.4g} mgD contacts={}{}\n",
+                 options.label.empty() ? std::string() : "[" + options.label + "] ", step, total,
                  sim->time(), 100.0 * static_cast<double>(step) / static_cast<double>(total), rate,
                  duration_text(static_cast<double>(total - step) / rate), row.kinetic_energy, row.pair_contacts,
                  averages.enabled() ? averaging_progress(averages, c) : std::string());
