@@ -24,11 +24,13 @@ from step import sha256  # noqa: E402  (one hashing function for the log and the
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("--log", required=True)
 ap.add_argument("--build", default="build")
+ap.add_argument("--work", help="where the runs and results are (make's WORK; default: --build)")
 ap.add_argument("--verify-only", action="store_true", help="only check the files on disk against the log")
 args = ap.parse_args()
 if not os.path.exists(args.log):
     sys.exit(f"error: no event log {args.log}: run `make figures` with the same PRESET first")
 build = args.build.rstrip("/")
+work = (args.work or build).rstrip("/")
 fresh, replay = f"{build}/audit-build", f"{build}/audit"
 
 events = [json.loads(line) for line in open(args.log)]
@@ -65,8 +67,8 @@ subprocess.run(["cmake", "--build", fresh, "-j", str(os.cpu_count() or 2), "--ta
 def remap(path):
     if path.startswith(f"{build}/bin/"):
         return f"{fresh}/bin/" + path[len(build) + 5:]
-    if path.startswith(f"{build}/"):
-        return f"{replay}/" + path[len(build) + 1:]
+    if path.startswith(f"{work}/"):
+        return f"{replay}/" + path[len(work) + 1:]
     return path
 
 

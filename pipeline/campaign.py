@@ -1,19 +1,27 @@
 #!/usr/bin/python3
-"""make campaign / campaign-status: a preset's simulations in resumable chunks, and what is committed.
+"""make campaign / campaign-status / campaign-commit: a preset's simulations in resumable segments.
 
-    campaign.py run    --preset paper --hours H [--jobs 2]
-    campaign.py status --preset paper
+    campaign.py run    --preset paper --hours H [--jobs 2]          (this machine)
+    campaign.py run    --preset paper --scheduler slurm [--time 04:00:00] [--partition P] [--account A]
+    campaign.py status --preset paper [--scheduler slurm]
     campaign.py commit --preset paper
 
 `run` restores the committed progress (data/campaign/PRESET/NAME/: checkpoint, series, averages) of every
-unfinished run into build/runs/PRESET/, then simulates what is not done, `--jobs` runs at a time on one
-thread each, each through the event log (pipeline/step.py). At the deadline (H hours from now) every
-running simulation is sent SIGTERM: it finishes its stretch of steps, writes a checkpoint and exits,
-to be resumed by the next chunk. A run that finishes is analysed at once. `commit` then copies, for
-each finished run, its analysis tables, averages.h5, series.csv and event-log lines to
-data/results/PRESET/NAME/, and for each unfinished one its checkpoint, series and averages to
+unfinished run into WORK/runs/PRESET/, then simulates what is not done, one segment at a time per run,
+each on one thread through the event log (pipeline/step.py). A segment ends when its run is finished
+or when it is sent SIGTERM: the simulation finishes its stretch of steps, writes a checkpoint and exits,
+and the next segment resumes it to the same bytes.
+- on this machine, `--jobs` runs at a time until the deadline (H hours from now), when every running
+  segment is sent SIGTERM; every `--progress-every` seconds a line per running simulation;
+- with Slurm, one batch job per run (`sbatch`, one CPU, `--time`), signalled `--grace` seconds before
+  its wall-time (`--signal=B:TERM@grace`); a job whose run is not finished submits the next one.
+  `run --wait` stays until the queue holds none of the preset's jobs.
+A run that finishes is analysed by the next `run`, `status` or `commit` (on this machine: at once).
+`commit` copies, for each finished run, its analysis tables, averages.h5, series.csv and event-log
+lines to data/results/PRESET/NAME/, and for each unfinished one its checkpoint, series and averages to
 data/campaign/PRESET/NAME/ (removed once the run is finished): `git add data/` and commit.
-`status` prints each run's state, simulated time and the hours left at its measured speed.
+`status` prints each run's state, simulated time and the hours left at its measured speed (with
+Slurm, the job's state in the queue too).
 """
 import argparse
 import csv
@@ -27,23 +35,25 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = "/usr/bin/python3"
+STOP = False  # set by SIGTERM/SIGINT to the local campaign
 
 
 class Preset:
-    def __init__(self, name, build, data):
-        self.name, self.build = name, os.path.abspath(build)
+    def __init__(self, args):
+        name, self.name, self.build = args.preset, args.preset, os.path.abspath(args.build)
+        self.work = os.path.abspath(args.work or args.build)
         self.runs_dir = os.path.join(ROOT, "data", "runs", name)
         manifest = os.path.join(self.runs_dir, "manifest.csv")
         if not os.path.exists(manifest):
             sys.exit(f"error: {manifest} is missing: `make runs PRESET={name}` writes it")
         with open(manifest) as f:
             self.runs = [r["name"] for r in csv.DictReader(f)]
-        self.sim_dir = os.path.join(self.build, "runs", name)
-        self.results = os.path.join(self.build, "results", name)
-        self.committed_results = os.path.join(data, "results", name)
-        self.committed_progress = os.path.join(data, "campaign", name)
-        self.events = os.path.join(self.build, f"events-{name}.jsonl")
-        self.speeds = os.path.join(self.build, f"campaign-{name}.jsonl")
+        self.sim_dir = os.path.join(self.work, "runs", name)
+        self.results = os.path.join(self.work, "results", name)
+        self.committed_results = os.path.join(args.data, "results", name)
+        self.committed_progress = os.path.join(args.data, "campaign", name)
+        self.events = os.path.join(self.work, f"events-{name}.jsonl")
+        self.speeds = os.path.join(self.work, f"campaign-{name}.jsonl")
 
     def run_dir(self, run):
         return os.path.join(self.sim_dir, run)
@@ -113,7 +123,7 @@ def simulate_command(preset, run):
             "--config", os.path.join(out, "config.toml"), "--keep-on-failure",
             "--touch", os.path.join(preset.sim_dir, f"{run}.done"), "--done-file", os.path.join(out, "finished.txt"),
             "--", os.path.join(preset.build, "bin", "flatchute-sim"), "--config", cfg, "--out", out, "--resume",
-            "--quiet", "--threads", "1"]
+            "--progress-every", "60", "--label", run, "--threads", "1"]
 
 
 def log_speed(preset, run, t0, t1, seconds):
@@ -123,45 +133,186 @@ def log_speed(preset, run, t0, t1, seconds):
 
 def analyse(preset, run):
     subprocess.run(["make", "--no-print-directory", f"PRESET={preset.name}", f"BUILD={preset.build}",
-                    os.path.join(preset.results, run, "summary.csv")], cwd=ROOT, check=False)
+                    f"WORK={preset.work}", os.path.join(preset.results, run, "summary.csv")], cwd=ROOT, check=False)
+
+
+def analyse_finished(preset):
+    """Analyse every run whose simulation finished and that has no analysis yet."""
+    for run in preset.runs:
+        if os.path.exists(os.path.join(preset.sim_dir, f"{run}.done")) and \
+                not os.path.exists(os.path.join(preset.results, run, "summary.csv")):
+            analyse(preset, run)
+
+
+def segment(preset, run, length=None):
+    """Simulate one run until it is finished, signalled, or `length` (sqrt(D/g)) further on; log its speed;
+    return the exit status (0: finished, 75: stopped, to be resumed)."""
+    t0, started = last_time(os.path.join(preset.run_dir(run), "series.csv")), time.time()
+    stops = {signal.SIGTERM, signal.SIGINT}
+    signal.pthread_sigmask(signal.SIG_BLOCK, stops)  # held until step.py is started (it holds them on)
+    with open(os.path.join(preset.sim_dir, f"{run}.log"), "a") as log:
+        p = subprocess.Popen(simulate_command(preset, run), stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
+        for sig in stops:
+            signal.signal(sig, lambda number, frame: p.send_signal(signal.SIGTERM))  # step.py passes it on
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, stops)
+        while length is not None and p.poll() is None:
+            if last_time(os.path.join(preset.run_dir(run), "series.csv")) >= t0 + length:
+                p.send_signal(signal.SIGTERM)
+                break
+            time.sleep(0.05)
+        rc = p.wait()
+    t1 = last_time(os.path.join(preset.run_dir(run), "series.csv"))
+    log_speed(preset, run, t0, t1, time.time() - started)
+    return rc
+
+
+def cmd_segment(args):
+    """One segment of one run (the body of a Slurm job, or of a local job)."""
+    preset = Preset(args)
+    os.makedirs(preset.sim_dir, exist_ok=True)
+    rc = segment(preset, args.run, args.length)
+    t = last_time(os.path.join(preset.run_dir(args.run), "series.csv"))
+    print(f"[{time.strftime('%H:%M:%S')}] {args.run}: {state_word(rc)} at t = {t:g}", flush=True)
+    if rc == 75 and args.resubmit:
+        job = subprocess.run(["sbatch", "--parsable", args.resubmit], capture_output=True, text=True)
+        print(f"{args.run}: next segment {'is job ' + job.stdout.strip() if job.returncode == 0 else 'NOT submitted: ' + job.stderr.strip()}",
+              flush=True)
+        sys.exit(job.returncode)
+    sys.exit(rc)
+
+
+def state_word(rc):
+    return {0: "done", 75: "stopped, to be resumed"}.get(rc, f"FAILED (exit {rc})")
+
+
+def segment_command(args, run, resubmit=None):
+    cmd = [PY, os.path.abspath(__file__), "segment", "--preset", args.preset, "--run", run, "--build",
+           os.path.abspath(args.build), "--work", os.path.abspath(args.work or args.build), "--data", args.data]
+    if args.segment_time:
+        cmd += ["--length", str(args.segment_time)]
+    return cmd + (["--resubmit", resubmit] if resubmit else [])
 
 
 def cmd_run(args):
-    preset = Preset(args.preset, args.build, args.data)
-    deadline = time.time() + 3600 * args.hours
+    preset = Preset(args)
     os.makedirs(preset.sim_dir, exist_ok=True)
     for run in preset.runs:
         if not preset.done(run) and restore(preset, run):
             print(f"{run}: resumed from data/campaign/{preset.name}/{run}", flush=True)
+    if args.scheduler == "slurm":
+        run_on_slurm(args, preset)
+    else:
+        run_here(args, preset)
+    cmd_status(args)
+
+
+def last_progress(preset, run):
+    """The simulation's latest progress line in the run's log ("[run] step ... ETA ...")."""
+    path = os.path.join(preset.sim_dir, f"{run}.log")
+    with open(path, "rb") as f:
+        f.seek(0, 2)
+        f.seek(max(0, f.tell() - 2048))
+        lines = [l for l in f.read().decode(errors="replace").splitlines() if l.startswith(f"[{run}] step")]
+    return lines[-1] if lines else f"[{run}] starting"
+
+
+def stop_campaign(number, frame):
+    global STOP
+    STOP = True
+    print(f"signal {number}: every running simulation stops at its next checkpoint", flush=True)
+
+
+def run_here(args, preset):
+    if args.hours is None:
+        sys.exit("error: --hours is required on this machine (make campaign HOURS=h)")
+    deadline = time.time() + 3600 * args.hours
+    for sig in (signal.SIGTERM, signal.SIGINT):  # Ctrl-C stops the campaign as the deadline does
+        signal.signal(sig, stop_campaign)
     pending = [r for r in preset.runs if not preset.done(r)]
-    running = {}
+    running, progress_due = {}, time.time() + args.progress_every
     print(f"campaign {preset.name}: {len(pending)} of {len(preset.runs)} runs to do, {args.jobs} at a time, "
           f"until {time.strftime('%H:%M', time.localtime(deadline))}", flush=True)
     while pending or running:
         while pending and len(running) < args.jobs and time.time() < deadline:
             run = pending.pop(0)
-            log = open(os.path.join(preset.sim_dir, f"{run}.log"), "a")
-            p = subprocess.Popen(simulate_command(preset, run), stdout=log, stderr=subprocess.STDOUT, cwd=ROOT,
-                                 start_new_session=True)
-            running[run] = (p, time.time(), last_time(os.path.join(preset.run_dir(run), "series.csv")))
-            print(f"[{time.strftime('%H:%M:%S')}] start {run} at t = {running[run][2]:g}", flush=True)
+            running[run] = subprocess.Popen(segment_command(args, run), cwd=ROOT, start_new_session=True)
+            print(f"[{time.strftime('%H:%M:%S')}] start {run} at t = "
+                  f"{last_time(os.path.join(preset.run_dir(run), 'series.csv')):g}", flush=True)
         time.sleep(1)
+        if STOP:
+            deadline = min(deadline, time.time())
         if time.time() >= deadline:
-            for run, (p, _, _) in running.items():
-                p.send_signal(signal.SIGTERM)  # step.py passes it on; the simulation checkpoints
-        for run, (p, started, t0) in list(running.items()):
-            if p.poll() is None:
-                continue
-            del running[run]
-            t1 = last_time(os.path.join(preset.run_dir(run), "series.csv"))
-            log_speed(preset, run, t0, t1, time.time() - started)
-            state = {0: "done", 75: "stopped at the deadline"}.get(p.returncode, f"FAILED (exit {p.returncode})")
-            print(f"[{time.strftime('%H:%M:%S')}] {run}: {state} at t = {t1:g}", flush=True)
-            if p.returncode == 0:
-                analyse(preset, run)
+            for p in running.values():
+                p.send_signal(signal.SIGTERM)
+        if time.time() >= progress_due:
+            for run in running:
+                print(last_progress(preset, run), flush=True)
+            progress_due += args.progress_every
+        for run, p in list(running.items()):
+            if p.poll() is not None:
+                del running[run]
+                if p.returncode == 0:
+                    analyse(preset, run)
         if time.time() >= deadline and not running:
             break
-    cmd_status(args)
+
+
+SBATCH = """#!/bin/bash
+#SBATCH --job-name={job}
+#SBATCH --ntasks=1
+#SBATCH --cpus-per-task=1
+#SBATCH --time={time}
+#SBATCH --signal=B:TERM@{grace}
+#SBATCH --output={log}
+#SBATCH --open-mode=append
+{extra}# One segment of the flatchute run {run} (written by pipeline/campaign.py): SIGTERM {grace} s before the
+# wall-time makes the simulation checkpoint and stop; this job then submits this script again.
+cd {root}
+exec {command}
+"""
+
+
+def job_name(preset, run):
+    return f"flatchute-{preset.name}-{run}"
+
+
+def slurm_queue(preset):
+    """{run: 'STATE job ID, elapsed E, left L'} for the preset's jobs in the Slurm queue."""
+    out = subprocess.run(["squeue", "--noheader", "--format=%i|%j|%T|%M|%L"], capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"error: squeue failed: {out.stderr.strip()}")
+    queue, prefix = {}, f"flatchute-{preset.name}-"
+    for line in out.stdout.splitlines():
+        job, name, state, elapsed, left = line.strip().split("|")
+        if name.startswith(prefix):
+            queue[name[len(prefix):]] = f"{state.lower()} as job {job}, {elapsed} of it, {left} left"
+    return queue
+
+
+def run_on_slurm(args, preset):
+    if shutil.which("sbatch") is None:
+        sys.exit("error: SCHEDULER=slurm needs sbatch and squeue on PATH (Debian: slurm-client)")
+    analyse_finished(preset)
+    queued = slurm_queue(preset)
+    scripts = os.path.join(preset.work, "slurm", preset.name)
+    os.makedirs(scripts, exist_ok=True)
+    extra = "".join(f"#SBATCH --{key}={value}\n" for key, value in
+                    (("partition", args.partition), ("account", args.account)) if value)
+    for run in preset.runs:
+        if preset.done(run) or run in queued:
+            continue
+        script = os.path.join(scripts, f"{run}.sbatch")
+        with open(script, "w") as f:
+            f.write(SBATCH.format(job=job_name(preset, run), time=args.time, grace=args.grace, extra=extra, run=run,
+                                  log=os.path.join(preset.sim_dir, f"{run}.slurm.log"), root=ROOT,
+                                  command=" ".join(segment_command(args, run, resubmit=script))))
+        job = subprocess.run(["sbatch", "--parsable", script], capture_output=True, text=True)
+        if job.returncode != 0:
+            sys.exit(f"error: sbatch {script} failed: {job.stderr.strip()}")
+        print(f"{run}: submitted as job {job.stdout.strip()}", flush=True)
+    while args.wait and slurm_queue(preset):
+        time.sleep(5)
+    analyse_finished(preset)
 
 
 def speeds(preset):
@@ -209,7 +360,8 @@ def run_status(preset, run, speed):
 
 
 def cmd_status(args):
-    preset = Preset(args.preset, args.build, args.data)
+    preset = Preset(args)
+    queue = slurm_queue(preset) if args.scheduler == "slurm" else {}
     measured = speeds(preset)
     typical = sorted(measured.values())[len(measured) // 2] if measured else None
     print(f"{'run':16} {'t sqrt(D/g)':>11} {'hours left':>10}  state")
@@ -219,6 +371,8 @@ def cmd_status(args):
         if hours is None and not state.startswith("done") and state != "stopped":
             unknown += 1
         total_hours += hours or 0.0
+        if run in queue:
+            state += f"; {queue[run]}"
         print(f"{run:16} {'' if t is None else f'{t:11.1f}'} {'' if hours is None else f'{hours:10.1f}'}  {state}")
     done = sum(1 for r in preset.runs if preset.done(r))
     print(f"\n{done} of {len(preset.runs)} runs done; about {total_hours:.1f} run-hours left at the measured speeds"
@@ -235,7 +389,8 @@ def copy_files(source, target, names):
 
 
 def cmd_commit(args):
-    preset = Preset(args.preset, args.build, args.data)
+    preset = Preset(args)
+    analyse_finished(preset)
     events = [json.loads(l) for l in open(preset.events)] if os.path.exists(preset.events) else []
     for run in preset.runs:
         run_dir, results = preset.run_dir(run), os.path.join(preset.results, run)
@@ -273,15 +428,29 @@ def commit_fits(preset):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)
-    for name, func in (("run", cmd_run), ("status", cmd_status), ("commit", cmd_commit)):
+    for name, func in (("run", cmd_run), ("status", cmd_status), ("commit", cmd_commit), ("segment", cmd_segment)):
         p = sub.add_parser(name)
         p.add_argument("--preset", required=True)
-        p.add_argument("--build", default=os.path.join(ROOT, "build"))
-        p.add_argument("--jobs", type=int, default=2, help="simulations at once, one thread each")
+        p.add_argument("--build", default=os.path.join(ROOT, "build"), help="where the binaries are (BUILD/bin)")
+        p.add_argument("--work", help="where runs, results and logs go (make's WORK; default: --build)")
         p.add_argument("--data", default=os.path.join(ROOT, "data"), help="where results and progress are committed")
+        p.add_argument("--jobs", type=int, default=2, help="simulations at once on this machine, one thread each")
+        p.add_argument("--scheduler", choices=("local", "slurm"), default="local")
         p.set_defaults(func=func)
         if name == "run":
-            p.add_argument("--hours", type=float, required=True, help="stop (resumably) after this many hours")
+            p.add_argument("--hours", type=float, help="on this machine: stop (resumably) after this many hours")
+            p.add_argument("--progress-every", type=float, default=300, help="seconds between progress lines")
+            p.add_argument("--time", default="04:00:00", help="Slurm: wall-time of one job (one segment)")
+            p.add_argument("--grace", type=int, default=300, help="Slurm: seconds before the wall-time to checkpoint")
+            p.add_argument("--partition", help="Slurm: partition (default: the cluster's)")
+            p.add_argument("--account", help="Slurm: account to charge")
+            p.add_argument("--wait", action="store_true", help="Slurm: stay until the preset's jobs have all left the queue")
+            p.add_argument("--segment-time", type=float, help="end each segment (resumably) after this much "
+                           "simulated time, sqrt(D/g): shorter jobs, which a busy queue backfills sooner")
+        if name == "segment":
+            p.add_argument("--run", required=True)
+            p.add_argument("--resubmit", help="Slurm: the batch script to submit again when the run is stopped")
+            p.add_argument("--length", type=float, help="stop the simulation (resumably) this much simulated time on")
     args = ap.parse_args()
     args.func(args)
 

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Installs the Debian packages flatchute builds with (or, with --figures, draws with), when they are
-# missing. Needs root (or sudo).
+# Installs the Debian packages flatchute builds with, when they are missing (--figures: those it draws
+# with; --slurm: the Slurm test's cluster). Needs root (or sudo).
 set -euo pipefail
 packages=(cmake g++ make pkg-config git libeigen3-dev libhdf5-dev libgsl-dev libnlopt-dev libnlopt-cxx-dev
           libfmt-dev catch2 libtomlplusplus-dev libcli11-dev librandom123-dev)
 # --figures: the Debian Python that draws the figures and reads the files in the tests (/usr/bin/python3
 # with matplotlib, numpy, h5py and pandas).
 [ "${1:-}" = "--figures" ] && packages=(python3 python3-matplotlib python3-numpy python3-h5py python3-pandas)
+# --slurm: a one-node Slurm cluster for the campaign's Slurm test (tests/pipeline/slurm.sh).
+[ "${1:-}" = "--slurm" ] && packages=(slurm-wlm munge)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -3,12 +3,15 @@
 PRESET ?= quick
 PY := /usr/bin/python3
 RUNS_DIR := data/runs/$(PRESET)
-SIM_DIR := $(BUILD)/runs/$(PRESET)
-FIG_DIR := $(BUILD)/figures/$(PRESET)
-EVENTS := $(BUILD)/events-$(PRESET).jsonl
+# Where runs, results, figures and the event log go (the binaries stay in BUILD): on a cluster, a
+# scratch file system that every node sees.
+WORK ?= $(BUILD)
+SIM_DIR := $(WORK)/runs/$(PRESET)
+FIG_DIR := $(WORK)/figures/$(PRESET)
+EVENTS := $(WORK)/events-$(PRESET).jsonl
 # Committed results (data/results/PRESET) are used when present: figures redraw without simulating.
 COMMITTED := $(wildcard data/results/$(PRESET)/fits-main/fits.csv)
-RES_DIR := $(if $(COMMITTED),data/results/$(PRESET),$(BUILD)/results/$(PRESET))
+RES_DIR := $(if $(COMMITTED),data/results/$(PRESET),$(WORK)/results/$(PRESET))
 STEP = $(PY) pipeline/step.py --log $(EVENTS) --binaries $(BUILD)/bin
 # OpenMP threads per simulation (results do not depend on it); with `make -j2`, SIM_THREADS=1.
 SIM_THREADS ?= $(JOBS)
@@ -50,18 +53,18 @@ SIM_DONE := $(foreach r,$(PRESET_RUNS),$(SIM_DIR)/$(r).done)
 simulations: $(SIM_DONE)
 
 # analyse: fields, profiles, scalars of one run.
-$(BUILD)/results/$(PRESET)/%/summary.csv: $(SIM_DIR)/%.done | $(ANALYZE)
+$(WORK)/results/$(PRESET)/%/summary.csv: $(SIM_DIR)/%.done | $(ANALYZE)
 	$(STEP) --name analyse:$* --in $(SIM_DIR)/$*/config.toml --in $(SIM_DIR)/$*/series.csv \
-	  --out $@ --out-dir $(BUILD)/results/$(PRESET)/$* -- \
-	  $(ANALYZE) $(SIM_DIR)/$* --out $(BUILD)/results/$(PRESET)/$* --window $(PRESET_WINDOW)
+	  --out $@ --out-dir $(WORK)/results/$(PRESET)/$* -- \
+	  $(ANALYZE) $(SIM_DIR)/$* --out $(WORK)/results/$(PRESET)/$* --window $(PRESET_WINDOW)
 
 # fit: one set of fits per group of runs (main = the paper's sweep).
 summaries = $(foreach r,$(PRESET_GROUP_$(1)),$(RES_DIR)/$(r)/summary.csv)
 define fit_group
-$(BUILD)/results/$(PRESET)/fits-$(1)/fits.csv: $(call summaries,$(1)) | $(FIT)
+$(WORK)/results/$(PRESET)/fits-$(1)/fits.csv: $(call summaries,$(1)) | $(FIT)
 	$$(STEP) --name fit:$(1) $(foreach s,$(call summaries,$(1)),--in $(s)) --out $$@ \
-	  --out-dir $(BUILD)/results/$(PRESET)/fits-$(1) -- \
-	  $(FIT) $(foreach r,$(PRESET_GROUP_$(1)),$(RES_DIR)/$(r)) --out $(BUILD)/results/$(PRESET)/fits-$(1)
+	  --out-dir $(WORK)/results/$(PRESET)/fits-$(1) -- \
+	  $(FIT) $(foreach r,$(PRESET_GROUP_$(1)),$(RES_DIR)/$(r)) --out $(WORK)/results/$(PRESET)/fits-$(1)
 endef
 $(foreach g,$(PRESET_GROUPS),$(eval $(call fit_group,$(g))))
 
@@ -92,11 +95,11 @@ check-published: figures
 	  --published data/published.toml
 
 audit: build
-	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD)
+	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK)
 
 # verify: only the files on disk against the event log's SHA-256 (fast).
 verify:
-	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --verify-only
+	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK) --verify-only
 
 .PHONY: runs simulations figures figure-deps check-published audit verify
 
@@ -122,16 +125,24 @@ compare-lammps: build
 
 .PHONY: compare-lammps
 
-# campaign: a preset's simulations in resumable chunks of HOURS, two at a time, each analysed when it
-# finishes; campaign-commit copies the results and the unfinished runs' checkpoints into data/.
+# campaign: a preset's simulations in resumable segments, each analysed when it finishes; campaign-commit
+# copies the results and the unfinished runs' checkpoints into data/. On this machine two at a time
+# until HOURS from now; with SCHEDULER=slurm one batch job per run (SLURM_TIME each, resubmitted until
+# done; SLURM_PARTITION, SLURM_ACCOUNT and SLURM_WAIT=--wait as the cluster needs).
 HOURS ?= 1
+SCHEDULER ?= local
+SLURM_TIME ?= 04:00:00
+SLURM_GRACE ?= 300
+CAMPAIGN = $(PY) pipeline/campaign.py $(1) --preset $(PRESET) --build $(BUILD) --work $(WORK) --scheduler $(SCHEDULER)
+CAMPAIGN_RUN := $(if $(filter slurm,$(SCHEDULER)),--time $(SLURM_TIME) --grace $(SLURM_GRACE) \
+  $(if $(SLURM_PARTITION),--partition $(SLURM_PARTITION)) $(if $(SLURM_ACCOUNT),--account $(SLURM_ACCOUNT)) $(SLURM_WAIT),--hours $(HOURS))
 campaign: build runs
 	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures
-	$(PY) pipeline/campaign.py run --preset $(PRESET) --build $(BUILD) --hours $(HOURS)
+	$(call CAMPAIGN,run) $(CAMPAIGN_RUN)
 campaign-status:
-	@$(PY) pipeline/campaign.py status --preset $(PRESET) --build $(BUILD)
+	@$(call CAMPAIGN,status)
 campaign-commit:
-	$(PY) pipeline/campaign.py commit --preset $(PRESET) --build $(BUILD)
+	$(call CAMPAIGN,commit)
 
 .PHONY: campaign campaign-status campaign-commit
 

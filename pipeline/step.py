@@ -13,14 +13,18 @@ that exits 0 without writing its --done-file (a simulation stopped before its en
 interrupted, keeps its outputs for --resume and makes this script exit 75 (EX_TEMPFAIL): no marker.
 Steps run with SOURCE_DATE_EPOCH=0 so that figures carry no creation date.
 """
-import argparse
+import signal
+
+STOPS = {signal.SIGTERM, signal.SIGINT}
+signal.pthread_sigmask(signal.SIG_BLOCK, STOPS)  # first: a stop asked from here on is held, never a kill
+
+import argparse  # noqa: E402
 import datetime
 import fcntl
 import hashlib
 import json
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import tomllib
@@ -106,10 +110,14 @@ def main():
     print(f"[{args.name}] {' '.join(command)}", flush=True)
     if args.done_file and os.path.exists(args.done_file):
         os.remove(args.done_file)
-    child = subprocess.Popen(command, env=env)
-    # A stop asked of this step is the command's to carry out (a simulation checkpoints first).
-    for sig in (signal.SIGTERM, signal.SIGINT):
+    # A stop asked of this step is the command's to carry out (a simulation checkpoints first). One asked
+    # while this script or the simulation is still starting is held (blocked) until the simulation has
+    # its own handlers in place (flatchute-sim unblocks the signals then); other commands run unblocked.
+    unblock = None if args.done_file else lambda: signal.pthread_sigmask(signal.SIG_UNBLOCK, STOPS)
+    child = subprocess.Popen(command, env=env, preexec_fn=unblock)
+    for sig in STOPS:
         signal.signal(sig, lambda number, frame: child.send_signal(number))
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOPS)
     status = child.wait()
     event["end"] = now()
     event["exit_status"] = status

@@ -46,3 +46,6 @@ set_tests_properties(simulator_stops_on_sigterm PROPERTIES TIMEOUT 300)
 # Trajectories, HDF5 and CSV files read by other programs' readers (h5py, numpy, pandas).
 add_test(NAME files_open_in_other_tools COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/interchange_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(files_open_in_other_tools PROPERTIES TIMEOUT 300)
+# The campaign on a one-node Slurm cluster started by the test (installs slurm-wlm and munge).
+add_test(NAME campaign_on_slurm COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/slurm.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(campaign_on_slurm PROPERTIES TIMEOUT 900)

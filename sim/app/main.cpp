@@ -1,5 +1,6 @@
 // flatchute-sim: the DEM engine's command line.
 #include <csignal>
+#include <signal.h>  // sigprocmask
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -16,10 +17,24 @@
 namespace {
 volatile std::sig_atomic_t stop_signal = 0;
 extern "C" void request_stop(int signal) { stop_signal = signal; }
+
+// A stop asked at any moment, even before the run starts, is a checkpointed stop, never a kill: the
+// handlers go in first, then the signals are unblocked (pipeline/step.py starts us with them blocked,
+// so that one sent while we load is held until here).
+void catch_stop_signals() {
+  std::signal(SIGTERM, request_stop);
+  std::signal(SIGINT, request_stop);
+  sigset_t stops;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGTERM);
+  sigaddset(&stops, SIGINT);
+  sigprocmask(SIG_UNBLOCK, &stops, nullptr);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace flatchute;
+  catch_stop_signals();
   CLI::App app{
       "flatchute-sim: DEM simulation of a granular flow down a flat frictional channel (Brodu, Richard & Delannay).\n"
       "Reduced units: D (mean diameter), m (mass of a grain of diameter D), g; time in sqrt(D/g).\n"
@@ -72,8 +87,6 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
     options.progress = !quiet;
     options.stop_requested = &stop_signal;
-    std::signal(SIGTERM, request_stop);
-    std::signal(SIGINT, request_stop);
     run_simulation(c, out_dir, options);
   } catch (const ConfigError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
