@@ -67,7 +67,7 @@ TimeWindow energy_window(const RunData& run, double start, double end, int block
   const EnergyTrend trend = energy_trend(t.data(), ke.data(), t.size());
   w.kinetic_energy_cv = mean > 0 ? trend.rms / mean : 0;
   w.drift = trend.drift;
-  w.steady = trend.steady();
+  w.steady = steady_stretch(t.data(), ke.data(), t.size());
   describe_fluctuation(w, t, ke, trend.intercept, trend.slope, blocks);
   return w;
 }

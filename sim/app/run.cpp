@@ -147,10 +147,6 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
   if (has_run && !options.resume)
     throw ConfigError(fmt::format("'{}' already holds a run; use --resume to continue it, or choose another --out",
                                   out_dir));
-  fs::create_directories(dir);
-  const RunLock lock(dir / ".lock");
-
-  std::unique_ptr<Simulation> sim;
   const std::int64_t total = c.total_steps();
   const std::int64_t series_every = c.steps_per(c.series_every, "output.series_every");
   const std::int64_t snapshot_every = c.steps_per(c.snapshot_every, "output.snapshot_every");
@@ -158,6 +154,11 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
   if (total % snapshot_every != 0)
     throw ConfigError(fmt::format("config key 'run.duration' = {} is not allowed: it must be a multiple of "
                                   "output.snapshot_every = {}", c.duration, c.snapshot_every));
+  // A new run builds its starting state before it creates anything: a bad grain file leaves no directory.
+  const bool resuming = options.resume && fs::exists(checkpoint);
+  std::unique_ptr<Simulation> sim = resuming ? nullptr : std::make_unique<Simulation>(c, initial_grains(c));
+  fs::create_directories(dir);
+  const RunLock lock(dir / ".lock");
   // The walls' forces of each stretch of steps between two outputs go to the next snapshot and to
   // the open block of the time averages.
   WallForceProfile stretch(c.width, c.wall_bin_width, c.wall_bin_height), snapshot_walls = stretch;
@@ -165,7 +166,7 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
   std::vector<AverageBlock> blocks;
 
   std::ofstream series;
-  if (options.resume && fs::exists(checkpoint)) {
+  if (resuming) {
     Restart r = read_checkpoint(checkpoint.string(), c);
     sim = std::move(r.simulation);
     // Rows written after the checkpoint are dropped: the resumed run writes them again, identically.
@@ -190,7 +191,6 @@ std::int64_t run_simulation(const Config& c, const std::string& out_dir, const R
   } else {
     if (has_run && options.progress)  // a crash before the first checkpoint: nothing to resume, start over
       fmt::print(stderr, "{} has no checkpoint yet: starting the run from the beginning\n", out_dir);
-    sim = std::make_unique<Simulation>(c, initial_grains(c));  // a bad grain file fails here, before any output
     fs::create_directories(dir / "snapshots");
     write_text_atomically(dir / "config.toml", to_toml(c));
     series.open(series_path, std::ios::binary | std::ios::trunc);

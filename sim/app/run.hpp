@@ -12,7 +12,7 @@ struct RunOptions {
   bool resume = false;                //!< continue from DIR/checkpoint.h5
   bool progress = true;               //!< progress lines on stderr
   double progress_every = 5;          //!< seconds between two progress lines
-  std::string label;                  //!< put before each progress line, "[label] " (runs side by side)
+  std::string label = {};             //!< put before each progress line, "[label] " (runs side by side)
   std::int64_t stop_after_step = -1;  //!< stop there as if killed (tests of restart); -1: never
   bool profile = false;               //!< print the time split of the stages at the end
   //! Checked between stretches of steps (at most 1,000): when it reads true, the run writes a checkpoint

@@ -25,4 +25,13 @@ EnergyTrend energy_trend(const double* t, const double* ke, std::size_t count) {
   return e;
 }
 
+bool steady_stretch(const double* t, const double* ke, std::size_t count) {
+  if (count < 6) return false;
+  const std::size_t half = count / 2;
+  const EnergyTrend whole = energy_trend(t, ke, count), first = energy_trend(t, ke, half),
+                    second = energy_trend(t + half, ke + half, count - half);
+  return whole.steady() && first.steady() && second.steady() &&
+         std::abs(second.mean - first.mean) < 0.1 * whole.mean;
+}
+
 }  // namespace flatchute

@@ -48,7 +48,7 @@ bool TimeAverages::steady_now(double time) const {
   if (from < -eps || energy_.empty() || energy_.front().first > from + eps) return false;  // not long enough yet
   std::vector<double> t, ke;
   for (const auto& [ti, e] : energy_) t.push_back(ti), ke.push_back(e);
-  return t.size() >= 3 && energy_trend(t.data(), ke.data(), t.size()).steady();
+  return steady_stretch(t.data(), ke.data(), t.size());
 }
 
 bool TimeAverages::stopped_now(double time) const {

@@ -114,7 +114,11 @@ File File::create(const std::string& path) {
   f.tmp_path_ = path + ".tmp";
   f.writing_ = true;
   Handle fcpl = no_timestamps(H5P_FILE_CREATE);
-  f.file_ = Handle(H5Fcreate(f.tmp_path_.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose);
+  // The 1.10 file format: its superblock, object headers and indexes carry checksums too, so that a
+  // damaged file is refused wherever the damage is (the 1.8 default checksums none of them).
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
+  f.file_ = Handle(H5Fcreate(f.tmp_path_.c_str(), H5F_ACC_TRUNC, fcpl, fapl), H5Fclose);
   if (f.file_.get() < 0) throw Error(fmt::format("cannot create HDF5 file '{}'", f.tmp_path_));
   return f;
 }

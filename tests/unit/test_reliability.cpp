@@ -65,15 +65,21 @@ TEST_CASE("a damaged checkpoint is refused on resume, with its name", "[reliabil
   const Config c = small();
   const auto dir = test::scratch_dir("damaged_checkpoint");
   run_simulation(c, dir.string(), {.progress = false, .stop_after_step = 3000});
-  const auto checkpoint = dir / "checkpoint.h5";
+  const auto checkpoint = dir / "checkpoint.h5", intact = dir / "intact.h5";
+  fs::copy_file(checkpoint, intact);
   const auto size = fs::file_size(checkpoint);
-  {
-    std::fstream f(checkpoint, std::ios::in | std::ios::out | std::ios::binary);
-    f.seekp(static_cast<std::streamoff>(size / 2));
-    const std::string junk(64, '\x5a');
-    f.write(junk.data(), 64);
+  // Wherever the damage is (metadata, indexes or data): at each eighth of the file.
+  for (int eighth = 1; eighth < 8; ++eighth) {
+    fs::copy_file(intact, checkpoint, fs::copy_options::overwrite_existing);
+    {
+      std::fstream f(checkpoint, std::ios::in | std::ios::out | std::ios::binary);
+      f.seekp(static_cast<std::streamoff>(size * eighth / 8));
+      const std::string junk(64, '\x5a');
+      f.write(junk.data(), 64);
+    }
+    INFO("64 bytes damaged at " << size * eighth / 8 << " of " << size);
+    CHECK_THROWS_WITH(run_simulation(c, dir.string(), {.resume = true, .progress = false}), Contains("checkpoint.h5"));
   }
-  CHECK_THROWS_WITH(run_simulation(c, dir.string(), {.resume = true, .progress = false}), Contains("checkpoint.h5"));
 }
 
 TEST_CASE("a config path that is a directory is refused", "[reliability]") {
