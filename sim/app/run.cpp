@@ -50,7 +50,7 @@ void update_xdmf(const fs::path& dir, const Config& c, std::int64_t step, std::s
   std::vector<XdmfEntry> entries;
   for (std::int64_t k = 0; k * every <= step; ++k)
     entries.push_back({snapshot_name(k), static_cast<double>(k * every) * c.dt, grains});
-  write_xdmf((dir / "snapshots.xdmf").string(), entries);
+  write_xdmf((dir / "snapshots.xdmf").string(), entries, {c.length, c.width, c.wall_bin_height, c.side_walls});
 }
 
 std::string duration_text(double seconds) {

@@ -11,8 +11,15 @@ struct XdmfEntry {
   std::size_t grains;
 };
 
-//! Writes (atomically) an XDMF 3 temporal collection so that ParaView opens the snapshots as points
-//! with diameter, velocity and angular velocity.
-void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries);
+//! The channel as ParaView draws it: the base z = 0 and, with side walls, the walls y = 0 and y = W,
+//! over one period 0 ≤ x ≤ L, up to `height` (D).
+struct XdmfChannel {
+  double length, width, height;
+  bool side_walls;
+};
+
+//! Writes (atomically) an XDMF 3 file that ParaView opens as the snapshots in time (points with their
+//! id, diameter, velocity and angular velocity) beside the channel's base and walls (quadrilaterals).
+void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries, const XdmfChannel& channel);
 
 }  // namespace flatchute

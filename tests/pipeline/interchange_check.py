@@ -3,6 +3,9 @@
 - flatchute-export's trajectories, read back by readers of this script's own (not the writer's code),
   against the snapshots read with h5py: every frame, every grain's id, position, velocity, angular
   velocity, radius; the box;
+- the XDMF that ParaView opens: every data item names a dataset of its snapshot with its shape and
+  type (the grains' id among them), and the channel's base and side walls are quadrilaterals on the
+  box's faces;
 - every HDF5 dataset has a `units` attribute, and string attributes read as text (str), not bytes;
 - every CSV table reads with pandas.read_csv(path, comment="#") and numpy.genfromtxt(path,
   delimiter=",", names=True), with the header's columns and every row.
@@ -102,6 +105,34 @@ for name in ["snapshots/" + snaps[-1], "checkpoint.h5"]:
         assert not missing, f"{name}: datasets without units: {missing}"
         assert isinstance(f.attrs["format"], str) and isinstance(f["/grains/position"].attrs["units"], str), name
 print("HDF5: every dataset has its units; string attributes are text")
+
+import xml.etree.ElementTree as ET  # noqa: E402
+root = ET.parse(os.path.join(run, "snapshots.xdmf")).getroot()
+steps = root.findall("./Domain/Grid[@Name='grains']/Grid")
+assert len(steps) == len(snaps), (len(steps), len(snaps))
+for step in steps:
+    names = [a.get("Name") for a in step.findall("Attribute")]
+    assert names == ["id", "diameter", "velocity", "angular_velocity"], names
+    for item in step.iter("DataItem"):
+        file, dataset = item.text.split(":")
+        with h5py.File(os.path.join(run, file)) as f:
+            data = f[dataset]
+            dims = tuple(int(n) for n in item.get("Dimensions").split())
+            assert data.shape == dims, (file, dataset, data.shape, dims)
+            kind = {"Int": "i", "Float": "f"}[item.get("NumberType")]
+            assert data.dtype.kind == kind and data.dtype.itemsize == int(item.get("Precision")), (dataset, data.dtype)
+channel = root.find("./Domain/Grid[@Name='channel']")
+corners = np.array(channel.find("Geometry/DataItem").text.split(), float).reshape(-1, 3)
+quads = np.array(channel.find("Topology/DataItem").text.split(), int).reshape(-1, 4)
+import tomllib  # noqa: E402
+with h5py.File(os.path.join(run, "snapshots", snaps[-1])) as f:
+    geometry = tomllib.loads(f.attrs["config"])["geometry"]
+length, width = geometry["length"], geometry["width"]
+faces = [np.ptp(corners[q], axis=0) for q in quads]
+assert len(quads) == 3 and np.allclose(faces[0], [length, width, 0]), faces  # the base
+assert all(np.isclose(f[0], length) and np.isclose(f[1], 0) and f[2] > 0 for f in faces[1:]), faces  # the walls
+assert sorted(corners[quads[1:], 1].mean(axis=1)) == [0, width], "walls at y = 0 and y = W"
+print(f"XDMF: {len(steps)} time steps with the grains' id, the base and both side walls")
 
 import pandas  # noqa: E402
 analysis = os.path.join(work, "analysis")
