@@ -16,6 +16,7 @@ add_library(flatchute_sim STATIC
   io/hdf5_file.cpp
   io/provenance.cpp
   io/grain_file.cpp
+  io/initial_state.cpp
   io/snapshot.cpp
   io/series.cpp
   io/checkpoint.cpp

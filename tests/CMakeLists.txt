@@ -49,3 +49,5 @@ set_tests_properties(files_open_in_other_tools PROPERTIES TIMEOUT 300)
 # The campaign on a one-node Slurm cluster started by the test (installs slurm-wlm and munge).
 add_test(NAME campaign_on_slurm COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/slurm.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(campaign_on_slurm PROPERTIES TIMEOUT 900)
+# Every include points down the layers (docs/architecture.md).
+add_test(NAME includes_point_down_the_layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/architecture/check_layers.py)

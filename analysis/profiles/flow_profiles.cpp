@@ -7,8 +7,8 @@
 #include <gsl/gsl_fit.h>
 
 #include "core/channel.hpp"
+#include "core/walls.hpp"
 #include "profiles/smoothing.hpp"
-#include "walls/flat_walls.hpp"
 
 namespace flatchute::analysis {
 namespace {

@@ -12,11 +12,11 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include "core/initial.hpp"
 #include "integrate/simulation.hpp"
 #include "io/averages_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/initial_state.hpp"
 #include "io/provenance.hpp"
 #include "io/series.hpp"
 #include "io/snapshot.hpp"

@@ -6,8 +6,8 @@
 #include "contact/pair_law.hpp"
 #include "core/channel.hpp"
 #include "core/grains.hpp"
+#include "core/predicted_velocities.hpp"
 #include "core/team.hpp"
-#include "integrate/velocity_verlet.hpp"
 #include "neighbor/verlet_list.hpp"
 
 namespace flatchute {

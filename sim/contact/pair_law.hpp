@@ -85,11 +85,4 @@ inline PairLaw derive_pair_law(const ContactInputs& in, const ContactModel& mode
   return m_eff > proportional_above ? m_eff : root;
 }
 
-//! Duration t_c of a normal collision (time during which δ > 0) for effective mass m_eff.
-inline double contact_duration(const ContactInputs& in, double effective_mass) {
-  constexpr double pi2 = std::numbers::pi * std::numbers::pi;
-  const double ln_en = std::log(in.restitution_normal);
-  return std::sqrt(effective_mass * (pi2 + ln_en * ln_en) / in.stiffness_normal);
-}
-
 }  // namespace flatchute

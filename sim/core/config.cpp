@@ -11,7 +11,6 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "contact/pair_law.hpp"
 
 namespace flatchute {
 namespace {

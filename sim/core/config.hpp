@@ -4,19 +4,13 @@
 #include <string>
 #include <vector>
 
+#include "core/contact_inputs.hpp"
+
 namespace flatchute {
 
 //! \brief Raised for any invalid configuration; the message names the key, the value and what is allowed.
 struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
-};
-
-//! \brief Physical inputs of one pair type (grain–grain or grain–wall), as in the paper's Table I.
-struct ContactInputs {
-  double stiffness_normal;        //!< k_n (mg/D)
-  double restitution_normal;      //!< e_n, in (0, 1]
-  double restitution_tangential;  //!< e_t, in (0, 1]
-  double friction;                //!< μ (Coulomb), ≥ 0
 };
 
 //! \brief The contact law's readings where the paper leaves a choice (docs/model.md, docs/fidelity.md).

@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include "core/random.hpp"
-#include "io/grain_file.hpp"
 
 namespace flatchute {
 namespace {
@@ -89,12 +88,6 @@ void add_bumpy_base(const Config& c, Grains& g) {
       py = c.side_walls ? std::clamp(py, 0.5, c.width - 0.5) : std::fmod(py + c.width, c.width);
       g.add(next_id++, 1.0, px, py, 0.0);
     }
-}
-
-Grains initial_grains(const Config& c) {
-  Grains g = c.initial == InitialKind::drop ? drop_assembly(c) : read_grain_file(c.initial_file, c);
-  if (c.base == BaseKind::bumpy) add_bumpy_base(c, g);
-  return g;
 }
 
 }  // namespace flatchute

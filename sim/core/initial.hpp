@@ -21,7 +21,4 @@ Grains drop_assembly(const Config& c);
 //! lattice of spacing D with a seeded jitter of 0.05 D in x and y; appended after the mobile grains.
 void add_bumpy_base(const Config& c, Grains& g);
 
-//! The initial state the config asks for (drop or file), with the bumpy base when requested.
-Grains initial_grains(const Config& c);
-
 }  // namespace flatchute

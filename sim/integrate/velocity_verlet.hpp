@@ -3,26 +3,12 @@
 
 #include "core/channel.hpp"
 #include "core/grains.hpp"
+#include "core/predicted_velocities.hpp"
 #include "core/team.hpp"
 #include "core/vec3.hpp"
 #include "neighbor/displacement_range.hpp"
 
 namespace flatchute {
-
-//! \brief Velocities at the end of the step, predicted from the half-step ones and the last forces.
-//!
-//! The dashpots must see the velocity at the time the force acts: with the half-step velocity the
-//! restitution coefficients would be off at first order in dt (by about 1 % for the base at dt = 1e-4).
-struct PredictedVelocities {
-  std::vector<double> vx, vy, vz, wx, wy, wz;
-  void resize(std::size_t grains) {
-    for (auto* a : {&vx, &vy, &vz, &wx, &wy, &wz}) a->resize(grains);
-  }
-  //! Reorders them with the grains (Grains::permute).
-  void permute(const std::vector<std::uint32_t>& new_to_old) {
-    for (auto* a : {&vx, &vy, &vz, &wx, &wy, &wz}) reorder(*a, new_to_old);
-  }
-};
 
 //! \brief The grain passes of velocity Verlet.
 //!

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "core/config.hpp"
-#include "walls/flat_walls.hpp"
+#include "core/walls.hpp"
 
 namespace flatchute {
 

@@ -5,10 +5,10 @@
 #include "contact/pair_law.hpp"
 #include "core/channel.hpp"
 #include "core/grains.hpp"
+#include "core/predicted_velocities.hpp"
 #include "core/team.hpp"
 #include "core/vec3.hpp"
 #include "core/walls.hpp"
-#include "integrate/velocity_verlet.hpp"
 #include "neighbor/displacement_range.hpp"
 
 namespace flatchute {

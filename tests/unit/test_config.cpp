@@ -6,6 +6,7 @@
 #include "app/run.hpp"
 #include "core/initial.hpp"
 #include "helpers.hpp"
+#include "io/initial_state.hpp"
 #include "neighbor/verlet_list.hpp"
 
 using namespace flatchute;

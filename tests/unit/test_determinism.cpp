@@ -13,11 +13,11 @@
 #include <fmt/format.h>
 
 #include "app/run.hpp"
-#include "core/initial.hpp"
+#include "helpers.hpp"
 #include "integrate/simulation.hpp"
+#include "io/initial_state.hpp"
 #include "io/snapshot.hpp"
 #include "walls/wall_force_profile.hpp"
-#include "helpers.hpp"
 
 using namespace flatchute;
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "core/initial.hpp"
 #include "helpers.hpp"
 #include "integrate/simulation.hpp"
+#include "io/initial_state.hpp"
 
 using namespace flatchute;
 

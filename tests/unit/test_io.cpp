@@ -5,11 +5,11 @@
 #include <regex>
 
 #include "app/run.hpp"
-#include "core/initial.hpp"
 #include "helpers.hpp"
 #include "integrate/simulation.hpp"
 #include "io/grain_file.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/initial_state.hpp"
 #include "io/snapshot.hpp"
 #include "walls/wall_force_profile.hpp"
 
@@ -110,6 +110,6 @@ TEST_CASE("the XDMF sidecar references datasets that exist", "[io]") {
     CHECK(f.exists(dataset));
     ++checked;
   }
-  CHECK(checked == 3 * 4);  // snapshots at t = 0, 0.1, 0.2; position, diameter, velocity, angular velocity
+  CHECK(checked == 3 * 5);  // snapshots at t = 0, 0.1, 0.2; position, id, diameter, velocity, angular velocity
   CHECK_THAT(xml, Contains("<Time Value=\"0.2\"/>"));
 }
