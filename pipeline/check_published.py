@@ -2,7 +2,8 @@
 """Compare every number the paper states (data/published.toml) with ours; print one table.
 
 Each row: quantity, paper, ours (± error), tolerance, and pass / FAIL / missing (no run of the preset
-measures it). Exits 1 when a row fails, 0 otherwise.
+measures it yet) / untested (the preset has no run for it: the row names the run it would need).
+Exits 1 when a row fails, 0 otherwise.
 """
 import argparse
 import math
@@ -31,8 +32,8 @@ def fmt(x, e=None):
     return s + (f" ± {e:.2g}" if e is not None and math.isfinite(e) and e > 0 else "")
 
 
-def row(quantity, paper, ours, ours_error, tolerance, ok):
-    status = "missing" if ok is None else ("pass" if ok else "FAIL")
+def row(quantity, paper, ours, ours_error, tolerance, ok, status=None):
+    status = status or ("missing" if ok is None else ("pass" if ok else "FAIL"))
     rows.append((quantity, fmt(paper), fmt(ours, ours_error), tolerance, status))
 
 
@@ -131,11 +132,35 @@ tp = theta_min(res.group("periodic_y"))
 row("θ_min, periodic y (°)", f"{py['theta_min_low']:g}–{py['theta_min_high']:g}", tp, None, f"±{py['tolerance']}",
     None if tp is None else py["theta_min_low"] - py["tolerance"] <= tp <= py["theta_min_high"] + py["tolerance"])
 
+# The variant runs' claims: what each group's runs must show at the angles the claim lists.
+CLAIM_TESTS = {
+    "unidirectional": ("unidirectional-layered", lambda s, c: s["regime"][2] == "unidirectional-layered",
+                       lambda s: s["regime"][2]),
+    "not_unidirectional": ("flowing, not unidirectional", lambda s, c: flowing(s) and not s["regime"][2].startswith("unidirectional"),
+                           lambda s: s["regime"][2]),
+    "rolls": ("a roll pair", lambda s, c: s["rolls_present"][0] == 1, lambda s: f"rolls {s['roll_amplitude'][0]:.3g}"),
+    "no_rolls": ("flowing, no roll pair", lambda s, c: flowing(s) and s["rolls_present"][0] == 0,
+                 lambda s: f"{s['regime'][2]}, rolls {s['roll_amplitude'][0]:.3g}"),
+    "dilute": ("dilute", lambda s, c: s["bulk_packing_fraction"][0] < c["dilute_below"],
+               lambda s: f"ν̄ {s['bulk_packing_fraction'][0]:.3g}"),
+}
+for name, claim in pub["claims"].items():
+    runs = {round(a): s for _, _, a, s in res.group(claim["group"])}
+    for test, (expected, passes, shown) in CLAIM_TESTS.items():
+        for a in claim.get(test, []):
+            s = runs.get(a)
+            tolerance = f"ν̄ < {claim['dilute_below']}" if test == "dilute" else "label"
+            row(f"{claim['group']} at {a}°: {expected}", expected, None if s is None else shown(s), None, tolerance,
+                None if s is None else passes(s, claim))
+    if "untested" in claim:
+        row(f"{claim['group']}: not tested by the preset", "", claim["untested"], None, "", None, status="untested")
+
 widths = [max(len(str(r[i])) for r in rows + [("quantity", "paper", "ours", "tolerance", "status")]) for i in range(5)]
 header = ("quantity", "paper", "ours (± error)", "tolerance", "status")
 print("  ".join(h.ljust(wd) for h, wd in zip(header, widths)))
 for r in rows:
     print("  ".join(str(c).ljust(wd) for c, wd in zip(r, widths)))
-counts = {s: sum(1 for r in rows if r[4] == s) for s in ("pass", "FAIL", "missing")}
-print(f"\n{counts['pass']} pass, {counts['FAIL']} fail, {counts['missing']} missing (results: {args.results})")
+counts = {s: sum(1 for r in rows if r[4] == s) for s in ("pass", "FAIL", "missing", "untested")}
+print(f"\n{counts['pass']} pass, {counts['FAIL']} fail, {counts['missing']} missing, {counts['untested']} not testable "
+      f"by the preset (results: {args.results})")
 sys.exit(1 if counts["FAIL"] else 0)
