@@ -138,186 +138,242 @@ bool averaging_over(const TimeAverages& a) {
   return a.state() == TimeAverages::State::complete || a.state() == TimeAverages::State::stopped;
 }
 
-}  // namespace
+//! One call of run_simulation: the run directory's files, the simulation, its time averages and the
+//! walls' forces between outputs, from the start (or the checkpoint) to the end (or a stop).
+class RunLoop {
+ public:
+  RunLoop(const Config& c, const std::string& out_dir, const RunOptions& options)
+      : c_(c), options_(options), dir_(out_dir), checkpoint_(dir_ / "checkpoint.h5"), series_path_(dir_ / "series.csv"),
+        averages_path_(dir_ / "averages.h5"), total_(c.total_steps()),
+        series_every_(c.steps_per(c.series_every, "output.series_every")),
+        snapshot_every_(c.steps_per(c.snapshot_every, "output.snapshot_every")),
+        checkpoint_every_(c.steps_per(c.checkpoint_every, "output.checkpoint_every")),
+        stretch_(c.width, c.wall_bin_width, c.wall_bin_height), snapshot_walls_(stretch_), averages_(c) {
+    if (total_ % snapshot_every_ != 0)
+      throw ConfigError(fmt::format("config key 'run.duration' = {} is not allowed: it must be a multiple of "
+                                    "output.snapshot_every = {}", c.duration, c.snapshot_every));
+  }
 
-std::int64_t run_simulation(const Config& c, const std::string& out_dir, const RunOptions& options) {
-  const fs::path dir(out_dir);
-  const fs::path checkpoint = dir / "checkpoint.h5", series_path = dir / "series.csv", averages_path = dir / "averages.h5";
-  const bool has_run = fs::exists(checkpoint) || fs::exists(series_path);
-  if (has_run && !options.resume)
-    throw ConfigError(fmt::format("'{}' already holds a run; use --resume to continue it, or choose another --out",
-                                  out_dir));
-  const std::int64_t total = c.total_steps();
-  const std::int64_t series_every = c.steps_per(c.series_every, "output.series_every");
-  const std::int64_t snapshot_every = c.steps_per(c.snapshot_every, "output.snapshot_every");
-  const std::int64_t checkpoint_every = c.steps_per(c.checkpoint_every, "output.checkpoint_every");
-  if (total % snapshot_every != 0)
-    throw ConfigError(fmt::format("config key 'run.duration' = {} is not allowed: it must be a multiple of "
-                                  "output.snapshot_every = {}", c.duration, c.snapshot_every));
-  // A new run builds its starting state before it creates anything: a bad grain file leaves no directory.
-  const bool resuming = options.resume && fs::exists(checkpoint);
-  std::unique_ptr<Simulation> sim = resuming ? nullptr : std::make_unique<Simulation>(c, initial_grains(c));
-  fs::create_directories(dir);
-  const RunLock lock(dir / ".lock");
-  // The walls' forces of each stretch of steps between two outputs go to the next snapshot and to
-  // the open block of the time averages.
-  WallForceProfile stretch(c.width, c.wall_bin_width, c.wall_bin_height), snapshot_walls = stretch;
-  TimeAverages averages(c);
-  std::vector<AverageBlock> blocks;
+  //! Opens the run: a new one builds its starting state before it creates anything (a bad grain file
+  //! leaves no directory); a resumed one reads its checkpoint under the directory's lock.
+  void open() {
+    const bool has_run = fs::exists(checkpoint_) || fs::exists(series_path_);
+    if (has_run && !options_.resume)
+      throw ConfigError(fmt::format("'{}' already holds a run; use --resume to continue it, or choose another --out",
+                                    dir_.string()));
+    const bool resuming = options_.resume && fs::exists(checkpoint_);
+    if (!resuming) sim_ = std::make_unique<Simulation>(c_, initial_grains(c_));
+    fs::create_directories(dir_);
+    lock_ = std::make_unique<RunLock>(dir_ / ".lock");
+    if (resuming) {
+      resume();
+    } else {
+      if (has_run && options_.progress)  // a crash before the first checkpoint: nothing to resume, start over
+        fmt::print(stderr, "{} has no checkpoint yet: starting the run from the beginning\n", dir_.string());
+      start();
+    }
+    first_ = sim_->step_index();
+  }
 
-  std::ofstream series;
-  if (resuming) {
-    Restart r = read_checkpoint(checkpoint.string(), c);
-    sim = std::move(r.simulation);
+  //! Steps to the end, or to a stop; returns the steps done.
+  std::int64_t run() {
+    started_ = last_report_ = clock::now();
+    if (finished() && options_.progress)
+      fmt::print(stderr, "{} is complete at t = {} (nothing to run; a longer run.duration extends a run that ran to "
+                         "its duration)\n", dir_.string(), sim_->time());
+    if (!finished()) fs::remove(dir_ / "finished.txt");
+    while (!finished()) {
+      const std::int64_t step = advance_stretch();
+      const auto output_start = clock::now();
+      write_outputs(step);
+      const auto now = clock::now();
+      output_seconds_ += std::chrono::duration<double>(now - output_start).count();
+      if (step == options_.stop_after_step) return step - first_;
+      if (options_.stop_requested && *options_.stop_requested && !finished()) return stop_on_request(step);
+      if (options_.progress && (now - last_report_ > std::chrono::duration<double>(options_.progress_every) || finished()))
+        report_progress(now, step);
+    }
+    finish();
+    if (options_.profile) print_profile();
+    return sim_->step_index() - first_;
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+
+  bool finished() const { return sim_->step_index() >= total_ || (c_.stop_when_averaged && averaging_over(averages_)); }
+
+  void start() {
+    fs::create_directories(dir_ / "snapshots");
+    write_text_atomically(dir_ / "config.toml", to_toml(c_));
+    series_.open(series_path_, std::ios::binary | std::ios::trunc);
+    const SeriesRow first_row = measure_series(*sim_);
+    // The header first (numpy.genfromtxt(names=True) reads it there), then the provenance comments.
+    series_ << series_header() << provenance_comment("flatchute-series", c_) << format_series_row(first_row);
+    averages_.observe_energy(first_row.time, first_row.kinetic_energy);
+    sim_->release_build_storage();
+    write_snapshot((dir_ / snapshot_name(0)).string(), make_snapshot(*sim_, snapshot_walls_), c_);
+    update_xdmf(dir_, c_, 0, sim_->grains().mobile_count);
+  }
+
+  void resume() {
+    Restart r = read_checkpoint(checkpoint_.string(), c_);
+    sim_ = std::move(r.simulation);
     // Rows written after the checkpoint are dropped: the resumed run writes them again, identically.
-    if (!fs::exists(series_path) || static_cast<std::int64_t>(fs::file_size(series_path)) < r.series_bytes)
+    if (!fs::exists(series_path_) || static_cast<std::int64_t>(fs::file_size(series_path_)) < r.series_bytes)
       throw h5::Error(fmt::format("'{}' is shorter than the checkpoint says; the run directory is damaged",
-                                  series_path.string()));
-    fs::resize_file(series_path, static_cast<std::uintmax_t>(r.series_bytes));
-    if (r.snapshot_walls) snapshot_walls = std::move(*r.snapshot_walls);
-    if (averages.enabled()) {
+                                  series_path_.string()));
+    fs::resize_file(series_path_, static_cast<std::uintmax_t>(r.series_bytes));
+    if (r.snapshot_walls) snapshot_walls_ = std::move(*r.snapshot_walls);
+    if (averages_.enabled()) {
       if (!r.averaging)
         throw ConfigError(fmt::format("{}: the checkpoint holds no time averages; resume with the config it was "
-                                      "written with", checkpoint.string()));
-      averages.restore(r.averaging->first, std::move(r.averaging->second));
-      for (const auto& [t, ke] : series_energy(series_path, sim->time() - c.averaging.steady_interval))
-        averages.observe_energy(t, ke);
-      blocks = closed_blocks(averages_path, averages.closed_blocks());
+                                      "written with", checkpoint_.string()));
+      averages_.restore(r.averaging->first, std::move(r.averaging->second));
+      for (const auto& [t, ke] : series_energy(series_path_, sim_->time() - c_.averaging.steady_interval))
+        averages_.observe_energy(t, ke);
+      blocks_ = closed_blocks(averages_path_, averages_.closed_blocks());
     }
-    series.open(series_path, std::ios::binary | std::ios::app);
-    write_text_atomically(dir / "config.toml", to_toml(c));  // a longer run.duration is what the run now is
-    if (options.progress)
-      fmt::print(stderr, "resuming {} at step {} (t = {})\n", out_dir, sim->step_index(), sim->time());
-  } else {
-    if (has_run && options.progress)  // a crash before the first checkpoint: nothing to resume, start over
-      fmt::print(stderr, "{} has no checkpoint yet: starting the run from the beginning\n", out_dir);
-    fs::create_directories(dir / "snapshots");
-    write_text_atomically(dir / "config.toml", to_toml(c));
-    series.open(series_path, std::ios::binary | std::ios::trunc);
-    const SeriesRow first_row = measure_series(*sim);
-    // The header first (numpy.genfromtxt(names=True) reads it there), then the provenance comments.
-    series << series_header() << provenance_comment("flatchute-series", c) << format_series_row(first_row);
-    averages.observe_energy(first_row.time, first_row.kinetic_energy);
-    sim->release_build_storage();
-    write_snapshot((dir / snapshot_name(0)).string(), make_snapshot(*sim, snapshot_walls), c);
-    update_xdmf(dir, c, 0, sim->grains().mobile_count);
+    series_.open(series_path_, std::ios::binary | std::ios::app);
+    write_text_atomically(dir_ / "config.toml", to_toml(c_));  // a longer run.duration is what the run now is
+    if (options_.progress)
+      fmt::print(stderr, "resuming {} at step {} (t = {})\n", dir_.string(), sim_->step_index(), sim_->time());
   }
 
-  using clock = std::chrono::steady_clock;
-  const auto started = clock::now();
-  double output_seconds = 0;
-  auto last_report = started;
-  const std::int64_t first = sim->step_index();
-  auto finished = [&] { return sim->step_index() >= total || (c.stop_when_averaged && averaging_over(averages)); };
-  if (finished() && options.progress)
-    fmt::print(stderr, "{} is complete at t = {} (nothing to run; a longer run.duration extends a run that ran to "
-                       "its duration)\n", out_dir, sim->time());
-  if (!finished()) fs::remove(dir / "finished.txt");
-  while (!finished()) {
-    // The steps up to the next output (at most one chunk) in one go: one parallel region for all of them.
-    const std::int64_t at = sim->step_index();
-    // Every stretch ends on a multiple of one of these periods: a run stopped at the end of any stretch
-    // and resumed there takes the same stretches, hence the same sums of the walls' forces.
-    std::int64_t next = std::min({total, (at / series_every + 1) * series_every, (at / snapshot_every + 1) * snapshot_every,
-                                  (at / steps_between_reports + 1) * steps_between_reports, averages.next_sample(at)});
-    if (options.stop_after_step > at) next = std::min(next, options.stop_after_step);
-    sim->advance(next - at, &stretch);
-    refuse_non_finite(*sim, checkpoint);
-    snapshot_walls.add(stretch);
-    averages.add_walls(stretch);
-    stretch.reset();
-    const std::int64_t step = sim->step_index();
-    const auto output_start = clock::now();
-    if (step % series_every == 0) {
-      const SeriesRow row = measure_series(*sim);
-      series << format_series_row(row);
-      averages.observe_energy(row.time, row.kinetic_energy);
-    }
-    if (averages.is_sample(step))
-      if (auto closed = averages.sample(step, sim->grains())) {
-        const double end = static_cast<double>(step) * c.dt;
-        blocks.push_back({end - c.averaging.block, end, std::move(closed->second)});
-        write_averages(averages_path.string(), c, averages, blocks);
-      }
-    const bool stop_now = c.stop_when_averaged && averaging_over(averages);
-    if (step % snapshot_every == 0 || stop_now) {
-      sim->release_build_storage();  // the writes below are the run's peak of memory
-      if (step % snapshot_every == 0) {
-        write_snapshot((dir / snapshot_name(step / snapshot_every)).string(), make_snapshot(*sim, snapshot_walls), c);
-        snapshot_walls.reset();
-        update_xdmf(dir, c, step, sim->grains().mobile_count);
-      }
-      if (step % checkpoint_every == 0 || step == total || stop_now) {
-        series.flush();
-        if (!series) throw h5::Error(fmt::format("cannot write '{}'", series_path.string()));
-        write_checkpoint(checkpoint.string(), *sim, static_cast<std::int64_t>(fs::file_size(series_path)), &averages);
-      }
-    }
-    if (stop_now && averages.state() == TimeAverages::State::stopped && blocks.empty())
-      write_averages(averages_path.string(), c, averages, blocks);  // the file says the flow stopped
-    const auto now = clock::now();
-    output_seconds += std::chrono::duration<double>(now - output_start).count();
-    if (step == options.stop_after_step) return step - first;
-    if (options.stop_requested && *options.stop_requested && !finished()) {
-      series.flush();
-      if (!series) throw h5::Error(fmt::format("cannot write '{}'", series_path.string()));
-      write_checkpoint(checkpoint.string(), *sim, static_cast<std::int64_t>(fs::file_size(series_path)), &averages,
-                       &snapshot_walls);
-      if (options.progress)
-        fmt::print(stderr, "stopped on request at step {} (t = {}): checkpoint written; continue with --resume\n",
-                   step, sim->time());
-      return step - first;
-    }
-    if (options.progress && (now - last_report > std::chrono::duration<double>(options.progress_every) || finished())) {
-      last_report = now;
-      const double wall = std::chrono::duration<double>(now - started).count();
-      const double rate = static_cast<double>(step - first) / std::max(wall, 1e-9);
-      const SeriesRow row = measure_series(*sim);
-      // One write per line: the lines of runs side by side do not interleave.
-      fmt::print(stderr, "{}step {}/{} t={:.2f} ({:.1f}%) {:.0f} steps/s ETA {} KE={:.4g} mgD contacts={}{}\n",
-                 options.label.empty() ? std::string() : "[" + options.label + "] ", step, total,
-                 sim->time(), 100.0 * static_cast<double>(step) / static_cast<double>(total), rate,
-                 duration_text(static_cast<double>(total - step) / rate), row.kinetic_energy, row.pair_contacts,
-                 averages.enabled() ? averaging_progress(averages, c) : std::string());
-    }
+  //! The steps up to the next output (at most one chunk) in one go: one parallel region for all of
+  //! them. Every stretch ends on a multiple of one of the outputs' periods: a run stopped at the end
+  //! of any stretch and resumed there takes the same stretches, hence the same sums of the walls' forces.
+  std::int64_t advance_stretch() {
+    const std::int64_t at = sim_->step_index();
+    std::int64_t next = std::min({total_, (at / series_every_ + 1) * series_every_, (at / snapshot_every_ + 1) * snapshot_every_,
+                                  (at / steps_between_reports + 1) * steps_between_reports, averages_.next_sample(at)});
+    if (options_.stop_after_step > at) next = std::min(next, options_.stop_after_step);
+    sim_->advance(next - at, &stretch_);
+    refuse_non_finite(*sim_, checkpoint_);
+    snapshot_walls_.add(stretch_);
+    averages_.add_walls(stretch_);
+    stretch_.reset();
+    return sim_->step_index();
   }
-  series.flush();
-  write_text_atomically(dir / "finished.txt",
-                        fmt::format("finished at t = {} sqrt(D/g) (step {}): {}\n", sim->time(), sim->step_index(),
-                                    sim->step_index() >= total ? "run.duration reached"
-                                    : averages.state() == TimeAverages::State::stopped
-                                        ? "the flow stopped before its steady state"
-                                        : "the averaging window is complete"));
-  if (options.profile) {
-    const StageTimes& t = sim->stage_times();
-    const double wall = std::chrono::duration<double>(clock::now() - started).count();
-    const double steps = static_cast<double>(sim->step_index() - first);
-    const double n = static_cast<double>(sim->grains().mobile_count);
+
+  void write_outputs(std::int64_t step) {
+    if (step % series_every_ == 0) {
+      const SeriesRow row = measure_series(*sim_);
+      series_ << format_series_row(row);
+      averages_.observe_energy(row.time, row.kinetic_energy);
+    }
+    if (averages_.is_sample(step))
+      if (auto closed = averages_.sample(step, sim_->grains())) {
+        const double end = static_cast<double>(step) * c_.dt;
+        blocks_.push_back({end - c_.averaging.block, end, std::move(closed->second)});
+        write_averages(averages_path_.string(), c_, averages_, blocks_);
+      }
+    const bool stop_now = c_.stop_when_averaged && averaging_over(averages_);
+    if (step % snapshot_every_ == 0 || stop_now) {
+      sim_->release_build_storage();  // the writes below are the run's peak of memory
+      if (step % snapshot_every_ == 0) {
+        write_snapshot((dir_ / snapshot_name(step / snapshot_every_)).string(), make_snapshot(*sim_, snapshot_walls_), c_);
+        snapshot_walls_.reset();
+        update_xdmf(dir_, c_, step, sim_->grains().mobile_count);
+      }
+      if (step % checkpoint_every_ == 0 || step == total_ || stop_now) write_run_checkpoint(nullptr);
+    }
+    if (stop_now && averages_.state() == TimeAverages::State::stopped && blocks_.empty())
+      write_averages(averages_path_.string(), c_, averages_, blocks_);  // the file says the flow stopped
+  }
+
+  //! The checkpoint, with the series flushed up to it (and, between snapshots, the walls' forces since the last).
+  void write_run_checkpoint(const WallForceProfile* since_snapshot) {
+    series_.flush();
+    if (!series_) throw h5::Error(fmt::format("cannot write '{}'", series_path_.string()));
+    write_checkpoint(checkpoint_.string(), *sim_, static_cast<std::int64_t>(fs::file_size(series_path_)), &averages_,
+                     since_snapshot);
+  }
+
+  std::int64_t stop_on_request(std::int64_t step) {
+    write_run_checkpoint(&snapshot_walls_);
+    if (options_.progress)
+      fmt::print(stderr, "stopped on request at step {} (t = {}): checkpoint written; continue with --resume\n", step,
+                 sim_->time());
+    return step - first_;
+  }
+
+  void report_progress(clock::time_point now, std::int64_t step) {
+    last_report_ = now;
+    const double wall = std::chrono::duration<double>(now - started_).count();
+    const double rate = static_cast<double>(step - first_) / std::max(wall, 1e-9);
+    const SeriesRow row = measure_series(*sim_);
+    // One write per line: the lines of runs side by side do not interleave.
+    fmt::print(stderr, "{}step {}/{} t={:.2f} ({:.1f}%) {:.0f} steps/s ETA {} KE={:.4g} mgD contacts={}{}\n",
+               options_.label.empty() ? std::string() : "[" + options_.label + "] ", step, total_, sim_->time(),
+               100.0 * static_cast<double>(step) / static_cast<double>(total_), rate,
+               duration_text(static_cast<double>(total_ - step) / rate), row.kinetic_energy, row.pair_contacts,
+               averages_.enabled() ? averaging_progress(averages_, c_) : std::string());
+  }
+
+  void finish() {
+    series_.flush();
+    write_text_atomically(dir_ / "finished.txt",
+                          fmt::format("finished at t = {} sqrt(D/g) (step {}): {}\n", sim_->time(), sim_->step_index(),
+                                      sim_->step_index() >= total_ ? "run.duration reached"
+                                      : averages_.state() == TimeAverages::State::stopped
+                                          ? "the flow stopped before its steady state"
+                                          : "the averaging window is complete"));
+  }
+
+  void print_profile() const {
+    const StageTimes& t = sim_->stage_times();
+    const double wall = std::chrono::duration<double>(clock::now() - started_).count();
+    const double steps = static_cast<double>(sim_->step_index() - first_);
+    const double n = static_cast<double>(sim_->grains().mobile_count);
     fmt::print(stderr,
                "profile: {} steps of {} grains in {:.3f} s: {:.4g} particle-steps/s, {} list rebuilds, "
                "{} gatherings of near pairs, "
                "{:.2f} listed pairs, {:.2f} near pairs and {:.2f} contacts per grain\n"
                "  neighbour build {:6.1f} %\n  pair contacts   {:6.1f} %\n"
                "  walls           {:6.1f} %\n  integration     {:6.1f} %\n  output          {:6.1f} %\n",
-               steps, n, wall, n * steps / wall, sim->rebuild_count(), sim->near_gathering_count(),
-               static_cast<double>(sim->neighbours().pair_count()) / n, static_cast<double>(sim->near_pair_count()) / n,
-               static_cast<double>(sim->pair_contact_count()) / n,
-               100 * t.neighbours / wall, 100 * t.pairs / wall, 100 * t.walls / wall, 100 * t.integrate / wall, 100 * output_seconds / wall);
+               steps, n, wall, n * steps / wall, sim_->rebuild_count(), sim_->near_gathering_count(),
+               static_cast<double>(sim_->neighbours().pair_count()) / n, static_cast<double>(sim_->near_pair_count()) / n,
+               static_cast<double>(sim_->pair_contact_count()) / n, 100 * t.neighbours / wall, 100 * t.pairs / wall,
+               100 * t.walls / wall, 100 * t.integrate / wall, 100 * output_seconds_ / wall);
     auto listed = [](const std::vector<double>& shares) {
       std::string text;
       for (double s : shares) text += fmt::format("{}{:.3f}", text.empty() ? "" : " / ", s);
       return text;
     };
-    const WorkShares& shares = sim->work_shares();
+    const WorkShares& shares = sim_->work_shares();
     fmt::print(stderr, "  threads' shares of the slabs (the grains follow them) {}\n", listed(shares.shares()));
     std::vector<double> busy;
-    for (double seconds : shares.busy()) busy.push_back(seconds / (wall - output_seconds));
+    for (double seconds : shares.busy()) busy.push_back(seconds / (wall - output_seconds_));
     fmt::print(stderr,
                "  threads' work in the stages the shares split, of the stepping time: {} (the rest: waits, list builds, "
                "reorderings)\n",
                listed(busy));
   }
-  return sim->step_index() - first;
+
+  const Config& c_;
+  const RunOptions& options_;
+  const fs::path dir_, checkpoint_, series_path_, averages_path_;
+  const std::int64_t total_, series_every_, snapshot_every_, checkpoint_every_;
+  std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<RunLock> lock_;
+  // The walls' forces of each stretch of steps between two outputs go to the next snapshot and to
+  // the open block of the time averages.
+  WallForceProfile stretch_, snapshot_walls_;
+  TimeAverages averages_;
+  std::vector<AverageBlock> blocks_;
+  std::ofstream series_;
+  std::int64_t first_ = 0;
+  clock::time_point started_, last_report_;
+  double output_seconds_ = 0;
+};
+
+}  // namespace
+
+std::int64_t run_simulation(const Config& c, const std::string& out_dir, const RunOptions& options) {
+  RunLoop loop(c, out_dir, options);
+  loop.open();
+  return loop.run();
 }
 
 }  // namespace flatchute
