@@ -9,7 +9,7 @@ namespace flatchute {
 
 //! Mass of a grain of diameter d (uniform density: m(D) = 1), in m. An expression, not an array:
 //! the integration pass and the contact law read the diameter anyway, and each array fewer is a
-//! stream fewer for the pass and a gather fewer for the law (+8 %, docs/performance.md).
+//! stream fewer for the integration pass and a gather fewer for the law.
 [[gnu::always_inline]] inline double grain_mass(double d) { return d * d * d; }
 //! Moment of inertia of a grain of diameter d, 2/5 m r² with r = d/2 (m D²).
 [[gnu::always_inline]] inline double grain_inertia(double d) { return 0.1 * d * d * d * d * d; }

@@ -27,15 +27,12 @@ void spin_then_sleep(const std::atomic<Word>& word, int spins, Done done) {
 
 //! \brief A barrier for the threads of one parallel region that waits by spinning, then by yielding.
 //!
-//! libgomp's barrier (and std::barrier) wake the waiting threads with a futex call at every barrier, a
-//! system call of about 1 µs on the project's virtual machine, whether or not a thread sleeps: 1.35 µs
-//! a barrier with 2 threads and 1 µs even with one, against 0.3–1.5 µs and 0.01 µs for this one (docs/performance.md).
-//! A waiting thread spins for about 20 µs, longer than the waits of a step last (with 2 µs instead, the
-//! flowing state ran 8 % slower on 2 threads: a thread that had begun to yield woke late), then
-//! sleeps until the last one arrives (std::atomic::wait), so that with other work on the cores the
-//! thread it waits for gets one. With more threads than cores it spins 1 µs only (as libgomp
-//! throttles its own spinning): beside two busy processes, a 3-thread test took 108 s with 20 µs of
-//! spinning, 175 s when yielding instead of sleeping, 5 s alone.
+//! libgomp's barrier (and std::barrier) make a system call (futex) at every barrier, whether or not a
+//! thread sleeps; a step has several barriers, so that call would be a fixed cost of every step. A
+//! waiting thread here spins for longer than the waits inside a step last (a thread that has begun to
+//! sleep wakes late), then sleeps until the last one arrives (std::atomic::wait), so that with other
+//! work on the cores the thread it waits for gets one. With more threads than cores it spins only
+//! briefly, as libgomp throttles its own spinning: the thread it waits for needs the core.
 class SpinBarrier {
  public:
   //! For `threads` threads (outside any region that uses it).
@@ -77,8 +74,8 @@ class SpinBarrier {
 
 //! \brief The threads of one OpenMP parallel region, seen from one of them.
 //!
-//! The time steps of a run share one parallel region (opening and closing one costs ≈ 3 µs with 2
-//! threads on the project's machine, Simulation::advance): a step's stages are called by every thread
+//! The time steps of a run share one parallel region (opening and closing one per step would cost
+//! more than a barrier, Simulation::advance): a step's stages are called by every thread
 //! of the team, wait for each other with `wait()`, and split their work by `block()` (grains, the same
 //! blocks in every loop of a step) and `slab_block()` (the slabs of one colour), by the team's WorkShares.
 //! Called outside any region, the team is the calling thread alone, with everything.

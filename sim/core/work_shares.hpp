@@ -11,17 +11,16 @@ namespace flatchute {
 //! Each thread takes a band of the slabs of each colour (pair forces) by its share, and the mobile
 //! grains binned in its slabs (integration, packing, walls): with the grains in y-major order, a
 //! thread then integrates the grains it computes the pair forces of, and the two cores exchange only
-//! the cache lines of the grains along the bands' edges. (With the grains split by a share of their
-//! own, the edges of the two splits were a slab or two apart, and the 2-thread flowing state ran
-//! 1–5 % slower in quiet spells and up to 20 % in slow ones: docs/performance.md.)
+//! the cache lines of the grains along the bands' edges (with a split of their own, the grains' and the
+//! slabs' edges would lie apart, and the cores would exchange the lines in between at every step).
 //!
-//! On the project's virtual machine one core is at times 20–30 % slower than the other for minutes;
-//! with equal shares the faster thread would wait for the slower one at every barrier. So the shares
+//! Virtual cores can run at unequal speeds for minutes; with equal shares the faster thread would wait
+//! for the slower one at every barrier. So the shares
 //! follow the threads' speeds: every `window` steps, each moves half-way to the thread's share of the
 //! team's speed, a thread's speed being the part of the slabs it took over its median busy time of a
 //! step in the window (the median, so that a step in which the thread was preempted does not count as
-//! slow work; with the least, a core whose steps' times spread wider was rated faster than it mostly
-//! was, and kept too large a share: docs/performance.md). Which thread does which grain or slab never
+//! slow work; the least would rate a core whose steps' times spread wider faster than it mostly is).
+//! Which thread does which grain or slab never
 //! changes the order in which a grain receives its terms: the results are the same bytes whatever
 //! the shares.
 class WorkShares {

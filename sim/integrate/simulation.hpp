@@ -111,7 +111,7 @@ class Simulation {
   void take_step(const Team& team, std::int64_t step, bool open, WallForceProfile* profile);
   //! Whether the list build at the end of step `now` − 1 reorders the grains: the first build the
   //! list needs once a multiple of `integration.sort_every` steps is reached (a build of its own
-  //! cost 2.5 % of a flowing run: docs/performance.md).
+  //! would be an extra build of the list for nothing).
   bool reordering_due(std::int64_t now) const;
   //! Reorders the grains in space (neighbours close in memory) between the pass and the pair forces
   //! of step `now` − 1, and builds the list, carrying every contact's history (every thread of `team`).

@@ -59,8 +59,8 @@ class VerletList {
     int nx, ny, nz;
   };
   Grid grid_{};
-  // Reused between builds, so that a build allocates nothing (a fresh page costs ≈ 5 µs on the
-  // project's virtual machine: allocated at every build, these cost ≈ 2 ms of its ≈ 5).
+  // Reused between builds, so that a build allocates nothing (fresh pages are faulted in one by one:
+  // allocated at every build, these would cost a large part of the build).
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_grains_;
   // The build's working storage (release_build_storage): the new rows, and the positions and
   // diameters in cell order.
