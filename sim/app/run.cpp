@@ -235,7 +235,12 @@ class RunLoop {
       blocks_ = closed_blocks(averages_path_, averages_.closed_blocks());
     }
     series_.open(series_path_, std::ios::binary | std::ios::app);
-    write_text_atomically(dir_ / "config.toml", to_toml(c_));  // a longer run.duration is what the run now is
+    // A longer run.duration is what the run now is: config.toml says so, and the series, whose header
+    // gave the old one, records from where on.
+    write_text_atomically(dir_ / "config.toml", to_toml(c_));
+    if (const double before = parse_config(r.config_toml, {}, checkpoint_.string()).duration; before != c_.duration)
+      series_ << fmt::format("# resumed at step {} (t = {}) with run.duration = {} (it was {})\n", sim_->step_index(),
+                             sim_->time(), c_.duration, before);
     if (options_.progress)
       fmt::print(stderr, "resuming {} at step {} (t = {})\n", dir_.string(), sim_->step_index(), sim_->time());
   }

@@ -289,6 +289,7 @@ TEST_CASE("a finished run can be extended with --resume and a longer duration", 
   };
   CHECK(data_rows(test::file_bytes(straight / "series.csv")) == data_rows(test::file_bytes(extended / "series.csv")));
   CHECK(test::file_bytes(straight / "config.toml") == test::file_bytes(extended / "config.toml"));  // says the new duration
+  CHECK_THAT(test::file_bytes(extended / "series.csv"), Catch::Matchers::Contains("with run.duration = 0.6 (it was 0.4)"));
   // A resume under another physics is refused.
   Config other = c;
   other.angle_deg = 22;
