@@ -30,8 +30,8 @@ bool steady_stretch(const double* t, const double* ke, std::size_t count) {
   const std::size_t half = count / 2;
   const EnergyTrend whole = energy_trend(t, ke, count), first = energy_trend(t, ke, half),
                     second = energy_trend(t + half, ke + half, count - half);
-  return whole.steady() && first.steady() && second.steady() &&
-         std::abs(second.mean - first.mean) < 0.1 * whole.mean;
+  auto level = [&](const EnergyTrend& half) { return half.drift < 2 * half.rms || half.drift < 0.1 * whole.mean; };
+  return whole.steady() && level(first) && level(second) && std::abs(second.mean - first.mean) < 0.1 * whole.mean;
 }
 
 }  // namespace flatchute

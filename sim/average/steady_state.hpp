@@ -21,11 +21,12 @@ struct EnergyTrend {
 //! The trend of `count` rows (times t, kinetic energies ke); at least two rows.
 EnergyTrend energy_trend(const double* t, const double* ke, std::size_t count);
 
-//! Steady over a stretch: its trend and the trends of its two halves are all steady, and the halves'
-//! means are within 10 % of the stretch's mean. A hump (a flow from rest near θ_min rises for ~100
-//! time units, then decays) has a flat line whose curvature counts as fluctuation: its halves' trends
-//! catch it; a drop's opening burst inflates a half's fluctuations: the halves' means catch that. At
-//! least six rows.
+//! Steady over a stretch: its trend is steady; each half drifts by less than twice its fluctuations or
+//! 10 % of the stretch's mean; and the halves' means are within 10 % of it. A hump (a flow from rest
+//! near θ_min rises for ~100 time units, then decays) has a flat line whose curvature counts as
+//! fluctuation: its halves' drifts catch it; a drop's opening burst inflates a half's fluctuations:
+//! the halves' means catch that. A steady flow's slow fluctuations (a few % over tens of time units)
+//! pass. At least six rows.
 bool steady_stretch(const double* t, const double* ke, std::size_t count);
 
 }  // namespace flatchute

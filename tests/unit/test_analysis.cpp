@@ -315,8 +315,8 @@ TEST_CASE("a real run's online averages give the tables of its snapshots taken a
   }
 }
 
-TEST_CASE("steady state: a plateau with noise is steady, a hump, a decay, a rise and a drop's burst then a rise are not", "[analysis][steady]") {
-  std::vector<double> t, plateau, hump, decay, rise, burst;
+TEST_CASE("steady state: a plateau with noise or slow fluctuations is steady, a hump, a decay, a rise and a drop's burst then a rise are not", "[analysis][steady]") {
+  std::vector<double> t, plateau, slow, hump, decay, rise, burst;
   for (int k = 0; k <= 400; ++k) {
     const double tk = 0.5 * k, noise = 0.05 * std::sin(1.7 * k) + 0.03 * std::cos(0.61 * k);
     t.push_back(tk);
@@ -324,9 +324,11 @@ TEST_CASE("steady state: a plateau with noise is steady, a hump, a decay, a rise
     hump.push_back(0.9 * std::sin(std::numbers::pi * tk / 200) + 0.3 * noise);  // a rise to 0.9 at t = 100, then a decay
     decay.push_back(0.74 * std::exp(-(tk) / 290) + 0.3 * noise);          // the 13° run's 0.74 -> 0.37 in 200
     rise.push_back(1.0 + tk / 400 + noise);
+    slow.push_back(1.0 + 0.04 * std::sin(2 * std::numbers::pi * tk / 100) + 0.1 * noise);  // the quick 15° run's
     burst.push_back((tk < 5 ? 3 * std::sin(std::numbers::pi * tk / 5) : 0.4 + tk / 400) + 0.3 * noise);  // a drop
   }
   CHECK(steady_stretch(t.data(), plateau.data(), t.size()));
+  CHECK(steady_stretch(t.data(), slow.data(), t.size()));
   CHECK_FALSE(steady_stretch(t.data(), hump.data(), t.size()));
   CHECK(energy_trend(t.data(), hump.data(), t.size()).steady());  // the one-line test alone is fooled
   CHECK_FALSE(steady_stretch(t.data(), decay.data(), t.size()));
