@@ -9,8 +9,9 @@ WORK ?= $(BUILD)
 SIM_DIR := $(WORK)/runs/$(PRESET)
 FIG_DIR := $(WORK)/figures/$(PRESET)
 EVENTS := $(WORK)/events-$(PRESET).jsonl
-# Committed results (data/results/PRESET) are used when present: figures redraw without simulating.
-COMMITTED := $(wildcard data/results/$(PRESET)/fits-main/fits.csv)
+# Committed results (data/results/PRESET) are used when present: figures redraw without simulating
+# (SIMULATE=1: simulate and analyse afresh in WORK instead).
+COMMITTED := $(if $(SIMULATE),,$(wildcard data/results/$(PRESET)/fits-main/fits.csv))
 RES_DIR := $(if $(COMMITTED),data/results/$(PRESET),$(WORK)/results/$(PRESET))
 STEP = $(PY) pipeline/step.py --log $(EVENTS) --binaries $(BUILD)/bin
 # OpenMP threads per simulation (results do not depend on it); with `make -j2`, SIM_THREADS=1.
