@@ -165,6 +165,147 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
   }
 }
 
+//! Every function below copies what it reads of this into locals: the byte stores to `touching` may
+//! alias anything reached through a pointer, and a value reloaded at every pair costs the loop.
+struct PairForces::PairView {
+  const double *x, *y, *z, *d;
+  double *fx, *fy, *fz, *tx, *ty, *tz;
+  Velocities half, dashpot;  //!< the springs grow with the half-step velocities; the dashpots see `dashpot`
+  const PackedGrain* packed;
+  std::uint8_t* touching;
+  Vec3* springs;
+  double length, width, dt;
+  bool periodic_y;
+  float margin;
+  std::size_t mobile;  //!< grains from here on are fixed (infinite mass)
+  PairLaw law;
+};
+
+template <class Flush>
+void PairForces::screen(const PairView& v, const NearPairs& pairs, Candidates& c, std::size_t& count, Flush&& flush) const {
+  const std::uint64_t* near = pairs.word.data();
+  const std::uint32_t* near_j = pairs.j.data();
+  const std::size_t near_count = pairs.word.size();
+  const PackedGrain* packed = v.packed;
+  const std::uint8_t* touching = v.touching;
+  const float length = static_cast<float>(v.length), width = static_cast<float>(v.width), margin = v.margin;
+  const bool periodic_y = v.periodic_y;
+  for (std::size_t chunk = 0; chunk < near_count; chunk += screen_chunk) {
+    if (count + screen_chunk > c.capacity()) {
+      flush(), count = 0;
+      if (c.capacity() < candidate_room) c.reserve(candidate_room);
+    }
+    const std::size_t chunk_end = std::min(near_count, chunk + screen_chunk);
+    std::size_t n = count;
+    for (std::size_t p = chunk; p < chunk_end; ++p) {
+      // In single precision: a pair passes when it may touch (the margin covers the rounding of the
+      // packed positions, ~1e-5 D) or touched at the last evaluation. Written always, kept when it
+      // passed: no branch.
+      const std::uint64_t word = near[p];
+      const auto k = static_cast<std::uint32_t>(word);
+      const PackedGrain pi = packed[word >> 32], pj = packed[near_j[p]];
+      const float reach = pi.r + pj.r + margin;
+      const bool may_touch = separation2(pi, pj, length, width, periodic_y) < reach * reach;
+      c.passed[n] = word, c.passed_j[n] = near_j[p];
+      n += static_cast<std::size_t>(may_touch | (touching[k] != 0));
+    }
+    count = n;
+  }
+}
+
+void PairForces::evaluate(const PairView& v, Candidates& c, std::size_t count) {
+  // The screen wrote (i, k) and j of each pair; the contact law's lanes want each index in 64 bits.
+  {
+    const std::uint64_t* __restrict passed = c.passed.data();
+    const std::uint32_t* __restrict passed_j = c.passed_j.data();
+    std::int64_t *__restrict pi = c.i.data(), *__restrict pj = c.j.data(), *__restrict pk = c.k.data();
+    for (std::size_t q = 0; q < count; ++q) {
+      pi[q] = static_cast<std::int64_t>(passed[q] >> 32), pk[q] = static_cast<std::uint32_t>(passed[q]),
+      pj[q] = passed_j[q];
+    }
+  }
+  const std::int64_t *__restrict ci = c.i.data(), *__restrict cj = c.j.data(), *__restrict ck = c.k.data();
+  std::int64_t* __restrict touch_out = c.touch.data();
+  double *__restrict force[3] = {c.force[0].data(), c.force[1].data(), c.force[2].data()};
+  double *__restrict torque_i[3] = {c.torque_i[0].data(), c.torque_i[1].data(), c.torque_i[2].data()};
+  double *__restrict torque_j[3] = {c.torque_j[0].data(), c.torque_j[1].data(), c.torque_j[2].data()};
+  double *__restrict spring_out[3] = {c.spring[0].data(), c.spring[1].data(), c.spring[2].data()};
+  const double *__restrict px = v.x, *__restrict py = v.y, *__restrict pz = v.z, *__restrict diameter = v.d;
+  // The springs as a flat array of doubles (Vec3 holds exactly three): the gathers need plain offsets.
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  const double* __restrict history = v.springs->data();
+  const Velocities v_half = v.half, v_dashpot = v.dashpot;
+  const double length = v.length, width = v.width, h = v.dt;
+  const bool wrap_y = v.periodic_y;
+  const std::size_t fixed_from = v.mobile;
+  const PairLaw pl = v.law;
+  const double proportional_above = holds_above(pl.damping_proportional_to_mass);
+  const LaneRules rules = lane_rules(pl.rules);
+#pragma omp simd
+  for (std::size_t q = 0; q < count; ++q) {
+    const std::int64_t i = ci[q], j = cj[q], k = ck[q];
+    const double dx = Channel::nearest(px[j] - px[i], length), dy_raw = py[j] - py[i], dz = pz[j] - pz[i];
+    const double dy = wrap_y ? Channel::nearest(dy_raw, width) : dy_raw;
+    const double dist2 = dx * dx + dy * dy + dz * dz, ri = 0.5 * diameter[i], rj = 0.5 * diameter[j];
+    const double reach = ri + rj;
+    const bool touch = dist2 < reach * reach;
+    const double dist = std::sqrt(dist2);
+    // A fixed base grain has infinite mass: the effective mass is the mobile grain's.
+    const double mi = grain_mass(diameter[i]), mj = grain_mass(diameter[j]);
+    const double m_eff = j < static_cast<std::int64_t>(fixed_from) ? mi * mj / (mi + mj) : mi;
+    const Triple normal = Triple{dx, dy, dz} / dist;
+    const Triple step_displacement = h * contact_point_velocity(v_half, i, j, ri, rj, normal);
+    Triple spring{history[3 * k], history[3 * k + 1], history[3 * k + 2]};
+    const ContactPush f = linear_spring_dashpot(rules, coefficients(pl, damping_scale(m_eff, proportional_above)), normal,
+                                                reach - dist, contact_point_velocity(v_dashpot, i, j, ri, rj, normal),
+                                                step_displacement, spring);
+    // Not touching (any more): no force, and the history goes.
+    touch_out[q] = touch;
+    const Triple none{0, 0, 0}, force_i = select(touch, f.force_on_i, none);
+    const Triple turn = select(touch, f.torque_per_radius, none), kept = select(touch, spring, none);
+    force[0][q] = force_i.x, force[1][q] = force_i.y, force[2][q] = force_i.z;
+    torque_i[0][q] = ri * turn.x, torque_i[1][q] = ri * turn.y, torque_i[2][q] = ri * turn.z;
+    torque_j[0][q] = rj * turn.x, torque_j[1][q] = rj * turn.y, torque_j[2][q] = rj * turn.z;
+    spring_out[0][q] = kept.x, spring_out[1][q] = kept.y, spring_out[2][q] = kept.z;
+  }
+}
+
+void PairForces::scatter(const PairView& v, Candidates& c, std::size_t count) {
+  // In candidate order. Two loops, each with few enough pointers to keep them all in registers; every
+  // grain array still receives its terms in candidate order.
+  const std::int64_t *__restrict ci = c.i.data(), *__restrict cj = c.j.data(), *__restrict ck = c.k.data();
+  const std::int64_t* __restrict touch_out = c.touch.data();
+  const double *__restrict force[3] = {c.force[0].data(), c.force[1].data(), c.force[2].data()};
+  const double *__restrict torque_i[3] = {c.torque_i[0].data(), c.torque_i[1].data(), c.torque_i[2].data()};
+  const double *__restrict torque_j[3] = {c.torque_j[0].data(), c.torque_j[1].data(), c.torque_j[2].data()};
+  const double *__restrict spring_out[3] = {c.spring[0].data(), c.spring[1].data(), c.spring[2].data()};
+  std::uint8_t* __restrict touched = v.touching;
+  double* __restrict history_out = v.springs->data();
+  for (std::size_t q = 0; q < count; ++q) {
+    const std::int64_t k = ck[q];
+    touched[k] = static_cast<std::uint8_t>(touch_out[q]);
+    for (int a = 0; a < 3; ++a) history_out[3 * k + a] = spring_out[a][q];
+  }
+  // Grain i's terms are summed over its row's touching pairs, which come one after the other, and
+  // added once the row ends (wherever the batches split, so the sums do not depend on them).
+  double *__restrict fx = v.fx, *__restrict fy = v.fy, *__restrict fz = v.fz;
+  double *__restrict tx = v.tx, *__restrict ty = v.ty, *__restrict tz = v.tz;
+  RowSum row = c.row;
+  for (std::size_t q = 0; q < count; ++q) {
+    if (!touch_out[q]) continue;
+    const std::int64_t i = ci[q], j = cj[q];
+    if (i != row.grain) {
+      row.add_to(fx, fy, fz, tx, ty, tz);
+      row = {i, {force[0][q], force[1][q], force[2][q]}, {torque_i[0][q], torque_i[1][q], torque_i[2][q]}};
+    } else {
+      for (int a = 0; a < 3; ++a) row.force[a] += force[a][q], row.torque[a] += torque_i[a][q];
+    }
+    fx[j] -= force[0][q], fy[j] -= force[1][q], fz[j] -= force[2][q];
+    tx[j] += torque_j[0][q], ty[j] += torque_j[1][q], tz[j] += torque_j[2][q];
+  }
+  c.row = row;
+}
+
 void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
                             double step_dt, VerletList& list, const Plan& plan, const Team& team) {
   if (plan.bin) {
@@ -175,180 +316,49 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
   // No wait after a gathering: the even slabs' screen reads the lists of the thread's own band only
   // (an even slab's and the odd one above it).
   if (plan.gather) gather_near_pairs(list, box, team);
-  const std::size_t mobile = g.mobile_count;
-  {
-    // Every loop below reads scalars and pointers of the thread's own: through the outlined region's
-    // shared frame they would be reloaded at every pair.
-    const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data();
-    double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *tx = g.tx.data(), *ty = g.ty.data(),
-           *tz = g.tz.data();
-    const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
-    const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
-    const SlabNearPairs* near_pairs = near_pairs_.data();
-    const PackedGrain* packed = packed_.data();
-    std::uint8_t* touching = list.touching.data();
-    Vec3* springs = list.spring.data();
-    const Channel cell = box;
-    const float length = static_cast<float>(box.length), width = static_cast<float>(box.width);
-    const bool periodic_y = box.periodic_y;
-    const float margin = margin_;
-    const PairLaw pair_law = law;
-    const double dt = step_dt;
-    Candidates& c = candidates_[static_cast<std::size_t>(team.thread)];
-
-    // The pairs that passed the screen, in the order they were met: first their contacts, each on
-    // its own (a loop without stores to shared grains, which the compiler vectorises), then the
-    // history written back and the forces added, in that same order.
-    auto handle_passed = [&](std::size_t count) {
-      // The screen wrote (i, k) and j of each pair; the contact law's lanes want each index in 64 bits.
-      {
-        const std::uint64_t* __restrict passed = c.passed.data();
-        const std::uint32_t* __restrict passed_j = c.passed_j.data();
-        std::int64_t *__restrict pi = c.i.data(), *__restrict pj = c.j.data(), *__restrict pk = c.k.data();
-        for (std::size_t q = 0; q < count; ++q) {
-          pi[q] = static_cast<std::int64_t>(passed[q] >> 32), pk[q] = static_cast<std::uint32_t>(passed[q]),
-          pj[q] = passed_j[q];
-        }
+  const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
+  const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
+  const PairView v{g.x.data(), g.y.data(), g.z.data(), g.diameter.data(), g.fx.data(), g.fy.data(), g.fz.data(),
+                   g.tx.data(), g.ty.data(), g.tz.data(), half, law.dashpot_half_step ? half : full, packed_.data(),
+                   list.touching.data(), list.spring.data(), box.length, box.width, step_dt, box.periodic_y, margin_,
+                   g.mobile_count, law};
+  Candidates& c = candidates_[static_cast<std::size_t>(team.thread)];
+  std::size_t count = 0;
+  auto flush = [&] { evaluate(v, c, count), scatter(v, c, count); };
+  // The pending terms added, the row's sum too: the next slab's rows are other grains'.
+  auto add_pending = [&] {
+    flush(), count = 0;
+    c.row.add_to(v.fx, v.fy, v.fz, v.tx, v.ty, v.tz), c.row.grain = -1;
+  };
+  const SlabSteps evens = band_slabs(team, 0);
+  for (int colour = 0; colour < 2; ++colour) {
+    // A band of slabs per thread, in the order of the grains (the sort is y-major), close to the
+    // thread's block of grains in the other loops: the grains' cache lines seldom travel between cores.
+    // The pairs that passed in all of the thread's slabs of this colour go through the contact law
+    // together (fewer, fuller batches): a grain receives terms from one slab of a colour only.
+    const SlabSteps mine = band_slabs(team, colour);
+    for (int s = mine.begin; s < mine.end; s += 2) {
+      const int above = slab_above(s);
+      if (colour == 1 && above >= 0 && (above < evens.begin || above >= evens.end)) {
+        // The next band's first even slab, another thread's: its terms on the grains both touch first.
+        team.worked(omp_get_wtime() - started);
+        team.wait_until(even_done_[static_cast<std::size_t>(above / 2)].evaluation, evaluation_);
+        started = omp_get_wtime();
       }
-      const std::int64_t *__restrict ci = c.i.data(), *__restrict cj = c.j.data(), *__restrict ck = c.k.data();
-      std::int64_t* __restrict touch_out = c.touch.data();
-      double *__restrict force[3] = {c.force[0].data(), c.force[1].data(), c.force[2].data()};
-      double *__restrict torque_i[3] = {c.torque_i[0].data(), c.torque_i[1].data(), c.torque_i[2].data()};
-      double *__restrict torque_j[3] = {c.torque_j[0].data(), c.torque_j[1].data(), c.torque_j[2].data()};
-      double *__restrict spring_out[3] = {c.spring[0].data(), c.spring[1].data(), c.spring[2].data()};
-      const double length = cell.length, width = cell.width;
-      // Local copies: the byte stores below may alias anything the closure holds.
-      const double *__restrict px = x, *__restrict py = y, *__restrict pz = z, *__restrict diameter = d;
-      // The springs as a flat array of doubles (Vec3 holds exactly three): the gathers need plain offsets.
-      static_assert(sizeof(Vec3) == 3 * sizeof(double));
-      const double* __restrict history = springs->data();
-      const Velocities v_half = half, v_dashpot = pair_law.dashpot_half_step ? half : full;
-      const bool wrap_y = periodic_y;
-      const std::size_t fixed_from = mobile;
-      const PairLaw pl = pair_law;
-      const double proportional_above = holds_above(pair_law.damping_proportional_to_mass);
-      const LaneRules rules = lane_rules(pair_law.rules);
-      const double h = dt;
-#pragma omp simd
-      for (std::size_t q = 0; q < count; ++q) {
-        const std::int64_t i = ci[q], j = cj[q], k = ck[q];
-        const double dx = Channel::nearest(px[j] - px[i], length), dy_raw = py[j] - py[i], dz = pz[j] - pz[i];
-        const double dy = wrap_y ? Channel::nearest(dy_raw, width) : dy_raw;
-        const double dist2 = dx * dx + dy * dy + dz * dz, ri = 0.5 * diameter[i], rj = 0.5 * diameter[j];
-        const double reach = ri + rj;
-        const bool touch = dist2 < reach * reach;
-        const double dist = std::sqrt(dist2);
-        // A fixed base grain has infinite mass: the effective mass is the mobile grain's.
-        const double mi = grain_mass(diameter[i]), mj = grain_mass(diameter[j]);
-        const double m_eff = j < static_cast<std::int64_t>(fixed_from) ? mi * mj / (mi + mj) : mi;
-        const Triple normal = Triple{dx, dy, dz} / dist;
-        const Triple step_displacement = h * contact_point_velocity(v_half, i, j, ri, rj, normal);
-        Triple spring{history[3 * k], history[3 * k + 1], history[3 * k + 2]};
-        const ContactPush f = linear_spring_dashpot(rules, coefficients(pl, damping_scale(m_eff, proportional_above)), normal,
-                                                           reach - dist,
-                                                           contact_point_velocity(v_dashpot, i, j, ri, rj, normal),
-                                                           step_displacement, spring);
-        // Not touching (any more): no force, and the history goes.
-        touch_out[q] = touch;
-        const Triple none{0, 0, 0}, force_i = select(touch, f.force_on_i, none);
-        const Triple turn = select(touch, f.torque_per_radius, none), kept = select(touch, spring, none);
-        force[0][q] = force_i.x, force[1][q] = force_i.y, force[2][q] = force_i.z;
-        torque_i[0][q] = ri * turn.x, torque_i[1][q] = ri * turn.y, torque_i[2][q] = ri * turn.z;
-        torque_j[0][q] = rj * turn.x, torque_j[1][q] = rj * turn.y, torque_j[2][q] = rj * turn.z;
-        spring_out[0][q] = kept.x, spring_out[1][q] = kept.y, spring_out[2][q] = kept.z;
+      screen(v, near_pairs_[static_cast<std::size_t>(s)].own, c, count, flush);
+      if (above >= 0) screen(v, near_pairs_[static_cast<std::size_t>(above)].down, c, count, flush);
+      if (colour == 0 && s == mine.begin) {
+        // The slab the band below's top odd slab waits for: its terms added and announced at once.
+        add_pending();
+        std::atomic<std::uint64_t>& done = even_done_[static_cast<std::size_t>(s / 2)].evaluation;
+        done.store(evaluation_, std::memory_order_release);
+        done.notify_all();  // a system call only when a thread sleeps
       }
-      // In candidate order, with the buffers through the local pointers above (the byte stores to
-      // `touching` may alias anything reached through the closure). Three loops, each with few enough
-      // pointers to keep them all in registers; every grain array still receives its terms in
-      // candidate order.
-      std::uint8_t* __restrict touched = touching;
-      double* __restrict history_out = springs->data();
-      for (std::size_t q = 0; q < count; ++q) {
-        const std::int64_t k = ck[q];
-        touched[k] = static_cast<std::uint8_t>(touch_out[q]);
-        for (int a = 0; a < 3; ++a) history_out[3 * k + a] = spring_out[a][q];
-      }
-      // Grain i's terms are summed over its row's touching pairs, which come one after the other, and
-      // added once the row ends (wherever the batches split, so the sums do not depend on them).
-      double *__restrict gfx = fx, *__restrict gfy = fy, *__restrict gfz = fz;
-      double *__restrict gtx = tx, *__restrict gty = ty, *__restrict gtz = tz;
-      RowSum row = c.row;
-      for (std::size_t q = 0; q < count; ++q) {
-        if (!touch_out[q]) continue;
-        const std::int64_t i = ci[q], j = cj[q];
-        if (i != row.grain) {
-          row.add_to(fx, fy, fz, tx, ty, tz);
-          row = {i, {force[0][q], force[1][q], force[2][q]}, {torque_i[0][q], torque_i[1][q], torque_i[2][q]}};
-        } else {
-          for (int a = 0; a < 3; ++a) row.force[a] += force[a][q], row.torque[a] += torque_i[a][q];
-        }
-        gfx[j] -= force[0][q], gfy[j] -= force[1][q], gfz[j] -= force[2][q];
-        gtx[j] += torque_j[0][q], gty[j] += torque_j[1][q], gtz[j] += torque_j[2][q];
-      }
-      c.row = row;
-    };
-    for (int colour = 0; colour < 2; ++colour) {
-      // A band of slabs per thread, in the order of the grains (the sort is y-major), close to the
-      // thread's block of grains in the other loops: the grains' cache lines seldom travel between cores.
-      // The pairs that passed in all of the thread's slabs of this colour go through the contact law
-      // together (fewer, fuller batches): a grain receives terms from one slab of a colour only.
-      std::size_t count = 0;
-      auto screen = [&](const NearPairs& pairs) {
-        const std::uint64_t* near = pairs.word.data();
-        const std::uint32_t* near_j = pairs.j.data();
-        const std::size_t near_count = pairs.word.size();
-        for (std::size_t chunk = 0; chunk < near_count; chunk += screen_chunk) {
-          if (count + screen_chunk > c.capacity()) {
-            handle_passed(count), count = 0;
-            if (c.capacity() < candidate_room) c.reserve(candidate_room);
-          }
-          const std::size_t chunk_end = std::min(near_count, chunk + screen_chunk);
-          for (std::size_t p = chunk; p < chunk_end; ++p) {
-            // In single precision: a pair passes when it may touch (the margin covers the rounding of
-            // the packed positions, ~1e-5 D) or touched at the last evaluation. Written always, kept
-            // when it passed: no branch.
-            const std::uint64_t word = near[p];
-            const auto k = static_cast<std::uint32_t>(word);
-            const PackedGrain pi = packed[word >> 32], pj = packed[near_j[p]];
-            const float reach = pi.r + pj.r + margin;
-            const bool may_touch = separation2(pi, pj, length, width, periodic_y) < reach * reach;
-            c.passed[count] = word, c.passed_j[count] = near_j[p];
-            count += static_cast<std::size_t>(may_touch | (touching[k] != 0));
-          }
-        }
-      };
-      const SlabSteps mine = band_slabs(team, colour), evens = band_slabs(team, 0);
-      auto handle_slab = [&](int s) {
-        screen(near_pairs[s].own);
-        if (const int above = slab_above(s); above >= 0) screen(near_pairs[above].down);
-      };
-      // The pending terms added, the row's sum too: the next slab's rows are other grains'.
-      auto add_pending = [&] {
-        handle_passed(count), count = 0;
-        c.row.add_to(fx, fy, fz, tx, ty, tz), c.row.grain = -1;
-      };
-      for (int s = mine.begin; s < mine.end; s += 2) {
-        const int above = slab_above(s);
-        if (colour == 1 && above >= 0 && (above < evens.begin || above >= evens.end)) {
-          // The next band's first even slab, another thread's: its terms on the grains both touch first.
-          team.worked(omp_get_wtime() - started);
-          team.wait_until(even_done_[static_cast<std::size_t>(above / 2)].evaluation, evaluation_);
-          started = omp_get_wtime();
-        }
-        handle_slab(s);
-        if (colour == 0 && s == mine.begin) {
-          // The slab the band below's top odd slab waits for: its terms added and announced at once.
-          add_pending();
-          std::atomic<std::uint64_t>& done = even_done_[static_cast<std::size_t>(s / 2)].evaluation;
-          done.store(evaluation_, std::memory_order_release);
-          done.notify_all();  // a system call only when a thread sleeps
-        }
-      }
-      add_pending();
-      const double now = omp_get_wtime();
-      team.worked(now - started);
-      started = now;
     }
+    add_pending();
+    const double now_time = omp_get_wtime();
+    team.worked(now_time - started);
+    started = now_time;
   }
 }
 

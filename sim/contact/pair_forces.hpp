@@ -197,6 +197,17 @@ class PairForces {
     }
   };
   std::vector<Candidates> candidates_;
+
+  // An evaluation, step by step: screen -> evaluate -> scatter.
+  struct PairView;  //!< the grains' arrays and the evaluation's scalars as one thread's own (pair_forces.cpp)
+  //! Screens `pairs` (the near pairs of a slab's rows), appending those that may touch to `c` after its
+  //! first `count`; a full batch goes to `flush` (evaluate and scatter) first.
+  template <class Flush>
+  void screen(const PairView& v, const NearPairs& pairs, Candidates& c, std::size_t& count, Flush&& flush) const;
+  //! The contact law on the first `count` pairs of `c`, in vector lanes: writes `c` only.
+  static void evaluate(const PairView& v, Candidates& c, std::size_t count);
+  //! Their springs written back and their forces added to the grains, in the order they passed.
+  static void scatter(const PairView& v, Candidates& c, std::size_t count);
 };
 
 }  // namespace flatchute
