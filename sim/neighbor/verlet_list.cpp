@@ -72,180 +72,15 @@ void VerletList::build(const Grains& g, const Channel& box, double skin,
 
 void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
                          const std::vector<std::uint32_t>* previous_index) {
-  const std::uint32_t n = static_cast<std::uint32_t>(g.size());
-  const double skin = skin_;
   // Read before the first barrier: the last single below replaces the list.
-  const bool carry_over = row_start.size() == n + 1;
+  const bool carry_over = row_start.size() == g.size() + 1;
 #pragma omp single
-  {
-    ++generation_;
-    double d_max = 0, z_max = 0;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      d_max = std::max(d_max, g.diameter[i]);
-      z_max = std::max(z_max, g.z[i]);
-    }
-    Grid& c = grid_;
-    c.cut = d_max + skin;
-    c.nx = std::max(1, static_cast<int>(box.length / c.cut));
-    c.ny = std::max(1, static_cast<int>(box.width / c.cut));
-    c.nz = std::clamp(static_cast<int>(z_max / c.cut) + 1, 1, max_cell_rows_z);
-    const double cx = box.length / c.nx, cy = box.width / c.ny;
-    auto index = [](double v, double size, int count) {
-      return std::clamp(static_cast<int>(std::floor(v / size)), 0, count - 1);
-    };
-
-    // Counting sort of the grains by cell: cell_grains_ holds each cell's grains in ascending index.
-    const std::size_t cells = static_cast<std::size_t>(c.nx) * c.ny * c.nz;
-    cell_of_.resize(n);
-    cell_start_.assign(cells + 1, 0);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      cell_of_[i] = (index(g.z[i], c.cut, c.nz) * c.ny + index(g.y[i], cy, c.ny)) * c.nx + index(g.x[i], cx, c.nx);
-      ++cell_start_[cell_of_[i] + 1];
-    }
-    for (std::size_t k = 0; k < cells; ++k) cell_start_[k + 1] += cell_start_[k];
-    cell_grains_.resize(n);
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::uint32_t i = 0; i < n; ++i) cell_grains_[fill[cell_of_[i]]++] = i;
-    // The grains' positions and diameters in cell order: the candidates of a row of cells are
-    // contiguous, and their distances are found by a vectorised loop.
-    cell_x_.resize(n), cell_y_.resize(n), cell_z_.resize(n), cell_d_.resize(n);
-    for (std::uint32_t k = 0; k < n; ++k) {
-      const std::uint32_t j = cell_grains_[k];
-      cell_x_[k] = g.x[j], cell_y_[k] = g.y[j], cell_z_[k] = g.z[j], cell_d_[k] = g.diameter[j];
-    }
-    new_row_start_.assign(n + 1, 0);
-    thread_rows_.resize(static_cast<std::size_t>(team.size));
-  }
-
-  // Rows in parallel: each thread takes its block of grains (the team's, which follows the threads'
-  // speeds and holds the grains the thread integrates) and keeps its rows in its own buffer; the
-  // buffers, joined in thread order, are the rows in grain order.
-  {
-    const Grid c = grid_;
-    // The count in a local, written to the thread's record once: the rows' stores could alias the
-    // record's fields, which would then go to memory at every row.
-    ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
-    const Team::Block block = team.block(n);
-    std::vector<std::uint32_t>& buffer = mine.partner;
-    std::size_t row_end = 0;
-    // The neighbour cells of the last grain's cell as runs of consecutive cells along x (one run a
-    // row unless it wraps): each run's grains are contiguous in cell order. Grains in the spatial
-    // order often share a cell with the one before, and then its runs.
-    struct Run {
-      std::uint32_t begin, end;
-      std::uint32_t cell_end[3];  //!< where each of its cells ends
-      int cells;
-    };
-    Run runs[27];
-    int run_count = 0;
-    std::size_t candidates = 0;
-    std::uint32_t runs_cell = std::numeric_limits<std::uint32_t>::max();
-    for (auto i = static_cast<std::uint32_t>(block.begin); i < block.end; ++i) {
-      const std::size_t row_begin = row_end;
-      if (cell_of_[i] != runs_cell) {
-        runs_cell = cell_of_[i];
-        const int ix = runs_cell % c.nx, iy = (runs_cell / c.nx) % c.ny, iz = runs_cell / (c.nx * c.ny);
-        const Adjacent ax = adjacent(ix, c.nx, true), ay = adjacent(iy, c.ny, box.periodic_y),
-                       az = adjacent(iz, c.nz, false);
-        run_count = 0, candidates = 0;
-        for (int a = 0; a < az.count; ++a)
-          for (int b = 0; b < ay.count; ++b)
-            for (int e = 0; e < ax.count; ++e) {
-              const std::size_t cell = (static_cast<std::size_t>(az.index[a]) * c.ny + ay.index[b]) * c.nx + ax.index[e];
-              const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
-              candidates += end - begin;
-              if (e > 0 && ax.index[e] == ax.index[e - 1] + 1) {
-                Run& r = runs[run_count - 1];
-                r.end = r.cell_end[r.cells++] = end;
-              } else {
-                runs[run_count++] = Run{begin, end, {end}, 1};
-              }
-            }
-      }
-      if (buffer.size() < row_begin + candidates) buffer.resize((row_begin + candidates) * 5 / 4);  // grows by a quarter: the buffer is kept
-      // Every candidate written, the listed ones kept: no branch on the distance.
-      std::uint32_t* row = buffer.data();
-      std::size_t count = row_begin;
-      const double xi = g.x[i], yi = g.y[i], zi = g.z[i], di = g.diameter[i];
-      const double length = box.length, width = box.width;
-      const bool periodic_y = box.periodic_y;
-      const double *__restrict cx = cell_x_.data(), *__restrict cy = cell_y_.data(), *__restrict cz = cell_z_.data(),
-                   *__restrict cd = cell_d_.data();
-      for (int q = 0; q < run_count; ++q) {
-        // A cell's grains are in ascending index: the leading cells of a run whose last grain is not
-        // after i hold no partner of i's row. In the spatial order (y-major, like the cells' rows)
-        // that is most cells on the side of smaller y.
-        std::uint32_t start = runs[q].begin;
-        for (int e = 0; e < runs[q].cells; ++e) {
-          const std::uint32_t cell_end = runs[q].cell_end[e];
-          if (cell_end > start && cell_grains_[cell_end - 1] > i) break;
-          start = cell_end;
-        }
-        for (std::uint32_t from = start; from < runs[q].end; from += reach_chunk) {
-          const std::uint32_t to = std::min(runs[q].end, from + reach_chunk);
-          // 64-bit verdicts: the loop then runs as many lanes as it has doubles.
-          std::int64_t near[reach_chunk];
-#pragma omp simd
-          for (std::uint32_t k = from; k < to; ++k) {
-            const double dy = cy[k] - yi;
-            near[k - from] = within_reach(Channel::nearest(cx[k] - xi, length), periodic_y ? Channel::nearest(dy, width) : dy,
-                                          cz[k] - zi, di, cd[k], skin);
-          }
-          for (std::uint32_t k = from; k < to; ++k) {
-            const std::uint32_t j = cell_grains_[k];
-            row[count] = j;
-            count += static_cast<std::size_t>((near[k - from] != 0) & (j > i) & !both_fixed(g, i, j));
-          }
-        }
-      }
-      std::sort(row + row_begin, row + count);
-      row_end = count;
-      new_row_start_[i + 1] = static_cast<std::uint32_t>(count - row_begin);
-    }
-    mine.count = row_end, mine.first = static_cast<std::uint32_t>(block.begin), mine.end = static_cast<std::uint32_t>(block.end);
-  }
+  sort_into_cells(g, box, team.size);
+  list_rows(g, box, team);
   team.wait();
-#pragma omp single
-  {
-    for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
-    // Sized only: every thread writes all of its rows' entries below.
-    new_partner_.resize(new_row_start_[n]), new_spring_.resize(new_row_start_[n]), new_touching_.resize(new_row_start_[n]);
-    if (carry_over && previous_index) new_index_.resize(n);
-  }
-
-  // Each thread moves its rows into place with no history, and notes where its grains have gone.
-  const bool reordered = carry_over && previous_index;
-  {
-    const ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
-    if (mine.first < mine.end) {
-      const std::uint32_t begin = new_row_start_[mine.first], end = new_row_start_[mine.end];
-      std::copy(mine.partner.begin(), mine.partner.begin() + static_cast<std::ptrdiff_t>(mine.count),
-                new_partner_.begin() + begin);
-      std::fill(new_spring_.begin() + begin, new_spring_.begin() + end, Vec3::Zero());
-      std::fill(new_touching_.begin() + begin, new_touching_.begin() + end, std::uint8_t{0});
-      if (reordered)
-        for (std::uint32_t i = mine.first; i < mine.end; ++i) new_index_[(*previous_index)[i]] = i;
-    }
-  }
+  place_rows(team, carry_over, previous_index);
   team.wait();
-  // Then each carries the history of the old pairs of its block of old rows (any split would do) that
-  // have one: the pairs that touched at the last evaluation (a pair that does not touch has no spring,
-  // tests aside), far fewer than the listed ones. Two old pairs are never the same new pair: no
-  // thread writes another's.
-  if (carry_over) {
-    const Team::Block old_rows = team.block(n);
-    for (auto a = static_cast<std::uint32_t>(old_rows.begin); a < old_rows.end; ++a)
-      for (std::uint32_t k = row_start[a]; k < row_start[a + 1]; ++k) {
-        if (touching[k] == 0 && spring[k] == Vec3::Zero()) continue;
-        std::uint32_t i = reordered ? new_index_[a] : a, j = reordered ? new_index_[partner[k]] : partner[k];
-        // The spring is the motion of the first grain's contact point relative to the second's, so
-        // it changes sign with the order.
-        const bool flipped = i > j;
-        if (flipped) std::swap(i, j);
-        if (const std::int64_t now = listed_at(new_row_start_, new_partner_, i, j); now >= 0)
-          new_spring_[now] = flipped ? Vec3(-spring[k]) : spring[k], new_touching_[now] = touching[k];
-      }
-  }
+  if (carry_over) carry_history(team, previous_index != nullptr);
   team.wait();
 #pragma omp single
   {
@@ -255,6 +90,171 @@ void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
     touching.swap(new_touching_);
     x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;
   }
+}
+
+void VerletList::sort_into_cells(const Grains& g, const Channel& box, int threads) {
+  const std::uint32_t n = static_cast<std::uint32_t>(g.size());
+  ++generation_;
+  double d_max = 0, z_max = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    d_max = std::max(d_max, g.diameter[i]);
+    z_max = std::max(z_max, g.z[i]);
+  }
+  Grid& c = grid_;
+  c.cut = d_max + skin_;
+  c.nx = std::max(1, static_cast<int>(box.length / c.cut));
+  c.ny = std::max(1, static_cast<int>(box.width / c.cut));
+  c.nz = std::clamp(static_cast<int>(z_max / c.cut) + 1, 1, max_cell_rows_z);
+  const double cx = box.length / c.nx, cy = box.width / c.ny;
+  auto index = [](double v, double size, int count) { return std::clamp(static_cast<int>(std::floor(v / size)), 0, count - 1); };
+  // Counting sort of the grains by cell: cell_grains_ holds each cell's grains in ascending index.
+  const std::size_t cells = static_cast<std::size_t>(c.nx) * c.ny * c.nz;
+  cell_of_.resize(n);
+  cell_start_.assign(cells + 1, 0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    cell_of_[i] = (index(g.z[i], c.cut, c.nz) * c.ny + index(g.y[i], cy, c.ny)) * c.nx + index(g.x[i], cx, c.nx);
+    ++cell_start_[cell_of_[i] + 1];
+  }
+  for (std::size_t k = 0; k < cells; ++k) cell_start_[k + 1] += cell_start_[k];
+  cell_grains_.resize(n);
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::uint32_t i = 0; i < n; ++i) cell_grains_[fill[cell_of_[i]]++] = i;
+  // The grains' positions and diameters in cell order: the candidates of a row of cells are
+  // contiguous, and their distances are found by a vectorised loop.
+  cell_x_.resize(n), cell_y_.resize(n), cell_z_.resize(n), cell_d_.resize(n);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t j = cell_grains_[k];
+    cell_x_[k] = g.x[j], cell_y_[k] = g.y[j], cell_z_[k] = g.z[j], cell_d_[k] = g.diameter[j];
+  }
+  new_row_start_.assign(n + 1, 0);
+  thread_rows_.resize(static_cast<std::size_t>(threads));
+}
+
+VerletList::CellRuns VerletList::neighbour_runs(std::uint32_t cell, bool periodic_y) const {
+  const Grid& c = grid_;
+  const int ix = static_cast<int>(cell) % c.nx, iy = (static_cast<int>(cell) / c.nx) % c.ny,
+            iz = static_cast<int>(cell) / (c.nx * c.ny);
+  const Adjacent ax = adjacent(ix, c.nx, true), ay = adjacent(iy, c.ny, periodic_y), az = adjacent(iz, c.nz, false);
+  CellRuns r;
+  for (int a = 0; a < az.count; ++a)
+    for (int b = 0; b < ay.count; ++b)
+      for (int e = 0; e < ax.count; ++e) {
+        const std::size_t k = (static_cast<std::size_t>(az.index[a]) * c.ny + ay.index[b]) * c.nx + ax.index[e];
+        const std::uint32_t begin = cell_start_[k], end = cell_start_[k + 1];
+        r.candidates += end - begin;
+        if (e > 0 && ax.index[e] == ax.index[e - 1] + 1) {
+          CellRuns::Run& run = r.run[r.count - 1];
+          run.end = run.cell_end[run.cells++] = end;
+        } else {
+          r.run[r.count++] = CellRuns::Run{begin, end, {end}, 1};
+        }
+      }
+  return r;
+}
+
+std::size_t VerletList::list_row(std::uint32_t i, const CellRuns& runs, const Grains& g, const Channel& box,
+                                 std::uint32_t* row, std::size_t row_begin) const {
+  // Every candidate written, the listed ones kept: no branch on the distance.
+  std::size_t count = row_begin;
+  const double xi = g.x[i], yi = g.y[i], zi = g.z[i], di = g.diameter[i];
+  const double length = box.length, width = box.width, skin = skin_;
+  const bool periodic_y = box.periodic_y;
+  const double *__restrict cx = cell_x_.data(), *__restrict cy = cell_y_.data(), *__restrict cz = cell_z_.data(),
+               *__restrict cd = cell_d_.data();
+  for (int q = 0; q < runs.count; ++q) {
+    const CellRuns::Run& run = runs.run[q];
+    // A cell's grains are in ascending index: the leading cells of a run whose last grain is not
+    // after i hold no partner of i's row. In the spatial order (y-major, like the cells' rows) that
+    // is most cells on the side of smaller y.
+    std::uint32_t start = run.begin;
+    for (int e = 0; e < run.cells; ++e) {
+      const std::uint32_t cell_end = run.cell_end[e];
+      if (cell_end > start && cell_grains_[cell_end - 1] > i) break;
+      start = cell_end;
+    }
+    for (std::uint32_t from = start; from < run.end; from += reach_chunk) {
+      const std::uint32_t to = std::min(run.end, from + reach_chunk);
+      // 64-bit verdicts: the loop then runs as many lanes as it has doubles.
+      std::int64_t near[reach_chunk];
+#pragma omp simd
+      for (std::uint32_t k = from; k < to; ++k) {
+        const double dy = cy[k] - yi;
+        near[k - from] = within_reach(Channel::nearest(cx[k] - xi, length), periodic_y ? Channel::nearest(dy, width) : dy,
+                                      cz[k] - zi, di, cd[k], skin);
+      }
+      for (std::uint32_t k = from; k < to; ++k) {
+        const std::uint32_t j = cell_grains_[k];
+        row[count] = j;
+        count += static_cast<std::size_t>((near[k - from] != 0) & (j > i) & !both_fixed(g, i, j));
+      }
+    }
+  }
+  std::sort(row + row_begin, row + count);
+  return count;
+}
+
+void VerletList::list_rows(const Grains& g, const Channel& box, const Team& team) {
+  // Each thread takes its block of grains (the team's, which follows the threads' speeds and holds
+  // the grains the thread integrates) and keeps its rows in its own buffer; the buffers, joined in
+  // thread order, are the rows in grain order. The count in a local, written to the thread's record
+  // once: the rows' stores could alias the record's fields, which would then go to memory at every row.
+  ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
+  const Team::Block block = team.block(g.size());
+  std::vector<std::uint32_t>& buffer = mine.partner;
+  std::size_t row_end = 0;
+  // Grains in the spatial order often share a cell with the one before, and then its runs.
+  CellRuns runs;
+  std::uint32_t runs_cell = std::numeric_limits<std::uint32_t>::max();
+  for (auto i = static_cast<std::uint32_t>(block.begin); i < block.end; ++i) {
+    const std::size_t row_begin = row_end;
+    if (cell_of_[i] != runs_cell) runs_cell = cell_of_[i], runs = neighbour_runs(runs_cell, box.periodic_y);
+    if (buffer.size() < row_begin + runs.candidates)
+      buffer.resize((row_begin + runs.candidates) * 5 / 4);  // grows by a quarter: the buffer is kept
+    row_end = list_row(i, runs, g, box, buffer.data(), row_begin);
+    new_row_start_[i + 1] = static_cast<std::uint32_t>(row_end - row_begin);
+  }
+  mine.count = row_end, mine.first = static_cast<std::uint32_t>(block.begin), mine.end = static_cast<std::uint32_t>(block.end);
+}
+
+void VerletList::place_rows(const Team& team, bool carry_over, const std::vector<std::uint32_t>* previous_index) {
+  const auto n = static_cast<std::uint32_t>(new_row_start_.size() - 1);
+#pragma omp single
+  {
+    for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
+    // Sized only: every thread writes all of its rows' entries below.
+    new_partner_.resize(new_row_start_[n]), new_spring_.resize(new_row_start_[n]), new_touching_.resize(new_row_start_[n]);
+    if (carry_over && previous_index) new_index_.resize(n);
+  }
+  // Each thread moves its rows into place with no history, and notes where its grains have gone.
+  const ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
+  if (mine.first < mine.end) {
+    const std::uint32_t begin = new_row_start_[mine.first], end = new_row_start_[mine.end];
+    std::copy(mine.partner.begin(), mine.partner.begin() + static_cast<std::ptrdiff_t>(mine.count),
+              new_partner_.begin() + begin);
+    std::fill(new_spring_.begin() + begin, new_spring_.begin() + end, Vec3::Zero());
+    std::fill(new_touching_.begin() + begin, new_touching_.begin() + end, std::uint8_t{0});
+    if (carry_over && previous_index)
+      for (std::uint32_t i = mine.first; i < mine.end; ++i) new_index_[(*previous_index)[i]] = i;
+  }
+}
+
+void VerletList::carry_history(const Team& team, bool reordered) {
+  // Each thread carries the history of the old pairs of its block of old rows (any split would do)
+  // that have one: the pairs that touched at the last evaluation (a pair that does not touch has no
+  // spring, tests aside), far fewer than the listed ones. Two old pairs are never the same new pair:
+  // no thread writes another's.
+  const Team::Block old_rows = team.block(row_start.size() - 1);
+  for (auto a = static_cast<std::uint32_t>(old_rows.begin); a < old_rows.end; ++a)
+    for (std::uint32_t k = row_start[a]; k < row_start[a + 1]; ++k) {
+      if (touching[k] == 0 && spring[k] == Vec3::Zero()) continue;
+      std::uint32_t i = reordered ? new_index_[a] : a, j = reordered ? new_index_[partner[k]] : partner[k];
+      // The spring is the motion of the first grain's contact point relative to the second's, so it
+      // changes sign with the order.
+      const bool flipped = i > j;
+      if (flipped) std::swap(i, j);
+      if (const std::int64_t now = listed_at(new_row_start_, new_partner_, i, j); now >= 0)
+        new_spring_[now] = flipped ? Vec3(-spring[k]) : spring[k], new_touching_[now] = touching[k];
+    }
 }
 
 void VerletList::release_build_storage() {

@@ -78,6 +78,33 @@ class VerletList {
     std::uint32_t first = 0, end = 0;
   };
   std::vector<ThreadRows> thread_rows_;  //!< reused between builds
+
+  // A build, part by part: the cell grid, the rows of pairs, the history they carry over.
+  //! The neighbour cells of one cell as runs of consecutive cells along x (one run a row unless it
+  //! wraps): each run's grains are contiguous in cell order.
+  struct CellRuns {
+    struct Run {
+      std::uint32_t begin, end;
+      std::uint32_t cell_end[3];  //!< where each of its cells ends
+      int cells;
+    };
+    Run run[27];
+    int count = 0;
+    std::size_t candidates = 0;  //!< grains in all the runs
+  };
+  //! Sorts the grains into the cell grid (counting sort; their positions and diameters in cell order).
+  void sort_into_cells(const Grains& g, const Channel& box, int threads);
+  CellRuns neighbour_runs(std::uint32_t cell, bool periodic_y) const;
+  //! Grain i's row, from the candidates of `runs`, written from `row[row_begin]` on: returns its end.
+  std::size_t list_row(std::uint32_t i, const CellRuns& runs, const Grains& g, const Channel& box, std::uint32_t* row,
+                       std::size_t row_begin) const;
+  //! This thread's rows (its block of grains) into its own buffer.
+  void list_rows(const Grains& g, const Channel& box, const Team& team);
+  //! The threads' rows joined in grain order, with no history yet; after a reordering, where each
+  //! grain has gone.
+  void place_rows(const Team& team, bool carry_over, const std::vector<std::uint32_t>* previous_index);
+  //! The springs and contact flags of the old pairs that are listed again.
+  void carry_history(const Team& team, bool reordered);
 };
 
 //! Every pair within r_i + r_j + skin by an O(N²) search: the reference the cell-list build is tested against.
