@@ -98,17 +98,15 @@ DisplacementRange PairForces::pack_positions(const Grains& g, double step_dt, co
 }
 
 PairForces::Plan PairForces::plan(const DisplacementRange& drift, const VerletList& list) const {
-  Plan p;
-  p.closing = closing_since_gathered_ + 2 * std::sqrt(drift.drift2());
-  p.bin = list.generation() != binned_generation_;
-  p.gather = p.bin || p.closing > near_skin_;
-  if (p.gather) p.closing = 0;
-  return p;
+  // Two grains close in by at most twice the largest displacement about the common drift.
+  const bool bin = list.generation() != binned_generation_;
+  const NearSet::Plan near = near_.plan(2 * std::sqrt(drift.drift2()), bin);
+  return {bin, near.gather, near.closing};
 }
 
 void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, const Team& team) {
   // Twice the margin: the packed positions' rounding, once now and once at the screen.
-  const float extra = static_cast<float>(near_skin_) + 2 * margin_;
+  const float extra = static_cast<float>(near_.skin) + 2 * margin_;
   const float length = static_cast<float>(box.length), width = static_cast<float>(box.width);
   const bool periodic_y = box.periodic_y;
   const PackedGrain* packed = packed_.data();

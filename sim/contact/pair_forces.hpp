@@ -8,6 +8,7 @@
 #include "core/grains.hpp"
 #include "core/predicted_velocities.hpp"
 #include "core/team.hpp"
+#include "neighbor/near_set.hpp"
 #include "neighbor/verlet_list.hpp"
 
 namespace flatchute {
@@ -40,7 +41,7 @@ namespace flatchute {
 class PairForces {
  public:
   //! `near_skin` (D, ≥ 0): how much closer than touching a pair may be and still be left out.
-  explicit PairForces(double near_skin) : near_skin_(near_skin) {}
+  explicit PairForces(double near_skin) : near_{near_skin} {}
   //! Room for `grains` grains and `threads` threads (outside a parallel region, before one).
   void reserve(std::size_t grains, int threads);
 
@@ -56,7 +57,7 @@ class PairForces {
   struct Plan {
     bool bin;             //!< bin the slabs again (the list was built again)
     bool gather;          //!< gather the near pairs again
-    double closing;       //!< closing_since_gathered_ after this evaluation (D)
+    double closing;       //!< the near set's closing after this evaluation (D)
   };
   Plan plan(const DisplacementRange& drift, const VerletList& list) const;
   //! Evaluates the contact law on every pair that may touch and adds the forces; the springs grow with the
@@ -67,7 +68,7 @@ class PairForces {
                   VerletList& list, const Plan& plan, const Team& team);
   //! The bookkeeping the next plan reads, by one thread while the others wait after add_forces.
   void end_evaluation(const Plan& plan, const VerletList& list) {
-    closing_since_gathered_ = plan.closing, binned_generation_ = list.generation();
+    near_.follow({plan.gather, plan.closing}), binned_generation_ = list.generation();
     near_gatherings_ += plan.gather;
     ++evaluation_;
   }
@@ -135,9 +136,7 @@ class PairForces {
   float margin_ = 0;  //!< screen_margin of the last build's positions (D)
   std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_, slab_fill_;
   std::vector<std::size_t> mobile_before_;  //!< mobile grains binned below each slab (slabs_ + 1)
-  double near_skin_;
-  //! Sum of the bounds on how far pairs closed in over each step since the near pairs were gathered (D).
-  double closing_since_gathered_ = 0;
+  NearSet near_;  //!< when to gather the near pairs again
   std::int64_t near_gatherings_ = 0;
   //! Near pairs in the order of a slab's grains and of their rows: (i << 32 | k) of each, and j (a
   //! copy of the list's partner: the screen reads it in order, not through k).

@@ -33,7 +33,7 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
       last_reordering_(restored.last_reordering) {
   predicted_.resize(grains_.size());
   walls_.side_walls = config.side_walls;
-  walls_.near_skin = config.near_skin;
+  walls_.near_set.skin = config.near_skin;
   walls_.resize(grains_.size());
   if (restored.list_x.empty()) {
     list_.build(grains_, box_, config_.skin);

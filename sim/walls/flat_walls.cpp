@@ -33,7 +33,7 @@ void FlatWalls::gather_near_grains(const Grains& g, const Channel& box, const Te
   const Team::Block own = team.block(g.mobile_count);
   mine.begin = own.begin, mine.end = own.end;
   for (std::size_t i = own.begin; i < own.end; ++i) {
-    const double reach = 0.5 * g.diameter[i] + near_skin + rounding_margin;
+    const double reach = 0.5 * g.diameter[i] + near_set.skin + rounding_margin;
     const bool near_side =
         side_walls & ((g.y[i] < reach) | (box.width - g.y[i] < reach) | (on_left[i] != 0) | (on_right[i] != 0));
     if ((g.z[i] < reach) | (on_base[i] != 0) | near_side) near.push_back(static_cast<std::uint32_t>(i));
@@ -43,9 +43,7 @@ void FlatWalls::gather_near_grains(const Grains& g, const Channel& box, const Te
 FlatWalls::Plan FlatWalls::plan(const DisplacementRange& drift) const {
   // A grain comes closer to a wall by at most its displacement across the flow. (Another team, or
   // other shares, change a thread's block: add_forces gathers for it then.)
-  const double closing = closing_since_gathered_ + std::sqrt(drift.across2);
-  const bool gather = !near_valid_ || closing > near_skin;
-  return {gather, gather ? 0 : closing};
+  return near_set.plan(std::sqrt(drift.across2), !near_valid_);
 }
 
 void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
@@ -58,7 +56,8 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
   const Team::Block own = team.block(g.mobile_count);
   if (plan.gather || gathered.begin != own.begin || gathered.end != own.end) gather_near_grains(g, box, team);
   if (team.leader()) {
-    near_valid_ = true, gathered_for_ = team.size, closing_since_gathered_ = plan.closing;
+    near_valid_ = true, gathered_for_ = team.size;
+    near_set.follow(plan);
     near_gatherings_ += plan.gather;
   }
   const int walls = side_walls ? wall_count : 1;

@@ -10,6 +10,7 @@
 #include "core/vec3.hpp"
 #include "core/walls.hpp"
 #include "neighbor/displacement_range.hpp"
+#include "neighbor/near_set.hpp"
 
 namespace flatchute {
 
@@ -35,7 +36,7 @@ struct WallContact {
 //! look at every grain, whatever near_skin.
 struct FlatWalls {
   bool side_walls = true;
-  double near_skin = 0;  //!< (D)
+  NearSet near_set;  //!< when to gather the near grains again (its skin: how close to a wall is near, D)
   std::array<std::vector<Vec3>, wall_count> spring;         //!< tangential spring per grain (D)
   std::array<std::vector<std::uint8_t>, wall_count> touching;  //!< 1 if grain i touched the wall then
 
@@ -43,10 +44,7 @@ struct FlatWalls {
   //! What the next add_forces will do, from `drift`, the range of the grains' displacements since
   //! the last call (empty for the first one): the same on every thread (no thread writes the
   //! bookkeeping it reads before add_forces).
-  struct Plan {
-    bool gather;     //!< gather the near grains again
-    double closing;  //!< closing_since_gathered_ after this evaluation (D)
-  };
+  using Plan = NearSet::Plan;
   Plan plan(const DisplacementRange& drift) const;
   //! Room for `threads` threads (outside a parallel region, before one).
   void reserve(int threads);
@@ -94,8 +92,7 @@ struct FlatWalls {
     std::vector<WallContact> touched, fixed_grains;
   };
   std::vector<Contacts> contacts_;
-  bool near_valid_ = false;
-  double closing_since_gathered_ = 0;  //!< (D)
+  bool near_valid_ = false;  //!< false after a reordering: gather whatever the plan
   std::int64_t near_gatherings_ = 0;
 };
 
