@@ -310,7 +310,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
 #pragma omp single
     bin_slabs(g, list, box);
   }
-  double started = omp_get_wtime();
+  WorkTimer work(team);
   // No wait after a gathering: the even slabs' screen reads the lists of the thread's own band only
   // (an even slab's and the odd one above it).
   if (plan.gather) gather_near_pairs(list, box, team);
@@ -339,9 +339,9 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       const int above = slab_above(s);
       if (colour == 1 && above >= 0 && (above < evens.begin || above >= evens.end)) {
         // The next band's first even slab, another thread's: its terms on the grains both touch first.
-        team.worked(omp_get_wtime() - started);
+        work.pause();
         team.wait_until(even_done_[static_cast<std::size_t>(above / 2)].evaluation, evaluation_);
-        started = omp_get_wtime();
+        work.resume();
       }
       screen(v, near_pairs_[static_cast<std::size_t>(s)].own, c, count, flush);
       if (above >= 0) screen(v, near_pairs_[static_cast<std::size_t>(above)].down, c, count, flush);
@@ -354,9 +354,6 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
       }
     }
     add_pending();
-    const double now_time = omp_get_wtime();
-    team.worked(now_time - started);
-    started = now_time;
   }
 }
 

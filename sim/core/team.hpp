@@ -134,6 +134,24 @@ struct Team {
   }
 };
 
+//! \brief This thread's work from construction to destruction, counted for the work shares to follow
+//! (Team::worked); `pause()` before a wait for another thread and `resume()` after it leave the wait out.
+class WorkTimer {
+ public:
+  explicit WorkTimer(const Team& team) : team_(team), started_(omp_get_wtime()) {}
+  ~WorkTimer() { pause(); }
+  WorkTimer(const WorkTimer&) = delete;
+  WorkTimer& operator=(const WorkTimer&) = delete;
+  void pause() {
+    if (started_ >= 0) team_.worked(omp_get_wtime() - started_), started_ = -1;
+  }
+  void resume() { started_ = omp_get_wtime(); }
+
+ private:
+  const Team& team_;
+  double started_;  //!< omp_get_wtime() when the work (re)started; −1 while paused
+};
+
 //! \brief One value per thread, combined after a barrier into the same value on every thread: a
 //! reduction whose result does not depend on which thread found what (the combination must be
 //! exact in any order, like min and max).

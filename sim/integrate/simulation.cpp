@@ -107,19 +107,20 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
   if (team.leader()) lap.emplace();
   Lap* stopwatch = lap ? &*lap : nullptr;
   const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
-  const double started = omp_get_wtime();
-  const DisplacementRange moved = integrator_.advance(grains_, box_, open, predicted_, built_at, team);
-  const DisplacementRange drift = pairs_.pack_positions(grains_, config_.dt, team);
-  team.worked(omp_get_wtime() - started);
+  DisplacementRange moved, drift;
+  {
+    const WorkTimer work(team);
+    moved = integrator_.advance(grains_, box_, open, predicted_, built_at, team);
+    drift = pairs_.pack_positions(grains_, config_.dt, team);
+  }
   // One wait: every thread then holds the same ranges, over all grains.
   const Drifts all = drifts_.combine(team, {moved, drift}, Drifts::joined);
   // Every thread's walls of the step before are done by now (they come before this step's wait), and
   // this step's rewrite the records only after later waits: the leader records them here, its share
   // of the work counting the time.
   if (profile && team.leader()) {
-    const double recording = omp_get_wtime();
+    const WorkTimer work(team);
     profile->record(walls_);
-    team.worked(omp_get_wtime() - recording);
   }
   if (stopwatch) (*stopwatch)(times_.integrate);
   if (list_.needs_rebuild(all.moved)) {
@@ -176,9 +177,10 @@ void Simulation::add_contact_forces(double step_dt, const DisplacementRange& dri
     follow_slabs();
   });
   if (lap) (*lap)(times_.pairs);
-  const double started = omp_get_wtime();
-  walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team);
-  team.worked(omp_get_wtime() - started);
+  {
+    const WorkTimer work(team);
+    walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team);
+  }
   if (lap) (*lap)(times_.walls);
 }
 
