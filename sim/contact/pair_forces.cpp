@@ -328,6 +328,14 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     flush(), count = 0;
     c.row.add_to(v.fx, v.fy, v.fz, v.tx, v.ty, v.tz), c.row.grain = -1;
   };
+  for_each_slab(team, work, [&](int s, int above) {
+    screen(v, near_pairs_[static_cast<std::size_t>(s)].own, c, count, flush);
+    if (above >= 0) screen(v, near_pairs_[static_cast<std::size_t>(above)].down, c, count, flush);
+  }, add_pending);
+}
+
+template <class Visit, class Complete>
+void PairForces::for_each_slab(const Team& team, WorkTimer& work, Visit&& visit, Complete&& complete) {
   const SlabSteps evens = band_slabs(team, 0);
   for (int colour = 0; colour < 2; ++colour) {
     // A band of slabs per thread, in the order of the grains (the sort is y-major), close to the
@@ -343,17 +351,16 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
         team.wait_until(even_done_[static_cast<std::size_t>(above / 2)].evaluation, evaluation_);
         work.resume();
       }
-      screen(v, near_pairs_[static_cast<std::size_t>(s)].own, c, count, flush);
-      if (above >= 0) screen(v, near_pairs_[static_cast<std::size_t>(above)].down, c, count, flush);
+      visit(s, above);
       if (colour == 0 && s == mine.begin) {
         // The slab the band below's top odd slab waits for: its terms added and announced at once.
-        add_pending();
+        complete();
         std::atomic<std::uint64_t>& done = even_done_[static_cast<std::size_t>(s / 2)].evaluation;
         done.store(evaluation_, std::memory_order_release);
         done.notify_all();  // a system call only when a thread sleeps
       }
     }
-    add_pending();
+    complete();
   }
 }
 

@@ -207,6 +207,12 @@ class PairForces {
   static void evaluate(const PairView& v, Candidates& c, std::size_t count);
   //! Their springs written back and their forces added to the grains, in the order they passed.
   static void scatter(const PairView& v, Candidates& c, std::size_t count);
+  //! The schedule of an evaluation on this thread: `visit(s, above)` for each slab s of its band, the
+  //! even ones, then the odd ones, each after the slab above it if that is another thread's; after
+  //! the band's first even slab and after each colour, `complete()` (its terms must be added then),
+  //! and the first even slab announced done to the thread below.
+  template <class Visit, class Complete>
+  void for_each_slab(const Team& team, WorkTimer& work, Visit&& visit, Complete&& complete);
 };
 
 }  // namespace flatchute
