@@ -118,8 +118,8 @@ double layer_amplitude(const FlowProfiles& p, double bottom, double top, double 
 
 }  // namespace
 
-RollMeasure measure_rolls(const FlowProfiles& all, const std::vector<FlowProfiles>& blocks, const Config& c,
-                          const AnalysisOptions& o, const RegimeCriteria& criteria) {
+RollMeasure measure_rolls(const FlowProfiles& all, const std::vector<FlowProfiles>& blocks, double window_length,
+                          const Config& c, const AnalysisOptions& o, const RegimeCriteria& criteria) {
   RollMeasure r;
   const auto cells = bulk_cells(all, o);
   r.blocks = static_cast<int>(blocks.size());
@@ -131,7 +131,8 @@ RollMeasure measure_rolls(const FlowProfiles& all, const std::vector<FlowProfile
   for (std::size_t b = 0; b + 1 < blocks.size(); ++b) correlation += map_correlation(blocks[b], blocks[b + 1], cells);
   r.persistence = correlation / static_cast<double>(blocks.size() - 1);
   r.threshold = gsl_cdf_tdist_Pinv(1 - 0.5 * (1 - criteria.confidence), static_cast<double>(blocks.size() - 1));
-  r.present = std::abs(r.amplitude) > r.threshold * r.error && r.blocks_same_sign == r.blocks;
+  r.present = std::abs(r.amplitude) > r.threshold * r.error && r.blocks_same_sign == r.blocks &&
+              std::abs(r.amplitude) * window_length >= criteria.roll_transport;
   return r;
 }
 
@@ -153,8 +154,10 @@ LayeringMeasure measure_layering(const FlowProfiles& all, const std::vector<Flow
 }
 
 bool oscillates(const TimeWindow& w, const RegimeCriteria& criteria) {
-  // Every block fluctuates about the window's trend, and the fluctuation crosses the trend back and
-  // forth: a slow transient, curved about a straight line, crosses it about twice.
+  // A steady window (no net drift, halves alike) whose every block fluctuates about the window's
+  // trend, the fluctuation crossing the trend back and forth: a slow transient, curved about a
+  // straight line, crosses it about twice, and a flow decaying from one plateau to another is not steady.
+  if (!w.steady) return false;
   bool every_block = !w.block_fluctuation.empty();
   for (double f : w.block_fluctuation) every_block &= f > 0.5 * criteria.oscillation_cv;
   return w.kinetic_energy_cv > criteria.oscillation_cv && every_block &&
@@ -164,7 +167,7 @@ bool oscillates(const TimeWindow& w, const RegimeCriteria& criteria) {
 Regime classify(const TimeWindow& window, const FlowProfiles& all, const std::vector<FlowProfiles>& blocks,
                 const Config& c, const AnalysisOptions& o, const RegimeCriteria& criteria) {
   Regime r;
-  r.rolls = measure_rolls(all, blocks, c, o, criteria);
+  r.rolls = measure_rolls(all, blocks, window.end - window.start, c, o, criteria);
   r.layers = measure_layering(all, blocks, criteria);
   r.oscillating = oscillates(window, criteria);
   if (window.kinetic_energy < criteria.stopped_energy) r.label = "stopped";

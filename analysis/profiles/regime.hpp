@@ -15,6 +15,9 @@ struct RegimeCriteria {
   //! A roll mode counts when its block mean differs from zero at this two-sided confidence (Student's t
   //! with blocks − 1 degrees of freedom: 4.60 standard errors for 5 blocks, 3.25 for 10)
   double confidence = 0.99;
+  //! ... and when it carries grains across by at least this over the window, |amplitude| × its length
+  //! (D): a significant but slower circulation in a nearly arrested flow convects nothing
+  double roll_transport = 1.0;
   double layering = 0.02;        //!< ν(z) amplitude of the bulk's layers above this: layered
   double layer_bottom = 2.5;     //!< the layering is measured above this height: the base orders the grains below (D)
 };
@@ -53,7 +56,8 @@ struct Regime {
   bool oscillating = false;
 };
 
-RollMeasure measure_rolls(const FlowProfiles& all, const std::vector<FlowProfiles>& blocks, const Config& c,
+RollMeasure measure_rolls(const FlowProfiles& all, const std::vector<FlowProfiles>& blocks, double window_length,
+                          const Config& c,
                           const AnalysisOptions& o, const RegimeCriteria& criteria);
 LayeringMeasure measure_layering(const FlowProfiles& all, const std::vector<FlowProfiles>& blocks,
                                  const RegimeCriteria& criteria);

@@ -118,14 +118,16 @@ test::VelocityField rolls(double amplitude, double width, double height, int k =
 }
 
 Summary analyse_synthetic(const std::string& name, bool side_walls, double width, const test::VelocityField& v,
-                          bool layered = false) {
+                          bool layered = false, double roll_transport = RegimeCriteria{}.roll_transport) {
   const auto dir = test::scratch_dir(name);
   test::SyntheticRun run;
   run.config = synthetic_config(side_walls, 8, width);
   run.velocity = v;
   run.layered = layered;
   run.write(dir);
-  return analyse_run(dir.string(), options()).summary;
+  AnalyzeOptions o = options();
+  o.criteria.roll_transport = roll_transport;
+  return analyse_run(dir.string(), o).summary;
 }
 
 }  // namespace
@@ -145,6 +147,10 @@ TEST_CASE("a roll pair is found with its orientation, weak rolls at 3 sigma, non
   INFO("weak: " << weak.get("roll_amplitude").value << " ± " << weak.get("roll_amplitude").error);
   CHECK(weak.get("rolls_present").value == 1);
   CHECK(weak.get("roll_amplitude").value > 3 * weak.get("roll_amplitude").error);
+  // The same rolls, significant but carrying grains across by less than the transport asked for: none.
+  const double carried = weak.get("roll_amplitude").value * 1000;  // far beyond the window's (≤ 160 time units)
+  const Summary slow = analyse_synthetic("rolls_slow", true, W, rolls(0.05, W, H), false, carried);
+  CHECK(slow.get("rolls_present").value == 0);
   const Summary noise = analyse_synthetic("rolls_noise", true, W, rolls(0.0, W, H));
   INFO("noise: " << noise.get("roll_amplitude").value << " ± " << noise.get("roll_amplitude").error);
   CHECK(noise.get("rolls_present").value == 0);
