@@ -81,7 +81,7 @@ def last_time(series):
 
 
 def averaging_state(run_dir):
-    """(state, window start, closed blocks) from averages.h5, or the checkpoint's /averaging."""
+    """(state, window start, closed blocks, started steady) from averages.h5, or the checkpoint's /averaging."""
     try:
         import h5py
     except ImportError:
@@ -96,9 +96,10 @@ def averaging_state(run_dir):
                     a = f[group].attrs
                     if name == "averages.h5":
                         return a["state"].decode() if isinstance(a["state"], bytes) else str(a["state"]), \
-                            float(a["window_start"]), int(a["blocks"])
+                            float(a["window_start"]), int(a["blocks"]), bool(a["started_steady"])
                     states = ["waiting", "averaging", "complete", "stopped"]
-                    return states[int(a["state"])], float(a["window_start"]), int(a["closed_blocks"])
+                    return states[int(a["state"])], float(a["window_start"]), int(a["closed_blocks"]), \
+                        bool(a["started_steady"])
             except OSError:
                 continue
     return None
@@ -351,7 +352,8 @@ def run_status(preset, run, speed):
         state, left = "running, not steady yet", min(duration, latest + window) - t
     elif a[0] == "averaging":
         blocks = round(window / toml_value(cfg, "averaging", "block", 100.0))
-        state = f"steady since t = {a[1]:g}, averaging {a[2]} of {blocks} blocks"
+        since = "steady since" if a[3] else "not steady by the latest start, averaging since"
+        state = f"{since} t = {a[1]:g}, {a[2]} of {blocks} blocks averaged"
         left = a[1] + window - t
     else:
         state, left = a[0], 0.0
