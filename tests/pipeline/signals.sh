@@ -10,12 +10,15 @@ args=(--set geometry.length=6 --set geometry.width=8 --set geometry.angle_deg=21
       --set output.snapshot_every=0.5 --set output.checkpoint_every=1 --set output.series_every=0.05
       --set initial.drop_height=0.8 --threads 1)
 "$sim" "${args[@]}" --out "$work/straight" --quiet
+# SIGTERM to the background job PID after SECONDS; its exit status in $status.
+term_after() {
+  sleep "$1"
+  kill -TERM "$2"
+  status=0
+  wait "$2" || status=$?
+}
 "$sim" "${args[@]}" --out "$work/stopped" 2> "$work/stderr" &
-pid=$!
-sleep 0.6
-kill -TERM "$pid"
-status=0
-wait "$pid" || status=$?
+term_after 0.6 $!
 test "$status" -eq 0 || { echo "exit status $status on SIGTERM, expected 0"; exit 1; }
 grep -q "stopped on request at step" "$work/stderr" || { echo "no message on SIGTERM:"; cat "$work/stderr"; exit 1; }
 test ! -e "$work/stopped/finished.txt" || { echo "the run finished before the signal: make it longer"; exit 1; }
@@ -28,11 +31,7 @@ rm -rf "$work/early"
 /usr/bin/python3 "$(dirname "$0")/../../pipeline/step.py" --log "$work/events.jsonl" --binaries "$build/bin" --name simulate:early \
   --out-dir "$work/early" --keep-on-failure --done-file "$work/early/finished.txt" -- \
   "$sim" "${args[@]}" --out "$work/early" --quiet &
-pid=$!
-sleep 0.3
-kill -TERM "$pid"
-status=0
-wait "$pid" || status=$?
+term_after 0.3 $!
 test "$status" -eq 75 || { echo "a stop while starting: exit status $status, expected 75 (stopped, resumable)"; exit 1; }
 "$sim" "${args[@]}" --out "$work/early" --resume --quiet
 diff -r "$work/straight" "$work/early" > /dev/null || { echo "the run stopped while starting resumes to other bytes"; exit 1; }

@@ -1,7 +1,9 @@
 // The regime labels of real runs of the paper's full channel, from their own online averages: the
 // quick preset's 15° run (from a slow plug flow) and its 21° run, averaged over t = 100…200 in five
 // blocks of 20. Their config.toml, series.csv and averages.h5 are committed under tests/data/regimes/
-// (`make figures` writes them to build/runs/quick/; copied by hand when the model changes).
+// (`make figures` writes them to build/runs/quick/; copied by hand when the model changes, with the
+// averages' grids stored in single precision to keep the files small: the labels and measures read the
+// same to 9 digits).
 #include <catch2/catch.hpp>
 
 #include "app/analyze.hpp"
