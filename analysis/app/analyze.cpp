@@ -29,22 +29,6 @@ struct WindowBlocks {
   std::vector<std::string> warnings;  //!< what the window lacks
 };
 
-WindowBlocks blocks_from_averages(const RunData& run, const std::string& path) {
-  WindowBlocks w;
-  w.averages = read_averages(path);
-  w.from_averages = true;
-  if (w.averages.blocks.empty())
-    throw std::runtime_error(fmt::format("{}: no block of the time averages is closed yet (state: {}); analyse the "
-                                         "snapshots with --source snapshots", path, w.averages.state));
-  for (auto& b : w.averages.blocks) w.blocks.push_back(std::move(b.sums));
-  const double start = w.averages.blocks.front().start, end = w.averages.blocks.back().end;
-  w.window = energy_window(run, start, end, static_cast<int>(w.blocks.size()));
-  w.description = fmt::format("window [{}, {}] sqrt(D/g) from averages.h5 ({} blocks, {} samples, {})", start, end,
-                              w.blocks.size(), w.blocks.size() * static_cast<std::size_t>(w.blocks.front().all.snapshots),
-                              w.averages.started_steady ? "started on the steady-state test" : "started at a fixed time");
-  return w;
-}
-
 WindowBlocks blocks_from_snapshots(const RunData& run, const AnalyzeOptions& opt) {
   const Config& c = run.config;
   WindowBlocks w;
@@ -73,6 +57,47 @@ WindowBlocks blocks_from_snapshots(const RunData& run, const AnalyzeOptions& opt
   return w;
 }
 
+//! A stopped flow's averages are of its deceleration, if of anything: the pile it became is what the
+//! run shows, so its snapshots inside the interval that proved it at rest are analysed instead (the
+//! window starts on a snapshot, so that each of its snapshots covers an interval inside it).
+WindowBlocks blocks_of_pile(const RunData& run, const AnalyzeOptions& opt, AveragesFile averages) {
+  const Config& c = run.config;
+  if (run.series.time.empty()) throw std::runtime_error(fmt::format("{}: the time series is empty", run.dir));
+  AnalyzeOptions at_rest = opt;
+  at_rest.from = std::ceil((run.series.time.back() - c.averaging.steady_interval) / c.snapshot_every - 1e-9) *
+                 c.snapshot_every;
+  WindowBlocks w = blocks_from_snapshots(run, at_rest);
+  w.averages = std::move(averages);
+  w.description = "the flow stopped (averages.h5): " + w.description;
+  return w;
+}
+
+WindowBlocks blocks_from_averages(const RunData& run, const std::string& path, const AnalyzeOptions& opt) {
+  WindowBlocks w;
+  w.averages = read_averages(path);
+  if (w.averages.state == "stopped") return blocks_of_pile(run, opt, std::move(w.averages));
+  w.from_averages = true;
+  if (w.averages.blocks.empty())
+    throw std::runtime_error(fmt::format("{}: no block of the time averages is closed yet (state: {}); analyse the "
+                                         "snapshots with --source snapshots", path, w.averages.state));
+  for (auto& b : w.averages.blocks) w.blocks.push_back(std::move(b.sums));
+  const double start = w.averages.blocks.front().start, end = w.averages.blocks.back().end;
+  w.window = energy_window(run, start, end, static_cast<int>(w.blocks.size()));
+  w.description = fmt::format("window [{}, {}] sqrt(D/g) from averages.h5 ({} blocks, {} samples, {})", start, end,
+                              w.blocks.size(), w.blocks.size() * static_cast<std::size_t>(w.blocks.front().all.snapshots),
+                              w.averages.started_steady ? "started on the steady-state test" : "started at a fixed time");
+  return w;
+}
+
+//! The grains' volume per unit base area the grid holds (D): the mass holdup H̃ when no grain flies
+//! above the grid's top; a grid too low for a thick or dilute flow would lose its top silently.
+double grid_holdup(const FlowProfiles& p, const GridYZ& grid) {
+  double h = 0;
+  for (double nu : p.nu_z)
+    if (std::isfinite(nu)) h += nu * grid.dz;
+  return h;
+}
+
 }  // namespace
 
 RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
@@ -81,7 +106,7 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   const std::string averages_path = (std::filesystem::path(run_dir) / "averages.h5").string();
   const bool use_averages = opt.source == AverageSource::averages ||
                             (opt.source == AverageSource::automatic && std::filesystem::exists(averages_path));
-  WindowBlocks w = use_averages ? blocks_from_averages(run, averages_path) : blocks_from_snapshots(run, opt);
+  WindowBlocks w = use_averages ? blocks_from_averages(run, averages_path, opt) : blocks_from_snapshots(run, opt);
   const TimeWindow& window = w.window;
   const GridYZ& grid = w.blocks.front().all.grid;
   WindowSums total(grid, c.length, w.blocks.front().basal_height);
@@ -140,6 +165,11 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   s.add("snapshots", static_cast<double>(window.snapshots.size()), 0, "", "in the window (0: from averages.h5)");
   s.add("from_averages", w.from_averages ? 1 : 0, 0, "", "1: the run's online averages (averages.h5), 0: snapshots");
   s.add("blocks", static_cast<double>(w.blocks.size()), 0, "", "blocks of the window (the error bars)");
+  const double held = grid_holdup(p, grid);
+  s.add("grid_holdup", held, 0, "D", "grains' volume per base area inside the averaging grid (H̃ when it holds them all)");
+  if (held < 0.99 * c.mass_holdup)
+    w.warnings.push_back(fmt::format("the averaging grid ({} D high) holds {:.3g} D of the H̃ = {} D of grains: "
+                                     "raise averaging.height (or --height)", grid.height, held, c.mass_holdup));
   std::string warnings;
   for (const auto& text : w.warnings) {
     fmt::print(stderr, "warning: {}: {}\n", run_dir, text);

@@ -283,7 +283,7 @@ class RunLoop {
       }
       if (step % checkpoint_every_ == 0 || step == total_ || stop_now) write_run_checkpoint(nullptr);
     }
-    if (stop_now && averages_.state() == TimeAverages::State::stopped && blocks_.empty())
+    if (stop_now && averages_.state() == TimeAverages::State::stopped)
       write_averages(averages_path_.string(), c_, averages_, blocks_);  // the file says the flow stopped
   }
 
@@ -322,7 +322,7 @@ class RunLoop {
                           fmt::format("finished at t = {} sqrt(D/g) (step {}): {}\n", sim_->time(), sim_->step_index(),
                                       sim_->step_index() >= total_ ? "run.duration reached"
                                       : averages_.state() == TimeAverages::State::stopped
-                                          ? "the flow stopped before its steady state"
+                                          ? "the flow stopped (kinetic energy below 0.001 mgD over averaging.steady_interval)"
                                           : "the averaging window is complete"));
   }
 

@@ -4,7 +4,7 @@
 namespace flatchute {
 
 //! Below this mean kinetic energy per grain a flow has stopped (mgD): the regime label, and a run
-//! waiting for its steady state that stays below it over the steady-state interval.
+//! that stays below it over the steady-state interval, waiting for its window or inside it.
 constexpr double stopped_kinetic_energy = 1e-3;
 
 //! \brief The least-squares line through a stretch of the kinetic-energy series, and what the

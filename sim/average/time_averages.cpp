@@ -63,13 +63,16 @@ std::optional<std::pair<int, WindowSums>> TimeAverages::sample(std::int64_t step
   if (!is_sample(step)) return std::nullopt;
   const double t = static_cast<double>(step) * config_.dt;
   const AveragingInputs& a = config_.averaging;
+  // A flow that stops, before its window or inside it, is a stopped flow: its pile at rest passes
+  // the steady-state test and would otherwise be averaged as if it flowed.
+  if ((state_ == State::waiting || state_ == State::averaging) && stopped_now(t)) {
+    state_ = State::stopped;
+    return std::nullopt;
+  }
   if (state_ == State::waiting) {
     const bool steady = a.start_steady && steady_now(t);
-    if (steady || (!a.start_steady && t >= a.start_time - eps) || (a.start_steady && t >= a.latest_start - eps)) {
+    if (steady || (!a.start_steady && t >= a.start_time - eps) || (a.start_steady && t >= a.latest_start - eps))
       state_ = State::averaging, window_start_ = t, started_steady_ = steady;
-    } else if (stopped_now(t)) {
-      state_ = State::stopped;
-    }
     return std::nullopt;  // a block (t0, t1] starts after its first instant
   }
   if (state_ != State::averaging) return std::nullopt;

@@ -195,8 +195,8 @@ const std::vector<KeySpec>& schema() {
     k.push_back(real_key("run.duration", [](Config& c) -> double& { return c.duration; }, {0, inf, true, true},
                          "sqrt(D/g)", "simulated time of the whole run (its upper bound with run.stop_when_averaged)"));
     k.push_back(bool_key("run.stop_when_averaged", [](Config& c) -> bool& { return c.stop_when_averaged; },
-                         "end the run once its averaging window is complete, or once a flow waiting for its steady "
-                         "state has stopped"));
+                         "end the run once its averaging window is complete, or once the flow has stopped (before "
+                         "its window or inside it)"));
     k.push_back(real_key("geometry.length", [](Config& c) -> double& { return c.length; }, {0, inf, true, true},
                          "D", "period L of the channel along the flow (x)"));
     k.push_back(real_key("geometry.width", [](Config& c) -> double& { return c.width; }, {0, inf, true, true},

@@ -341,3 +341,39 @@ TEST_CASE("steady state: a plateau with noise or slow fluctuations is steady, a 
   CHECK_FALSE(steady_stretch(t.data(), rise.data(), t.size()));
   CHECK_FALSE(steady_stretch(t.data(), burst.data(), t.size()));
 }
+
+TEST_CASE("a flow that stops, before its window or inside it, is a stopped run analysed from its pile at rest", "[analysis][averaging]") {
+  // Grains dropped on a level base settle within a few time units; the pile then passes the
+  // steady-state test, and without the stop test it would be averaged as a steady flow.
+  const std::vector<std::string> common = {
+      "geometry.length=6", "geometry.width=10", "grains.mass_holdup=2", "initial.drop_height=0.7",
+      "geometry.angle_deg=0", "run.duration=40", "run.stop_when_averaged=true", "output.snapshot_every=1",
+      "output.checkpoint_every=5", "output.series_every=0.05", "averaging.sample_every=0.1", "averaging.block=5",
+      "averaging.window=25", "averaging.steady_interval=2", "averaging.height=20"};
+  for (const std::string start : {"averaging.latest_start=30", "averaging.start=1.0"}) {
+    INFO(start);
+    auto overrides = common;
+    overrides.push_back(start);
+    const auto dir = test::scratch_dir("stopped_flow");
+    run_simulation(test::config_with(overrides), (dir / "run").string(), {.progress = false});
+    const RunData run = open_run((dir / "run").string());
+    CHECK(run.series.time.back() < 20);  // it ends once the flow has been at rest over steady_interval
+    std::ifstream finished(dir / "run" / "finished.txt");
+    std::string line;
+    std::getline(finished, line);
+    CHECK_THAT(line, Contains("the flow stopped"));
+    const RunAnalysis a = analyse_run((dir / "run").string(), options());
+    CHECK(a.summary.get("regime").note == "stopped");
+    CHECK(a.summary.get("from_averages").value == 0);
+    CHECK_THAT(a.provenance, Contains("the flow stopped (averages.h5)"));
+    // The grid holds the whole pile, H̃ = 2 D of grains; a grid 1 D high holds less than half and says so.
+    CHECK(a.summary.get("grid_holdup").value == Approx(2.0).epsilon(0.01));
+    CHECK(a.summary.get("warnings").value == 0);
+    AnalyzeOptions low = options();
+    low.profiles.height = 1.0;
+    const Summary cut = analyse_run((dir / "run").string(), low).summary;
+    CHECK(cut.get("grid_holdup").value < 1.0);
+    CHECK_THAT(cut.get("warnings").note, Contains("raise averaging.height"));
+    std::filesystem::remove_all(dir);
+  }
+}
