@@ -50,7 +50,8 @@ WindowBlocks blocks_from_snapshots(const RunData& run, const AnalyzeOptions& opt
   if (opt.from < 0 && w.window.end - w.window.start < opt.window - 1e-9)
     w.warnings.push_back(fmt::format("the window asked for is the last {} sqrt(D/g), the run holds only [0, {}]: the "
                                      "window is clipped to [{}, {}]", opt.window, w.window.end, w.window.start, w.window.end));
-  const auto expected = std::lround((w.window.end - w.window.start) / c.snapshot_every);
+  // Snapshots whose intervals fit in the window: a window ending between two snapshots holds the whole ones.
+  const auto expected = static_cast<long>(std::floor((w.window.end - w.window.start) / c.snapshot_every + 1e-9));
   if (static_cast<long>(snaps.size()) < expected)
     w.warnings.push_back(fmt::format("{} of the {} snapshots the window [{}, {}] should hold are missing", expected -
                                      static_cast<long>(snaps.size()), expected, w.window.start, w.window.end));

@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
   app.add_option("--label", options.label, "put [LABEL] before each progress line (runs side by side)");
   app.add_flag("--profile", options.profile,
                "print the time split (neighbour build, contacts, walls, integration, output) and each thread's work");
+  app.add_flag("--serial-reference", options.serial_reference,
+               "step by the plain serial path (one thread, every listed pair through the contact law): the same "
+               "bytes as the threaded step, several times slower; for checking it");
   app.add_flag("--print-config", print_config, "print the resolved configuration as TOML and exit");
   app.set_version_flag("--version", build_info(), "print the code version, build flags, compiler and library versions");
   app.add_flag("--config-docs", config_docs, "print every config key with default, units and allowed values (Markdown)");

@@ -162,7 +162,7 @@ class RunLoop {
       throw ConfigError(fmt::format("'{}' already holds a run; use --resume to continue it, or choose another --out",
                                     dir_.string()));
     const bool resuming = options_.resume && fs::exists(checkpoint_);
-    if (!resuming) sim_ = std::make_unique<Simulation>(c_, initial_grains(c_));
+    if (!resuming) sim_ = std::make_unique<Simulation>(c_, initial_grains(c_), schedule());
     fs::create_directories(dir_);
     lock_ = std::make_unique<RunLock>(dir_ / ".lock");
     if (resuming) {
@@ -201,6 +201,7 @@ class RunLoop {
  private:
   using clock = std::chrono::steady_clock;
 
+  Schedule schedule() const { return options_.serial_reference ? Schedule::serial : Schedule::threaded; }
   bool finished() const { return sim_->step_index() >= total_ || (c_.stop_when_averaged && averaging_over(averages_)); }
 
   void start() {
@@ -217,7 +218,7 @@ class RunLoop {
   }
 
   void resume() {
-    Restart r = read_checkpoint(checkpoint_.string(), c_);
+    Restart r = read_checkpoint(checkpoint_.string(), c_, schedule());
     sim_ = std::move(r.simulation);
     // Rows written after the checkpoint are dropped: the resumed run writes them again, identically.
     if (!fs::exists(series_path_) || static_cast<std::int64_t>(fs::file_size(series_path_)) < r.series_bytes)

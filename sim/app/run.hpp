@@ -15,6 +15,7 @@ struct RunOptions {
   std::string label = {};             //!< put before each progress line, "[label] " (runs side by side)
   std::int64_t stop_after_step = -1;  //!< stop there as if killed (tests of restart); -1: never
   bool profile = false;               //!< print the time split of the stages at the end
+  bool serial_reference = false;      //!< step by the plain serial path (Schedule::serial): the same bytes, slower
   //! Checked between stretches of steps (at most 1,000): when it reads true, the run writes a checkpoint
   //! and returns, to be resumed later (flatchute-sim sets it on SIGTERM and SIGINT).
   const volatile std::sig_atomic_t* stop_requested = nullptr;

@@ -211,6 +211,58 @@ void PairForces::screen(const PairView& v, const NearPairs& pairs, Candidates& c
   }
 }
 
+//! What the contact law reads of the grains and of the step, copied into the caller's locals: the
+//! byte stores to `touching` may alias anything reached through a pointer of the PairView.
+struct PairForces::LawInputs {
+  const double *x, *y, *z, *d, *history;
+  Velocities half, dashpot;
+  double length, width, dt;
+  bool periodic_y;
+  std::size_t mobile;
+  PairLaw law;
+  double proportional_above;
+  LaneRules rules;
+  explicit LawInputs(const PairView& v)
+      : x(v.x), y(v.y), z(v.z), d(v.d), history(v.springs->data()), half(v.half), dashpot(v.dashpot),
+        length(v.length), width(v.width), dt(v.dt), periodic_y(v.periodic_y), mobile(v.mobile), law(v.law),
+        proportional_above(holds_above(v.law.damping_proportional_to_mass)), rules(lane_rules(v.law.rules)) {
+    // The springs as a flat array of doubles (Vec3 holds exactly three): the gathers need plain offsets.
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  }
+};
+
+struct PairForces::Contact {
+  bool touch;
+  double ri, rj;                 //!< the grains' radii (D)
+  Triple force_i, turn, spring;  //!< force on i (mg), torque per unit radius (mg), spring kept (D)
+};
+
+//! The contact law on listed pair k, grains i and j: whether they touch and, if they do, the force on
+//! i, the torque per unit radius and the spring to keep; none of these (zero) if they do not.
+[[gnu::always_inline]] inline PairForces::Contact PairForces::contact(const LawInputs& in, std::int64_t i,
+                                                                      std::int64_t j, std::int64_t k) {
+  const double dx = Channel::nearest(in.x[j] - in.x[i], in.length), dy_raw = in.y[j] - in.y[i], dz = in.z[j] - in.z[i];
+  const double dy = in.periodic_y ? Channel::nearest(dy_raw, in.width) : dy_raw;
+  const double dist2 = dx * dx + dy * dy + dz * dz, ri = 0.5 * in.d[i], rj = 0.5 * in.d[j];
+  const double reach = ri + rj;
+  const bool touch = dist2 < reach * reach;
+  const double dist = std::sqrt(dist2);
+  // A fixed base grain has infinite mass: the effective mass is the mobile grain's.
+  const double mi = grain_mass(in.d[i]), mj = grain_mass(in.d[j]);
+  const double m_eff = j < static_cast<std::int64_t>(in.mobile) ? mi * mj / (mi + mj) : mi;
+  const Triple normal = Triple{dx, dy, dz} / dist;
+  const Triple step_displacement = in.dt * contact_point_velocity(in.half, i, j, ri, rj, normal);
+  Triple spring{in.history[3 * k], in.history[3 * k + 1], in.history[3 * k + 2]};
+  const ContactPush f =
+      linear_spring_dashpot(in.rules, coefficients(in.law, damping_scale(m_eff, in.proportional_above)), normal,
+                            reach - dist, contact_point_velocity(in.dashpot, i, j, ri, rj, normal), step_displacement,
+                            spring);
+  // Not touching (any more): no force, and the history goes.
+  const Triple none{0, 0, 0};
+  return {touch, ri, rj, select(touch, f.force_on_i, none), select(touch, f.torque_per_radius, none),
+          select(touch, spring, none)};
+}
+
 void PairForces::evaluate(const PairView& v, Candidates& c, std::size_t count) {
   // The screen wrote (i, k) and j of each pair; the contact law's lanes want each index in 64 bits.
   {
@@ -228,43 +280,15 @@ void PairForces::evaluate(const PairView& v, Candidates& c, std::size_t count) {
   double *__restrict torque_i[3] = {c.torque_i[0].data(), c.torque_i[1].data(), c.torque_i[2].data()};
   double *__restrict torque_j[3] = {c.torque_j[0].data(), c.torque_j[1].data(), c.torque_j[2].data()};
   double *__restrict spring_out[3] = {c.spring[0].data(), c.spring[1].data(), c.spring[2].data()};
-  const double *__restrict px = v.x, *__restrict py = v.y, *__restrict pz = v.z, *__restrict diameter = v.d;
-  // The springs as a flat array of doubles (Vec3 holds exactly three): the gathers need plain offsets.
-  static_assert(sizeof(Vec3) == 3 * sizeof(double));
-  const double* __restrict history = v.springs->data();
-  const Velocities v_half = v.half, v_dashpot = v.dashpot;
-  const double length = v.length, width = v.width, h = v.dt;
-  const bool wrap_y = v.periodic_y;
-  const std::size_t fixed_from = v.mobile;
-  const PairLaw pl = v.law;
-  const double proportional_above = holds_above(pl.damping_proportional_to_mass);
-  const LaneRules rules = lane_rules(pl.rules);
+  const LawInputs in(v);
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
-    const std::int64_t i = ci[q], j = cj[q], k = ck[q];
-    const double dx = Channel::nearest(px[j] - px[i], length), dy_raw = py[j] - py[i], dz = pz[j] - pz[i];
-    const double dy = wrap_y ? Channel::nearest(dy_raw, width) : dy_raw;
-    const double dist2 = dx * dx + dy * dy + dz * dz, ri = 0.5 * diameter[i], rj = 0.5 * diameter[j];
-    const double reach = ri + rj;
-    const bool touch = dist2 < reach * reach;
-    const double dist = std::sqrt(dist2);
-    // A fixed base grain has infinite mass: the effective mass is the mobile grain's.
-    const double mi = grain_mass(diameter[i]), mj = grain_mass(diameter[j]);
-    const double m_eff = j < static_cast<std::int64_t>(fixed_from) ? mi * mj / (mi + mj) : mi;
-    const Triple normal = Triple{dx, dy, dz} / dist;
-    const Triple step_displacement = h * contact_point_velocity(v_half, i, j, ri, rj, normal);
-    Triple spring{history[3 * k], history[3 * k + 1], history[3 * k + 2]};
-    const ContactPush f = linear_spring_dashpot(rules, coefficients(pl, damping_scale(m_eff, proportional_above)), normal,
-                                                reach - dist, contact_point_velocity(v_dashpot, i, j, ri, rj, normal),
-                                                step_displacement, spring);
-    // Not touching (any more): no force, and the history goes.
-    touch_out[q] = touch;
-    const Triple none{0, 0, 0}, force_i = select(touch, f.force_on_i, none);
-    const Triple turn = select(touch, f.torque_per_radius, none), kept = select(touch, spring, none);
-    force[0][q] = force_i.x, force[1][q] = force_i.y, force[2][q] = force_i.z;
-    torque_i[0][q] = ri * turn.x, torque_i[1][q] = ri * turn.y, torque_i[2][q] = ri * turn.z;
-    torque_j[0][q] = rj * turn.x, torque_j[1][q] = rj * turn.y, torque_j[2][q] = rj * turn.z;
-    spring_out[0][q] = kept.x, spring_out[1][q] = kept.y, spring_out[2][q] = kept.z;
+    const Contact p = contact(in, ci[q], cj[q], ck[q]);
+    touch_out[q] = p.touch;
+    force[0][q] = p.force_i.x, force[1][q] = p.force_i.y, force[2][q] = p.force_i.z;
+    torque_i[0][q] = p.ri * p.turn.x, torque_i[1][q] = p.ri * p.turn.y, torque_i[2][q] = p.ri * p.turn.z;
+    torque_j[0][q] = p.rj * p.turn.x, torque_j[1][q] = p.rj * p.turn.y, torque_j[2][q] = p.rj * p.turn.z;
+    spring_out[0][q] = p.spring.x, spring_out[1][q] = p.spring.y, spring_out[2][q] = p.spring.z;
   }
 }
 
@@ -304,6 +328,59 @@ void PairForces::scatter(const PairView& v, Candidates& c, std::size_t count) {
   c.row = row;
 }
 
+PairForces::PairView PairForces::view(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
+                                      double step_dt, VerletList& list) const {
+  const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
+  const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
+  return {g.x.data(), g.y.data(), g.z.data(), g.diameter.data(), g.fx.data(), g.fy.data(), g.fz.data(),
+          g.tx.data(), g.ty.data(), g.tz.data(), half, law.dashpot_half_step ? half : full, packed_.data(),
+          list.touching.data(), list.spring.data(), box.length, box.width, step_dt, box.periodic_y, margin_,
+          g.mobile_count, law};
+}
+
+void PairForces::add_forces_serially(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
+                                     double step_dt, VerletList& list) {
+  if (list.generation() != binned_generation_) bin_slabs(g, list, box), binned_generation_ = list.generation();
+  const PairView v = view(g, now, box, law, step_dt, list);
+  const LawInputs in(v);
+  RowSum row;
+  // A listed pair through the contact law; a touching one's terms added to both grains, i's summed
+  // over its row's pairs first.
+  auto handle = [&](std::uint32_t i, std::uint32_t k) {
+    const std::uint32_t j = list.partner[k];
+    const Contact p = contact(in, i, j, k);
+    list.touching[k] = p.touch, list.spring[k] = Vec3(p.spring.x, p.spring.y, p.spring.z);
+    if (!p.touch) return;
+    const Triple torque_i = p.ri * p.turn, torque_j = p.rj * p.turn;
+    if (i != row.grain) {
+      row.add_to(v.fx, v.fy, v.fz, v.tx, v.ty, v.tz);
+      row = {i, {p.force_i.x, p.force_i.y, p.force_i.z}, {torque_i.x, torque_i.y, torque_i.z}};
+    } else {
+      row.force[0] += p.force_i.x, row.force[1] += p.force_i.y, row.force[2] += p.force_i.z;
+      row.torque[0] += torque_i.x, row.torque[1] += torque_i.y, row.torque[2] += torque_i.z;
+    }
+    v.fx[j] -= p.force_i.x, v.fy[j] -= p.force_i.y, v.fz[j] -= p.force_i.z;
+    v.tx[j] += torque_j.x, v.ty[j] += torque_j.y, v.tz[j] += torque_j.z;
+  };
+  // The rows of slab s's grains, in slab order, with the pairs `keep(j)` takes.
+  auto rows_of_slab = [&](int s, auto keep) {
+    for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q)
+      for (std::uint32_t i = slab_grains_[q], k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
+        if (keep(slab_of_[list.partner[k]])) handle(i, k);
+  };
+  // Every slab handles its rows' pairs but those with a partner in the slab below, then the pairs of
+  // the slab above's rows with a partner in it; the even slabs first, then the odd ones (the class
+  // comment): each grain receives its terms in the threaded path's order.
+  for (int colour = 0; colour < 2; ++colour) {
+    for (int s = colour; s < slabs_; s += 2) {
+      const auto below = static_cast<std::uint32_t>(slab_below(s)), self = static_cast<std::uint32_t>(s);
+      rows_of_slab(s, [below](std::uint32_t slab_j) { return slab_j != below; });
+      if (slab_above(s) >= 0) rows_of_slab(slab_above(s), [self](std::uint32_t slab_j) { return slab_j == self; });
+    }
+    row.add_to(v.fx, v.fy, v.fz, v.tx, v.ty, v.tz), row.grain = -1;
+  }
+}
+
 void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
                             double step_dt, VerletList& list, const Plan& plan, const Team& team) {
   if (plan.bin) {
@@ -314,12 +391,7 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
   // No wait after a gathering: the even slabs' screen reads the lists of the thread's own band only
   // (an even slab's and the odd one above it).
   if (plan.gather) gather_near_pairs(list, box, team);
-  const Velocities full{now.vx.data(), now.vy.data(), now.vz.data(), now.wx.data(), now.wy.data(), now.wz.data()};
-  const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
-  const PairView v{g.x.data(), g.y.data(), g.z.data(), g.diameter.data(), g.fx.data(), g.fy.data(), g.fz.data(),
-                   g.tx.data(), g.ty.data(), g.tz.data(), half, law.dashpot_half_step ? half : full, packed_.data(),
-                   list.touching.data(), list.spring.data(), box.length, box.width, step_dt, box.periodic_y, margin_,
-                   g.mobile_count, law};
+  const PairView v = view(g, now, box, law, step_dt, list);
   Candidates& c = candidates_[static_cast<std::size_t>(team.thread)];
   std::size_t count = 0;
   auto flush = [&] { evaluate(v, c, count), scatter(v, c, count); };

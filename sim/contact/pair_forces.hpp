@@ -66,6 +66,12 @@ class PairForces {
   //! and calls end_evaluation in that wait.
   void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
                   VerletList& list, const Plan& plan, const Team& team);
+  //! The same forces, bytes included, by the plain serial path: one thread, every listed pair through
+  //! the contact law in double precision (no screen, no near pairs, no batches), each slab's pairs
+  //! in the order the threads' schedule gives them. For checking the threaded path (a test, and
+  //! flatchute-sim --serial-reference), and as its readable statement.
+  void add_forces_serially(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
+                           double step_dt, VerletList& list);
   //! The bookkeeping the next plan reads, by one thread while the others wait after add_forces.
   void end_evaluation(const Plan& plan, const VerletList& list) {
     near_.follow({plan.gather, plan.closing}), binned_generation_ = list.generation();
@@ -199,6 +205,11 @@ class PairForces {
 
   // An evaluation, step by step: screen -> evaluate -> scatter.
   struct PairView;  //!< the grains' arrays and the evaluation's scalars as one thread's own (pair_forces.cpp)
+  struct LawInputs;  //!< what the contact law reads of a PairView (pair_forces.cpp)
+  PairView view(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
+                VerletList& list) const;
+  struct Contact;    //!< one pair's contact, what contact() returns (pair_forces.cpp)
+  static Contact contact(const LawInputs& in, std::int64_t i, std::int64_t j, std::int64_t k);
   //! Screens `pairs` (the near pairs of a slab's rows), appending those that may touch to `c` after its
   //! first `count`; a full batch goes to `flush` (evaluate and scatter) first.
   template <class Flush>

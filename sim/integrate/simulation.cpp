@@ -21,8 +21,10 @@ Grains reordered_for_start(const Config& c, Grains g) {
 }
 }  // namespace
 
-Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, const Restored& restored)
+Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, const Restored& restored,
+                       Schedule schedule)
     : config_(config),
+      schedule_(schedule),
       box_(Channel::from(config)),
       grain_grain_(derive_pair_law(config.grain_grain, config.contact_model, 0.5)),
       grain_wall_(derive_pair_law(config.grain_wall, config.contact_model, 1.0)),
@@ -35,6 +37,7 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
   walls_.side_walls = config.side_walls;
   walls_.near_set.skin = config.near_skin;
   walls_.resize(grains_.size());
+  if (schedule_ == Schedule::serial) pairs_.reserve(grains_.size(), 1), walls_.reserve(1);
   if (restored.list_x.empty()) {
     list_.build(grains_, box_, config_.skin);
   } else {
@@ -44,10 +47,14 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
   }
 }
 
-Simulation::Simulation(const Config& config, Grains grains)
+Simulation::Simulation(const Config& config, Grains grains, Schedule schedule)
     : Simulation(config, reordered_for_start(config, std::move(grains)), 0,
-                 Restored{{}, {}, {}, config.sort_every > 0 ? 0 : -1}) {
+                 Restored{{}, {}, {}, config.sort_every > 0 ? 0 : -1}, schedule) {
   integrator_.start_first_evaluation(grains_, predicted_);
+  if (schedule_ == Schedule::serial) {
+    add_contact_forces_serially(0.0);
+    return;
+  }
   start_region();
 #pragma omp parallel
   {
@@ -69,9 +76,18 @@ void Simulation::start_region() {
 
 void Simulation::advance(std::int64_t steps, WallForceProfile* profile, const StepObserver& after_each) {
   if (steps <= 0) return;
-  start_region();
   const std::int64_t first = step_;
   const bool open = step_open_;
+  if (schedule_ == Schedule::serial) {
+    for (std::int64_t s = 0; s < steps; ++s) {
+      step_serially(first + s, s > 0 || open);
+      step_ = first + s + 1, step_open_ = true;
+      if (profile) profile->record(walls_);
+      if (after_each) after_each(*this);
+    }
+    return;
+  }
+  start_region();
 #pragma omp parallel
   {
     const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_, &barrier_};
@@ -132,6 +148,25 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
   }
   if (stopwatch) (*stopwatch)(times_.neighbours);
   add_contact_forces(config_.dt, all.drift, team, stopwatch);
+}
+
+void Simulation::step_serially(std::int64_t step, bool open) {
+  const Team alone;  // called outside a parallel region: the calling thread, with every grain
+  const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
+  const DisplacementRange moved = integrator_.advance(grains_, box_, open, predicted_, built_at, alone);
+  if (list_.needs_rebuild(moved)) {
+    if (reordering_due(step + 1))
+      reorder_grains(alone, step + 1);
+    else
+      list_.rebuild(grains_, box_, alone);
+    ++rebuilds_;
+  }
+  add_contact_forces_serially(config_.dt);
+}
+
+void Simulation::add_contact_forces_serially(double step_dt) {
+  pairs_.add_forces_serially(grains_, predicted_, box_, grain_grain_, step_dt, list_);
+  walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, FlatWalls::Plan{true, 0}, Team{});
 }
 
 void Simulation::follow_slabs() {

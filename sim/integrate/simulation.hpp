@@ -31,12 +31,17 @@ struct Lap {
   }
 };
 
+//! How the time step is carried out: by the threads of one parallel region each (the run's), or by
+//! the plain serial path (one thread, no screen or near sets, the statement of the step the threaded
+//! one is checked against). Both give the same bytes.
+enum class Schedule { threaded, serial };
+
 //! \brief The state of a run and its time step. Observers read it through the const accessors.
 class Simulation {
  public:
   //! Starts from `grains` at step 0: reorders them (unless integration.sort_every = 0), builds the
   //! neighbour list and evaluates the first forces.
-  Simulation(const Config& config, Grains grains);
+  Simulation(const Config& config, Grains grains, Schedule schedule = Schedule::threaded);
   //! Continues from a checkpointed state: forces, springs and step are taken as given, and the
   //! neighbour list is built at the positions the interrupted run had last built it at, so that the
   //! resumed run rebuilds (and schedules its pair forces) exactly as the uninterrupted one.
@@ -44,7 +49,8 @@ class Simulation {
     std::vector<double> list_x, list_y, list_z;  //!< VerletList reference positions (D)
     std::int64_t last_reordering = -1;            //!< the step of the last reordering (−1: none yet)
   };
-  Simulation(const Config& config, Grains grains, std::int64_t step, const Restored& restored);
+  Simulation(const Config& config, Grains grains, std::int64_t step, const Restored& restored,
+             Schedule schedule = Schedule::threaded);
 
   //! One velocity-Verlet step of dt.
   void step() { advance(1); }
@@ -109,6 +115,11 @@ class Simulation {
   //! before left its closing half kick to this one. The leader adds the walls' last evaluation (the
   //! step before's) to `profile` (if any) on the way. No thread waits for the others at its end.
   void take_step(const Team& team, std::int64_t step, bool open, WallForceProfile* profile);
+  //! The plain serial path (Schedule::serial): step number `step` (from 0) by the calling thread
+  //! alone, stage after stage, every pair and grain through the contact law; `open` as take_step's.
+  void step_serially(std::int64_t step, bool open);
+  //! Its contact forces, at the current positions (the walls' near grains gathered at every step).
+  void add_contact_forces_serially(double step_dt);
   //! Whether the list build at the end of step `now` − 1 reorders the grains: the first build the
   //! list needs once a multiple of `integration.sort_every` steps is reached (a build of its own
   //! would be an extra build of the list for nothing).
@@ -118,6 +129,7 @@ class Simulation {
   void reorder_grains(const Team& team, std::int64_t now);
 
   Config config_;
+  Schedule schedule_;
   Channel box_;
   PairLaw grain_grain_, grain_wall_;
   VelocityVerlet integrator_;

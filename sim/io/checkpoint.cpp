@@ -88,7 +88,7 @@ void write_checkpoint(const std::string& path, const Simulation& sim, std::int64
   f.commit();
 }
 
-Restart read_checkpoint(const std::string& path, const Config& config) {
+Restart read_checkpoint(const std::string& path, const Config& config, Schedule schedule) {
   auto f = h5::File::open(path);
   if (!f.has_attribute("/", "format") || f.attribute_string("/", "format") != "flatchute-checkpoint")
     throw h5::Error(fmt::format("{}: not a flatchute checkpoint", path));
@@ -130,7 +130,7 @@ Restart read_checkpoint(const std::string& path, const Config& config) {
   restored.last_reordering = f.attribute_int("/neighbours", "last_reordering_step");
   for (auto* a : {&restored.list_x, &restored.list_y, &restored.list_z}) a->resize(n);
   split(f.read_doubles("/neighbours/reference_position", 3), restored.list_x, restored.list_y, restored.list_z);
-  r.simulation = std::make_unique<Simulation>(config, std::move(g), step, restored);
+  r.simulation = std::make_unique<Simulation>(config, std::move(g), step, restored, schedule);
   VerletList& list = r.simulation->neighbours_for_restore();
   auto pairs = f.read_ints("/contacts/pairs", 2);
   auto springs = f.read_doubles("/contacts/spring", 3);

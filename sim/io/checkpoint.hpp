@@ -10,6 +10,7 @@
 namespace flatchute {
 
 class Simulation;
+enum class Schedule;
 
 //! \brief Everything an exact restart needs: grains (with forces, wrap counts, start positions),
 //! step, the tangential springs of every pair and wall contact, the positions the neighbour list was
@@ -29,7 +30,8 @@ struct Restart {
   //! Adds the walls' forces since the last snapshot, if the checkpoint holds any, to `profile`.
   std::optional<WallForceProfile> snapshot_walls;
 };
-//! Restores a checkpoint under `config`, which must equal the stored one except for run.duration.
-Restart read_checkpoint(const std::string& path, const Config& config);
+//! Restores a checkpoint under `config`, which must equal the stored one except for run.duration;
+//! the simulation goes on with `schedule`.
+Restart read_checkpoint(const std::string& path, const Config& config, Schedule schedule);
 
 }  // namespace flatchute

@@ -109,6 +109,36 @@ TEST_CASE("byte-identical output for 1 and 3 threads when each thread has slabs 
   }
 }
 
+TEST_CASE("the plain serial step gives the bytes of the threaded one, and each can resume the other", "[determinism]") {
+  // The serial path puts every listed pair through the contact law in double precision, in plain
+  // loops; the threaded one screens near pairs in single precision, batches them through the
+  // vectorised law and schedules bands of slabs on 3 threads. Flat and bumpy bases, side walls and a
+  // periodic y (17 and 16 slabs), with reorderings and list builds; then a run that switches path at
+  // a checkpoint halfway.
+  for (const char* extra : {"geometry.base=flat", "geometry.base=bumpy", "geometry.side_walls=false"}) {
+    INFO(extra);
+    std::vector<std::string> o = landed;
+    o.insert(o.end(), {"geometry.width=24", "run.duration=2.5", extra});
+    const Config c = channel(o);
+    const auto threaded = test::scratch_dir("schedule_threaded"), serial = test::scratch_dir("schedule_serial"),
+               switched = test::scratch_dir("schedule_switched");
+    {
+      test::ThreadCount t(3);
+      run_simulation(c, threaded.string(), {.progress = false});
+      run_simulation(c, switched.string(), {.progress = false, .stop_after_step = 12000});
+    }
+    run_simulation(c, serial.string(), {.progress = false, .serial_reference = true});
+    run_simulation(c, switched.string(), {.resume = true, .progress = false, .serial_reference = true});
+    const auto a = test::tree_bytes(threaded);
+    CHECK(a == test::tree_bytes(serial));
+    CHECK(a == test::tree_bytes(switched));
+    const auto [pairs, walls] = contacts_seen(threaded);
+    INFO("contacts summed over the series rows: " << pairs << " between grains, " << walls << " with walls");
+    CHECK(pairs > 500);  // measured: 1,015, 1,369 and 995
+    CHECK(walls > 50);   // 487, 72 (the side walls only, on the bumpy base) and 400
+  }
+}
+
 TEST_CASE("the threads' shares of the work change no byte", "[determinism]") {
   // Lopsided shares, set anew every 2,000 steps (in between they follow the threads' speeds): the
   // bands of slabs and the blocks of grains in them move, and with them which thread integrates,

@@ -116,7 +116,7 @@ TEST_CASE("the analysis warns of a clipped window and of missing snapshots", "[r
   run_simulation(small(), dir.string(), {.progress = false});
   analysis::AnalyzeOptions o;
   o.window = 100;
-  o.profiles.height = 20;
+  o.profiles.height = 30;  // the drop's top layers start above 20 D
   const auto clipped = analysis::analyse_run(dir.string(), o).summary.get("warnings");
   CHECK(clipped.value == 1);
   CHECK_THAT(clipped.note, Contains("clipped to [0, 0.4]"));
@@ -132,7 +132,7 @@ TEST_CASE("a fit refuses a run given twice and runs of different geometry or con
   const auto root = test::scratch_dir("fit_inputs");
   analysis::AnalyzeOptions o;
   o.window = 0.3;
-  o.profiles.height = 20;
+  o.profiles.height = 30;  // the drop's top layers start above 20 D
   auto analysed = [&](const std::string& name, std::vector<std::string> extra) {
     run_simulation(small(extra), (root / name).string(), {.progress = false});
     analysis::write_run_analysis((root / (name + "-analysis")).string(), analysis::analyse_run((root / name).string(), o));
