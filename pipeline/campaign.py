@@ -17,8 +17,8 @@ and the next segment resumes it to the same bytes.
   its wall-time (`--signal=B:TERM@grace`); a job whose run is not finished submits the next one.
   `run --wait` stays until the queue holds none of the preset's jobs.
 A run that finishes is analysed by the next `run`, `status` or `commit` (on this machine: at once).
-`commit` copies, for each finished run, its analysis tables, averages.h5, series.csv and event-log
-lines to data/results/PRESET/NAME/, and for each unfinished one its checkpoint, series and averages to
+`commit` copies, for each finished run, its analysis tables, averages.h5 (its grids in single precision:
+pipeline/single_precision.py), series.csv and event-log lines to data/results/PRESET/NAME/, and for each unfinished one its checkpoint, series and averages to
 data/campaign/PRESET/NAME/ (removed once the run is finished): `git add data/` and commit.
 `status` prints each run's state, simulated time and the hours left at its measured speed (with
 Slurm, the job's state in the queue too).
@@ -391,6 +391,7 @@ def copy_files(source, target, names):
 
 
 def cmd_commit(args):
+    from single_precision import write_single_precision  # h5py: only here (make campaign-commit installs it)
     preset = Preset(args)
     analyse_finished(preset)
     events = [json.loads(l) for l in open(preset.events)] if os.path.exists(preset.events) else []
@@ -401,7 +402,9 @@ def cmd_commit(args):
         if finished:
             target = os.path.join(preset.committed_results, run)
             copy_files(results, target, sorted(os.listdir(results)))
-            copy_files(run_dir, target, ["averages.h5", "series.csv", "config.toml", "finished.txt"])
+            copy_files(run_dir, target, ["series.csv", "config.toml", "finished.txt"])
+            if os.path.exists(os.path.join(run_dir, "averages.h5")):
+                write_single_precision(os.path.join(run_dir, "averages.h5"), os.path.join(target, "averages.h5"))
             with open(os.path.join(target, "events.jsonl"), "w") as f:
                 for e in events:
                     if e["step"] in (f"simulate:{run}", f"analyse:{run}"):

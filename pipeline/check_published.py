@@ -7,6 +7,7 @@ Exits 1 when a row fails, 0 otherwise.
 """
 import argparse
 import math
+import os
 import sys
 import tomllib
 
@@ -16,6 +17,8 @@ ap = argparse.ArgumentParser(description=__doc__)
 ap.add_argument("--results", required=True)
 ap.add_argument("--manifest", required=True)
 ap.add_argument("--published", required=True)
+ap.add_argument("--markdown", help="also write the table as Markdown there, each FAIL with its explanation")
+ap.add_argument("--explanations", help="TOML: [fail] \"quantity\" = \"what was measured that explains the FAIL\"")
 args = ap.parse_args()
 with open(args.published, "rb") as f:
     pub = tomllib.load(f)
@@ -90,7 +93,7 @@ row("max μ̂_W H_p/W", f"≤ {m}", max(ratios) if ratios else None, None, "uppe
 fits = res.fits("main")
 b = pub["bagnold_ratio"]
 try:
-    import csv, os
+    import csv
     with open(os.path.join(args.results, "fits-main", "bagnold.csv")) as f:
         ratios = [float(r["A_ratio"]) for r in csv.DictReader(line for line in f if not line.startswith("#"))]
 except FileNotFoundError:
@@ -155,6 +158,30 @@ for name, claim in pub["claims"].items():
     if "untested" in claim:
         row(f"{claim['group']}: not tested by the preset", "", claim["untested"], None, "", None, status="untested")
 
+def write_markdown(path, counts):
+    """The table for people checking the numbers: each FAIL with the measured sentences that explain it."""
+    why = {}
+    if args.explanations:
+        with open(args.explanations, "rb") as f:
+            why = tomllib.load(f).get("fail", {})
+    unexplained = [r[0] for r in rows if r[4] == "FAIL" and r[0] not in why]
+    with open(path + ".tmp", "w") as f:
+        f.write(f"# The paper's numbers against ours ({args.results})\n\n")
+        f.write("Written by `make check-published` (`pipeline/check_published.py`, the paper's values and tolerances "
+                "in `data/published.toml`). Units: degrees, mgD, sqrt(gD); the errors are the spread of the "
+                "averaging window's blocks (standard error).\n\n")
+        f.write(f"**{counts['pass']} pass, {counts['FAIL']} FAIL, {counts['missing']} missing (no run of the preset "
+                f"has measured it yet), {counts['untested']} not testable by the preset.**\n\n")
+        f.write("| quantity | paper | ours (± error) | tolerance | status | why (measured) |\n|---|---|---|---|---|---|\n")
+        for quantity, paper, ours, tolerance, status in rows:
+            note = why.get(quantity, "no explanation yet") if status == "FAIL" else ""
+            cells = [quantity, paper, ours, tolerance, f"**{status}**" if status == "FAIL" else status, note]
+            f.write("| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |\n")
+        if unexplained:
+            f.write(f"\n{len(unexplained)} FAIL without an explanation yet: {', '.join(unexplained)}.\n")
+    os.replace(path + ".tmp", path)
+
+
 widths = [max(len(str(r[i])) for r in rows + [("quantity", "paper", "ours", "tolerance", "status")]) for i in range(5)]
 header = ("quantity", "paper", "ours (± error)", "tolerance", "status")
 print("  ".join(h.ljust(wd) for h, wd in zip(header, widths)))
@@ -163,4 +190,7 @@ for r in rows:
 counts = {s: sum(1 for r in rows if r[4] == s) for s in ("pass", "FAIL", "missing", "untested")}
 print(f"\n{counts['pass']} pass, {counts['FAIL']} fail, {counts['missing']} missing, {counts['untested']} not testable "
       f"by the preset (results: {args.results})")
+if args.markdown:
+    write_markdown(args.markdown, counts)
+    print(f"written: {args.markdown}")
 sys.exit(1 if counts["FAIL"] else 0)

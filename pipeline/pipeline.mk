@@ -91,9 +91,13 @@ figures: $(FIGURE_FILES) $(FITS)
 figure-deps:
 	@$(PY) -c "import matplotlib, numpy, h5py, pandas" 2>/dev/null || pipeline/install-deps.sh --figures
 
+# check-published: the table on the screen and in RES_DIR/check-published.md, each FAIL explained by
+# data/results/PRESET/explanations.toml when it has a line for it.
+EXPLANATIONS := data/results/$(PRESET)/explanations.toml
 check-published: figures
 	$(PY) pipeline/check_published.py --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv \
-	  --published data/published.toml
+	  --published data/published.toml --markdown $(RES_DIR)/check-published.md \
+	  $(if $(wildcard $(EXPLANATIONS)),--explanations $(EXPLANATIONS))
 
 audit: build
 	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK)
@@ -104,12 +108,15 @@ verify:
 
 .PHONY: runs simulations figures figure-deps check-published audit verify
 
-# bench: flatchute against LAMMPS on the paper's channel (docs/performance.md).
+# bench: flatchute against LAMMPS on the paper's channel (docs/performance.md). BASELINE=DIR: a build
+# of other code (its bin/flatchute-sim) timed beside ours in every round, for a change's before and after.
+BASELINE ?=
+REPEATS ?= 5
 bench: build
 	@command -v lmp >/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq lammps; }
 	@$(PY) -c "import h5py" 2>/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq python3-h5py; }
 	@test -x /usr/bin/time || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq time; }
-	$(PY) pipeline/bench/run_bench.py --build $(BUILD)
+	$(PY) pipeline/bench/run_bench.py --build $(BUILD) --repeats $(REPEATS) $(if $(BASELINE),--baseline $(BASELINE))
 
 .PHONY: bench
 
@@ -143,6 +150,7 @@ campaign: build runs
 campaign-status:
 	@$(call CAMPAIGN,status)
 campaign-commit:
+	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures
 	$(call CAMPAIGN,commit)
 
 .PHONY: campaign campaign-status campaign-commit

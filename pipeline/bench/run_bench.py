@@ -15,6 +15,8 @@ Before each round, flatchute-host-gaps spins a thread on each core for a second 
 of it each core lost to the host (steps of the clock over 5 µs), and either core, and the pace at which
 each did a fixed piece of arithmetic while it ran: the state of the machine the round ran in. From
 the 2-thread runs' --profile it keeps each thread's work in the stages the shares split.
+With --baseline DIR, the flatchute-sim of another build (the code before a change) runs beside ours on
+1 and 2 threads in every round, pinned alike, and the ratios ours ÷ baseline are reported round by round.
 Writes build/bench/latest.json and prints the table.
 """
 import argparse
@@ -136,9 +138,13 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--baseline", help="a build directory of other code, timed beside ours (its bin/flatchute-sim)")
     args = ap.parse_args()
     args.build = os.path.abspath(args.build)
     sim = os.path.join(args.build, "bin", "flatchute-sim")
+    baseline = os.path.join(os.path.abspath(args.baseline), "bin", "flatchute-sim") if args.baseline else None
+    if baseline and not os.access(baseline, os.X_OK):
+        sys.exit(f"error: --baseline {args.baseline}: no executable {baseline} (build that code first)")
     gaps_probe = os.path.join(args.build, "bin", "flatchute-host-gaps")
     lmp = shutil.which("lmp") or sys.exit("error: LAMMPS (lmp) not found; `make bench` installs the Debian package lammps")
     out = os.path.join(args.build, "bench")
@@ -156,6 +162,8 @@ def main():
     except (OSError, IndexError):
         pass
     result["lammps"] = run([lmp, "-h"]).splitlines()[1].strip() if run([lmp, "-h"]) else ""
+    if baseline:
+        result["baseline"] = {"binary": baseline, "version": run([baseline, "--version"]).splitlines()[0].strip()}
     for name, state in states.items():
         data = os.path.join(out, name, "state.data")
         n = write_lammps_data_from_snapshot(state, data, 20.0, 68.0)
@@ -164,6 +172,8 @@ def main():
         # every side alike instead of one side's runs.
         rates = {"flatchute_1_thread": [], "flatchute_2_thread": [], "flatchute_2_runs_1_thread": [],
                  "lammps_1_rank": []}
+        if baseline:
+            rates.update({"baseline_1_thread": [], "baseline_2_thread": []})
         row["flatchute_2_thread_work_rounds"] = []
         row["host_gaps_rounds"] = []
         for _ in range(args.repeats):
@@ -173,6 +183,9 @@ def main():
                 rates[f"flatchute_{threads}_thread"].append(rate)
                 if threads == 2:
                     row["flatchute_2_thread_work_rounds"].append(thread_work(text))
+                if baseline:
+                    rates[f"baseline_{threads}_thread"].append(
+                        time_flatchute(baseline, state, args.steps, threads, os.path.join(out, name, f"base{threads}"))[0])
             rates["flatchute_2_runs_1_thread"].append(time_two_runs(sim, state, args.steps, os.path.join(out, name, "pair")))
             rates["lammps_1_rank"].append(time_lammps(lmp, data, n, args.steps, True, 68.0)[0])
         for side, all_rates in rates.items():
@@ -190,6 +203,10 @@ def main():
         # a 2-thread speed-up can be no better than the first (docs/performance.md).
         row["two_runs_over_one_rounds"] = per_round("flatchute_2_runs_1_thread", "flatchute_1_thread")
         row["two_threads_over_two_runs_rounds"] = per_round("flatchute_2_thread", "flatchute_2_runs_1_thread")
+        if baseline:
+            for threads in (1, 2):
+                row[f"over_baseline_{threads}_thread_rounds"] = per_round(f"flatchute_{threads}_thread",
+                                                                          f"baseline_{threads}_thread")
         # The paper's reproduction (1.5e12 particle-steps, mostly in the steady flow) on the 2 cores.
         row["paper_hours_2_threads"] = PAPER_PARTICLE_STEPS / row["flatchute_2_thread"] / 3600
         row["paper_hours_2_runs"] = PAPER_PARTICLE_STEPS / row["flatchute_2_runs_1_thread"] / 3600
@@ -219,6 +236,16 @@ def main():
         print(f"{name:8} the host: two 1-thread runs at once gave {statistics.median(host):.2f}× one alone (rounds "
               f"{min(host):.2f}–{max(host):.2f}); the 2-thread run went at {statistics.median(taken):.2f} of them "
               f"(rounds {min(taken):.2f}–{max(taken):.2f})")
+    if baseline:
+        print(f"against the baseline {result['baseline']['binary']} ({result['baseline']['version']}), side by side:")
+        for name, r in result["states"].items():
+            parts = []
+            for threads in (1, 2):
+                q = r[f"over_baseline_{threads}_thread_rounds"]
+                parts.append(f"{threads} thread{'s' if threads > 1 else ''} {r[f'baseline_{threads}_thread']:.3e} → "
+                             f"{r[f'flatchute_{threads}_thread']:.3e}, ours/baseline {statistics.median(q):.3f} "
+                             f"(rounds {min(q):.3f}–{max(q):.3f})")
+            print(f"{name:8} " + "; ".join(parts))
     for name, r in result["states"].items():
         cores = [c["lost_fraction"] for g in r["host_gaps_rounds"] for c in g["cpus"]]
         either = [g["lost_fraction_either"] for g in r["host_gaps_rounds"]]

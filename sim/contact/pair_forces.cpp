@@ -38,32 +38,9 @@ float PairForces::screen_margin(const Channel& box, const std::vector<double>& r
 }
 
 void PairForces::bin_slabs(const Grains& g, const VerletList& list, const Channel& box) {
-  const std::size_t n = g.size();
-  const double skin = list.skin();
-  const std::vector<double>& y = list.reference_y();
-  margin_ = screen_margin(box, list.reference_z(), skin);
-  if (slab_of_.size() != n) {  // the grains (and so their largest diameter) are those of the run: once
-    double d_max = 0;
-    for (double d : g.diameter) d_max = std::max(d_max, d);
-    slabs_ = std::max(1, static_cast<int>(box.width / (d_max + skin)));
-    if (box.periodic_y && slabs_ % 2 == 1) slabs_ = slabs_ > 1 ? slabs_ - 1 : 1;  // the colours must alternate around
-    periodic_slabs_ = box.periodic_y && slabs_ > 1;
-    slab_of_.resize(n);
-    slab_grains_.resize(n);
-    near_pairs_.resize(static_cast<std::size_t>(slabs_));
-    even_done_ = std::vector<EvenSlabDone>(slabs_of_colour(0));
-  }
-  const double width = box.width / slabs_;
-  slab_start_.assign(static_cast<std::size_t>(slabs_) + 1, 0);
-  mobile_before_.assign(static_cast<std::size_t>(slabs_) + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    slab_of_[i] = static_cast<std::uint32_t>(std::clamp(static_cast<int>(std::floor(y[i] / width)), 0, slabs_ - 1));
-    ++slab_start_[slab_of_[i] + 1];
-    mobile_before_[slab_of_[i] + 1] += i < g.mobile_count;
-  }
-  for (int s = 0; s < slabs_; ++s) slab_start_[s + 1] += slab_start_[s], mobile_before_[s + 1] += mobile_before_[s];
-  slab_fill_.assign(slab_start_.begin(), slab_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) slab_grains_[slab_fill_[slab_of_[i]]++] = static_cast<std::uint32_t>(i);
+  margin_ = screen_margin(box, list.reference_z(), list.skin());
+  slabs_.bin(g, list, box);
+  near_pairs_.resize(static_cast<std::size_t>(slabs_.slabs()));
 }
 
 void PairForces::reserve(std::size_t grains, int threads) {
@@ -112,18 +89,19 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
   const PackedGrain* packed = packed_.data();
   const std::uint32_t *partner = list.partner.data(), *row_start = list.row_start.data();
   const std::uint8_t* touching = list.touching.data();
-  const std::uint32_t* slab_of = slab_of_.data();
+  const std::uint32_t* slab_of = slabs_.slab_of_data();
+  const std::uint32_t* slab_grains = slabs_.grains().data();
   SlabNearPairs& room = gather_room_[static_cast<std::size_t>(team.thread)];
   auto gather_slab = [&](int s) {
     std::size_t listed = 0;
-    for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q)
-      listed += row_start[slab_grains_[q] + 1] - row_start[slab_grains_[q]];
+    for (std::uint32_t q = slabs_.first(s); q < slabs_.first(s + 1); ++q)
+      listed += row_start[slab_grains[q] + 1] - row_start[slab_grains[q]];
     if (room.own.word.size() < listed) room.own.word.resize(listed), room.own.j.resize(listed);
     std::uint64_t* __restrict word = room.own.word.data();
     std::uint32_t* __restrict near_j = room.own.j.data();
     std::size_t count = 0;
-    for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q) {
-      const std::uint32_t i = slab_grains_[q];
+    for (std::uint32_t q = slabs_.first(s); q < slabs_.first(s + 1); ++q) {
+      const std::uint32_t i = slab_grains[q];
       const PackedGrain pi = packed[i];
       for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
         // Written always, kept when near: no branch.
@@ -141,7 +119,7 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
     if (room.down.word.size() < count) room.down.word.resize(count), room.down.j.resize(count);
     std::uint64_t* __restrict down_word = room.down.word.data();
     std::uint32_t* __restrict down_j = room.down.j.data();
-    const auto below = static_cast<std::uint32_t>(slab_below(s));
+    const auto below = static_cast<std::uint32_t>(slabs_.below(s));
     std::size_t own = 0, down = 0;
     for (std::size_t q = 0; q < count; ++q) {
       const std::uint64_t w = word[q];
@@ -158,7 +136,7 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
   // with the slab below it, the last of another thread's band, among the odd slabs: once this thread
   // has announced its first even slab done, after its gathering.
   for (int colour = 0; colour < 2; ++colour) {
-    const SlabSteps mine = band_slabs(team, colour);
+    const SlabSchedule::Steps mine = slabs_.band(team, colour);
     for (int s = mine.begin; s < mine.end; s += 2) gather_slab(s);
   }
 }
@@ -362,20 +340,20 @@ void PairForces::add_forces_serially(Grains& g, const PredictedVelocities& now, 
     v.fx[j] -= p.force_i.x, v.fy[j] -= p.force_i.y, v.fz[j] -= p.force_i.z;
     v.tx[j] += torque_j.x, v.ty[j] += torque_j.y, v.tz[j] += torque_j.z;
   };
-  // The rows of slab s's grains, in slab order, with the pairs `keep(j)` takes.
+  // The rows of slab s's grains, in slab order, with the pairs `keep(slab of j)` takes.
   auto rows_of_slab = [&](int s, auto keep) {
-    for (std::uint32_t q = slab_start_[s]; q < slab_start_[s + 1]; ++q)
-      for (std::uint32_t i = slab_grains_[q], k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
-        if (keep(slab_of_[list.partner[k]])) handle(i, k);
+    for (std::uint32_t q = slabs_.first(s); q < slabs_.first(s + 1); ++q)
+      for (std::uint32_t i = slabs_.grains()[q], k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
+        if (keep(slabs_.slab_of(list.partner[k]))) handle(i, k);
   };
   // Every slab handles its rows' pairs but those with a partner in the slab below, then the pairs of
   // the slab above's rows with a partner in it; the even slabs first, then the odd ones (the class
-  // comment): each grain receives its terms in the threaded path's order.
+  // comment, SlabSchedule): each grain receives its terms in the threaded path's order.
   for (int colour = 0; colour < 2; ++colour) {
-    for (int s = colour; s < slabs_; s += 2) {
-      const auto below = static_cast<std::uint32_t>(slab_below(s)), self = static_cast<std::uint32_t>(s);
+    for (int s = colour; s < slabs_.slabs(); s += 2) {
+      const auto below = static_cast<std::uint32_t>(slabs_.below(s)), self = static_cast<std::uint32_t>(s);
       rows_of_slab(s, [below](std::uint32_t slab_j) { return slab_j != below; });
-      if (slab_above(s) >= 0) rows_of_slab(slab_above(s), [self](std::uint32_t slab_j) { return slab_j == self; });
+      if (slabs_.above(s) >= 0) rows_of_slab(slabs_.above(s), [self](std::uint32_t slab_j) { return slab_j == self; });
     }
     row.add_to(v.fx, v.fy, v.fz, v.tx, v.ty, v.tz), row.grain = -1;
   }
@@ -400,40 +378,10 @@ void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Cha
     flush(), count = 0;
     c.row.add_to(v.fx, v.fy, v.fz, v.tx, v.ty, v.tz), c.row.grain = -1;
   };
-  for_each_slab(team, work, [&](int s, int above) {
+  slabs_.for_each_slab(team, work, [&](int s, int above) {
     screen(v, near_pairs_[static_cast<std::size_t>(s)].own, c, count, flush);
     if (above >= 0) screen(v, near_pairs_[static_cast<std::size_t>(above)].down, c, count, flush);
   }, add_pending);
-}
-
-template <class Visit, class Complete>
-void PairForces::for_each_slab(const Team& team, WorkTimer& work, Visit&& visit, Complete&& complete) {
-  const SlabSteps evens = band_slabs(team, 0);
-  for (int colour = 0; colour < 2; ++colour) {
-    // A band of slabs per thread, in the order of the grains (the sort is y-major), close to the
-    // thread's block of grains in the other loops: the grains' cache lines seldom travel between cores.
-    // The pairs that passed in all of the thread's slabs of this colour go through the contact law
-    // together (fewer, fuller batches): a grain receives terms from one slab of a colour only.
-    const SlabSteps mine = band_slabs(team, colour);
-    for (int s = mine.begin; s < mine.end; s += 2) {
-      const int above = slab_above(s);
-      if (colour == 1 && above >= 0 && (above < evens.begin || above >= evens.end)) {
-        // The next band's first even slab, another thread's: its terms on the grains both touch first.
-        work.pause();
-        team.wait_until(even_done_[static_cast<std::size_t>(above / 2)].evaluation, evaluation_);
-        work.resume();
-      }
-      visit(s, above);
-      if (colour == 0 && s == mine.begin) {
-        // The slab the band below's top odd slab waits for: its terms added and announced at once.
-        complete();
-        std::atomic<std::uint64_t>& done = even_done_[static_cast<std::size_t>(s / 2)].evaluation;
-        done.store(evaluation_, std::memory_order_release);
-        done.notify_all();  // a system call only when a thread sleeps
-      }
-    }
-    complete();
-  }
 }
 
 std::size_t PairForces::near_pair_count() const {

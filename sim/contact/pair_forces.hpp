@@ -1,9 +1,9 @@
 #pragma once
-#include <atomic>
 #include <cstdint>
 #include <vector>
 
 #include "contact/pair_law.hpp"
+#include "contact/slab_schedule.hpp"
 #include "core/channel.hpp"
 #include "core/grains.hpp"
 #include "core/predicted_velocities.hpp"
@@ -16,21 +16,13 @@ namespace flatchute {
 //! \brief Adds every touching pair's force and torque to both grains, in parallel, in an order that
 //! depends on the state alone.
 //!
-//! At each build of the list the grains are binned, by their positions then, into slabs along y at
-//! least D(1+p) + skin wide. Until the next build no grain moves more than skin/2 across the flow
-//! (VerletList::needs_rebuild), so two grains that touch are less than D(1+p) + skin apart in the
-//! binned positions: a touching partner is in the grain's slab or a next one. A pair whose j is in the
-//! slab below i's is handled by that slab, any other by i's slab: a slab writes to its own grains and
-//! those of the slab above only (with a periodic y the first slab is above the last), so slabs two
-//! apart never write to the same grain. Even slabs run first, in parallel, then odd ones; an odd slab
-//! waits only for the even slabs beside it (no barrier between the colours: of these, only the one above
-//! a band's top odd slab is another thread's, the next band's first, which that thread does first). A slab
-//! handles first the pairs of its own grains' rows (the grains in index order, each row in its
-//! order), then the pairs of the rows of the slab above whose partner is in it (in the same order).
-//! Each grain therefore receives its contributions in an order fixed by the state and the list's
-//! builds, whatever the thread count. (With slabs twice as wide,
-//! each pair handled by i's slab, the threads' bands moved by 1/12 of a colour at a time on the
-//! paper's channel, too coarse to follow two cores of unequal speeds: docs/performance.md.)
+//! The pairs are summed slab by slab (SlabSchedule: which slab handles a pair, and the order of the
+//! slabs on the threads). A slab handles first the pairs of its own grains' rows (the grains in
+//! index order, each row in its order), then the pairs of the rows of the slab above whose partner is
+//! in it (in the same order). Each grain therefore receives its contributions in an order fixed by the
+//! state and the list's builds, whatever the thread count. (With slabs twice as wide, each pair
+//! handled by i's slab, the threads' bands moved by 1/12 of a colour at a time on the paper's channel,
+//! too coarse to follow two cores of unequal speeds: docs/performance.md.)
 //!
 //! Most listed pairs are far from touching, so the screen visits only the near pairs: those closer
 //! than r_i + r_j + near_skin (+ rounding margins) when they were last gathered, or touching then. The
@@ -76,25 +68,18 @@ class PairForces {
   void end_evaluation(const Plan& plan, const VerletList& list) {
     near_.follow({plan.gather, plan.closing}), binned_generation_ = list.generation();
     near_gatherings_ += plan.gather;
-    ++evaluation_;
+    slabs_.end_evaluation();
   }
   static std::size_t contact_count(const VerletList& list);
   //! Gatherings of the near pairs so far (for --profile).
   std::int64_t near_gatherings() const { return near_gatherings_; }
   //! How many near pairs the last gathering kept.
   std::size_t near_pair_count() const;
-  //! Slabs of colour 0 (even) or 1 (odd). The threads share out the even ones (Team::slab_block), and
-  //! a thread's band of slabs runs from its first even slab to the next thread's.
-  std::size_t slabs_of_colour(int colour) const { return static_cast<std::size_t>((slabs_ - colour + 1) / 2); }
-  //! How many mobile grains were binned below slab `s` at the last binning (0 before the first).
-  std::size_t mobile_grains_before_slab(std::size_t s) const {
-    return mobile_before_.empty() ? 0 : mobile_before_[std::min(s, mobile_before_.size() - 1)];
-  }
+  //! The slabs and their schedule (the threads' bands follow them: Simulation::follow_slabs).
+  const SlabSchedule& slabs() const { return slabs_; }
   //! Reorders the packed positions with the grains (Grains::permute), between a pass and the list
   //! build that follows (the build bins the slabs again).
   void permute(const std::vector<std::uint32_t>& new_to_old) { reorder(packed_, new_to_old); }
-  //! Whether the grains have been binned into slabs yet.
-  bool binned() const { return !mobile_before_.empty(); }
 
   //! Positions and radius in single precision, packed in 16 bytes: the screen of the listed pairs
   //! (most of which do not touch) reads one aligned block per partner.
@@ -124,24 +109,14 @@ class PairForces {
   //! on the paper's flowing channel, at 0.08 contacts a grain) through the contact law alone, and
   //! the vectorised loop's ends cost at every batch; with two, a batch holds many slabs' pairs.
   static constexpr std::size_t candidate_room = 2 * screen_chunk;
-  //! Bins the grains by the positions the list was built at.
+  //! Bins the grains into the slabs by the positions the list was built at, and sizes what follows them.
   void bin_slabs(const Grains& g, const VerletList& list, const Channel& box);
   //! The near pairs of the slabs of this thread's band, from the packed positions (every thread of
   //! the team).
   void gather_near_pairs(const VerletList& list, const Channel& box, const Team& team);
-  //! This thread's slabs of one colour: begin, begin + 2, … before end.
-  struct SlabSteps {
-    int begin, end;
-  };
-  SlabSteps band_slabs(const Team& team, int colour) const {
-    const Team::Block band = team.slab_block(slabs_of_colour(0));
-    return {colour + 2 * static_cast<int>(band.begin), std::min(colour + 2 * static_cast<int>(band.end), slabs_)};
-  }
-  int slabs_ = 1;
+  SlabSchedule slabs_;
   std::uint64_t binned_generation_ = 0;  //!< the list build the slabs belong to
   float margin_ = 0;  //!< screen_margin of the last build's positions (D)
-  std::vector<std::uint32_t> slab_start_, slab_grains_, slab_of_, slab_fill_;
-  std::vector<std::size_t> mobile_before_;  //!< mobile grains binned below each slab (slabs_ + 1)
   NearSet near_;  //!< when to gather the near pairs again
   std::int64_t near_gatherings_ = 0;
   //! Near pairs in the order of a slab's grains and of their rows: (i << 32 | k) of each, and j (a
@@ -156,24 +131,10 @@ class PairForces {
     NearPairs own, down;
   };
   std::vector<SlabNearPairs> near_pairs_;
-  //! Per even slab, the last evaluation in which it was the first of a band and had added its terms:
-  //! the only even slabs another thread waits for (a cache line each: the thread that raises one and
-  //! the thread that waits for it are different).
-  struct alignas(64) EvenSlabDone {
-    std::atomic<std::uint64_t> evaluation{0};
-  };
-  std::vector<EvenSlabDone> even_done_;
-  std::uint64_t evaluation_ = 1;  //!< the current evaluation (from 1)
   //! A thread's room for all the listed pairs of one slab, where the gathering writes every pair
   //! (no branch) and keeps the near ones, and for those of them it hands down: the slabs' own lists
   //! then take only what they keep.
   std::vector<SlabNearPairs> gather_room_;
-  //! The slab next to slab s on the side of larger y (−1: none; with a periodic y the first one is
-  //! above the last).
-  int slab_above(int s) const { return s + 1 < slabs_ ? s + 1 : (periodic_slabs_ ? 0 : -1); }
-  //! The slab next to slab s on the side of smaller y (−1: none).
-  int slab_below(int s) const { return s > 0 ? s - 1 : (periodic_slabs_ ? slabs_ - 1 : -1); }
-  bool periodic_slabs_ = false;  //!< the slabs wrap around (periodic y, at least two of them)
   std::vector<PackedGrain> packed_;
   //! The force and torque a grain receives from its own row's touching pairs, summed so far.
   struct RowSum {
@@ -218,12 +179,6 @@ class PairForces {
   static void evaluate(const PairView& v, Candidates& c, std::size_t count);
   //! Their springs written back and their forces added to the grains, in the order they passed.
   static void scatter(const PairView& v, Candidates& c, std::size_t count);
-  //! The schedule of an evaluation on this thread: `visit(s, above)` for each slab s of its band, the
-  //! even ones, then the odd ones, each after the slab above it if that is another thread's; after
-  //! the band's first even slab and after each colour, `complete()` (its terms must be added then),
-  //! and the first even slab announced done to the thread below.
-  template <class Visit, class Complete>
-  void for_each_slab(const Team& team, WorkTimer& work, Visit&& visit, Complete&& complete);
 };
 
 }  // namespace flatchute

@@ -170,10 +170,11 @@ void Simulation::add_contact_forces_serially(double step_dt) {
 }
 
 void Simulation::follow_slabs() {
-  if (!pairs_.binned()) return;  // the grains' blocks go by the shares until then
+  const SlabSchedule& slabs = pairs_.slabs();
+  if (!slabs.binned()) return;  // the grains' blocks go by the shares until then
   // A thread's slabs of both colours start at its first even slab.
-  shares_.follow_slabs(grains_.mobile_count, [this](int t) {
-    return pairs_.mobile_grains_before_slab(2 * shares_.slabs(t, pairs_.slabs_of_colour(0)).begin);
+  shares_.follow_slabs(grains_.mobile_count, [this, &slabs](int t) {
+    return slabs.mobile_grains_before_slab(2 * shares_.slabs(t, slabs.slabs_of_colour(0)).begin);
   });
 }
 
@@ -208,7 +209,7 @@ void Simulation::add_contact_forces(double step_dt, const DisplacementRange& dri
   // takes the same blocks: its grains' wall forces are then its own).
   team.wait([&] {
     pairs_.end_evaluation(pair_plan, list_);
-    shares_.end_step(pairs_.slabs_of_colour(0));
+    shares_.end_step(pairs_.slabs().slabs_of_colour(0));
     follow_slabs();
   });
   if (lap) (*lap)(times_.pairs);

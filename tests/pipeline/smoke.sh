@@ -32,9 +32,16 @@ make --no-print-directory crate PRESET=smoke BUILD="$build"
 # The checker must report every published quantity; the smoke numbers are not expected to agree.
 out=$(make --no-print-directory check-published PRESET=smoke BUILD="$build" 2>&1 || true)
 echo "$out"
+md="$build/results/smoke/check-published.md"
 for q in "θ_min, side walls" "regime at 18°" "μ̂_W at 23°" "μ(I) convective I_0" "θ_min, periodic y" "kinetic energy, bumpy base"; do
   grep -q "$q" <<<"$out" || { echo "check-published did not report '$q'"; exit 1; }
+  grep -q "^| $q" "$md" || { echo "$md has no row '$q'"; exit 1; }
 done
+# Every FAIL of the Markdown table has its explanation, or says it has none yet.
+fails=$(grep -c '| \*\*FAIL\*\* |' "$md" || true)
+explained=$(grep '| \*\*FAIL\*\* |' "$md" | grep -vc '| no explanation yet |$' || true)
+test "$fails" -eq "$(grep -c ' FAIL ' <<<"$out" || true)" || { echo "$md and the printed table disagree on the FAILs"; exit 1; }
+test "$explained" -eq 0 || { echo "the smoke preset has no explanations, yet $md explains a FAIL"; exit 1; }
 # A run whose marker is deleted is simulated again, and what follows from it is redone; no other run.
 run=$(sed -n 's/^PRESET_RUNS := \([^ ]*\).*/\1/p' data/runs/smoke/runs.mk)
 rm "$build/runs/smoke/$run.done"
