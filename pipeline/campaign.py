@@ -365,11 +365,17 @@ def cmd_status(args):
     preset = Preset(args)
     queue = slurm_queue(preset) if args.scheduler == "slurm" else {}
     measured = speeds(preset)
-    typical = sorted(measured.values())[len(measured) // 2] if measured else None
+    # A run not measured yet goes at the measured runs' median speed per grain: its time units per
+    # hour scale as 1 / its grains (∝ its mass holdup on the preset's one channel).
+    holdup = {run: toml_value(os.path.join(preset.runs_dir, f"{run}.toml"), "grains", "mass_holdup", 4.0)
+              for run in preset.runs}
+    per_grain = sorted(v * holdup[r] for r, v in measured.items())
+    typical = per_grain[len(per_grain) // 2] if per_grain else None
     print(f"{'run':16} {'t sqrt(D/g)':>11} {'hours left':>10}  state")
     total_hours, unknown = 0.0, 0
     for run in preset.runs:
-        state, t, hours = run_status(preset, run, measured.get(run, typical))
+        speed = measured.get(run, typical / holdup[run] if typical else None)
+        state, t, hours = run_status(preset, run, speed)
         if hours is None and not state.startswith("done") and state != "stopped":
             unknown += 1
         total_hours += hours or 0.0
