@@ -13,6 +13,20 @@ EVENTS := $(WORK)/events-$(PRESET).jsonl
 # (SIMULATE=1: simulate and analyse afresh in WORK instead).
 COMMITTED := $(if $(SIMULATE),,$(wildcard data/results/$(PRESET)/fits-main/fits.csv))
 RES_DIR := $(if $(COMMITTED),data/results/$(PRESET),$(WORK)/results/$(PRESET))
+# A preset whose campaign is under way (some runs committed, not all of them): `make figures` would
+# simulate every run in one go; it stops instead and points to the campaign. `make check-published`
+# then checks the committed runs so far.
+CAMPAIGN_PART := $(if $(COMMITTED)$(SIMULATE),,$(wildcard data/results/$(PRESET)/*/summary.csv \
+  data/campaign/$(PRESET)/*/checkpoint.h5))
+CHECK_DIR := $(if $(CAMPAIGN_PART),data/results/$(PRESET),$(RES_DIR))
+ifneq ($(CAMPAIGN_PART),)
+ifneq ($(filter figures,$(MAKECMDGOALS)),)
+$(error the $(PRESET) preset's campaign is under way ($(words $(wildcard data/results/$(PRESET)/*/summary.csv)) runs \
+  committed in data/results/$(PRESET)): its fits and figures come once every run is done. `make campaign \
+  PRESET=$(PRESET) HOURS=h` continues it, `make campaign-status PRESET=$(PRESET)` says how far it is, `make \
+  check-published PRESET=$(PRESET)` checks the runs done so far; SIMULATE=1 simulates every run here in one go)
+endif
+endif
 STEP = $(PY) pipeline/step.py --log $(EVENTS) --binaries $(BUILD)/bin
 # OpenMP threads per simulation (results do not depend on it); with `make -j2`, SIM_THREADS=1.
 SIM_THREADS ?= $(JOBS)
@@ -94,9 +108,9 @@ figure-deps:
 # check-published: the table on the screen and in RES_DIR/check-published.md, each FAIL explained by
 # data/results/PRESET/explanations.toml when it has a line for it.
 EXPLANATIONS := data/results/$(PRESET)/explanations.toml
-check-published: figures
-	$(PY) pipeline/check_published.py --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv \
-	  --published data/published.toml --markdown $(RES_DIR)/check-published.md \
+check-published: $(if $(CAMPAIGN_PART),,figures)
+	$(PY) pipeline/check_published.py --results $(CHECK_DIR) --manifest $(RUNS_DIR)/manifest.csv \
+	  --published data/published.toml --markdown $(CHECK_DIR)/check-published.md \
 	  $(if $(wildcard $(EXPLANATIONS)),--explanations $(EXPLANATIONS))
 
 audit: build
