@@ -180,9 +180,19 @@ def finish(job, code):
     return True
 
 
+STOP = []  # set by SIGTERM/SIGINT: the running simulations stop (resumably) as at the deadline
+
+
+def stop_queue(number, frame):
+    STOP.append(number)
+    print(f"signal {number}: every running simulation stops at its next checkpoint", flush=True)
+
+
 def run_queue(jobs, parallel, deadline):
     pending, running, failed = list(jobs), [], 0
     while pending or running:
+        if STOP:
+            deadline = min(deadline, time.time())
         while pending and len(running) < parallel and time.time() < deadline:
             job = pending.pop(0)
             p = start(job)
@@ -194,6 +204,9 @@ def run_queue(jobs, parallel, deadline):
         for job, p in list(running):
             if p.poll() is not None:
                 running.remove((job, p))
+                if STOP:  # a simulation stopped by the signal exits 0 too: it is resumed, not finished
+                    print(f"[{time.strftime('%H:%M:%S')}] {job['name']} stopped, resumable", flush=True)
+                    continue
                 failed += not finish(job, p.returncode)
         if time.time() >= deadline:
             for job, p in running:
@@ -205,6 +218,8 @@ def run_queue(jobs, parallel, deadline):
 
 
 def cmd_run(args):
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, stop_queue)
     deadline = time.time() + 60 * args.deadline_minutes if args.deadline_minutes else float("inf")
     runs = [r for r in run_list() if not args.only or r["name"] in args.only]
     needed = sorted({r["state"] for r in runs})
