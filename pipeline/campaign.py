@@ -47,7 +47,9 @@ class Preset:
         if not os.path.exists(manifest):
             sys.exit(f"error: {manifest} is missing: `make runs PRESET={name}` writes it")
         with open(manifest) as f:
-            self.runs = [r["name"] for r in csv.DictReader(f)]
+            rows = list(csv.DictReader(f))
+        self.runs = [r["name"] for r in rows]
+        self.groups = sorted({r["group"] for r in rows})
         self.sim_dir = os.path.join(self.work, "runs", name)
         self.results = os.path.join(self.work, "results", name)
         self.committed_results = os.path.join(args.data, "results", name)
@@ -199,7 +201,7 @@ def cmd_run(args):
     os.makedirs(preset.sim_dir, exist_ok=True)
     for run in preset.runs:
         if not preset.done(run) and restore(preset, run):
-            print(f"{run}: resumed from data/campaign/{preset.name}/{run}", flush=True)
+            print(f"{run}: resumed from {os.path.relpath(os.path.join(preset.committed_progress, run), ROOT)}", flush=True)
     if args.scheduler == "slurm":
         run_on_slurm(args, preset)
     else:
@@ -416,24 +418,37 @@ def cmd_commit(args):
                     if e["step"] in (f"simulate:{run}", f"analyse:{run}"):
                         f.write(json.dumps(e) + "\n")
             shutil.rmtree(os.path.join(preset.committed_progress, run), ignore_errors=True)
-            print(f"{run}: results in data/results/{preset.name}/{run}")
+            print(f"{run}: results in {os.path.relpath(target, ROOT)}")
         elif os.path.exists(os.path.join(run_dir, "checkpoint.h5")) and not preset.done(run):
             copy_files(run_dir, os.path.join(preset.committed_progress, run),
                        ["checkpoint.h5", "series.csv", "averages.h5", "config.toml"])
             print(f"{run}: progress (t = {last_time(os.path.join(run_dir, 'series.csv')):g}) in "
-                  f"data/campaign/{preset.name}/{run}")
+                  f"{os.path.relpath(os.path.join(preset.committed_progress, run), ROOT)}")
     commit_fits(preset)
 
 
 def commit_fits(preset):
-    """The fits of each group whose runs are all done, once they are (`make figures` then uses them)."""
+    """Once every run is done: each group's fits, the figures (PNG, data/results/PRESET/figures/) and the
+    published-number check (data/results/PRESET/check-published.md), drawn from the committed results
+    as `make figures` and `make check-published` draw them on any machine."""
     if not all(preset.done(r) for r in preset.runs) or not os.path.isdir(preset.results):
         return
-    for name in sorted(os.listdir(preset.results)):
-        if name.startswith("fits-"):
-            source = os.path.join(preset.results, name)
-            copy_files(source, os.path.join(preset.committed_results, name), sorted(os.listdir(source)))
-            print(f"{name}: in data/results/{preset.name}/{name}")
+    make = ["make", "--no-print-directory", f"PRESET={preset.name}", f"BUILD={preset.build}", f"WORK={preset.work}"]
+    fits = [os.path.join(preset.results, f"fits-{g}", "fits.csv") for g in preset.groups]
+    if subprocess.run(make + fits, cwd=ROOT).returncode != 0:
+        sys.exit("error: the fits of the finished runs failed")
+    for group in preset.groups:
+        source = os.path.join(preset.results, f"fits-{group}")
+        copy_files(source, os.path.join(preset.committed_results, f"fits-{group}"), sorted(os.listdir(source)))
+        print(f"fits-{group}: in {preset.committed_results}/fits-{group}")
+    drawn = make + [f"RES_DIR={preset.committed_results}", "COMMITTED=1"]
+    if subprocess.run(drawn + ["figures"], cwd=ROOT).returncode != 0:
+        sys.exit("error: the figures could not be drawn from the committed results")
+    figures = os.path.join(preset.work, "figures", preset.name)
+    copy_files(figures, os.path.join(preset.committed_results, "figures"),
+               sorted(f for f in os.listdir(figures) if f.endswith(".png")))
+    subprocess.run(drawn + ["check-published"], cwd=ROOT)  # exits 1 when a row fails: the table says which
+    print(f"figures and check-published.md: in {preset.committed_results}")
 
 
 def main():

@@ -49,5 +49,8 @@ set_tests_properties(files_open_in_other_tools PROPERTIES TIMEOUT 300)
 # The campaign on a one-node Slurm cluster started by the test (installs slurm-wlm and munge).
 add_test(NAME campaign_on_slurm COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/slurm.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(campaign_on_slurm PROPERTIES TIMEOUT 900)
+# A campaign stopped part-way, committed, continued elsewhere from the commit, and committed again.
+add_test(NAME campaign_commit_and_resume COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_commit.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(campaign_commit_and_resume PROPERTIES TIMEOUT 900)
 # Every include points down the layers (docs/architecture.md).
 add_test(NAME includes_point_down_the_layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/architecture/check_layers.py)

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# What a campaign commits, and a campaign continued on another machine from what was committed: the
+# smoke preset stopped by its deadline part-way, its progress committed (checkpoints, series, averages)
+# into a scratch data folder, resumed from there in a fresh work folder to the end, and committed again:
+# results, single-precision averages, fits, figures and the published-number check. The runs resumed
+# from committed progress must be the same bytes as the runs of a campaign that never stopped.
+set -euo pipefail
+root=$1 build=$2
+cd "$root"
+work="$build/test-scratch/campaign-commit"
+rm -rf "$work" && mkdir -p "$work"
+campaign() { /usr/bin/python3 pipeline/campaign.py "$1" --preset smoke --build "$build" "${@:2}"; }
+runs=$(sed 1d data/runs/smoke/manifest.csv | cut -d, -f1)
+
+# The reference: the whole preset in one go.
+campaign run --work "$work/straight" --data "$work/unused" --hours 1 > "$work/straight.log"
+
+# Segments of 1.5 of the runs' 3.5 time units: every run stops part-way; its progress goes into the data folder.
+campaign run --work "$work/first" --data "$work/data" --hours 1 --segment-time 1.5 > "$work/first.log"
+campaign commit --work "$work/first" --data "$work/data" > "$work/first-commit.log"
+progress=$(ls "$work/data/campaign/smoke" 2>/dev/null | wc -l)
+test "$progress" -gt 0 || { echo "no run's progress was committed"; cat "$work/first.log" "$work/first-commit.log"; exit 1; }
+for d in "$work"/data/campaign/smoke/*/; do
+  for f in checkpoint.h5 series.csv config.toml; do
+    test -s "$d/$f" || { echo "committed progress $d lacks $f"; exit 1; }
+  done
+done
+
+# Another machine: a fresh work folder, the same data folder; the campaign restores and finishes.
+campaign run --work "$work/second" --data "$work/data" --hours 1 > "$work/second.log"
+grep -q ": resumed from .*campaign/smoke/" "$work/second.log" || { echo "nothing was resumed"; cat "$work/second.log"; exit 1; }
+campaign commit --work "$work/second" --data "$work/data" > "$work/second-commit.log"
+test -z "$(ls "$work/data/campaign/smoke" 2>/dev/null)" || { echo "finished runs' progress was not removed"; exit 1; }
+for run in $runs; do
+  # A resumed run appends a comment line to its series; its rows and every other file are the same bytes.
+  for f in checkpoint.h5 averages.h5 config.toml finished.txt; do
+    cmp "$work/straight/runs/smoke/$run/$f" "$work/second/runs/smoke/$run/$f" ||
+      { echo "$run/$f differs between the straight campaign and the resumed one"; exit 1; }
+  done
+  diff <(grep -v '^#' "$work/straight/runs/smoke/$run/series.csv") <(grep -v '^#' "$work/second/runs/smoke/$run/series.csv") ||
+    { echo "$run/series.csv rows differ after a resume from committed progress"; exit 1; }
+  committed="$work/data/results/smoke/$run"
+  for f in summary.csv profile_z.csv map_yz.csv averages.h5 series.csv config.toml finished.txt events.jsonl; do
+    test -s "$committed/$f" || { echo "$committed lacks $f"; exit 1; }
+  done
+done
+# The committed averages: single precision, readable by the analysis to the same labels.
+/usr/bin/python3 - "$work/data/results/smoke" <<'PY'
+import glob, sys
+import h5py, numpy as np
+for path in glob.glob(sys.argv[1] + "/*/averages.h5"):
+    with h5py.File(path) as f:
+        assert "committed_copy" in f.attrs, path
+        grids = []
+        f.visititems(lambda n, o: grids.append(o.dtype) if isinstance(o, h5py.Dataset) and o.ndim == 2 and o.size > 1000 else None)
+        assert grids and all(d == np.float32 for d in grids), (path, set(grids))
+PY
+run=$(echo "$runs" | head -1)
+"$build/bin/flatchute-analyze" "$work/data/results/smoke/$run" --out "$work/reanalysed" --source averages > /dev/null
+grep '^regime,' "$work/reanalysed/summary.csv" | cut -d, -f5 > "$work/label.again"
+grep '^regime,' "$work/data/results/smoke/$run/summary.csv" | cut -d, -f5 | cmp - "$work/label.again" ||
+  { echo "the committed single-precision averages give another label"; exit 1; }
+# Once every run is done: fits, figures and the check, drawn from the committed results.
+test -s "$work/data/results/smoke/fits-main/fits.csv" || { echo "no fits committed"; exit 1; }
+figures=$(ls "$work"/data/results/smoke/figures/*.png | wc -l)
+test "$figures" -ge 16 || { echo "only $figures figures committed"; exit 1; }
+grep -q '^| θ_min, side walls' "$work/data/results/smoke/check-published.md" || { echo "no check-published.md"; exit 1; }
+echo "campaign commit: $progress runs stopped part-way and resumed from committed progress to the same bytes; results, single-precision averages, fits, $figures figures and the check committed"
