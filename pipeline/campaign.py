@@ -388,6 +388,10 @@ def cmd_status(args):
     print(f"\n{done} of {len(preset.runs)} runs done; about {total_hours:.1f} run-hours left at the measured speeds"
           + (f" ({unknown} runs without a measured speed yet)" if unknown else "")
           + f", {total_hours / max(1, args.jobs):.1f} h with {args.jobs} at a time")
+    runs, particle_steps, seconds = committed_cost(preset)
+    if runs:
+        print(f"the {runs} committed runs cost {particle_steps:.3g} particle-steps in {seconds / 3600:.1f} run-hours "
+              f"({particle_steps / seconds:.3g} particle-steps/s a run; data/results/{preset.name}/*/cost.csv)")
 
 
 def copy_files(source, target, names):
@@ -413,18 +417,68 @@ def cmd_commit(args):
             copy_files(run_dir, target, ["series.csv", "config.toml", "finished.txt"])
             if os.path.exists(os.path.join(run_dir, "averages.h5")):
                 write_single_precision(os.path.join(run_dir, "averages.h5"), os.path.join(target, "averages.h5"))
-            with open(os.path.join(target, "events.jsonl"), "w") as f:
-                for e in events:
-                    if e["step"] in (f"simulate:{run}", f"analyse:{run}"):
-                        f.write(json.dumps(e) + "\n")
+            mine = run_events(events, run, [os.path.join(target, "events.jsonl"),
+                                            os.path.join(preset.committed_progress, run, "events.jsonl")])
+            write_events(mine, os.path.join(target, "events.jsonl"))
+            write_cost(run_dir, mine, os.path.join(target, "cost.csv"))
             shutil.rmtree(os.path.join(preset.committed_progress, run), ignore_errors=True)
             print(f"{run}: results in {os.path.relpath(target, ROOT)}")
         elif os.path.exists(os.path.join(run_dir, "checkpoint.h5")) and not preset.done(run):
-            copy_files(run_dir, os.path.join(preset.committed_progress, run),
-                       ["checkpoint.h5", "series.csv", "averages.h5", "config.toml"])
+            progress = os.path.join(preset.committed_progress, run)
+            copy_files(run_dir, progress, ["checkpoint.h5", "series.csv", "averages.h5", "config.toml"])
+            events_path = os.path.join(progress, "events.jsonl")
+            write_events(run_events(events, run, [events_path]), events_path)
             print(f"{run}: progress (t = {last_time(os.path.join(run_dir, 'series.csv')):g}) in "
                   f"{os.path.relpath(os.path.join(preset.committed_progress, run), ROOT)}")
     commit_fits(preset)
+
+
+def run_events(events, run, committed):
+    """The run's events: those committed before (in the files `committed`: segments run on other
+    machines) and this machine's log's, each once, in the order they started."""
+    seen, kept = set(), []
+    for e in [json.loads(l) for path in committed if os.path.exists(path) for l in open(path)] + events:
+        key = (e["step"], e.get("start"))
+        if e["step"] in (f"simulate:{run}", f"analyse:{run}") and key not in seen:
+            seen.add(key), kept.append(e)
+    return sorted(kept, key=lambda e: e.get("start") or "")
+
+
+def write_events(events, path):
+    with open(path + ".tmp", "w") as f:
+        for e in events:
+            f.write(json.dumps(e) + "\n")
+    os.replace(path + ".tmp", path)
+
+
+def write_cost(run_dir, events, path):
+    """What the run cost: its grains, steps and particle-steps, and the wall-clock seconds of its
+    simulation segments (from the event log, whichever machines they ran on)."""
+    import datetime
+    import re
+    import h5py
+    with h5py.File(os.path.join(run_dir, "checkpoint.h5"), "r") as f:  # the last one: the run's end
+        grains, steps = int(f.attrs["mobile_count"]), int(f.attrs["step"])
+    with open(os.path.join(run_dir, "finished.txt")) as f:
+        time_end = float(re.search(r"t = ([0-9.e+-]+)", f.read()).group(1))
+    seconds = sum((datetime.datetime.fromisoformat(e["end"]) - datetime.datetime.fromisoformat(e["start"])).total_seconds()
+                  for e in events if e["step"].startswith("simulate:") and e.get("end"))
+    with open(path, "w") as f:
+        f.write("grains,steps,simulated_time,particle_steps,wall_seconds,particle_steps_per_second\n"
+                "# units: simulated_time sqrt(D/g); wall_seconds of the simulation segments (one thread each, on "
+                "cores shared with other work)\n")
+        f.write(f"{grains},{steps},{time_end:g},{grains * steps},{seconds:.0f},{grains * steps / max(seconds, 1e-9):.4g}\n")
+
+
+def committed_cost(preset):
+    """(runs, particle-steps, wall seconds) over the committed runs' cost.csv."""
+    runs, particle_steps, seconds = 0, 0, 0.0
+    for run in preset.runs:
+        path = os.path.join(preset.committed_results, run, "cost.csv")
+        if os.path.exists(path):
+            row = next(csv.DictReader(l for l in open(path) if not l.startswith("#")))
+            runs, particle_steps, seconds = runs + 1, particle_steps + int(row["particle_steps"]), seconds + float(row["wall_seconds"])
+    return runs, particle_steps, seconds
 
 
 def commit_fits(preset):

@@ -40,9 +40,13 @@ for run in $runs; do
   diff <(grep -v '^#' "$work/straight/runs/smoke/$run/series.csv") <(grep -v '^#' "$work/second/runs/smoke/$run/series.csv") ||
     { echo "$run/series.csv rows differ after a resume from committed progress"; exit 1; }
   committed="$work/data/results/smoke/$run"
-  for f in summary.csv profile_z.csv map_yz.csv averages.h5 series.csv config.toml finished.txt events.jsonl; do
+  for f in summary.csv profile_z.csv map_yz.csv averages.h5 series.csv config.toml finished.txt events.jsonl cost.csv; do
     test -s "$committed/$f" || { echo "$committed lacks $f"; exit 1; }
   done
+  # Its cost: both segments' wall time (run on two "machines"), and grains × steps.
+  test "$(grep -c '"step": "simulate:' "$committed/events.jsonl")" -eq 2 || { echo "$run: not both segments in its events"; exit 1; }
+  awk -F, 'NR == 3 && !($4 > 0 && $5 >= 0 && $4 == $1 * $2) { exit 1 }' "$committed/cost.csv" ||
+    { echo "$run: cost.csv is wrong"; cat "$committed/cost.csv"; exit 1; }
 done
 # The committed averages: single precision, readable by the analysis to the same labels.
 /usr/bin/python3 - "$work/data/results/smoke" <<'PY'
