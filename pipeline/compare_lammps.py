@@ -14,12 +14,14 @@ figure of docs/fidelity.md, from the series committed under docs/fidelity/series
     pipeline/compare_lammps.py list
 
 `run` runs what is missing, two simulations at a time on one thread each, resuming unfinished ones
-from their checkpoints (a run stopped by the deadline loses at most its last 10 time units). Runs live
+from their checkpoints, LAMMPS's from its restart files (a run stopped by the deadline loses at most
+its last 10 time units; a LAMMPS run continues statistically, not bit for bit). Runs live
 in build/compare-lammps/; each finished one's series is copied, decimated to one row per time unit,
 to docs/fidelity/series/NAME.csv. Units: time sqrt(D/g), energy mgD per grain, velocity sqrt(gD).
 """
 import argparse
 import csv
+import glob
 import os
 import shutil
 import signal
@@ -124,20 +126,57 @@ def decimate(source, target, header=""):
     os.replace(target + ".part", target)
 
 
+# LAMMPS runs write a restart file every 10 time units: one stopped by a deadline goes on from its
+# last (pipeline/lammps/channel.lmp, a statistically equivalent continuation).
+LAMMPS_RESTART_EVERY = 100000
+
+
+def lammps_restart(out):
+    """(step, path) of the restart a LAMMPS run goes on from, or None: its newest restart file written
+    in full (a run killed while writing one leaves it shorter than the one before)."""
+    found = sorted((int(p.rsplit(".", 1)[1]), p) for p in glob.glob(os.path.join(out, "restart.*"))
+                   if p.rsplit(".", 1)[1].isdigit())
+    if len(found) >= 2 and os.path.getsize(found[-1][1]) < 0.9 * os.path.getsize(found[-2][1]):
+        os.remove(found.pop()[1])
+    for _, older in found[:-2]:
+        os.remove(older)
+    return found[-1] if found else None
+
+
+def lammps_series_rows(path):
+    """A LAMMPS series' rows by time (a piece continued from a restart appends its own title line and
+    repeats the rows from the restart's step on: the later row of a time is kept)."""
+    rows = {}
+    for r in csv.DictReader(l.lstrip("# ") for l in open(path)):
+        try:
+            rows[float(r["time"])] = r
+        except ValueError:
+            continue  # a piece's title line
+    return [rows[t] for t in sorted(rows)]
+
+
 def lammps_command(r, out):
-    data = os.path.join(out, "state.data")
-    write_lammps_data_from_snapshot(state_file(r["state"]), data, 20.0, 68.0)
+    data, series = os.path.join(out, "state.data"), os.path.join(out, "series.csv")
     steps = round(r["duration"] / 1e-4)
     cmd = ["mpirun", "--allow-run-as-root", "--bind-to", "none", "-np", "1", shutil.which("lmp") or "lmp",
            "-in", os.path.join(ROOT, "pipeline", "lammps", "channel.lmp"), "-log", "none", "-screen", "none",
            "-var", "data", data, "-var", "model", os.path.join(ROOT, "pipeline", "lammps", "model.lmp"),
            "-var", "ybound", "f", "-var", "width", "68.0", "-var", "skin", "0.3", "-var", "dt", "1e-4",
-           "-var", "steps", str(steps), "-var", "series_every", "10000", "-var", "series", os.path.join(out, "series.csv")]
+           "-var", "steps", str(steps), "-var", "series_every", "10000", "-var", "series", series,
+           "-var", "restart_every", str(LAMMPS_RESTART_EVERY), "-var", "restart_stem", os.path.join(out, "restart")]
+    restart = lammps_restart(out) if os.path.exists(series) else None
+    if restart:
+        step, path = restart
+        print(f"[{time.strftime('%H:%M:%S')}] {r['name']}: LAMMPS goes on from its restart at t = {step * 1e-4:g}",
+              flush=True)
+        cmd += ["-var", "resume", "1", "-var", "restart_from", path, "-var", "series_mode", "append"]
+    else:
+        write_lammps_data_from_snapshot(state_file(r["state"]), data, 20.0, 68.0)
     return cmd + lammps_variables(r["angle"])
 
 
 def lammps_finish(out, target):
-    rows = list(csv.DictReader(l.lstrip("# ") for l in open(os.path.join(out, "series.csv"))))
+    rows = lammps_series_rows(os.path.join(out, "series.csv"))
     os.makedirs(os.path.dirname(target), exist_ok=True)
     with open(target + ".part", "w") as f:
         f.write("time,kinetic_energy,mean_vx\n# units: time sqrt(D/g); kinetic_energy: mean translational kinetic energy "
@@ -256,6 +295,8 @@ def cmd_report(args):
         ours = os.path.join(WORK, r["name"], "series.csv")
         if not os.path.exists(done) and r["code"] == "flatchute" and os.path.exists(ours):
             decimate(ours, os.path.join(SERIES, f"{r['name']}.partial.csv"), "")
+        elif not os.path.exists(done) and r["code"] == "lammps" and os.path.exists(ours):
+            lammps_finish(os.path.dirname(ours), os.path.join(SERIES, f"{r['name']}.partial.csv"))
         elif os.path.exists(done) and os.path.exists(os.path.join(SERIES, f"{r['name']}.partial.csv")):
             os.remove(os.path.join(SERIES, f"{r['name']}.partial.csv"))
     write_report(run_list(), read_series, window_mean, os.path.join(ROOT, "docs", "fidelity"))
