@@ -65,17 +65,20 @@ def run_list():
     add(21, "developed-21", "flatchute", 100, snapshot_every=1)
     add(21, "developed-21", "lammps", 100, snapshot_every=1)
     add(21, "developed-21", "lammps", 20, code="lammps")
-    for state in ("settled-s1", "settled-s2"):
-        add(16, state, "lammps", 500)
-        add(16, state, "flatchute", 500)
+    # LAMMPS itself from the same settled pack, right after our two readings of it: the arbiter of
+    # which reading's flow is LAMMPS's (it goes on from restart files, so it advances across sittings).
+    add(16, "settled-s1", "lammps", 500)
+    add(16, "settled-s1", "flatchute", 500)
+    add(16, "settled-s1", "lammps", 500, code="lammps")
+    add(16, "settled-s2", "lammps", 500)
+    add(16, "settled-s2", "flatchute", 500)
     for model in ("only-sliding_spring", "only-damping", "only-dashpot_velocity", "only-spring_turn"):
         add(16, "settled-s1", model, 500)
     for state in ("settled-s1", "settled-s2"):
         add(14, state, "lammps", 500)
         add(14, state, "flatchute", 500)
-    add(21, "developed-21", "lammps", 100, code="lammps", suffix="-100")
-    add(16, "settled-s1", "lammps", 500, code="lammps")
     add(14, "settled-s1", "lammps", 500, code="lammps")
+    add(21, "developed-21", "lammps", 100, code="lammps", suffix="-100")
     return runs
 
 
