@@ -24,7 +24,8 @@ ifneq ($(filter figures,$(MAKECMDGOALS)),)
 $(error the $(PRESET) preset's campaign is under way ($(words $(wildcard data/results/$(PRESET)/*/summary.csv)) runs \
   committed in data/results/$(PRESET)): its fits and figures come once every run is done. `make campaign \
   PRESET=$(PRESET) HOURS=h` continues it, `make campaign-status PRESET=$(PRESET)` says how far it is, `make \
-  check-published PRESET=$(PRESET)` checks the runs done so far; SIMULATE=1 simulates every run here in one go)
+  check-published PRESET=$(PRESET)` checks the runs done so far, `make figures-so-far PRESET=$(PRESET)` draws them;
+  SIMULATE=1 simulates every run here in one go)
 endif
 endif
 STEP = $(PY) pipeline/step.py --log $(EVENTS) --binaries $(BUILD)/bin
@@ -105,6 +106,11 @@ figures: $(FIGURE_FILES) $(FITS)
 figure-deps:
 	@$(PY) -c "import matplotlib, numpy, h5py, pandas" 2>/dev/null || pipeline/install-deps.sh --figures
 
+# figures-so-far: while a campaign is under way, every figure from the runs committed so far, into
+# data/results/PRESET/figures/ (pipeline/figures_so_far.py).
+figures-so-far: build figure-deps
+	$(PY) pipeline/figures_so_far.py --preset $(PRESET) --build $(BUILD) --work $(WORK)
+
 # check-published: the table on the screen and in RES_DIR/check-published.md, each FAIL explained by
 # data/results/PRESET/explanations.toml when it has a line for it.
 EXPLANATIONS := data/results/$(PRESET)/explanations.toml
@@ -120,7 +126,7 @@ audit: build
 verify:
 	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK) --verify-only
 
-.PHONY: runs simulations figures figure-deps check-published audit verify
+.PHONY: runs simulations figures figure-deps figures-so-far check-published audit verify
 
 # bench: flatchute against LAMMPS on the paper's channel (docs/performance.md). BASELINE=DIR: a build
 # of other code (its bin/flatchute-sim) timed beside ours in every round, for a change's before and after.

@@ -1,0 +1,84 @@
+#!/usr/bin/python3
+"""make figures-so-far PRESET=paper: the paper's figures from the runs a campaign has committed so far.
+
+While a campaign is under way, `make figures` waits for every run. This draws every figure from the
+runs committed in data/results/PRESET/ now: each group's fits from its runs so far (a branch with too
+few runs for its fit is left out of the fit's figure, as flatchute-fit reports), the example maps from
+the preset's example runs when they are done. The PNGs go to data/results/PRESET/figures/ with a
+README.md that names the runs drawn; `make campaign-commit`, once every run is done, draws them again
+from all of them (same place).
+
+    figures_so_far.py --preset paper --build build --work build
+"""
+import argparse
+import csv
+import datetime
+import os
+import shutil
+import subprocess
+import sys
+import tomllib
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PY = "/usr/bin/python3"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--preset", required=True)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--work", help="scratch (default: --build)")
+    args = ap.parse_args()
+    committed = os.path.join(ROOT, "data", "results", args.preset)
+    with open(os.path.join(ROOT, "data", "runs", args.preset, "manifest.csv")) as f:
+        manifest = list(csv.DictReader(f))
+    done = [r for r in manifest if os.path.exists(os.path.join(committed, r["name"], "summary.csv"))]
+    if not done:
+        sys.exit(f"error: no run of the {args.preset} preset is committed in {committed} yet")
+    scratch = os.path.join(os.path.abspath(args.work or args.build), "figures-so-far", args.preset)
+    shutil.rmtree(scratch, ignore_errors=True)
+    results, drawn = os.path.join(scratch, "results"), os.path.join(scratch, "figures")
+    os.makedirs(results), os.makedirs(drawn)
+    for r in done:
+        os.symlink(os.path.join(committed, r["name"]), os.path.join(results, r["name"]))
+    with open(os.path.join(scratch, "manifest.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(manifest[0]))
+        w.writeheader(), w.writerows(done)
+    fit = os.path.join(os.path.abspath(args.build), "bin", "flatchute-fit")
+    for group in sorted({r["group"] for r in done}):
+        dirs = [os.path.join(results, r["name"]) for r in done if r["group"] == group]
+        subprocess.run([fit, *dirs, "--out", os.path.join(results, f"fits-{group}")], check=True,
+                       stdout=subprocess.DEVNULL)
+    with open(os.path.join(ROOT, "data", "presets", f"{args.preset}.toml"), "rb") as f:
+        preset = tomllib.load(f)
+    names = {r["name"] for r in done}
+    examples = {k: preset.get(f"map_{k}", "") if preset.get(f"map_{k}", "") in names else "" for k in ("layered", "convective")}
+    failed = []
+    for script in sorted(p for p in os.listdir(os.path.join(ROOT, "paper_figures")) if p.endswith(".py") and p != "common.py"):
+        name = script[:-3]
+        p = subprocess.run([PY, os.path.join(ROOT, "paper_figures", script), "--results", results, "--manifest",
+                            os.path.join(scratch, "manifest.csv"), "--layered", examples["layered"], "--convective",
+                            examples["convective"], "--out", os.path.join(drawn, name)],
+                           capture_output=True, text=True, env=dict(os.environ, SOURCE_DATE_EPOCH="0"))
+        if p.returncode != 0:
+            failed.append((name, (p.stderr.strip().splitlines() or ["?"])[-1]))
+    target = os.path.join(committed, "figures")
+    os.makedirs(target, exist_ok=True)
+    pngs = sorted(f for f in os.listdir(drawn) if f.endswith(".png"))
+    for png in pngs:
+        shutil.copy(os.path.join(drawn, png), os.path.join(target, png))
+    with open(os.path.join(target, "README.md"), "w") as f:
+        f.write(f"# The {args.preset} preset's figures, drawn from the runs done so far\n\n"
+                f"{len(done)} of {len(manifest)} runs ({', '.join(r['name'] for r in done)}), drawn on "
+                f"{datetime.date.today().isoformat()} by `make figures-so-far PRESET={args.preset}`; each group's fits "
+                "from its runs so far. `make campaign-commit` draws them again from every run once all are done.\n")
+        if failed:
+            f.write("\nNot drawn yet (the runs they need are not done):\n\n")
+            for name, why in failed:
+                f.write(f"- `{name}`: {why}\n")
+    print(f"{len(pngs)} figures from {len(done)} of {len(manifest)} runs in {os.path.relpath(target, ROOT)}"
+          + (f"; not drawn: {', '.join(n for n, _ in failed)}" if failed else ""))
+
+
+if __name__ == "__main__":
+    main()
