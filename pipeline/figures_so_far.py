@@ -28,8 +28,9 @@ def main():
     ap.add_argument("--preset", required=True)
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--work", help="scratch (default: --build)")
+    ap.add_argument("--data", default=os.path.join(ROOT, "data"), help="where the results are committed")
     args = ap.parse_args()
-    committed = os.path.join(ROOT, "data", "results", args.preset)
+    committed = os.path.join(args.data, "results", args.preset)
     with open(os.path.join(ROOT, "data", "runs", args.preset, "manifest.csv")) as f:
         manifest = list(csv.DictReader(f))
     done = [r for r in manifest if os.path.exists(os.path.join(committed, r["name"], "summary.csv"))]
@@ -76,7 +77,7 @@ def main():
             f.write("\nNot drawn yet (the runs they need are not done):\n\n")
             for name, why in failed:
                 f.write(f"- `{name}`: {why}\n")
-    print(f"{len(pngs)} figures from {len(done)} of {len(manifest)} runs in {os.path.relpath(target, ROOT)}"
+    print(f"{len(pngs)} figures from {len(done)} of {len(manifest)} runs in {target}"
           + (f"; not drawn: {', '.join(n for n, _ in failed)}" if failed else ""))
 
 

@@ -64,6 +64,10 @@ run=$(echo "$runs" | head -1)
 grep '^regime,' "$work/reanalysed/summary.csv" | cut -d, -f5 > "$work/label.again"
 grep '^regime,' "$work/data/results/smoke/$run/summary.csv" | cut -d, -f5 | cmp - "$work/label.again" ||
   { echo "the committed single-precision averages give another label"; exit 1; }
+# The figures from the runs committed so far, into the data folder, naming the runs drawn.
+/usr/bin/python3 pipeline/figures_so_far.py --preset smoke --build "$build" --work "$work/so-far" --data "$work/data" > "$work/so-far.log"
+test "$(ls "$work"/data/results/smoke/figures/*.png | wc -l)" -ge 16 || { echo "figures-so-far drew too few"; cat "$work/so-far.log"; exit 1; }
+grep -q "6 of 6 runs (a8, a15" "$work/data/results/smoke/figures/README.md" || { echo "figures/README.md does not name the runs"; exit 1; }
 # Once every run is done: fits, figures and the check, drawn from the committed results.
 test -s "$work/data/results/smoke/fits-main/fits.csv" || { echo "no fits committed"; exit 1; }
 figures=$(ls "$work"/data/results/smoke/figures/*.png | wc -l)
