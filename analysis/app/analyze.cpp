@@ -90,6 +90,28 @@ WindowBlocks blocks_from_averages(const RunData& run, const std::string& path, c
   return w;
 }
 
+//! The (y, z) map as a table, up to the first empty row of cells above the flow: the grid's empty top
+//! (four fifths of the paper preset's 40 D at H̃ = 4) would be most of the table.
+Table map_table(const FlowProfiles& p) {
+  const std::size_t ny = p.y.size();
+  std::size_t rows = 0;
+  for (std::size_t k = 0; k < p.z.size(); ++k)
+    for (std::size_t j = 0; j < ny; ++j)
+      if (p.map_nu[k * ny + j] > 0) rows = k + 1;
+  rows = std::min(p.z.size(), rows + 1);
+  std::vector<double> yy, zz;
+  for (std::size_t k = 0; k < rows; ++k)
+    for (double y : p.y) yy.push_back(y), zz.push_back(p.z[k]);
+  auto kept = [&](const std::vector<double>& v) {
+    return std::vector<double>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(rows * ny));
+  };
+  Table t;
+  t.add("y", "D", yy).add("z", "D", zz).add("packing_fraction", "", kept(p.map_nu)).add("vx", "sqrt(gD)", kept(p.map_vx))
+      .add("vy", "sqrt(gD)", kept(p.map_vy)).add("vz", "sqrt(gD)", kept(p.map_vz))
+      .add("temperature", "gD", kept(p.map_temperature));
+  return t;
+}
+
 //! The grains' volume per unit base area the grid holds (D): the mass holdup H̃ when no grain flies
 //! above the grid's top; a grid too low for a thick or dilute flow would lose its top silently.
 double grid_holdup(const FlowProfiles& p, const GridYZ& grid) {
@@ -134,13 +156,7 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
       .add("strain_rate_deviator", "sqrt(g/D)", p.strain_rate_deviator)
       .add("inertial_number", "", p.inertial_number);
   a.profile_y.add("y", "D", p.y).add("vx", "sqrt(gD)", p.vx_y).add("temperature_base", "gD", p.temperature_base_y);
-  {
-    std::vector<double> yy, zz;
-    for (double z : p.z)
-      for (double y : p.y) yy.push_back(y), zz.push_back(z);
-    a.map_yz.add("y", "D", yy).add("z", "D", zz).add("packing_fraction", "", p.map_nu).add("vx", "sqrt(gD)", p.map_vx)
-        .add("vy", "sqrt(gD)", p.map_vy).add("vz", "sqrt(gD)", p.map_vz).add("temperature", "gD", p.map_temperature);
-  }
+  a.map_yz = map_table(p);
   a.wall_z.add("z", "D", p.wall_z).add("wall_friction", "", p.wall_friction)
       .add("normal_stress", "mg/D^2", p.wall_normal_stress).add("tangential_stress", "mg/D^2", p.wall_tangential_stress);
   Table base;
