@@ -75,6 +75,12 @@ def angle_label(angle):
     return f"{angle:g}°"
 
 
+def map_top(z):
+    """The top of a (y, z) map's plot (D): 14 D, or the map's own top (the analysis writes a map up to
+    the first empty row of cells above the flow), whichever is lower."""
+    return min(14.0, z[-1] + 0.5 * (z[1] - z[0]) if len(z) > 1 else 14.0)
+
+
 def save(fig, out):
     """PNG and PDF without creation dates: reruns give the same bytes."""
     fig.savefig(out + ".png", metadata={"Software": None})

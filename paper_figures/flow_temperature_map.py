@@ -16,7 +16,7 @@ for ax, run, letter in zip(axes[:, 0], examples, "ab"):
     s = (slice(None, None, 4), slice(None, None, 6))  # every 1 D in z, 1.5 D in y
     Y, Z = np.meshgrid(y, z)
     quiver_with_key(ax, Y[s], Z[s], np.where(dense, vy, np.nan)[s], np.where(dense, vz, np.nan)[s])
-    ax.set_ylim(0, 14)
+    ax.set_ylim(0, map_top(z))
     s_run = summary(args, run)
     ax.set_title(f"({letter}) θ = {angle_label(s_run['angle_deg'][0])}, {s_run['regime'][2]}", fontsize=8)
     ax.set_ylabel("$z$  ($D$)")

@@ -11,7 +11,7 @@ for ax, run, letter in zip(axes[:, 0], examples, "ab"):
     y, z = np.unique(m["y"]), np.unique(m["z"])
     ax.grid(False)  # no grid lines over a map
     im = ax.pcolormesh(y, z, nu, shading="nearest", cmap="magma", vmin=0, vmax=0.8)
-    ax.set_ylim(0, 14)
+    ax.set_ylim(0, map_top(z))
     ax.set_title(f"({letter}) θ = {angle_label(summary(args, run)['angle_deg'][0])}, {summary(args, run)['regime'][2]}", fontsize=8)
     ax.set_ylabel("$z$  ($D$)")
     fig.colorbar(im, ax=ax, label=r"$\nu$")
