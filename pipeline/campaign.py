@@ -430,7 +430,7 @@ def cmd_commit(args):
             write_events(run_events(events, run, [events_path]), events_path)
             print(f"{run}: progress (t = {last_time(os.path.join(run_dir, 'series.csv')):g}) in "
                   f"{os.path.relpath(os.path.join(preset.committed_progress, run), ROOT)}")
-    commit_fits(preset)
+    commit_final(preset)
 
 
 def run_events(events, run, committed):
@@ -481,7 +481,7 @@ def committed_cost(preset):
     return runs, particle_steps, seconds
 
 
-def commit_fits(preset):
+def commit_final(preset):
     """Once every run is done: each group's fits, the figures (PNG, data/results/PRESET/figures/) and the
     published-number check (data/results/PRESET/check-published.md), drawn from the committed results
     as `make figures` and `make check-published` draw them on any machine."""

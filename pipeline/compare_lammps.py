@@ -136,7 +136,8 @@ LAMMPS_RESTART_EVERY = 100000
 
 def lammps_restart(out):
     """(step, path) of the restart a LAMMPS run goes on from, or None: its newest restart file written
-    in full (a run killed while writing one leaves it shorter than the one before)."""
+    in full (a run killed while writing one leaves it shorter than the one before). Removes that short
+    one and all but the last two others."""
     found = sorted((int(p.rsplit(".", 1)[1]), p) for p in glob.glob(os.path.join(out, "restart.*"))
                    if p.rsplit(".", 1)[1].isdigit())
     if len(found) >= 2 and os.path.getsize(found[-1][1]) < 0.9 * os.path.getsize(found[-2][1]):

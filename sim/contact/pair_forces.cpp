@@ -293,13 +293,9 @@ void PairForces::scatter(const PairView& v, Candidates& c, std::size_t count) {
   RowSum row = c.row;
   for (std::size_t q = 0; q < count; ++q) {
     if (!touch_out[q]) continue;
-    const std::int64_t i = ci[q], j = cj[q];
-    if (i != row.grain) {
-      row.add_to(fx, fy, fz, tx, ty, tz);
-      row = {i, {force[0][q], force[1][q], force[2][q]}, {torque_i[0][q], torque_i[1][q], torque_i[2][q]}};
-    } else {
-      for (int a = 0; a < 3; ++a) row.force[a] += force[a][q], row.torque[a] += torque_i[a][q];
-    }
+    const std::int64_t j = cj[q];
+    row.add(ci[q], force[0][q], force[1][q], force[2][q], torque_i[0][q], torque_i[1][q], torque_i[2][q], fx, fy, fz,
+            tx, ty, tz);
     fx[j] -= force[0][q], fy[j] -= force[1][q], fz[j] -= force[2][q];
     tx[j] += torque_j[0][q], ty[j] += torque_j[1][q], tz[j] += torque_j[2][q];
   }
@@ -330,13 +326,8 @@ void PairForces::add_forces_serially(Grains& g, const PredictedVelocities& now, 
     list.touching[k] = p.touch, list.spring[k] = Vec3(p.spring.x, p.spring.y, p.spring.z);
     if (!p.touch) return;
     const Triple torque_i = p.ri * p.turn, torque_j = p.rj * p.turn;
-    if (i != row.grain) {
-      row.add_to(v.fx, v.fy, v.fz, v.tx, v.ty, v.tz);
-      row = {i, {p.force_i.x, p.force_i.y, p.force_i.z}, {torque_i.x, torque_i.y, torque_i.z}};
-    } else {
-      row.force[0] += p.force_i.x, row.force[1] += p.force_i.y, row.force[2] += p.force_i.z;
-      row.torque[0] += torque_i.x, row.torque[1] += torque_i.y, row.torque[2] += torque_i.z;
-    }
+    row.add(i, p.force_i.x, p.force_i.y, p.force_i.z, torque_i.x, torque_i.y, torque_i.z, v.fx, v.fy, v.fz, v.tx, v.ty,
+            v.tz);
     v.fx[j] -= p.force_i.x, v.fy[j] -= p.force_i.y, v.fz[j] -= p.force_i.z;
     v.tx[j] += torque_j.x, v.ty[j] += torque_j.y, v.tz[j] += torque_j.z;
   };

@@ -145,6 +145,17 @@ class PairForces {
       fx[grain] += force[0], fy[grain] += force[1], fz[grain] += force[2];
       tx[grain] += torque[0], ty[grain] += torque[1], tz[grain] += torque[2];
     }
+    //! One touching pair's terms on grain i: summed into the row while it is i's; a new row first adds
+    //! the last one's sum to its grain (the arrays), then starts from these terms.
+    void add(std::int64_t i, double f0, double f1, double f2, double t0, double t1, double t2, double* fx, double* fy,
+             double* fz, double* tx, double* ty, double* tz) {
+      if (i != grain) {
+        add_to(fx, fy, fz, tx, ty, tz);
+        *this = {i, {f0, f1, f2}, {t0, t1, t2}};
+      } else {
+        force[0] += f0, force[1] += f1, force[2] += f2, torque[0] += t0, torque[1] += t1, torque[2] += t2;
+      }
+    }
   };
   //! A thread's pairs that passed the screen, and their contacts (structure of arrays). Every array the
   //! contact law's loop reads holds 64-bit elements: the vectoriser sizes its lanes by the narrowest
