@@ -12,14 +12,14 @@ under `BUILD/` mapped to `BUILD/audit/`, so nothing of the original run is touch
 one row per event (match / MISMATCH / missing) and exits 1 on any mismatch.
 """
 import argparse
-import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from step import sha256  # noqa: E402  (one hashing function for the log and the audit)
+from event_log import latest_successful, sha256  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("--log", required=True)
@@ -27,18 +27,38 @@ ap.add_argument("--build", default="build")
 ap.add_argument("--work", help="where the runs and results are (make's WORK; default: --build)")
 ap.add_argument("--verify-only", action="store_true", help="only check the files on disk against the log")
 args = ap.parse_args()
+
+
+def stop(number, frame):
+    raise SystemExit(f"audit stopped by {signal.Signals(number).name}; rerun `make audit` to start again")
+
+
+for sig in (signal.SIGINT, signal.SIGTERM):
+    signal.signal(sig, stop)
+
+
+def run(command, check=False, **kwargs):
+    """subprocess.run in a process group of its own, so that a stopped audit takes down everything it
+    started (cmake's compilers, a replayed simulation) rather than leaving it to run on."""
+    child = subprocess.Popen(command, start_new_session=True, **kwargs)
+    try:
+        _, err = child.communicate()
+    except BaseException:
+        os.killpg(child.pid, signal.SIGKILL)
+        child.wait()
+        raise
+    if check and child.returncode != 0:
+        raise subprocess.CalledProcessError(child.returncode, command)
+    return subprocess.CompletedProcess(command, child.returncode, None, err)
+
+
 if not os.path.exists(args.log):
     sys.exit(f"error: no event log {args.log}: run `make figures` with the same PRESET first")
 build = args.build.rstrip("/")
 work = (args.work or build).rstrip("/")
 fresh, replay = f"{build}/audit-build", f"{build}/audit"
 
-events = [json.loads(line) for line in open(args.log)]
-latest = {}
-for e in events:
-    if e["status"] == "ok":
-        latest[e["step"]] = e
-chosen = sorted(latest.values(), key=lambda e: e["id"])
+chosen = latest_successful(args.log)
 if not chosen:
     sys.exit(f"error: {args.log} holds no successful event")
 
@@ -59,9 +79,9 @@ if args.verify_only:
 print(f"building the code afresh in {fresh} ...", flush=True)
 shutil.rmtree(fresh, ignore_errors=True)
 shutil.rmtree(replay, ignore_errors=True)
-subprocess.run(["cmake", "-S", ".", "-B", fresh, "-DCMAKE_BUILD_TYPE=Release"], check=True, stdout=subprocess.DEVNULL)
-subprocess.run(["cmake", "--build", fresh, "-j", str(os.cpu_count() or 2), "--target", "flatchute-sim",
-                "flatchute-analyze", "flatchute-fit"], check=True, stdout=subprocess.DEVNULL)
+run(["cmake", "-S", ".", "-B", fresh, "-DCMAKE_BUILD_TYPE=Release"], check=True, stdout=subprocess.DEVNULL)
+run(["cmake", "--build", fresh, "-j", str(os.cpu_count() or 2), "--target", "flatchute-sim",
+     "flatchute-analyze", "flatchute-fit"], check=True, stdout=subprocess.DEVNULL)
 
 
 def remap(path):
@@ -80,7 +100,7 @@ for e in chosen:
         shutil.rmtree(remap(d), ignore_errors=True)
     for p in e["outputs"]:
         os.makedirs(os.path.dirname(remap(p)) or ".", exist_ok=True)
-    status = subprocess.run(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    status = run(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     bad = []
     if status.returncode != 0:
         bad.append(f"exit status {status.returncode}: {status.stderr.strip()[-200:]}")

@@ -13,10 +13,12 @@ that every file it names is on disk with its SHA-256.
 """
 import argparse
 import datetime
-import hashlib
 import json
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from event_log import latest_successful, sha256  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SPEC = "https://w3id.org/ro/crate/1.1"
@@ -27,21 +29,8 @@ def relative(path):
     return os.path.relpath(os.path.join(ROOT, path), ROOT).replace(os.sep, "/")
 
 
-def sha256(path):
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
-
-
 def build_crate(log):
-    events = [json.loads(line) for line in open(log)]
-    latest = {}
-    for e in events:
-        if e["status"] == "ok":
-            latest[e["step"]] = e
-    chosen = sorted(latest.values(), key=lambda e: e["id"])
+    chosen = latest_successful(log)
     if not chosen:
         sys.exit(f"error: {log} holds no successful event")
     builds = {e["build"].get("code_commit", "unknown"): e["build"] for e in chosen}

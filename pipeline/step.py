@@ -20,24 +20,16 @@ signal.pthread_sigmask(signal.SIG_BLOCK, STOPS)  # first: a stop asked from here
 
 import argparse  # noqa: E402
 import datetime
-import fcntl
-import hashlib
-import json
 import os
 import shutil
 import subprocess
 import sys
 import tomllib
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from event_log import append_event, sha256  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def sha256(path):
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
 
 
 def hashes(paths, dirs=()):
@@ -73,16 +65,6 @@ def build_info(binary_dir):
 
 def now():
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="milliseconds")
-
-
-def append_event(log, event):
-    os.makedirs(os.path.dirname(log) or ".", exist_ok=True)
-    with open(log, "a") as f:
-        fcntl.flock(f, fcntl.LOCK_EX)  # make -j2 runs steps side by side
-        with open(log) as r:
-            event["id"] = sum(1 for _ in r) + 1
-        f.write(json.dumps(event, ensure_ascii=False) + "\n")
-        fcntl.flock(f, fcntl.LOCK_UN)
 
 
 def main():

@@ -36,3 +36,18 @@ test "$status" -eq 75 || { echo "a stop while starting: exit status $status, exp
 "$sim" "${args[@]}" --out "$work/early" --resume --quiet
 diff -r "$work/straight" "$work/early" > /dev/null || { echo "the run stopped while starting resumes to other bytes"; exit 1; }
 echo "SIGTERM while starting: held until the checkpoint, and the resumed run is the same bytes"
+# The audit, stopped while it builds the code afresh, stops at once and takes its build down with it.
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+rm -rf "$work/audit" && mkdir -p "$work/audit"
+echo '{"id": 1, "step": "noop", "status": "ok", "command": ["true"], "outputs": {}}' > "$work/audit/events.jsonl"
+(cd "$root" && exec /usr/bin/python3 pipeline/audit.py --log "$work/audit/events.jsonl" --build "$work/audit" \
+  > "$work/audit/out" 2>&1) &
+audit=$!
+for _ in $(seq 50); do pgrep -f "$work/audit/audit-build" > /dev/null && break; sleep 0.1; done
+pgrep -f "$work/audit/audit-build" > /dev/null || { echo "the audit never started its build:"; cat "$work/audit/out"; exit 1; }
+term_after 0 $audit
+test "$status" -ne 0 || { echo "a stopped audit exited 0"; exit 1; }
+grep -q "audit stopped by SIGTERM" "$work/audit/out" || { echo "no message from the stopped audit:"; cat "$work/audit/out"; exit 1; }
+sleep 0.5
+! pgrep -f "$work/audit/audit-build" > /dev/null || { echo "the stopped audit left its build running"; exit 1; }
+echo "SIGTERM to the audit: it stops, says so, and leaves nothing running"
