@@ -36,6 +36,10 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = "/usr/bin/python3"
 STOP = False  # set by SIGTERM/SIGINT to the local campaign
+# A flow has stopped once its mean kinetic energy per grain (mgD) stays below this for the steady-state
+# interval: the simulation's stopped_kinetic_energy (sim/average/steady_state.hpp), which
+# tests/pipeline/campaign_status_check.py holds this to.
+STOPPED_KINETIC_ENERGY = 1e-3
 
 
 class Preset:
@@ -80,6 +84,21 @@ def last_time(series):
         f.seek(max(0, f.tell() - 4096))
         lines = [l for l in f.read().decode(errors="replace").splitlines() if l and l[0].isdigit()]
     return float(lines[-1].split(",")[1]) if lines else 0.0
+
+
+def at_rest_since(series):
+    """The time (sqrt(D/g)) from which a series.csv's kinetic energy has stayed below
+    STOPPED_KINETIC_ENERGY, or None when its last row is above it (or it has no rows)."""
+    if not os.path.exists(series):
+        return None
+    with open(series) as f:
+        rows = csv.reader(l for l in f if l[:1].isdigit() or l.startswith("step,"))
+        column = next(rows, ["", "time", "kinetic_energy"]).index("kinetic_energy")
+        since = None
+        for row in rows:
+            below = float(row[column]) < STOPPED_KINETIC_ENERGY
+            since = (since if since is not None else float(row[1])) if below else None
+    return since
 
 
 def averaging_state(run_dir):
@@ -345,11 +364,15 @@ def run_status(preset, run, speed):
         source = preset.sim_dir
     finished = os.path.exists(os.path.join(run_dir, "finished.txt"))
     a = averaging_state(os.path.join(source, run))
+    rest = at_rest_since(os.path.join(source, run, "series.csv"))
     if finished:
         state = "stopped" if a and a[0] == "stopped" else "done"
         left = 0.0
     elif a is None or t == 0:
         state, left = ("waiting" if t == 0 else "running"), duration - t
+    elif a[0] in ("waiting", "averaging") and rest is not None:
+        interval = toml_value(cfg, "averaging", "steady_interval", 200.0)
+        state, left = f"at rest since t = {rest:g}: stopped at t ≈ {rest + interval:g} unless it moves", rest + interval - t
     elif a[0] == "waiting":
         state, left = "running, not steady yet", min(duration, latest + window) - t
     elif a[0] == "averaging":

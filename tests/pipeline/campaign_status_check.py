@@ -1,0 +1,49 @@
+#!/usr/bin/python3
+"""`make campaign-status` says when a run's pile is at rest, and when the simulation will call it
+stopped: a real run of grains dropped on a level base (they settle within a few time units) ends
+once its kinetic energy has stayed below the stopped threshold for the steady-state interval; the
+status's at_rest_since() on that run's series must put the stop where the simulation put it.
+Run by CTest: campaign_status_check.py BUILD_DIR."""
+import os
+import shutil
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
+from campaign import at_rest_since  # noqa: E402
+
+build = sys.argv[1]
+work = os.path.join(build, "test-scratch", "campaign_status")
+shutil.rmtree(work, ignore_errors=True)
+interval, series_every = 2.0, 0.05
+sets = ["geometry.length=6", "geometry.width=10", "grains.mass_holdup=2", "initial.drop_height=0.7",
+        "geometry.angle_deg=0", "run.duration=40", "run.stop_when_averaged=true", "output.snapshot_every=1",
+        "output.checkpoint_every=5", f"output.series_every={series_every}", "averaging.sample_every=0.1",
+        "averaging.block=5", "averaging.window=25", f"averaging.steady_interval={interval}",
+        "averaging.latest_start=30"]
+command = [os.path.join(build, "bin", "flatchute-sim"), "--out", work, "--quiet", "--threads", "1"]
+for s in sets:
+    command += ["--set", s]
+subprocess.run(command, check=True)
+finished = open(os.path.join(work, "finished.txt")).read()
+assert "the flow stopped" in finished, finished
+
+series = os.path.join(work, "series.csv")
+rows = [l.split(",") for l in open(series) if l[:1].isdigit()]
+end = float(rows[-1][1])
+rest = at_rest_since(series)
+assert rest is not None, "the settled pile is not at rest by at_rest_since()"
+# The simulation stops at its first averaging sample whose trailing interval holds no row above the
+# threshold: one sample (0.1) after rest + interval at the most.
+assert rest + interval - series_every <= end <= rest + interval + 0.1 + 1e-9, (rest, interval, end)
+
+# A series whose energy rises again at the end is not at rest; one without rows has no answer.
+moving = os.path.join(work, "moving.csv")
+with open(moving, "w") as f:
+    f.write(open(series).read() + f"{int(rows[-1][0]) + 1},{end + series_every},0.5,0,0,0,0\n")
+assert at_rest_since(moving) is None
+empty = os.path.join(work, "empty.csv")
+with open(empty, "w") as f:
+    f.write(open(series).readline())
+assert at_rest_since(empty) is None
+print(f"at rest since t = {rest:g}; the simulation called it stopped at t = {end:g} (interval {interval:g})")
