@@ -6,6 +6,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+# When two runs from one state part: LAMMPS against the variant that is its model (round-off, then
+# chaos), and our default against that variant (the readings).
+PARTING_TIMES = [1, 2, 3, 5, 10, 20, 50]
+PAIRS = [("lammps-code", "lammps"), ("flatchute", "lammps")]
 WINDOWS = [(0, 20), (20, 50), (90, 110), (190, 210), (290, 310), (390, 410), (450, 500)]
 STYLE = {"flatchute": ("tab:blue", "-"), "lammps": ("tab:red", "-"), "lammps-code": ("k", "--"),
          "only-sliding_spring": ("tab:orange", ":"), "only-damping": ("tab:green", ":"),
@@ -37,6 +41,7 @@ def write_report(runs, read_series, window_mean, out_dir):
         f.write("Mean translational kinetic energy per grain (mgD) and mean v_x (sqrt(gD)) over time windows "
                 "(sqrt(D/g)), from docs/fidelity/series/ (pipeline/compare_lammps.py report).\n\n")
         f.write("\n".join(rows) + "\n")
+    write_parting(runs, read_series, out_dir)
     angles = sorted({r["angle"] for r in runs})
     fig, axes = plt.subplots(1, len(angles), figsize=(4 * len(angles), 3.4), squeeze=False)
     for ax, angle in zip(axes[0], angles):
@@ -52,8 +57,30 @@ def write_report(runs, read_series, window_mean, out_dir):
         ax.set_xlabel("t  ($\\sqrt{D/g}$)")
         ax.set_ylabel("mean $v_x$  ($\\sqrt{gD}$)")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=6)
+        if ax.lines:
+            ax.legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "vx_t.png"), dpi=130, metadata={"Software": None})
     plt.close(fig)
-    print(f"wrote {out_dir}/table.md and {out_dir}/vx_t.png")
+    print(f"wrote {out_dir}/table.md, {out_dir}/parting.md and {out_dir}/vx_t.png")
+
+
+def write_parting(runs, read_series, out_dir):
+    """parting.md: |KE_a − KE_b| / KE_b of two runs from one state at a few early times."""
+    by_start = {}
+    for r in runs:
+        s = read_series(r["name"])
+        if s is not None:
+            by_start.setdefault((r["angle"], r["state"]), {})[label(r)] = {round(p[0], 6): p[1] for p in s}
+    rows = ["| θ, start | a against b | " + " | ".join(f"t = {t}" for t in PARTING_TIMES) + " |",
+            "|" + "---|" * (2 + len(PARTING_TIMES))]
+    for (angle, state), series in sorted(by_start.items()):
+        for a, b in PAIRS:
+            if a in series and b in series:
+                cells = [f"{abs(series[a][t] - series[b][t]) / series[b][t]:.1e}"
+                         if t in series[a] and t in series[b] else "–" for t in PARTING_TIMES]
+                rows.append(f"| {angle}°, {state} | {a} against {b} | " + " | ".join(cells) + " |")
+    with open(os.path.join(out_dir, "parting.md"), "w") as f:
+        f.write("Relative difference of the mean translational kinetic energy per grain of two runs from one state, "
+                "at times t (sqrt(D/g)), from docs/fidelity/series/ (pipeline/compare_lammps.py report).\n\n")
+        f.write("\n".join(rows) + "\n")
