@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """make compare-lammps: flatchute against LAMMPS from the same states, and each contact-model reading alone.
 
-The same grains are given to both codes: a pack settled at θ = 0 (from the paper's drop, two seeds),
-tilted to 14° and 16°, and a developed 21° flow. flatchute runs with its default readings of the
+The same grains are given to both codes: a pack settled at θ = 0 from the paper's drop (four seeds
+at 16°, two at 14°), tilted to 14° and 16°, and a developed 21° flow. flatchute runs with its default readings of the
 contact law ("flatchute"), with all four of LAMMPS's ("lammps": the variant that follows LAMMPS's own
 trajectories to round-off, tests/unit/test_lammps_variant.cpp), and with each of LAMMPS's alone; LAMMPS
 (Debian's `lmp`, pipeline/lammps/channel.lmp) runs where its cost allows. Every run writes its series
@@ -49,6 +49,8 @@ MODELS.update({f"only-{k}": {k: v} for k, v in LAMMPS_READING.items()})
 STATES = {
     "settled-s1": ["geometry.angle_deg=0", "run.seed=1", "run.duration=30", "initial.drop_height=0.7"],
     "settled-s2": ["geometry.angle_deg=0", "run.seed=2", "run.duration=30", "initial.drop_height=0.7"],
+    "settled-s3": ["geometry.angle_deg=0", "run.seed=3", "run.duration=30", "initial.drop_height=0.7"],
+    "settled-s4": ["geometry.angle_deg=0", "run.seed=4", "run.duration=30", "initial.drop_height=0.7"],
     "developed-21": ["geometry.angle_deg=21", "run.seed=1", "run.duration=200", "initial.stream_velocity=8.0"],
 }
 
@@ -70,8 +72,12 @@ def run_list():
     add(16, "settled-s1", "lammps", 500)
     add(16, "settled-s1", "flatchute", 500)
     add(16, "settled-s1", "lammps", 500, code="lammps")
-    add(16, "settled-s2", "lammps", 500)
-    add(16, "settled-s2", "flatchute", 500)
+    # One realisation does not tell the readings apart at 16°: LAMMPS and the variant, the same model,
+    # part by chaos within 10 time units of the settled pack, and LAMMPS's flow then stays fast where
+    # the variant's decays (docs/fidelity.md). Four packs per reading give the odds of each branch.
+    for state in ("settled-s2", "settled-s3", "settled-s4"):
+        add(16, state, "lammps", 500)
+        add(16, state, "flatchute", 500)
     for model in ("only-sliding_spring", "only-damping", "only-dashpot_velocity", "only-spring_turn"):
         add(16, "settled-s1", model, 500)
     for state in ("settled-s1", "settled-s2"):

@@ -50,7 +50,7 @@ def write_report(runs, read_series, window_mean, out_dir):
             if s is None:
                 continue
             colour, ls = STYLE[label(r)]
-            alpha = 1.0 if r["state"] != "settled-s2" else 0.5
+            alpha = 1.0 if r["state"] in ("settled-s1", "developed-21") else 0.45
             ax.plot([p[0] for p in s], [p[2] for p in s], color=colour, ls=ls, lw=1, alpha=alpha,
                     label=f"{label(r)} ({r['state']})")
         ax.set_title(f"θ = {angle}°", fontsize=9)
