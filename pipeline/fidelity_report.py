@@ -52,7 +52,7 @@ def write_report(runs, read_series, window_mean, out_dir):
             colour, ls = STYLE[label(r)]
             alpha = 1.0 if r["state"] in ("settled-s1", "developed-21") else 0.45
             ax.plot([p[0] for p in s], [p[2] for p in s], color=colour, ls=ls, lw=1, alpha=alpha,
-                    label=f"{label(r)} ({r['state']})")
+                    label=f"{label(r)} ({r['state']}, {r['duration']:g})")
         ax.set_title(f"θ = {angle}°", fontsize=9)
         ax.set_xlabel("t  ($\\sqrt{D/g}$)")
         ax.set_ylabel("mean $v_x$  ($\\sqrt{gD}$)")

@@ -236,12 +236,14 @@ class RunLoop {
       blocks_ = closed_blocks(averages_path_, averages_.closed_blocks());
     }
     series_.open(series_path_, std::ios::binary | std::ios::app);
-    // A longer run.duration is what the run now is: config.toml says so, and the series, whose header
-    // gave the old one, records from where on.
+    // A longer run.duration, or a run that goes on past its window or its stop, is what the run now is:
+    // config.toml says so, and the series, whose header gave the old config, records from where on.
     write_text_atomically(dir_ / "config.toml", to_toml(c_));
-    if (const double before = parse_config(r.config_toml, {}, checkpoint_.string()).duration; before != c_.duration)
-      series_ << fmt::format("# resumed at step {} (t = {}) with run.duration = {} (it was {})\n", sim_->step_index(),
-                             sim_->time(), c_.duration, before);
+    const Config before = parse_config(r.config_toml, {}, checkpoint_.string());
+    if (before.duration != c_.duration || before.stop_when_averaged != c_.stop_when_averaged)
+      series_ << fmt::format("# resumed at step {} (t = {}) with run.duration = {}, run.stop_when_averaged = {} "
+                             "(it was {}, {})\n", sim_->step_index(), sim_->time(), c_.duration,
+                             c_.stop_when_averaged, before.duration, before.stop_when_averaged);
     if (options_.progress)
       fmt::print(stderr, "resuming {} at step {} (t = {})\n", dir_.string(), sim_->step_index(), sim_->time());
   }

@@ -95,12 +95,15 @@ Restart read_checkpoint(const std::string& path, const Config& config, Schedule 
   Restart r;
   r.config_toml = f.attribute_string("/", "config");
   Config stored = parse_config(r.config_toml, {}, path);
-  stored.duration = config.duration;  // a run may be extended; anything else would change the physics
+  // A run may be extended, and one that stopped or completed its window may go on past it (to see that
+  // a pile at rest stays at rest): neither changes a step. Anything else would change the physics.
+  stored.duration = config.duration;
+  stored.stop_when_averaged = config.stop_when_averaged;
   if (const auto keys = differing_keys(stored, config); !keys.empty()) {
     std::string list;
     for (const auto& k : keys) list += "\n  " + k;
     throw ConfigError(fmt::format("{}: the checkpoint was written with another configuration; --resume needs the same "
-                                  "config (only run.duration may change). The requested config has:{}", path, list));
+                                  "config (only run.duration and run.stop_when_averaged may change). The requested config has:{}", path, list));
   }
   const std::int64_t step = f.attribute_int("/", "step");
   r.series_bytes = f.attribute_int("/", "series_bytes");

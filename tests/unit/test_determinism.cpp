@@ -319,12 +319,35 @@ TEST_CASE("a finished run can be extended with --resume and a longer duration", 
   };
   CHECK(data_rows(test::file_bytes(straight / "series.csv")) == data_rows(test::file_bytes(extended / "series.csv")));
   CHECK(test::file_bytes(straight / "config.toml") == test::file_bytes(extended / "config.toml"));  // says the new duration
-  CHECK_THAT(test::file_bytes(extended / "series.csv"), Catch::Matchers::Contains("with run.duration = 0.6 (it was 0.4)"));
+  CHECK_THAT(test::file_bytes(extended / "series.csv"), Catch::Matchers::Contains("with run.duration = 0.6, run.stop_when_averaged = false (it was 0.4, false)"));
   // A resume under another physics is refused.
   Config other = c;
   other.angle_deg = 22;
   CHECK_THROWS_WITH(run_simulation(other, extended.string(), {.resume = true, .progress = false}),
                     Catch::Matchers::Contains("another configuration"));
+}
+
+TEST_CASE("a run that stopped can go on past its stop with --resume, the steps before it unchanged", "[determinism]") {
+  // Grains dropped on a level base settle and the run ends as a stopped flow; resumed with
+  // run.stop_when_averaged = false it goes on to its run.duration (to see that the pile stays at rest).
+  const std::vector<std::string> pile = {
+      "geometry.length=6", "geometry.width=10", "grains.mass_holdup=2", "initial.drop_height=0.7",
+      "geometry.angle_deg=0", "run.duration=40", "run.stop_when_averaged=true", "output.snapshot_every=1",
+      "output.checkpoint_every=5", "output.series_every=0.05", "averaging.sample_every=0.1", "averaging.block=5",
+      "averaging.window=25", "averaging.steady_interval=2", "averaging.latest_start=30"};
+  const auto dir = test::scratch_dir("stopped_then_on");
+  run_simulation(test::config_with(pile), dir.string(), {.progress = false});
+  const std::string stopped = test::file_bytes(dir / "series.csv");
+  REQUIRE_THAT(test::file_bytes(dir / "finished.txt"), Catch::Matchers::Contains("the flow stopped"));
+  auto on = pile;
+  on.push_back("run.stop_when_averaged=false");
+  on.push_back("run.duration=25");
+  run_simulation(test::config_with(on), dir.string(), {.resume = true, .progress = false});
+  const std::string continued = test::file_bytes(dir / "series.csv");
+  CHECK(continued.substr(0, stopped.size()) == stopped);
+  CHECK_THAT(continued, Catch::Matchers::Contains("run.stop_when_averaged = false (it was 40, true)"));
+  CHECK_THAT(test::file_bytes(dir / "finished.txt"), Catch::Matchers::Contains("t = 25 "));
+  CHECK_THAT(test::file_bytes(dir / "config.toml"), Catch::Matchers::Contains("stop_when_averaged = false"));
 }
 
 TEST_CASE("the near skin changes no byte of the trajectory", "[determinism]") {
