@@ -72,19 +72,23 @@ def run_list():
     add(16, "settled-s1", "lammps", 500)
     add(16, "settled-s1", "flatchute", 500)
     add(16, "settled-s1", "lammps", 500, code="lammps")
+    add(21, "developed-21", "lammps", 100, code="lammps", suffix="-100")
     # One realisation does not tell the readings apart at 16°: LAMMPS and the variant, the same model,
     # part by chaos within 10 time units of the settled pack, and LAMMPS's flow then stays fast where
-    # the variant's decays (docs/fidelity.md). Four packs per reading give the odds of each branch.
-    for state in ("settled-s2", "settled-s3", "settled-s4"):
+    # the variant's decays (docs/fidelity.md). Four packs per reading give the odds of each branch;
+    # 14° (both readings and LAMMPS from pack s1) comes after the second pack.
+    add(16, "settled-s2", "lammps", 500)
+    add(16, "settled-s2", "flatchute", 500)
+    add(14, "settled-s1", "lammps", 500)
+    add(14, "settled-s1", "flatchute", 500)
+    add(14, "settled-s1", "lammps", 500, code="lammps")
+    for state in ("settled-s3", "settled-s4"):
         add(16, state, "lammps", 500)
         add(16, state, "flatchute", 500)
     for model in ("only-sliding_spring", "only-damping", "only-dashpot_velocity", "only-spring_turn"):
         add(16, "settled-s1", model, 500)
-    for state in ("settled-s1", "settled-s2"):
-        add(14, state, "lammps", 500)
-        add(14, state, "flatchute", 500)
-    add(14, "settled-s1", "lammps", 500, code="lammps")
-    add(21, "developed-21", "lammps", 100, code="lammps", suffix="-100")
+    add(14, "settled-s2", "lammps", 500)
+    add(14, "settled-s2", "flatchute", 500)
     return runs
 
 
