@@ -25,13 +25,17 @@ test ! -e "$work/stopped/finished.txt" || { echo "the run finished before the si
 "$sim" "${args[@]}" --out "$work/stopped" --resume --quiet
 diff -r "$work/straight" "$work/stopped" > /dev/null || { echo "the resumed run differs from the straight one"; exit 1; }
 echo "SIGTERM: checkpoint, exit 0, and the resumed run is the same bytes"
-# A stop asked while the step is still starting (pipeline/step.py hashing its inputs, the simulation
-# loading) is held until the simulation can checkpoint: never a kill.
+# A stop asked while the step is still starting (pipeline/step.py launching the simulation, which loads)
+# is held until the simulation can checkpoint: never a kill.
 rm -rf "$work/early"
 /usr/bin/python3 "$(dirname "$0")/../../pipeline/step.py" --log "$work/events.jsonl" --binaries "$build/bin" --name simulate:early \
   --out-dir "$work/early" --keep-on-failure --done-file "$work/early/finished.txt" -- \
-  "$sim" "${args[@]}" --out "$work/early" --quiet &
-term_after 0.3 $!
+  "$sim" "${args[@]}" --out "$work/early" --quiet > "$work/early.out" &
+# Once step.py has begun (it prints the command before starting it): before its first line the
+# interpreter itself is still starting, which on a loaded machine takes longer than any fixed delay.
+step=$!
+for _ in $(seq 200); do grep -q '^\[simulate:early\]' "$work/early.out" 2> /dev/null && break; sleep 0.05; done
+term_after 0 $step
 test "$status" -eq 75 || { echo "a stop while starting: exit status $status, expected 75 (stopped, resumable)"; exit 1; }
 "$sim" "${args[@]}" --out "$work/early" --resume --quiet
 diff -r "$work/straight" "$work/early" > /dev/null || { echo "the run stopped while starting resumes to other bytes"; exit 1; }
