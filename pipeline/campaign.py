@@ -93,11 +93,14 @@ def at_rest_since(series):
         return None
     with open(series) as f:
         rows = csv.reader(l for l in f if l[:1].isdigit() or l.startswith("step,"))
-        column = next(rows, ["", "time", "kinetic_energy"]).index("kinetic_energy")
+        header = next(rows, ["step", "time", "kinetic_energy"])
+        time, energy = header.index("time"), header.index("kinetic_energy")
         since = None
         for row in rows:
-            below = float(row[column]) < STOPPED_KINETIC_ENERGY
-            since = (since if since is not None else float(row[1])) if below else None
+            if float(row[energy]) >= STOPPED_KINETIC_ENERGY:
+                since = None
+            elif since is None:
+                since = float(row[time])
     return since
 
 

@@ -24,6 +24,18 @@ inline Config free_space(std::vector<std::string> extra = {}) {
   return config_with(o);
 }
 
+//! Grains dropped on a level base: they settle within a few time units, and with
+//! run.stop_when_averaged the run ends as a stopped flow once at rest over steady_interval = 2.
+inline std::vector<std::string> settling_pile(std::vector<std::string> extra = {}) {
+  std::vector<std::string> o = {
+      "geometry.length=6", "geometry.width=10", "grains.mass_holdup=2", "initial.drop_height=0.7",
+      "geometry.angle_deg=0", "run.duration=40", "run.stop_when_averaged=true", "output.snapshot_every=1",
+      "output.checkpoint_every=5", "output.series_every=0.05", "averaging.sample_every=0.1", "averaging.block=5",
+      "averaging.window=25", "averaging.steady_interval=2"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return o;
+}
+
 inline Grains grains_of(std::initializer_list<std::array<double, 7>> rows) {  // d, x, y, z, vx, vy, vz
   Grains g;
   std::int64_t id = 0;

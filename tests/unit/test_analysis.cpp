@@ -345,11 +345,7 @@ TEST_CASE("steady state: a plateau with noise or slow fluctuations is steady, a 
 TEST_CASE("a flow that stops, before its window or inside it, is a stopped run analysed from its pile at rest", "[analysis][averaging]") {
   // Grains dropped on a level base settle within a few time units; the pile then passes the
   // steady-state test, and without the stop test it would be averaged as a steady flow.
-  const std::vector<std::string> common = {
-      "geometry.length=6", "geometry.width=10", "grains.mass_holdup=2", "initial.drop_height=0.7",
-      "geometry.angle_deg=0", "run.duration=40", "run.stop_when_averaged=true", "output.snapshot_every=1",
-      "output.checkpoint_every=5", "output.series_every=0.05", "averaging.sample_every=0.1", "averaging.block=5",
-      "averaging.window=25", "averaging.steady_interval=2", "averaging.height=20"};
+  const std::vector<std::string> common = test::settling_pile({"averaging.height=20"});
   for (const std::string start : {"averaging.latest_start=30", "averaging.start=1.0"}) {
     INFO(start);
     auto overrides = common;

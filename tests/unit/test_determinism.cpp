@@ -330,11 +330,7 @@ TEST_CASE("a finished run can be extended with --resume and a longer duration", 
 TEST_CASE("a run that stopped can go on past its stop with --resume, the steps before it unchanged", "[determinism]") {
   // Grains dropped on a level base settle and the run ends as a stopped flow; resumed with
   // run.stop_when_averaged = false it goes on to its run.duration (to see that the pile stays at rest).
-  const std::vector<std::string> pile = {
-      "geometry.length=6", "geometry.width=10", "grains.mass_holdup=2", "initial.drop_height=0.7",
-      "geometry.angle_deg=0", "run.duration=40", "run.stop_when_averaged=true", "output.snapshot_every=1",
-      "output.checkpoint_every=5", "output.series_every=0.05", "averaging.sample_every=0.1", "averaging.block=5",
-      "averaging.window=25", "averaging.steady_interval=2", "averaging.latest_start=30"};
+  const std::vector<std::string> pile = test::settling_pile({"averaging.latest_start=30"});
   const auto dir = test::scratch_dir("stopped_then_on");
   run_simulation(test::config_with(pile), dir.string(), {.progress = false});
   const std::string stopped = test::file_bytes(dir / "series.csv");
