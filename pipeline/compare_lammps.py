@@ -76,12 +76,12 @@ def run_list():
     # One realisation does not tell the readings apart at 16°: LAMMPS and the variant, the same model,
     # part by chaos within 10 time units of the settled pack, and LAMMPS's flow then stays fast where
     # the variant's decays (docs/fidelity.md). Four packs per reading give the odds of each branch;
-    # 14° (both readings and LAMMPS from pack s1) comes after the second pack.
+    # 14° (both readings and LAMMPS from pack s1) comes after the variant's second pack.
     add(16, "settled-s2", "lammps", 500)
-    add(16, "settled-s2", "flatchute", 500)
     add(14, "settled-s1", "lammps", 500)
     add(14, "settled-s1", "flatchute", 500)
     add(14, "settled-s1", "lammps", 500, code="lammps")
+    add(16, "settled-s2", "flatchute", 500)
     for state in ("settled-s3", "settled-s4"):
         add(16, state, "lammps", 500)
         add(16, state, "flatchute", 500)
