@@ -11,6 +11,7 @@ import os
 import sys
 import tomllib
 
+from onset import onset
 from results import Results
 
 ap = argparse.ArgumentParser(description=__doc__)
@@ -44,19 +45,21 @@ def flowing(s):
     return s["regime"][2] != "stopped"
 
 
-def theta_min(runs):
-    """Smallest flowing angle above the largest stopped one, or None when the runs do not bracket it."""
-    stopped = [a for _, _, a, s in runs if not flowing(s)]
-    above = [a for _, _, a, s in runs if flowing(s) and (not stopped or a > max(stopped))]
-    return min(above) if above and stopped else None
+def theta_min_row(quantity, runs, paper, low, high, tolerance):
+    """θ_min of a sweep, or the bound it gives (pipeline/onset.py): a bound outside the paper's range
+    FAILs; one that overlaps it is not testable by the preset, and the row names the run that would be."""
+    o = onset([(a, flowing(s)) for _, _, a, s in runs])
+    ok = None if o is None else o.verdict(low, high, tolerance)
+    undecided = ok is None and o is not None
+    ours = None if o is None else o.text() + (f" (deciding it needs {o.deciding_run()})" if undecided else "")
+    row(quantity, paper, ours, None, f"±{tolerance}", ok, status="untested" if undecided else None)
 
 
 main = res.group("main")
 by_angle = {round(a): s for _, _, a, s in main}
 
 t = pub["theta_min"]
-tm = theta_min(main)
-row("θ_min, side walls (°)", t["value"], tm, None, f"±{t['tolerance']}", None if tm is None else abs(tm - t["value"]) <= t["tolerance"])
+theta_min_row("θ_min, side walls (°)", main, t["value"], t["value"], t["value"], t["tolerance"])
 
 reg = pub["regimes"]
 # The paper's unidirectional flows are layered ("grains form ordered layers"): that is the label asked for.
@@ -123,17 +126,15 @@ for a in k["angles"]:
 
 bp = pub["bumpy"]
 bumpy = res.group("bumpy")
-tb = theta_min(bumpy) if bumpy else None
-row("θ_min, bumpy base (°)", bp["theta_min"], tb, None, f"±{bp['tolerance']}", None if tb is None else abs(tb - bp["theta_min"]) <= bp["tolerance"])
+theta_min_row("θ_min, bumpy base (°)", bumpy, bp["theta_min"], bp["theta_min"], bp["theta_min"], bp["tolerance"])
 fl = [s["kinetic_energy"][0] for _, _, _, s in bumpy if flowing(s)]
 ke = sum(fl) / len(fl) if fl else None
 row("kinetic energy, bumpy base (mgD)", bp["kinetic_energy"], ke, None, f"×/÷ {bp['factor']}",
     None if ke is None else 1 / bp["factor"] <= ke / bp["kinetic_energy"] <= bp["factor"])
 
 py = pub["periodic_y"]
-tp = theta_min(res.group("periodic_y"))
-row("θ_min, periodic y (°)", f"{py['theta_min_low']:g}–{py['theta_min_high']:g}", tp, None, f"±{py['tolerance']}",
-    None if tp is None else py["theta_min_low"] - py["tolerance"] <= tp <= py["theta_min_high"] + py["tolerance"])
+theta_min_row("θ_min, periodic y (°)", res.group("periodic_y"), f"{py['theta_min_low']:g}–{py['theta_min_high']:g}",
+              py["theta_min_low"], py["theta_min_high"], py["tolerance"])
 
 # The variant runs' claims: what each group's runs must show at the angles the claim lists.
 CLAIM_TESTS = {
@@ -144,6 +145,7 @@ CLAIM_TESTS = {
     "rolls": ("a roll pair", lambda s, c: s["rolls_present"][0] == 1, lambda s: f"rolls {s['roll_amplitude'][0]:.3g}"),
     "no_rolls": ("flowing, no roll pair", lambda s, c: flowing(s) and s["rolls_present"][0] == 0,
                  lambda s: f"{s['regime'][2]}, rolls {s['roll_amplitude'][0]:.3g}"),
+    "stopped": ("at rest", lambda s, c: not flowing(s), lambda s: f"{s['regime'][2]}, {s['kinetic_energy'][0]:.3g} mgD"),
     "dilute": ("dilute", lambda s, c: s["bulk_packing_fraction"][0] < c["dilute_below"],
                lambda s: f"ν̄ {s['bulk_packing_fraction'][0]:.3g}"),
 }

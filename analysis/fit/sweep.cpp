@@ -16,7 +16,7 @@ namespace {
 
 struct RunPoint {
   std::string dir, regime;
-  double angle, side_walls, bumpy;
+  double angle;
   Summary summary;
   Table profile;
   double value(const std::string& q) const { return summary.get(q).value; }
@@ -94,8 +94,6 @@ SweepFits fit_sweep(const std::vector<std::string>& dirs, double z0) {
     p.profile = read_table((std::filesystem::path(d) / "profile_z.csv").string());
     p.regime = p.summary.get("regime").note;
     p.angle = p.value("angle_deg");
-    p.side_walls = p.value("side_walls");
-    p.bumpy = p.value("bumpy_base");
     runs.push_back(std::move(p));
   }
   std::sort(runs.begin(), runs.end(), [](const RunPoint& a, const RunPoint& b) { return a.angle < b.angle; });
@@ -177,21 +175,6 @@ SweepFits fit_sweep(const std::vector<std::string>& dirs, double z0) {
     s.add("transition.jump_I", p_i[first_conv] - p_i[last_uni], std::hypot(p_ie[first_conv], p_ie[last_uni]), "", "⟨I⟩ above − below");
     s.add("transition.jump_nu", p_nu[first_conv] - p_nu[last_uni], std::hypot(p_nue[first_conv], p_nue[last_uni]), "", "ν̄ above − below");
   }
-  // θ_min per geometry: the smallest angle that flows, above the largest that stops.
-  std::map<std::string, std::pair<double, double>> groups;  // name → (largest stopped, smallest flowing)
-  for (const auto& r : runs) {
-    const std::string g = fmt::format("{}.{}", r.side_walls ? "side_walls" : "periodic_y", r.bumpy ? "bumpy" : "flat");
-    auto& [stopped, flowing] = groups.try_emplace(g, -1e9, 1e9).first->second;
-    if (branch_of(r.regime) < 0) stopped = std::max(stopped, r.angle);
-  }
-  for (const auto& r : runs) {
-    const std::string g = fmt::format("{}.{}", r.side_walls ? "side_walls" : "periodic_y", r.bumpy ? "bumpy" : "flat");
-    auto& [stopped, flowing] = groups[g];
-    if (branch_of(r.regime) >= 0 && r.angle > stopped) flowing = std::min(flowing, r.angle);
-  }
-  for (const auto& [g, v] : groups)
-    s.add("theta_min." + g, v.second < 1e9 ? v.second : std::nan(""), 0, "degree",
-          v.first > -1e9 ? fmt::format("largest stopped angle {}", v.first) : "no run stopped");
   return f;
 }
 

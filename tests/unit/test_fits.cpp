@@ -86,7 +86,7 @@ TEST_CASE("degenerate fit input gives a clear error, not a number", "[fit]") {
   CHECK_THROWS_WITH(fit_bagnold({1.0, 2.0}, {1.0, 2.0}, 1.8, 1.5), Contains("cannot determine"));
 }
 
-TEST_CASE("a sweep splits the branches by label and finds theta_min and the jump", "[fit]") {
+TEST_CASE("a sweep splits the branches by label and finds the jump", "[fit]") {
   struct Run {
     double angle;
     const char* regime;
@@ -129,7 +129,6 @@ TEST_CASE("a sweep splits the branches by label and finds theta_min and the jump
   CHECK(p.get("convective.points").value == 5);  // 18° (oscillating) goes with the convective branch
   CHECK(p.get("convective.mu_s").value == Approx(0.0046).margin(1e-6));
   CHECK(p.get("unidirectional.I_0").value == Approx(2.06).epsilon(1e-4));
-  CHECK(p.get("theta_min.side_walls.flat").value == 14);
   CHECK(p.get("transition.jump_I").value == Approx(0.20 - 0.90));
   CHECK(p.get("transition.jump_nu").value == Approx(0.55 - 0.585));
   CHECK(p.get("convective.nu_slope").value < 0);
