@@ -7,10 +7,13 @@ contact law ("flatchute"), with all four of LAMMPS's ("lammps": the variant that
 trajectories to round-off, tests/unit/test_lammps_variant.cpp), and with each of LAMMPS's alone; LAMMPS
 (Debian's `lmp`, pipeline/lammps/channel.lmp) runs where its cost allows. Every run writes its series
 (time, translational kinetic energy per grain, mean v_x); `report` reduces them to the table and the
-figure of docs/fidelity.md, from the series committed under docs/fidelity/series/.
+figure of docs/fidelity.md, from the series committed under docs/fidelity/series/; `maps` measures the
+finished runs' roll pair, layering and ν̄ with flatchute-analyze (LAMMPS's from its restart files made
+into snapshots) into docs/fidelity/maps.md.
 
     pipeline/compare_lammps.py run [--only NAME ...] [--deadline-minutes M] [--jobs 2]
     pipeline/compare_lammps.py report
+    pipeline/compare_lammps.py maps
     pipeline/compare_lammps.py list
 
 `run` runs what is missing, two simulations at a time on one thread each, resuming unfinished ones
@@ -23,6 +26,7 @@ import argparse
 import csv
 import glob
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -31,7 +35,8 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "pipeline"))
-from lammps_model import lammps_variables, write_lammps_data_from_snapshot  # noqa: E402
+from lammps_model import lammps_variables, write_lammps_data_from_snapshot, write_snapshot_from_lammps_dump  # noqa: E402
+from results import read_summary  # noqa: E402
 
 SIM = os.path.join(ROOT, "build", "bin", "flatchute-sim")
 WORK = os.path.join(ROOT, "build", "compare-lammps")
@@ -142,18 +147,29 @@ def decimate(source, target, header=""):
 # LAMMPS runs write a restart file every 10 time units: one stopped by a deadline goes on from its
 # last (pipeline/lammps/channel.lmp, a statistically equivalent continuation).
 LAMMPS_RESTART_EVERY = 100000
+# `maps` measures the x-averaged maps and profiles of a run (ours from its snapshots, LAMMPS's from its
+# restart files) over its last MAP_WINDOW time units (all of a shorter run), in MAP_BLOCKS blocks: a
+# LAMMPS run continued across sittings keeps the restarts of that window (lammps_restart).
+MAP_BLOCKS, MAP_WINDOW = 5, 200.0
+MAP_QUANTITIES = [("roll_amplitude", "roll pair (sqrt(gD))"), ("roll_blocks_same_sign", "same sign (of 5 blocks)"),
+                  ("layering", "layering"), ("bulk_packing_fraction", "ν̄"), ("kinetic_energy", "KE (mgD)")]
 
 
-def lammps_restart(out):
+def map_start(r):
+    return max(LAMMPS_RESTART_EVERY * 1e-4, r["duration"] - MAP_WINDOW)
+
+
+def lammps_restart(out, keep_from):
     """(step, path) of the restart a LAMMPS run goes on from, or None: its newest restart file written
     in full (a run killed while writing one leaves it shorter than the one before). Removes that short
-    one and all but the last two others."""
+    one, and the others but the last two and those from t = keep_from on (the maps' window)."""
     found = sorted((int(p.rsplit(".", 1)[1]), p) for p in glob.glob(os.path.join(out, "restart.*"))
                    if p.rsplit(".", 1)[1].isdigit())
     if len(found) >= 2 and os.path.getsize(found[-1][1]) < 0.9 * os.path.getsize(found[-2][1]):
         os.remove(found.pop()[1])
-    for _, older in found[:-2]:
-        os.remove(older)
+    for step, older in found[:-2]:
+        if step * 1e-4 < keep_from - 1e-9:
+            os.remove(older)
     return found[-1] if found else None
 
 
@@ -178,7 +194,7 @@ def lammps_command(r, out):
            "-var", "ybound", "f", "-var", "width", "68.0", "-var", "skin", "0.3", "-var", "dt", "1e-4",
            "-var", "steps", str(steps), "-var", "series_every", "10000", "-var", "series", series,
            "-var", "restart_every", str(LAMMPS_RESTART_EVERY), "-var", "restart_stem", os.path.join(out, "restart")]
-    restart = lammps_restart(out) if os.path.exists(series) else None
+    restart = lammps_restart(out, map_start(r)) if os.path.exists(series) else None
     if restart:
         step, path = restart
         print(f"[{time.strftime('%H:%M:%S')}] {r['name']}: LAMMPS goes on from its restart at t = {step * 1e-4:g}",
@@ -316,6 +332,91 @@ def cmd_report(args):
     write_report(run_list(), read_series, window_mean, os.path.join(ROOT, "docs", "fidelity"))
 
 
+def lammps_snapshots(r, out, start):
+    """out (a flatchute run directory for flatchute-analyze) from LAMMPS run r's restarts from t = start
+    on; the number of instants it holds."""
+    src = os.path.join(WORK, r["name"])
+    restarts = sorted((int(p.rsplit(".", 1)[1]), p) for p in glob.glob(os.path.join(src, "restart.*"))
+                      if p.rsplit(".", 1)[1].isdigit() and int(p.rsplit(".", 1)[1]) * 1e-4 >= start - 1e-9)
+    if len(restarts) < 2 * MAP_BLOCKS:
+        return len(restarts)
+    import h5py
+    with h5py.File(state_file(r["state"]), "r") as f:
+        config = f.attrs["config"]
+    every = LAMMPS_RESTART_EVERY * 1e-4
+    for key in ("snapshot_every", "checkpoint_every"):
+        config = re.sub(rf"(?m)^{key} = .*$", f"{key} = {every!r}", config)
+    config = re.sub(r"(?m)^angle_deg = .*$", f"angle_deg = {float(r['angle'])!r}", config)
+    os.makedirs(os.path.join(out, "snapshots"), exist_ok=True)
+    with open(os.path.join(out, "config.toml"), "w") as f:
+        f.write(config)
+    with open(os.path.join(out, "series.csv"), "w") as f:  # flatchute's columns; LAMMPS's series has three
+        f.write("# units: time sqrt(D/g); kinetic_energy mgD; mean_vx sqrt(gD); the other columns are not measured\n"
+                "step,time,kinetic_energy,mean_vx,mean_distance_x,pair_contacts,wall_contacts\n")
+        for row in lammps_series_rows(os.path.join(src, "series.csv")):
+            t = float(row["time"])
+            f.write(f"{round(t / 1e-4)},{t!r},{row['kinetic_energy']},{row['vx']},nan,nan,nan\n")
+    dump = os.path.join(out, "dump.txt")
+    for step, restart in restarts:
+        snapshot = os.path.join(out, "snapshots", f"snap_{step // LAMMPS_RESTART_EVERY:06d}.h5")
+        if os.path.exists(snapshot):  # converted by an earlier call
+            continue
+        subprocess.run(["mpirun", "--allow-run-as-root", "-np", "1", shutil.which("lmp") or "lmp", "-in",
+                        os.path.join(ROOT, "pipeline", "lammps", "restart_dump.lmp"), "-log", "none", "-screen", "none",
+                        "-var", "restart", restart, "-var", "dump", dump], check=True)
+        write_snapshot_from_lammps_dump(dump, snapshot, config, step * 1e-4)
+        os.remove(dump)
+    return len(restarts)
+
+
+def map_instants(r, first):
+    """The run directory flatchute-analyze reads for run r's maps, and its instants from t = first on
+    (ours: its snapshots; LAMMPS's: its restarts, converted); None when the run is not there or not done."""
+    src = os.path.join(WORK, r["name"])
+    if not os.path.isdir(src) or not os.path.exists(os.path.join(SERIES, f"{r['name']}.csv")):
+        return None
+    if r["code"] == "lammps":
+        out = os.path.join(WORK, "maps", r["name"])
+        return out, lammps_snapshots(r, out, first)
+    times = [int(n[5:11]) * r["snapshot_every"] for n in os.listdir(os.path.join(src, "snapshots"))]
+    return src, sum(1 for t in times if t >= first - 1e-9)
+
+
+def cmd_maps(args):
+    rows = []
+    for r in run_list():
+        first = map_start(r)
+        found = map_instants(r, first)
+        if found is None:
+            continue
+        run_dir, count = found
+        if count < 2 * MAP_BLOCKS:
+            print(f"{r['name']}: {count} instants from t = {first:g}, fewer than the {2 * MAP_BLOCKS} the blocks need: skipped")
+            continue
+        analysis = os.path.join(WORK, "maps", r["name"], "analysis")
+        subprocess.run([os.path.join(ROOT, "build", "bin", "flatchute-analyze"), run_dir, "--source", "snapshots",
+                        "--from", repr(first), "--blocks", str(MAP_BLOCKS), "--out", analysis],
+                       check=True, stdout=subprocess.DEVNULL)
+        rows.append((r, count, first, read_summary(os.path.join(analysis, "summary.csv"))))
+        print(f"{r['name']}: {count} instants analysed")
+    path = os.path.join(ROOT, "docs", "fidelity", "maps.md")
+    with open(path + ".part", "w") as f:
+        f.write("The runs' x-averaged maps and profiles by flatchute-analyze (`pipeline/compare_lammps.py maps`) over "
+                f"their last {MAP_WINDOW:g} time units (all of a shorter run), in {MAP_BLOCKS} blocks, the errors the "
+                "blocks' standard error: ours from their snapshots, LAMMPS's from its restart files (one every 10 time "
+                "units) as snapshots. Units: sqrt(gD), mgD.\n\n| run | code / contact.model | instants (t, sqrt(D/g)) | regime | "
+                + " | ".join(label for _, label in MAP_QUANTITIES) + " |\n" + "|---" * (4 + len(MAP_QUANTITIES)) + "|\n")
+        for r, count, first, s in rows:
+            cells = [f"{s[q][0]:.3g} ± {s[q][1]:.2g}" if s[q][1] > 0 else f"{s[q][0]:.3g}" for q, _ in MAP_QUANTITIES]
+            every = LAMMPS_RESTART_EVERY * 1e-4 if r["code"] == "lammps" else r["snapshot_every"]
+            last = first + (count - 1) * every
+            code = "LAMMPS 20220106" if r["code"] == "lammps" else f"flatchute {r['model']}"
+            f.write(f"| a{r['angle']} {r['state']} | {code} | {count}: {first:g} … {last:g} | {s['regime'][2]} | "
+                    + " | ".join(cells) + " |\n")
+    os.replace(path + ".part", path)
+    print(f"written: {path}")
+
+
 def cmd_list(args):
     for r in run_list():
         done = os.path.exists(os.path.join(SERIES, f"{r['name']}.csv"))
@@ -332,6 +433,8 @@ def main():
     r.add_argument("--jobs", type=int, default=2, help="simulations at once, one thread each")
     r.set_defaults(func=cmd_run)
     sub.add_parser("report", help="table and figure of docs/fidelity.md from the committed series").set_defaults(func=cmd_report)
+    sub.add_parser("maps", help="LAMMPS's runs' roll pair and layering by flatchute-analyze, from its restarts "
+                   "(docs/fidelity/maps.md)").set_defaults(func=cmd_maps)
     sub.add_parser("list", help="the runs and whether their series is in").set_defaults(func=cmd_list)
     args = ap.parse_args()
     if not os.path.exists(SIM):

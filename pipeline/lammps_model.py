@@ -1,10 +1,11 @@
 """The paper's contact model as LAMMPS's gran/hooke/history and wall/gran hooke/history take it, and
-flatchute states as LAMMPS data files: one place for the benchmark, the two-body reference of the
+flatchute states as LAMMPS data files and LAMMPS's grains as flatchute snapshots: one place for the benchmark, the two-body reference of the
 LAMMPS variant (tests/lammps/) and the side-by-side comparison (pipeline/compare_lammps.py).
 
 Units are flatchute's reduced units (D, m, g): LAMMPS runs with `units lj` and these numbers.
 """
 import math
+import os
 
 # The paper's Table I, and the table of flatchute's defaults (data/presets/channel.toml).
 GRAIN_GRAIN = {"kn": 2e5, "en": 0.972, "et": 0.25, "mu": 0.33}
@@ -72,3 +73,43 @@ def write_lammps_data_from_snapshot(snapshot, path, length, width):
         w = f["/grains/angular_velocity"][:]
     top = max(40.0, float(x[:, 2].max()) + 5)
     return write_lammps_data(path, d, x, v, w, length, width, top, "flatchute state")
+
+
+def write_snapshot_from_lammps_dump(dump, path, config_text, time):
+    """A LAMMPS text dump (`write_dump ... custom id diameter x y z vx vy vz omegax omegay omegaz`) as a
+    flatchute snapshot (docs/snapshot-format.md), so that flatchute-analyze measures LAMMPS's grains as
+    it measures ours. A dump holds no wall forces: the snapshot says they were averaged over 0 steps,
+    and the analysis then leaves the wall quantities out."""
+    import tomllib
+    import h5py
+    import numpy as np
+    with open(dump) as f:
+        lines = f.readlines()
+    step = int(lines[lines.index("ITEM: TIMESTEP\n") + 1])
+    columns = next(l for l in lines if l.startswith("ITEM: ATOMS")).split()[2:]
+    if columns != ["id", "diameter", "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz"]:
+        raise ValueError(f"{dump}: columns {columns}, not id diameter x y z vx vy vz omegax omegay omegaz")
+    a = np.loadtxt(dump, skiprows=next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")) + 1, ndmin=2)
+    config = tomllib.loads(config_text)
+    length, width = config["geometry"]["length"], config["geometry"]["width"]
+    bin_width, bin_height = config["output"]["wall_bin_width"], config["output"]["wall_bin_height"]
+    position = a[:, 2:5].copy()
+    position[:, 0] %= length  # between two re-neighbourings LAMMPS lets a grain leave the box by up to the skin
+    with h5py.File(path + ".tmp", "w") as f:
+        f.attrs.update({"format": "flatchute-snapshot", "format_version": np.int64(1), "config": config_text,
+                        "units": "reduced units: length D; mass m; time sqrt(D/g); velocity sqrt(g D); angular velocity sqrt(g/D)",
+                        "seed": np.int64(config["run"]["seed"]), "code_commit": "LAMMPS 20220106",
+                        "code_dirty": np.int64(0), "step": np.int64(step), "time": float(time)})
+        f["/grains/id"] = a[:, 0].astype(np.int64)
+        f["/grains/diameter"] = a[:, 1]
+        f["/grains/position"] = position
+        f["/grains/velocity"] = a[:, 5:8]
+        f["/grains/angular_velocity"] = a[:, 8:11]
+        walls = f.create_group("walls")
+        walls.attrs.update({"bin_width": float(bin_width), "steps_averaged": np.int64(0)})
+        for name, extent in (("base", width), ("left", bin_height), ("right", bin_height)):
+            bins = math.ceil(extent / bin_width)
+            walls[f"{name}/normal_force"] = np.zeros((bins, 3))
+            walls[f"{name}/tangential_force"] = np.zeros((bins, 3))
+    os.replace(path + ".tmp", path)
+    return step

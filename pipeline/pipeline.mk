@@ -141,7 +141,8 @@ bench: build
 .PHONY: bench
 
 # compare-lammps: the two codes from the same states, and each contact-model reading alone
-# (docs/fidelity.md). Runs what is missing (resumable; MINUTES sets a deadline), then the report.
+# (docs/fidelity.md). Runs what is missing (resumable; MINUTES sets a deadline), then the report and the
+# finished runs' maps.
 LAMMPS_DEPS := command -v lmp >/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq lammps; }; \
   $(PY) -c "import h5py, matplotlib" 2>/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; \
   $$sudo apt-get install -y -qq python3-h5py python3-matplotlib python3-numpy; }
@@ -150,6 +151,7 @@ compare-lammps: build
 	@$(LAMMPS_DEPS)
 	$(PY) pipeline/compare_lammps.py run --deadline-minutes $(MINUTES)
 	$(PY) pipeline/compare_lammps.py report
+	$(PY) pipeline/compare_lammps.py maps
 
 .PHONY: compare-lammps
 
