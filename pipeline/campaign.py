@@ -54,6 +54,7 @@ class Preset:
             rows = list(csv.DictReader(f))
         self.runs = [r["name"] for r in rows]
         self.groups = sorted({r["group"] for r in rows})
+        self.group_runs = {g: [r["name"] for r in rows if r["group"] == g] for g in self.groups}
         self.sim_dir = os.path.join(self.work, "runs", name)
         self.results = os.path.join(self.work, "results", name)
         self.committed_results = os.path.join(args.data, "results", name)
@@ -456,6 +457,7 @@ def cmd_commit(args):
             write_events(run_events(events, run, [events_path]), events_path)
             print(f"{run}: progress (t = {last_time(os.path.join(run_dir, 'series.csv')):g}) in "
                   f"{os.path.relpath(os.path.join(preset.committed_progress, run), ROOT)}")
+    commit_fits(preset)
     commit_final(preset)
 
 
@@ -507,21 +509,33 @@ def committed_cost(preset):
     return runs, particle_steps, seconds
 
 
-def commit_final(preset):
-    """Once every run is done: each group's fits, the figures (PNG, data/results/PRESET/figures/) and the
-    published-number check (data/results/PRESET/check-published.md), drawn from the committed results
-    as `make figures` and `make check-published` draw them on any machine."""
-    if not all(preset.done(r) for r in preset.runs) or not os.path.isdir(preset.results):
-        return
-    make = ["make", "--no-print-directory", f"PRESET={preset.name}", f"BUILD={preset.build}", f"WORK={preset.work}"]
-    fits = [os.path.join(preset.results, f"fits-{g}", "fits.csv") for g in preset.groups]
-    if subprocess.run(make + fits, cwd=ROOT).returncode != 0:
-        sys.exit("error: the fits of the finished runs failed")
+def make_committed(preset):
+    """make, drawing from the committed results (data/results/PRESET) as on any machine: nothing is
+    simulated or analysed again."""
+    return ["make", "--no-print-directory", f"PRESET={preset.name}", f"BUILD={preset.build}", f"WORK={preset.work}",
+            f"RES_DIR={preset.committed_results}", "COMMITTED=1"]
+
+
+def commit_fits(preset):
+    """Each group's fits once every run of the group is done (data/results/PRESET/fits-GROUP/): the
+    check's fitted rows need only their group, not the whole campaign."""
     for group in preset.groups:
-        source = os.path.join(preset.results, f"fits-{group}")
-        copy_files(source, os.path.join(preset.committed_results, f"fits-{group}"), sorted(os.listdir(source)))
-        print(f"fits-{group}: in {preset.committed_results}/fits-{group}")
-    drawn = make + [f"RES_DIR={preset.committed_results}", "COMMITTED=1"]
+        if not all(preset.done(r) for r in preset.group_runs[group]):
+            continue
+        fits = os.path.join(preset.results, f"fits-{group}")
+        if subprocess.run(make_committed(preset) + [os.path.join(fits, "fits.csv")], cwd=ROOT).returncode != 0:
+            sys.exit(f"error: the fits of group {group} failed")
+        copy_files(fits, os.path.join(preset.committed_results, f"fits-{group}"), sorted(os.listdir(fits)))
+        print(f"fits-{group}: in {os.path.relpath(preset.committed_results, ROOT)}/fits-{group}")
+
+
+def commit_final(preset):
+    """Once every run is done: the figures (PNG, data/results/PRESET/figures/) and the published-number
+    check (data/results/PRESET/check-published.md), drawn from the committed results as `make figures`
+    and `make check-published` draw them on any machine."""
+    if not all(preset.done(r) for r in preset.runs):
+        return
+    drawn = make_committed(preset)
     if subprocess.run(drawn + ["figures"], cwd=ROOT).returncode != 0:
         sys.exit("error: the figures could not be drawn from the committed results")
     figures = os.path.join(preset.work, "figures", preset.name)

@@ -9,9 +9,16 @@ WORK ?= $(BUILD)
 SIM_DIR := $(WORK)/runs/$(PRESET)
 FIG_DIR := $(WORK)/figures/$(PRESET)
 EVENTS := $(WORK)/events-$(PRESET).jsonl
-# Committed results (data/results/PRESET) are used when present: figures redraw without simulating
-# (SIMULATE=1: simulate and analyse afresh in WORK instead).
-COMMITTED := $(if $(SIMULATE),,$(wildcard data/results/$(PRESET)/fits-main/fits.csv))
+ifeq ($(wildcard data/presets/$(PRESET).toml),)
+$(error no preset '$(PRESET)' (data/presets/$(PRESET).toml); the presets are: $(filter-out channel,$(basename $(notdir $(wildcard data/presets/*.toml)))))
+endif
+# Not -include: a preset that cannot be turned into runs (bad TOML, a name used twice, no such preset)
+# must stop make, not leave it on a stale run list.
+include $(RUNS_DIR)/runs.mk
+# Committed results (data/results/PRESET) are used once every run of the preset is in: figures redraw
+# without simulating (SIMULATE=1: simulate and analyse afresh in WORK instead).
+COMMITTED_RUNS := $(wildcard $(foreach r,$(PRESET_RUNS),data/results/$(PRESET)/$(r)/summary.csv))
+COMMITTED := $(if $(SIMULATE),,$(if $(filter $(words $(PRESET_RUNS)),$(words $(COMMITTED_RUNS))),all))
 RES_DIR := $(if $(COMMITTED),data/results/$(PRESET),$(WORK)/results/$(PRESET))
 # A preset whose campaign is under way (some runs committed, not all of them): `make figures` would
 # simulate every run in one go; it stops instead and points to the campaign. `make check-published`
@@ -22,9 +29,9 @@ CHECK_DIR := $(if $(CAMPAIGN_PART),data/results/$(PRESET),$(RES_DIR))
 ifneq ($(CAMPAIGN_PART),)
 ifneq ($(filter figures,$(MAKECMDGOALS)),)
 $(error the $(PRESET) preset's campaign is under way ($(words $(wildcard data/results/$(PRESET)/*/summary.csv)) runs \
-  committed in data/results/$(PRESET)): its fits and figures come once every run is done. `make campaign \
+  committed in data/results/$(PRESET)): its figures come once every run is done (a group's fits once its runs are). `make campaign \
   PRESET=$(PRESET) HOURS=h` continues it, `make campaign-status PRESET=$(PRESET)` says how far it is, `make \
-  check-published PRESET=$(PRESET)` checks the runs done so far, `make figures-so-far PRESET=$(PRESET)` draws them;
+  check-published PRESET=$(PRESET)` checks the runs done so far, `make figures-so-far PRESET=$(PRESET)` draws them;\
   SIMULATE=1 simulates every run here in one go)
 endif
 endif
@@ -33,13 +40,6 @@ STEP = $(PY) pipeline/step.py --log $(EVENTS) --binaries $(BUILD)/bin
 SIM_THREADS ?= $(JOBS)
 # A progress line per simulation every 30 s, labelled with the run's name (SIM_PROGRESS=--quiet: none).
 SIM_PROGRESS ?= --progress-every 30
-
-ifeq ($(wildcard data/presets/$(PRESET).toml),)
-$(error no preset '$(PRESET)' (data/presets/$(PRESET).toml); the presets are: $(filter-out channel,$(basename $(notdir $(wildcard data/presets/*.toml)))))
-endif
-# Not -include: a preset that cannot be turned into runs (bad TOML, a name used twice, no such preset)
-# must stop make, not leave it on a stale run list.
-include $(RUNS_DIR)/runs.mk
 
 SIM := $(BUILD)/bin/flatchute-sim
 ANALYZE := $(BUILD)/bin/flatchute-analyze

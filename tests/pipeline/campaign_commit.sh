@@ -18,6 +18,7 @@ campaign run --work "$work/straight" --data "$work/unused" --hours 1 > "$work/st
 # Segments of 1.5 of the runs' 3.5 time units: every run stops part-way; its progress goes into the data folder.
 campaign run --work "$work/first" --data "$work/data" --hours 1 --segment-time 1.5 > "$work/first.log"
 campaign commit --work "$work/first" --data "$work/data" > "$work/first-commit.log"
+test -z "$(ls -d "$work"/data/results/smoke/fits-* 2>/dev/null)" || { echo "fits committed before their group's runs were done"; exit 1; }
 progress=$(ls "$work/data/campaign/smoke" 2>/dev/null | wc -l)
 test "$progress" -gt 0 || { echo "no run's progress was committed"; cat "$work/first.log" "$work/first-commit.log"; exit 1; }
 for d in "$work"/data/campaign/smoke/*/; do
@@ -73,4 +74,14 @@ test -s "$work/data/results/smoke/fits-main/fits.csv" || { echo "no fits committ
 figures=$(ls "$work"/data/results/smoke/figures/*.png | wc -l)
 test "$figures" -ge 16 || { echo "only $figures figures committed"; exit 1; }
 grep -q '^| θ_min, side walls' "$work/data/results/smoke/check-published.md" || { echo "no check-published.md"; exit 1; }
-echo "campaign commit: $progress runs stopped part-way and resumed from committed progress to the same bytes; results, single-precision averages, fits, $figures figures and the check committed"
+# A group's fits as soon as its runs are in, from the committed results alone (a fresh work folder: nothing
+# is simulated again): the main and periodic-y groups complete, the bumpy group's one run not committed.
+cp -r "$work/data" "$work/part" && rm -rf "$work/part/results/smoke/bumpy_a23" "$work"/part/results/smoke/fits-*
+campaign commit --work "$work/fresh" --data "$work/part" > "$work/part-commit.log"
+for g in main periodic_y; do
+  cmp "$work/data/results/smoke/fits-$g/fits.csv" "$work/part/results/smoke/fits-$g/fits.csv" ||
+    { echo "fits-$g of the complete group differ from the campaign's"; cat "$work/part-commit.log"; exit 1; }
+done
+test ! -e "$work/part/results/smoke/fits-bumpy" || { echo "fits-bumpy committed without its run"; exit 1; }
+test -z "$(ls "$work/fresh/runs/smoke" 2>/dev/null)" || { echo "the fits simulated again"; exit 1; }
+echo "campaign commit: $progress runs stopped part-way and resumed from committed progress to the same bytes; results, single-precision averages, fits (each group's once its runs are in), $figures figures and the check committed"
