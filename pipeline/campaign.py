@@ -141,7 +141,7 @@ def restore(preset, run):
     return True
 
 
-def simulate_command(preset, run):
+def simulate_command(preset, run, threads=1):
     cfg = os.path.join(preset.runs_dir, f"{run}.toml")
     out = preset.run_dir(run)
     return [PY, os.path.join(ROOT, "pipeline", "step.py"), "--log", preset.events, "--binaries",
@@ -149,7 +149,7 @@ def simulate_command(preset, run):
             "--config", os.path.join(out, "config.toml"), "--keep-on-failure",
             "--touch", os.path.join(preset.sim_dir, f"{run}.done"), "--done-file", os.path.join(out, "finished.txt"),
             "--", os.path.join(preset.build, "bin", "flatchute-sim"), "--config", cfg, "--out", out, "--resume",
-            "--progress-every", "60", "--label", run, "--threads", "1"]
+            "--progress-every", "60", "--label", run, "--threads", str(threads)]
 
 
 def log_speed(preset, run, t0, t1, seconds):
@@ -170,14 +170,14 @@ def analyse_finished(preset):
             analyse(preset, run)
 
 
-def segment(preset, run, length=None):
+def segment(preset, run, length=None, threads=1):
     """Simulate one run until it is finished, signalled, or `length` (sqrt(D/g)) further on; log its speed;
     return the exit status (0: finished, 75: stopped, to be resumed)."""
     t0, started = last_time(os.path.join(preset.run_dir(run), "series.csv")), time.time()
     stops = {signal.SIGTERM, signal.SIGINT}
     signal.pthread_sigmask(signal.SIG_BLOCK, stops)  # held until step.py is started (it holds them on)
     with open(os.path.join(preset.sim_dir, f"{run}.log"), "a") as log:
-        p = subprocess.Popen(simulate_command(preset, run), stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
+        p = subprocess.Popen(simulate_command(preset, run, threads), stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
         for sig in stops:
             signal.signal(sig, lambda number, frame: p.send_signal(signal.SIGTERM))  # step.py passes it on
         signal.pthread_sigmask(signal.SIG_UNBLOCK, stops)
@@ -196,7 +196,7 @@ def cmd_segment(args):
     """One segment of one run (the body of a Slurm job, or of a local job)."""
     preset = Preset(args)
     os.makedirs(preset.sim_dir, exist_ok=True)
-    rc = segment(preset, args.run, args.length)
+    rc = segment(preset, args.run, args.length, args.threads)
     t = last_time(os.path.join(preset.run_dir(args.run), "series.csv"))
     print(f"[{time.strftime('%H:%M:%S')}] {args.run}: {state_word(rc)} at t = {t:g}", flush=True)
     if rc == 75 and args.resubmit:
@@ -211,9 +211,10 @@ def state_word(rc):
     return {0: "done", 75: "stopped, to be resumed"}.get(rc, f"FAILED (exit {rc})")
 
 
-def segment_command(args, run, resubmit=None):
+def segment_command(args, run, resubmit=None, threads=1):
     cmd = [PY, os.path.abspath(__file__), "segment", "--preset", args.preset, "--run", run, "--build",
-           os.path.abspath(args.build), "--work", os.path.abspath(args.work or args.build), "--data", args.data]
+           os.path.abspath(args.build), "--work", os.path.abspath(args.work or args.build), "--data", args.data,
+           "--threads", str(threads)]
     if args.segment_time:
         cmd += ["--length", str(args.segment_time)]
     return cmd + (["--resubmit", resubmit] if resubmit else [])
@@ -261,9 +262,14 @@ def run_here(args, preset):
     while pending or running:
         while pending and len(running) < args.jobs and time.time() < deadline:
             run = pending.pop(0)
-            running[run] = subprocess.Popen(segment_command(args, run), cwd=ROOT, start_new_session=True)
+            # The last runs share the cores: a run that starts with fewer runs left than slots gets the
+            # free ones as threads (the bytes do not depend on the thread count, resumed or not).
+            threads = max(1, args.jobs // min(args.jobs, len(running) + 1 + len(pending)))
+            running[run] = subprocess.Popen(segment_command(args, run, threads=threads), cwd=ROOT,
+                                            start_new_session=True)
             print(f"[{time.strftime('%H:%M:%S')}] start {run} at t = "
-                  f"{last_time(os.path.join(preset.run_dir(run), 'series.csv')):g}", flush=True)
+                  f"{last_time(os.path.join(preset.run_dir(run), 'series.csv')):g}"
+                  + (f" on {threads} threads" if threads > 1 else ""), flush=True)
         time.sleep(1)
         if STOP:
             deadline = min(deadline, time.time())
@@ -571,6 +577,7 @@ def main():
             p.add_argument("--run", required=True)
             p.add_argument("--resubmit", help="Slurm: the batch script to submit again when the run is stopped")
             p.add_argument("--length", type=float, help="stop the simulation (resumably) this much simulated time on")
+            p.add_argument("--threads", type=int, default=1, help="OpenMP threads of the simulation")
     args = ap.parse_args()
     args.func(args)
 

@@ -74,6 +74,15 @@ test -s "$work/data/results/smoke/fits-main/fits.csv" || { echo "no fits committ
 figures=$(ls "$work"/data/results/smoke/figures/*.png | wc -l)
 test "$figures" -ge 16 || { echo "only $figures figures committed"; exit 1; }
 grep -q '^| θ_min, side walls' "$work/data/results/smoke/check-published.md" || { echo "no check-published.md"; exit 1; }
+# A run left alone gets every slot as threads, to the same bytes.
+lone=$(echo "$runs" | head -1)
+rm -rf "$work/straight/runs/smoke/$lone" "$work/straight/runs/smoke/$lone.done"
+campaign run --work "$work/straight" --data "$work/unused" --hours 1 --jobs 2 > "$work/lone.log"
+grep -q "start $lone at t = 0 on 2 threads" "$work/lone.log" || { echo "the lone run did not get 2 threads"; cat "$work/lone.log"; exit 1; }
+grep -q -- "--threads 2" "$work/straight/runs/smoke/$lone.log" || { echo "the simulation was not given 2 threads"; exit 1; }
+cmp "$work/straight/runs/smoke/$lone/checkpoint.h5" "$work/second/runs/smoke/$lone/checkpoint.h5" ||
+  { echo "$lone on 2 threads differs from its 1-thread run"; exit 1; }
+
 # A group's fits as soon as its runs are in, from the committed results alone (a fresh work folder: nothing
 # is simulated again): the main and periodic-y groups complete, the bumpy group's one run not committed.
 cp -r "$work/data" "$work/part" && rm -rf "$work/part/results/smoke/bumpy_a23" "$work"/part/results/smoke/fits-*
