@@ -378,7 +378,8 @@ def map_instants(r, first):
     if r["code"] == "lammps":
         out = os.path.join(WORK, "maps", r["name"])
         return out, lammps_snapshots(r, out, first)
-    times = [int(n[5:11]) * r["snapshot_every"] for n in os.listdir(os.path.join(src, "snapshots"))]
+    times = [int(m.group(1)) * r["snapshot_every"] for m in
+             (re.fullmatch(r"snap_(\d{6})\.h5", n) for n in os.listdir(os.path.join(src, "snapshots"))) if m]
     return src, sum(1 for t in times if t >= first - 1e-9)
 
 
