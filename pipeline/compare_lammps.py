@@ -86,6 +86,10 @@ def run_list():
     add(14, "settled-s1", "lammps", 500)
     add(14, "settled-s1", "flatchute", 500)
     add(14, "settled-s1", "lammps", 500, code="lammps")
+    # Each of LAMMPS's readings alone where the readings differ systematically (21°: its four together
+    # flow 2 % faster than ours, chance 0.8 %): which one makes the difference.
+    for model in ("only-sliding_spring", "only-damping", "only-dashpot_velocity", "only-spring_turn"):
+        add(21, "developed-21", model, 100, snapshot_every=1)
     add(16, "settled-s2", "flatchute", 500)
     for state in ("settled-s3", "settled-s4"):
         add(16, state, "lammps", 500)
