@@ -190,7 +190,7 @@ class RunLoop {
       output_seconds_ += std::chrono::duration<double>(now - output_start).count();
       if (step == options_.stop_after_step) return step - first_;
       if (options_.stop_requested && *options_.stop_requested && !finished()) return stop_on_request(step);
-      if (options_.progress && (now - last_report_ > std::chrono::duration<double>(options_.progress_every) || finished()))
+      if (now - last_report_ > std::chrono::duration<double>(options_.progress_every) || finished())
         report_progress(now, step);
     }
     finish();
@@ -306,8 +306,13 @@ class RunLoop {
     return step - first_;
   }
 
+  //! Every progress interval, quiet or not: the series on disk catches up with the run (a 51,500-grain
+  //! run fills the stream's buffer only every ~50 time units), so campaign-status and whoever reads
+  //! series.csv see where it is.
   void report_progress(clock::time_point now, std::int64_t step) {
     last_report_ = now;
+    series_.flush();
+    if (!options_.progress) return;
     const double wall = std::chrono::duration<double>(now - started_).count();
     const double rate = static_cast<double>(step - first_) / std::max(wall, 1e-9);
     const SeriesRow row = measure_series(*sim_);
