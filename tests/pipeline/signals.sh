@@ -58,12 +58,13 @@ echo "SIGTERM to the audit: it stops, says so, and leaves nothing running"
 # A run killed outright (no checkpoint) has its series on disk up to its last progress interval, quiet or
 # not: a few rows of this channel, with no checkpoint to flush them, fill far less than the stream's buffer.
 rm -rf "$work/killed"
-"$sim" "${args[@]}" --set output.series_every=0.5 --set output.snapshot_every=7.5 --set output.checkpoint_every=15 \
-  --out "$work/killed" --quiet --progress-every 0.2 &
+"$sim" "${args[@]}" --set run.duration=300 --set output.series_every=1 --set output.snapshot_every=150 \
+  --set output.checkpoint_every=300 --out "$work/killed" --quiet --progress-every 0.2 &
 killed=$!
 sleep 3
 kill -KILL "$killed"
 wait "$killed" 2> /dev/null || true
+test ! -e "$work/killed/finished.txt" || { echo "the run to be killed finished first: make it longer"; exit 1; }
 rows=$(grep -c '^[0-9]' "$work/killed/series.csv" || true)
 test "$rows" -gt 1 || { echo "SIGKILL after 3 s: $rows rows of the series on disk"; exit 1; }
 echo "SIGKILL: the series on disk up to the last progress interval ($rows rows)"
