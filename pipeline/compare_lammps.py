@@ -150,7 +150,8 @@ def decimate(source, target, header=""):
 
 # LAMMPS runs write a restart file every 10 time units: one stopped by a deadline goes on from its
 # last (pipeline/lammps/channel.lmp, a statistically equivalent continuation).
-LAMMPS_RESTART_EVERY = 100000
+LAMMPS_DT, LAMMPS_RESTART_EVERY = 1e-4, 100000
+RESTART_INTERVAL = LAMMPS_RESTART_EVERY * LAMMPS_DT  # sqrt(D/g)
 # `maps` measures the x-averaged maps and profiles of a run (ours from its snapshots, LAMMPS's from its
 # restart files) over its last MAP_WINDOW time units (all of a shorter run), in MAP_BLOCKS blocks: a
 # LAMMPS run continued across sittings keeps the restarts of that window (lammps_restart).
@@ -160,19 +161,24 @@ MAP_QUANTITIES = [("roll_amplitude", "roll pair (sqrt(gD))"), ("roll_blocks_same
 
 
 def map_start(r):
-    return max(LAMMPS_RESTART_EVERY * 1e-4, r["duration"] - MAP_WINDOW)
+    return max(RESTART_INTERVAL, r["duration"] - MAP_WINDOW)
+
+
+def lammps_restarts(out):
+    """[(step, path)] of a LAMMPS run's restart files, by step."""
+    return sorted((int(p.rsplit(".", 1)[1]), p) for p in glob.glob(os.path.join(out, "restart.*"))
+                  if p.rsplit(".", 1)[1].isdigit())
 
 
 def lammps_restart(out, keep_from):
     """(step, path) of the restart a LAMMPS run goes on from, or None: its newest restart file written
     in full (a run killed while writing one leaves it shorter than the one before). Removes that short
     one, and the others but the last two and those from t = keep_from on (the maps' window)."""
-    found = sorted((int(p.rsplit(".", 1)[1]), p) for p in glob.glob(os.path.join(out, "restart.*"))
-                   if p.rsplit(".", 1)[1].isdigit())
+    found = lammps_restarts(out)
     if len(found) >= 2 and os.path.getsize(found[-1][1]) < 0.9 * os.path.getsize(found[-2][1]):
         os.remove(found.pop()[1])
     for step, older in found[:-2]:
-        if step * 1e-4 < keep_from - 1e-9:
+        if step * LAMMPS_DT < keep_from - 1e-9:
             os.remove(older)
     return found[-1] if found else None
 
@@ -191,17 +197,17 @@ def lammps_series_rows(path):
 
 def lammps_command(r, out):
     data, series = os.path.join(out, "state.data"), os.path.join(out, "series.csv")
-    steps = round(r["duration"] / 1e-4)
+    steps = round(r["duration"] / LAMMPS_DT)
     cmd = ["mpirun", "--allow-run-as-root", "--bind-to", "none", "-np", "1", shutil.which("lmp") or "lmp",
            "-in", os.path.join(ROOT, "pipeline", "lammps", "channel.lmp"), "-log", "none", "-screen", "none",
            "-var", "data", data, "-var", "model", os.path.join(ROOT, "pipeline", "lammps", "model.lmp"),
-           "-var", "ybound", "f", "-var", "width", "68.0", "-var", "skin", "0.3", "-var", "dt", "1e-4",
+           "-var", "ybound", "f", "-var", "width", "68.0", "-var", "skin", "0.3", "-var", "dt", repr(LAMMPS_DT),
            "-var", "steps", str(steps), "-var", "series_every", "10000", "-var", "series", series,
            "-var", "restart_every", str(LAMMPS_RESTART_EVERY), "-var", "restart_stem", os.path.join(out, "restart")]
     restart = lammps_restart(out, map_start(r)) if os.path.exists(series) else None
     if restart:
         step, path = restart
-        print(f"[{time.strftime('%H:%M:%S')}] {r['name']}: LAMMPS goes on from its restart at t = {step * 1e-4:g}",
+        print(f"[{time.strftime('%H:%M:%S')}] {r['name']}: LAMMPS goes on from its restart at t = {step * LAMMPS_DT:g}",
               flush=True)
         cmd += ["-var", "resume", "1", "-var", "restart_from", path, "-var", "series_mode", "append"]
     else:
@@ -340,16 +346,14 @@ def lammps_snapshots(r, out, start):
     """out (a flatchute run directory for flatchute-analyze) from LAMMPS run r's restarts from t = start
     on; the number of instants it holds."""
     src = os.path.join(WORK, r["name"])
-    restarts = sorted((int(p.rsplit(".", 1)[1]), p) for p in glob.glob(os.path.join(src, "restart.*"))
-                      if p.rsplit(".", 1)[1].isdigit() and int(p.rsplit(".", 1)[1]) * 1e-4 >= start - 1e-9)
+    restarts = [(step, p) for step, p in lammps_restarts(src) if step * LAMMPS_DT >= start - 1e-9]
     if len(restarts) < 2 * MAP_BLOCKS:
         return len(restarts)
     import h5py
     with h5py.File(state_file(r["state"]), "r") as f:
         config = f.attrs["config"]
-    every = LAMMPS_RESTART_EVERY * 1e-4
     for key in ("snapshot_every", "checkpoint_every"):
-        config = re.sub(rf"(?m)^{key} = .*$", f"{key} = {every!r}", config)
+        config = re.sub(rf"(?m)^{key} = .*$", f"{key} = {RESTART_INTERVAL!r}", config)
     config = re.sub(r"(?m)^angle_deg = .*$", f"angle_deg = {float(r['angle'])!r}", config)
     os.makedirs(os.path.join(out, "snapshots"), exist_ok=True)
     with open(os.path.join(out, "config.toml"), "w") as f:
@@ -359,7 +363,7 @@ def lammps_snapshots(r, out, start):
                 "step,time,kinetic_energy,mean_vx,mean_distance_x,pair_contacts,wall_contacts\n")
         for row in lammps_series_rows(os.path.join(src, "series.csv")):
             t = float(row["time"])
-            f.write(f"{round(t / 1e-4)},{t!r},{row['kinetic_energy']},{row['vx']},nan,nan,nan\n")
+            f.write(f"{round(t / LAMMPS_DT)},{t!r},{row['kinetic_energy']},{row['vx']},nan,nan,nan\n")
     dump = os.path.join(out, "dump.txt")
     for step, restart in restarts:
         snapshot = os.path.join(out, "snapshots", f"snap_{step // LAMMPS_RESTART_EVERY:06d}.h5")
@@ -368,7 +372,7 @@ def lammps_snapshots(r, out, start):
         subprocess.run(["mpirun", "--allow-run-as-root", "-np", "1", shutil.which("lmp") or "lmp", "-in",
                         os.path.join(ROOT, "pipeline", "lammps", "restart_dump.lmp"), "-log", "none", "-screen", "none",
                         "-var", "restart", restart, "-var", "dump", dump], check=True)
-        write_snapshot_from_lammps_dump(dump, snapshot, config, step * 1e-4)
+        write_snapshot_from_lammps_dump(dump, snapshot, config, step * LAMMPS_DT)
         os.remove(dump)
     return len(restarts)
 
@@ -413,7 +417,7 @@ def cmd_maps(args):
                 + " | ".join(label for _, label in MAP_QUANTITIES) + " |\n" + "|---" * (4 + len(MAP_QUANTITIES)) + "|\n")
         for r, count, first, s in rows:
             cells = [f"{s[q][0]:.3g} ± {s[q][1]:.2g}" if s[q][1] > 0 else f"{s[q][0]:.3g}" for q, _ in MAP_QUANTITIES]
-            every = LAMMPS_RESTART_EVERY * 1e-4 if r["code"] == "lammps" else r["snapshot_every"]
+            every = RESTART_INTERVAL if r["code"] == "lammps" else r["snapshot_every"]
             last = first + (count - 1) * every
             code = "LAMMPS 20220106" if r["code"] == "lammps" else f"flatchute {r['model']}"
             f.write(f"| a{r['angle']} {r['state']} | {code} | {count}: {first:g} … {last:g} | {s['regime'][2]} | "
@@ -438,8 +442,8 @@ def main():
     r.add_argument("--jobs", type=int, default=2, help="simulations at once, one thread each")
     r.set_defaults(func=cmd_run)
     sub.add_parser("report", help="table and figure of docs/fidelity.md from the committed series").set_defaults(func=cmd_report)
-    sub.add_parser("maps", help="LAMMPS's runs' roll pair and layering by flatchute-analyze, from its restarts "
-                   "(docs/fidelity/maps.md)").set_defaults(func=cmd_maps)
+    sub.add_parser("maps", help="the finished runs' roll pair, layering and ν̄ by flatchute-analyze, LAMMPS's "
+                   "from its restarts (docs/fidelity/maps.md)").set_defaults(func=cmd_maps)
     sub.add_parser("list", help="the runs and whether their series is in").set_defaults(func=cmd_list)
     args = ap.parse_args()
     if not os.path.exists(SIM):

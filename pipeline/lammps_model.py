@@ -1,6 +1,7 @@
-"""The paper's contact model as LAMMPS's gran/hooke/history and wall/gran hooke/history take it, and
-flatchute states as LAMMPS data files and LAMMPS's grains as flatchute snapshots: one place for the benchmark, the two-body reference of the
-LAMMPS variant (tests/lammps/) and the side-by-side comparison (pipeline/compare_lammps.py).
+"""The paper's contact model as LAMMPS's gran/hooke/history and wall/gran hooke/history take it,
+flatchute states as LAMMPS data files, and LAMMPS's grains as flatchute snapshots: one place for the
+benchmark, the two-body reference of the LAMMPS variant (tests/lammps/) and the side-by-side
+comparison (pipeline/compare_lammps.py).
 
 Units are flatchute's reduced units (D, m, g): LAMMPS runs with `units lj` and these numbers.
 """

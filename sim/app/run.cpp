@@ -191,7 +191,7 @@ class RunLoop {
       if (step == options_.stop_after_step) return step - first_;
       if (options_.stop_requested && *options_.stop_requested && !finished()) return stop_on_request(step);
       if (now - last_report_ > std::chrono::duration<double>(options_.progress_every) || finished())
-        report_progress(now, step);
+        report(now, step);
     }
     finish();
     if (options_.profile) print_profile();
@@ -308,8 +308,8 @@ class RunLoop {
 
   //! Every progress interval, quiet or not: the series on disk catches up with the run (a 51,500-grain
   //! run fills the stream's buffer only every ~50 time units), so campaign-status and whoever reads
-  //! series.csv see where it is.
-  void report_progress(clock::time_point now, std::int64_t step) {
+  //! series.csv see where it is; then, unless quiet, the progress line.
+  void report(clock::time_point now, std::int64_t step) {
     last_report_ = now;
     series_.flush();
     if (!options_.progress) return;
