@@ -23,6 +23,63 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = "/usr/bin/python3"
 
 
+def stage(done, manifest, committed, scratch):
+    """A results folder of the committed runs done (links) and their manifest, as `make figures` reads them."""
+    shutil.rmtree(scratch, ignore_errors=True)
+    results = os.path.join(scratch, "results")
+    os.makedirs(results), os.makedirs(os.path.join(scratch, "figures"))
+    for r in done:
+        os.symlink(os.path.join(committed, r["name"]), os.path.join(results, r["name"]))
+    with open(os.path.join(scratch, "manifest.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(manifest[0]))
+        w.writeheader(), w.writerows(done)
+    return results
+
+
+def fit_groups(build, results, done):
+    fit = os.path.join(os.path.abspath(build), "bin", "flatchute-fit")
+    for group in sorted({r["group"] for r in done}):
+        dirs = [os.path.join(results, r["name"]) for r in done if r["group"] == group]
+        subprocess.run([fit, *dirs, "--out", os.path.join(results, f"fits-{group}")], check=True,
+                       stdout=subprocess.DEVNULL)
+
+
+def draw(preset_name, scratch, done):
+    """Every paper figure into SCRATCH/figures; the (name, last error line) of those that could not be drawn."""
+    with open(os.path.join(ROOT, "data", "presets", f"{preset_name}.toml"), "rb") as f:
+        preset = tomllib.load(f)
+    names = {r["name"] for r in done}
+    examples = {k: preset.get(f"map_{k}", "") if preset.get(f"map_{k}", "") in names else "" for k in ("layered", "convective")}
+    failed = []
+    for script in sorted(p for p in os.listdir(os.path.join(ROOT, "paper_figures")) if p.endswith(".py") and p != "common.py"):
+        name = script[:-3]
+        p = subprocess.run([PY, os.path.join(ROOT, "paper_figures", script), "--results", os.path.join(scratch, "results"),
+                            "--manifest", os.path.join(scratch, "manifest.csv"), "--layered", examples["layered"],
+                            "--convective", examples["convective"], "--out", os.path.join(scratch, "figures", name)],
+                           capture_output=True, text=True, env=dict(os.environ, SOURCE_DATE_EPOCH="0"))
+        if p.returncode != 0:
+            failed.append((name, (p.stderr.strip().splitlines() or ["?"])[-1]))
+    return failed
+
+
+def publish(preset_name, drawn, target, done, manifest, failed):
+    """The PNGs into TARGET with a README.md naming the runs drawn and the figures not drawn yet."""
+    os.makedirs(target, exist_ok=True)
+    pngs = sorted(f for f in os.listdir(drawn) if f.endswith(".png"))
+    for png in pngs:
+        shutil.copy(os.path.join(drawn, png), os.path.join(target, png))
+    with open(os.path.join(target, "README.md"), "w") as f:
+        f.write(f"# The {preset_name} preset's figures, drawn from the runs done so far\n\n"
+                f"{len(done)} of {len(manifest)} runs ({', '.join(r['name'] for r in done)}), drawn on "
+                f"{datetime.date.today().isoformat()} by `make figures-so-far PRESET={preset_name}`; each group's fits "
+                "from its runs so far. `make campaign-commit` draws them again from every run once all are done.\n")
+        if failed:
+            f.write("\nNot drawn yet (the runs they need are not done):\n\n")
+            for name, why in failed:
+                f.write(f"- `{name}`: {why}\n")
+    return pngs
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--preset", required=True)
@@ -37,47 +94,10 @@ def main():
     if not done:
         sys.exit(f"error: no run of the {args.preset} preset is committed in {committed} yet")
     scratch = os.path.join(os.path.abspath(args.work or args.build), "figures-so-far", args.preset)
-    shutil.rmtree(scratch, ignore_errors=True)
-    results, drawn = os.path.join(scratch, "results"), os.path.join(scratch, "figures")
-    os.makedirs(results), os.makedirs(drawn)
-    for r in done:
-        os.symlink(os.path.join(committed, r["name"]), os.path.join(results, r["name"]))
-    with open(os.path.join(scratch, "manifest.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(manifest[0]))
-        w.writeheader(), w.writerows(done)
-    fit = os.path.join(os.path.abspath(args.build), "bin", "flatchute-fit")
-    for group in sorted({r["group"] for r in done}):
-        dirs = [os.path.join(results, r["name"]) for r in done if r["group"] == group]
-        subprocess.run([fit, *dirs, "--out", os.path.join(results, f"fits-{group}")], check=True,
-                       stdout=subprocess.DEVNULL)
-    with open(os.path.join(ROOT, "data", "presets", f"{args.preset}.toml"), "rb") as f:
-        preset = tomllib.load(f)
-    names = {r["name"] for r in done}
-    examples = {k: preset.get(f"map_{k}", "") if preset.get(f"map_{k}", "") in names else "" for k in ("layered", "convective")}
-    failed = []
-    for script in sorted(p for p in os.listdir(os.path.join(ROOT, "paper_figures")) if p.endswith(".py") and p != "common.py"):
-        name = script[:-3]
-        p = subprocess.run([PY, os.path.join(ROOT, "paper_figures", script), "--results", results, "--manifest",
-                            os.path.join(scratch, "manifest.csv"), "--layered", examples["layered"], "--convective",
-                            examples["convective"], "--out", os.path.join(drawn, name)],
-                           capture_output=True, text=True, env=dict(os.environ, SOURCE_DATE_EPOCH="0"))
-        if p.returncode != 0:
-            failed.append((name, (p.stderr.strip().splitlines() or ["?"])[-1]))
-    target = os.path.join(committed, "figures")
-    os.makedirs(target, exist_ok=True)
-    pngs = sorted(f for f in os.listdir(drawn) if f.endswith(".png"))
-    for png in pngs:
-        shutil.copy(os.path.join(drawn, png), os.path.join(target, png))
-    with open(os.path.join(target, "README.md"), "w") as f:
-        f.write(f"# The {args.preset} preset's figures, drawn from the runs done so far\n\n"
-                f"{len(done)} of {len(manifest)} runs ({', '.join(r['name'] for r in done)}), drawn on "
-                f"{datetime.date.today().isoformat()} by `make figures-so-far PRESET={args.preset}`; each group's fits "
-                "from its runs so far. `make campaign-commit` draws them again from every run once all are done.\n")
-        if failed:
-            f.write("\nNot drawn yet (the runs they need are not done):\n\n")
-            for name, why in failed:
-                f.write(f"- `{name}`: {why}\n")
-    print(f"{len(pngs)} figures from {len(done)} of {len(manifest)} runs in {target}"
+    fit_groups(args.build, stage(done, manifest, committed, scratch), done)
+    failed = draw(args.preset, scratch, done)
+    pngs = publish(args.preset, os.path.join(scratch, "figures"), os.path.join(committed, "figures"), done, manifest, failed)
+    print(f"{len(pngs)} figures from {len(done)} of {len(manifest)} runs in {committed}/figures"
           + (f"; not drawn: {', '.join(n for n, _ in failed)}" if failed else ""))
 
 

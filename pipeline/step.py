@@ -67,7 +67,7 @@ def now():
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="milliseconds")
 
 
-def main():
+def parse_args():
     if "--" not in sys.argv:
         sys.exit("usage: step.py --log LOG --name NAME [...] -- COMMAND ARGS...")
     split = sys.argv.index("--")
@@ -85,58 +85,81 @@ def main():
     ap.add_argument("--touch", help="marker file written on success (the Make target of a step with an output directory)")
     ap.add_argument("--done-file", help="a file the command writes when its work is complete (flatchute-sim: finished.txt)")
     args = ap.parse_args(sys.argv[1:split])
-    command = sys.argv[split + 1:]
-    env = dict(os.environ, SOURCE_DATE_EPOCH="0")
+    return args, sys.argv[split + 1:]
+
+
+def run(command, holds_stops):
+    """The command's exit status. A stop asked of this step is the command's to carry out (a simulation
+    checkpoints first). One asked while this script or a simulation is still starting is held (blocked)
+    until the simulation has its own handlers in place (flatchute-sim unblocks the signals then); other
+    commands run unblocked."""
+    unblock = None if holds_stops else lambda: signal.pthread_sigmask(signal.SIG_UNBLOCK, STOPS)
+    child = subprocess.Popen(command, env=dict(os.environ, SOURCE_DATE_EPOCH="0"), preexec_fn=unblock)
+    for sig in STOPS:
+        signal.signal(sig, lambda number, frame: child.send_signal(number))
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOPS)
+    return child.wait()
+
+
+def outcome(args, status):
+    """ok, failed or interrupted (exit 0 without the done file: a simulation stopped before its end)."""
+    if status != 0:
+        return "failed", None
+    if args.done_file and not os.path.isfile(args.done_file):
+        return "interrupted", None
+    missing = [p for p in args.outputs if not os.path.isfile(p)]
+    return ("failed", f"declared outputs missing: {missing}") if missing else ("ok", None)
+
+
+def prefixed_outputs(prefixes):
+    found = []
+    for prefix in prefixes:
+        folder, stem = os.path.split(prefix)
+        if os.path.isdir(folder or "."):
+            found += sorted(os.path.join(folder, f) for f in os.listdir(folder or ".") if f.startswith(stem + "."))
+    return found
+
+
+def remove_outputs(args):
+    """A failed step leaves no output; with --keep-on-failure its output directories (a simulation's
+    checkpoint, for --resume) stay, its completion markers go."""
+    for p in args.outputs:
+        if os.path.isfile(p):
+            os.remove(p)
+    if not args.keep_on_failure:
+        for d in args.out_dirs:
+            shutil.rmtree(d, ignore_errors=True)
+
+
+def main():
+    args, command = parse_args()
     event = {"step": args.name, "command": command, "cwd": os.path.relpath(os.getcwd(), ROOT),
              "build": build_info(args.binaries), "inputs": hashes(args.inputs), "start": now()}
     print(f"[{args.name}] {' '.join(command)}", flush=True)
     if args.done_file and os.path.exists(args.done_file):
         os.remove(args.done_file)
-    # A stop asked of this step is the command's to carry out (a simulation checkpoints first). One asked
-    # while this script or the simulation is still starting is held (blocked) until the simulation has
-    # its own handlers in place (flatchute-sim unblocks the signals then); other commands run unblocked.
-    unblock = None if args.done_file else lambda: signal.pthread_sigmask(signal.SIG_UNBLOCK, STOPS)
-    child = subprocess.Popen(command, env=env, preexec_fn=unblock)
-    for sig in STOPS:
-        signal.signal(sig, lambda number, frame: child.send_signal(number))
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOPS)
-    status = child.wait()
+    status = run(command, holds_stops=bool(args.done_file))
     event["end"] = now()
-    event["exit_status"] = status
-    event["status"] = "ok" if status == 0 else "failed"
-    if status == 0 and args.done_file and not os.path.isfile(args.done_file):
-        event["status"] = "interrupted"
-    if status == 0:
-        missing = [p for p in args.outputs if not os.path.isfile(p)]
-        if missing:
-            event["status"], event["exit_status"] = "failed", 1
-            event["error"] = f"declared outputs missing: {missing}"
+    event["status"], error = outcome(args, status)
+    event["exit_status"] = 1 if error else status
+    if error:
+        event["error"] = error
     if args.config and os.path.isfile(args.config):
-        text = open(args.config).read()
-        event["config"] = text
-        event["seed"] = tomllib.loads(text).get("run", {}).get("seed")
-    for prefix in args.out_prefixes:
-        folder, stem = os.path.split(prefix)
-        if os.path.isdir(folder or "."):
-            args.outputs += sorted(os.path.join(folder, f) for f in os.listdir(folder or ".") if f.startswith(stem + "."))
+        event["config"] = open(args.config).read()
+        event["seed"] = tomllib.loads(event["config"]).get("run", {}).get("seed")
+    args.outputs += prefixed_outputs(args.out_prefixes)
+    event["outputs"] = {}
     if event["status"] == "ok":
         event["outputs"] = hashes(args.outputs, args.out_dirs)
         event["output_dirs"] = args.out_dirs
-    elif event["status"] == "interrupted":
-        event["outputs"] = {}
-    else:
-        event["outputs"] = {}
-        if not args.keep_on_failure:
-            for p in args.outputs:
-                if os.path.isfile(p):
-                    os.remove(p)
-            for d in args.out_dirs:
-                shutil.rmtree(d, ignore_errors=True)
-        else:
-            for p in args.outputs:  # the completion markers go; the checkpoint stays for --resume
-                if os.path.isfile(p):
-                    os.remove(p)
+    elif event["status"] == "failed":
+        remove_outputs(args)
     append_event(args.log, event)
+    finish(args, event)
+
+
+def finish(args, event):
+    """The marker of a step done, or the exit status that tells Make (and the campaign) what happened."""
     if event["status"] == "ok" and args.touch:
         with open(args.touch, "w") as f:
             f.write(f"event {event['id']} of {args.log}\n")

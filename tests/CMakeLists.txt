@@ -62,5 +62,7 @@ set_tests_properties(campaign_status_at_rest PROPERTIES TIMEOUT 300)
 add_test(NAME make_figures_from_committed_results COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/make_messages.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 # θ_min of a sweep, or the bound a one-sided sweep gives, against the paper's range.
 add_test(NAME theta_min_bounds COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/onset_check.py)
+# Each outcome of a pipeline step (ok, failed, a declared output missing, interrupted) as logged and left.
+add_test(NAME step_outcomes COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/step_check.py)
 # Every include points down the layers (docs/architecture.md).
 add_test(NAME includes_point_down_the_layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/architecture/check_layers.py)

@@ -121,29 +121,8 @@ double grid_holdup(const FlowProfiles& p, const GridYZ& grid) {
   return h;
 }
 
-}  // namespace
-
-RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
-  const RunData run = open_run(run_dir);
-  const Config& c = run.config;
-  const std::string averages_path = (std::filesystem::path(run_dir) / "averages.h5").string();
-  const bool use_averages = opt.source == AverageSource::averages ||
-                            (opt.source == AverageSource::automatic && std::filesystem::exists(averages_path));
-  WindowBlocks w = use_averages ? blocks_from_averages(run, averages_path, opt) : blocks_from_snapshots(run, opt);
-  const TimeWindow& window = w.window;
-  const GridYZ& grid = w.blocks.front().all.grid;
-  WindowSums total(grid, c.length, w.blocks.front().basal_height);
-  std::vector<FlowProfiles> blocks;
-  for (const auto& b : w.blocks) {
-    total.merge(b);
-    blocks.push_back(derive_profiles(b, c, opt.profiles));
-  }
-  const FlowProfiles p = derive_profiles(total, c, opt.profiles);
-  const Regime regime = classify(window, p, blocks, c, opt.profiles, opt.criteria);
-
-  RunAnalysis a;
-  a.provenance = provenance_comment("flatchute-analysis", c) +
-                 fmt::format("# analysis: {}, cell {} D, z0 {} D\n", w.description, grid.dy, opt.profiles.z0);
+//! The profiles over z and y, the (y, z) map, the wall's stresses and the run's energy series.
+void add_profile_tables(RunAnalysis& a, const FlowProfiles& p, const RunData& run) {
   a.profile_z.add("z", "D", p.z)
       .add("packing_fraction", "", p.nu_z)
       .add("packing_fraction_smoothed", "", p.nu_z_smooth)
@@ -159,18 +138,18 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   a.map_yz = map_table(p);
   a.wall_z.add("z", "D", p.wall_z).add("wall_friction", "", p.wall_friction)
       .add("normal_stress", "mg/D^2", p.wall_normal_stress).add("tangential_stress", "mg/D^2", p.wall_tangential_stress);
-  Table base;
   std::vector<double> t, d, ke;
   for (std::size_t k = 0; k < run.series.time.size(); ++k)
     t.push_back(run.series.time[k]), d.push_back(run.series.distance[k]), ke.push_back(run.series.kinetic_energy[k]);
   a.energy.add("time", "sqrt(D/g)", t).add("distance", "D", d).add("kinetic_energy", "mgD", ke);
   a.profile_y.add("base_y", "D", p.base_y.size() == p.y.size() ? p.base_y : std::vector<double>(p.y.size(), std::nan("")));
   a.profile_y.add("base_pressure", "D", p.base_pressure.size() == p.y.size() ? p.base_pressure : std::vector<double>(p.y.size(), std::nan("")));
+}
 
-  auto& s = a.summary;
-  auto scalar = [&](const std::string& name, const std::string& units, const std::string& note) {
-    s.add(name, p.scalars.at(name), block_error(blocks, name), units, note);
-  };
+//! The channel, the window and where its sums come from, and what the window lacks (also said on stderr).
+void summarise_setup(Summary& s, const Config& c, WindowBlocks& w, const FlowProfiles& p, const std::string& run_dir) {
+  const TimeWindow& window = w.window;
+  const GridYZ& grid = w.blocks.front().all.grid;
   s.add("angle_deg", c.angle_deg, 0, "degree", "inclination θ");
   s.add("tan_theta", std::tan(c.angle_deg * M_PI / 180), 0, "", "");
   s.add("mass_holdup", c.mass_holdup, 0, "D", "H̃");
@@ -193,13 +172,19 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
     warnings += (warnings.empty() ? "" : "; ") + text;
   }
   s.add("warnings", static_cast<double>(w.warnings.size()), 0, "", warnings);
-  if (w.from_averages) {
-    s.add("window_started_steady", w.averages.started_steady ? 1 : 0, 0, "",
-          w.averages.started_steady
-              ? fmt::format("the energy was flat over the {} sqrt(D/g) before the window", c.averaging.steady_interval)
-              : "not steady by averaging.latest_start, or a fixed start");
-    s.add("averaging_complete", w.averages.state == "complete" ? 1 : 0, 0, "", "state when written: " + w.averages.state);
-  }
+  if (!w.from_averages) return;
+  s.add("window_started_steady", w.averages.started_steady ? 1 : 0, 0, "",
+        w.averages.started_steady
+            ? fmt::format("the energy was flat over the {} sqrt(D/g) before the window", c.averaging.steady_interval)
+            : "not steady by averaging.latest_start, or a fixed start");
+  s.add("averaging_complete", w.averages.state == "complete" ? 1 : 0, 0, "", "state when written: " + w.averages.state);
+}
+
+//! The window's energy and the flow's scalars, each with the standard error of its blocks.
+void summarise_flow(Summary& s, const TimeWindow& window, const FlowProfiles& p, const std::vector<FlowProfiles>& blocks) {
+  auto scalar = [&](const std::string& name, const std::string& units, const std::string& note) {
+    s.add(name, p.scalars.at(name), block_error(blocks, name), units, note);
+  };
   s.add("steady", window.steady ? 1 : 0, 0, "", fmt::format("drift {:.4g} mgD over the window", window.drift));
   s.add("kinetic_energy", window.kinetic_energy, window.kinetic_energy_error, "mgD", "mean per grain over the window");
   s.add("kinetic_energy_cv", window.kinetic_energy_cv, 0, "", "RMS fluctuation about the linear trend / mean over the window");
@@ -214,6 +199,10 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   scalar("effective_friction", "", "μ = tan θ − μ̂_W (H_p − z0)/W");
   scalar("basal_temperature", "gD", "T of the grains with centres below z_basal");
   scalar("deviator_relative_difference", "", "max over the bulk of (|⟨γ̇⟩| − |dev ⟨γ̇⟩|)/|⟨γ̇⟩|");
+}
+
+//! The regime's label and what it rests on: the roll pair, the layers and the energy's oscillation.
+void summarise_regime(Summary& s, const Regime& regime, const TimeWindow& window, const Config& c, const RegimeCriteria& criteria) {
   s.add("regime", 0, 0, "", regime.label);
   const RollMeasure& rolls = regime.rolls;
   s.add("roll_amplitude", rolls.amplitude, rolls.error, "sqrt(gD)",
@@ -225,14 +214,40 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   s.add("roll_persistence", rolls.persistence, 0, "", "mean correlation of successive blocks' bulk maps");
   s.add("rolls_present", rolls.present ? 1 : 0, 0, "",
         fmt::format("beyond {:.3g} standard errors ({}% two-sided, {} blocks), same sign in every block",
-                    rolls.threshold, 100 * opt.criteria.confidence, rolls.blocks));
+                    rolls.threshold, 100 * criteria.confidence, rolls.blocks));
   s.add("layering", regime.layers.amplitude, regime.layers.error, "",
-        fmt::format("amplitude of ν(z)'s layers in the bulk ({} D < z < H_p − 1 D)", opt.criteria.layer_bottom));
+        fmt::format("amplitude of ν(z)'s layers in the bulk ({} D < z < H_p − 1 D)", criteria.layer_bottom));
   s.add("layer_spacing", regime.layers.wavelength, 0, "D", "wavelength of the layering peak");
   double least_block = window.block_fluctuation.empty() ? 0 : window.block_fluctuation[0];
   for (double f : window.block_fluctuation) least_block = std::min(least_block, f);
   s.add("kinetic_energy_block_fluctuation", least_block, 0, "", "least block's RMS about the window's trend / mean");
   s.add("kinetic_energy_trend_crossings", window.trend_crossings, 0, "", "");
+}
+
+}  // namespace
+
+RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
+  const RunData run = open_run(run_dir);
+  const Config& c = run.config;
+  const std::string averages_path = (std::filesystem::path(run_dir) / "averages.h5").string();
+  const bool use_averages = opt.source == AverageSource::averages ||
+                            (opt.source == AverageSource::automatic && std::filesystem::exists(averages_path));
+  WindowBlocks w = use_averages ? blocks_from_averages(run, averages_path, opt) : blocks_from_snapshots(run, opt);
+  const GridYZ& grid = w.blocks.front().all.grid;
+  WindowSums total(grid, c.length, w.blocks.front().basal_height);
+  std::vector<FlowProfiles> blocks;
+  for (const auto& b : w.blocks) {
+    total.merge(b);
+    blocks.push_back(derive_profiles(b, c, opt.profiles));
+  }
+  const FlowProfiles p = derive_profiles(total, c, opt.profiles);
+  RunAnalysis a;
+  a.provenance = provenance_comment("flatchute-analysis", c) +
+                 fmt::format("# analysis: {}, cell {} D, z0 {} D\n", w.description, grid.dy, opt.profiles.z0);
+  add_profile_tables(a, p, run);
+  summarise_setup(a.summary, c, w, p, run_dir);
+  summarise_flow(a.summary, w.window, p, blocks);
+  summarise_regime(a.summary, classify(w.window, p, blocks, c, opt.profiles, opt.criteria), w.window, c, opt.criteria);
   return a;
 }
 

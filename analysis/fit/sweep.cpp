@@ -75,17 +75,8 @@ void refuse_mixed_runs(const std::vector<std::string>& dirs) {
   }
 }
 
-}  // namespace
-
-int branch_of(const std::string& regime) {
-  if (regime == "convective" || regime == "oscillating") return 1;
-  if (regime == "unidirectional-layered" || regime == "unidirectional") return 0;
-  return -1;
-}
-
-SweepFits fit_sweep(const std::vector<std::string>& dirs, double z0) {
-  if (dirs.empty()) throw FitError("no analysis directories given");
-  refuse_mixed_runs(dirs);
+//! The runs' summaries and z profiles, by increasing angle.
+std::vector<RunPoint> read_runs(const std::vector<std::string>& dirs) {
   std::vector<RunPoint> runs;
   for (const auto& d : dirs) {
     RunPoint p;
@@ -97,18 +88,32 @@ SweepFits fit_sweep(const std::vector<std::string>& dirs, double z0) {
     runs.push_back(std::move(p));
   }
   std::sort(runs.begin(), runs.end(), [](const RunPoint& a, const RunPoint& b) { return a.angle < b.angle; });
+  return runs;
+}
 
-  SweepFits f;
+//! Every run's ⟨I⟩, μ and ν̄, with its branch (0 unidirectional, 1 convective, −1 neither).
+Table mu_i_points(const std::vector<RunPoint>& runs) {
+  std::vector<double> angle, i, ie, mu, mue, nu, nue, branch;
+  for (const auto& r : runs) {
+    angle.push_back(r.angle), branch.push_back(branch_of(r.regime));
+    i.push_back(r.value("mean_inertial_number")), ie.push_back(r.error("mean_inertial_number"));
+    mu.push_back(r.value("effective_friction")), mue.push_back(r.error("effective_friction"));
+    nu.push_back(r.value("bulk_packing_fraction")), nue.push_back(r.error("bulk_packing_fraction"));
+  }
+  Table t;
+  t.add("angle_deg", "degree", angle).add("inertial_number", "", i).add("inertial_number_error", "", ie)
+      .add("effective_friction", "", mu).add("effective_friction_error", "", mue)
+      .add("packing_fraction", "", nu).add("packing_fraction_error", "", nue).add("branch", "", branch);
+  return t;
+}
+
+//! Bagnold's A of each run on a branch against its prediction from ⟨I⟩ and ν̄, and every such run's
+//! profile collapsed by its fit.
+void fit_bagnold_runs(const std::vector<RunPoint>& runs, double z0, Table& bagnold, Table& collapse) {
   std::vector<double> b_angle, b_A, b_Ae, b_vs, b_vse, b_vsm, b_vsme, b_h, b_r2, b_rms, b_pred, b_prede, b_ratio, b_ratioe;
   std::vector<double> c_angle, c_z, c_v, c_shape;
-  std::vector<double> p_angle, p_i, p_ie, p_mu, p_mue, p_nu, p_nue, p_branch;
   for (const auto& r : runs) {
-    const int branch = branch_of(r.regime);
-    p_angle.push_back(r.angle), p_branch.push_back(branch);
-    p_i.push_back(r.value("mean_inertial_number")), p_ie.push_back(r.error("mean_inertial_number"));
-    p_mu.push_back(r.value("effective_friction")), p_mue.push_back(r.error("effective_friction"));
-    p_nu.push_back(r.value("bulk_packing_fraction")), p_nue.push_back(r.error("bulk_packing_fraction"));
-    if (branch < 0) continue;
+    if (branch_of(r.regime) < 0) continue;
     const BagnoldFit bf = fit_bagnold(r.profile.column("z"), r.profile.column("vx"), r.value("hydrostatic_height"), z0);
     const double cos_t = std::cos(r.angle * M_PI / 180);
     const double pred = bagnold_prediction(r.value("mean_inertial_number"), r.value("bulk_packing_fraction"), cos_t);
@@ -128,23 +133,25 @@ SweepFits fit_sweep(const std::vector<std::string>& dirs, double z0) {
         c_v.push_back((vx[k] - bf.sliding_velocity) / bf.A), c_shape.push_back(bagnold_shape(z[k] - z0, bf.h_prime));
       }
   }
-  f.bagnold.add("angle_deg", "degree", b_angle).add("A", "", b_A).add("A_error", "", b_Ae)
+  bagnold.add("angle_deg", "degree", b_angle).add("A", "", b_A).add("A_error", "", b_Ae)
       .add("sliding_velocity_fit", "sqrt(gD)", b_vs).add("sliding_velocity_fit_error", "sqrt(gD)", b_vse)
       .add("sliding_velocity_measured", "sqrt(gD)", b_vsm).add("sliding_velocity_measured_error", "sqrt(gD)", b_vsme)
       .add("h_prime", "", b_h).add("r2", "", b_r2).add("rms", "sqrt(gD)", b_rms)
       .add("A_pred", "", b_pred).add("A_pred_error", "", b_prede).add("A_ratio", "", b_ratio).add("A_ratio_error", "", b_ratioe);
-  f.collapse.add("angle_deg", "degree", c_angle).add("z_prime", "", c_z).add("v_over_A", "", c_v).add("shape", "", c_shape);
-  f.points.add("angle_deg", "degree", p_angle).add("inertial_number", "", p_i).add("inertial_number_error", "", p_ie)
-      .add("effective_friction", "", p_mu).add("effective_friction_error", "", p_mue)
-      .add("packing_fraction", "", p_nu).add("packing_fraction_error", "", p_nue).add("branch", "", p_branch);
+  collapse.add("angle_deg", "degree", c_angle).add("z_prime", "", c_z).add("v_over_A", "", c_v).add("shape", "", c_shape);
+}
 
-  // The two branches of μ(⟨I⟩) and ν̄(⟨I⟩), from the labels alone.
-  Summary& s = f.parameters;
+//! The two branches of μ(⟨I⟩) and ν̄(⟨I⟩), from the labels alone.
+void fit_branches(const Table& points, Summary& s) {
+  const auto& branch = points.column("branch");
   const char* names[2] = {"unidirectional", "convective"};
   for (int b = 0; b < 2; ++b) {
     std::vector<double> i, mu, mue, nu, nue;
-    for (std::size_t k = 0; k < p_angle.size(); ++k)
-      if (p_branch[k] == b) i.push_back(p_i[k]), mu.push_back(p_mu[k]), mue.push_back(p_mue[k]), nu.push_back(p_nu[k]), nue.push_back(p_nue[k]);
+    for (std::size_t k = 0; k < branch.size(); ++k)
+      if (branch[k] == b)
+        i.push_back(points.column("inertial_number")[k]), mu.push_back(points.column("effective_friction")[k]),
+            mue.push_back(points.column("effective_friction_error")[k]), nu.push_back(points.column("packing_fraction")[k]),
+            nue.push_back(points.column("packing_fraction_error")[k]);
     s.add(fmt::format("{}.points", names[b]), static_cast<double>(i.size()), 0, "", "runs on this branch");
     try {
       const MuIFit m = fit_mu_i(i, mu, usable_errors(mue));
@@ -163,18 +170,45 @@ SweepFits fit_sweep(const std::vector<std::string>& dirs, double z0) {
       s.add(fmt::format("{}.nu_intercept", names[b]), std::nan(""), std::nan(""), "", e.what());
     }
   }
-  // The discontinuity: the last unidirectional angle against the first convective one above it.
-  std::ptrdiff_t last_uni = -1, first_conv = -1;
-  for (std::size_t k = 0; k < p_angle.size(); ++k) {
-    if (p_branch[k] == 0) last_uni = static_cast<std::ptrdiff_t>(k);
-    if (p_branch[k] == 1 && first_conv < 0 && last_uni >= 0) first_conv = static_cast<std::ptrdiff_t>(k);
+}
+
+//! The discontinuity: the last unidirectional angle against the first convective one above it.
+void add_transition(const Table& points, Summary& s) {
+  const auto& angle = points.column("angle_deg");
+  const auto& branch = points.column("branch");
+  const auto& i = points.column("inertial_number");
+  const auto& ie = points.column("inertial_number_error");
+  const auto& nu = points.column("packing_fraction");
+  const auto& nue = points.column("packing_fraction_error");
+  std::ptrdiff_t below = -1, above = -1;
+  for (std::size_t k = 0; k < angle.size(); ++k) {
+    if (branch[k] == 0) below = static_cast<std::ptrdiff_t>(k);
+    if (branch[k] == 1 && above < 0 && below >= 0) above = static_cast<std::ptrdiff_t>(k);
   }
-  if (last_uni >= 0 && first_conv >= 0) {
-    s.add("transition.angle_below", p_angle[last_uni], 0, "degree", "last unidirectional angle");
-    s.add("transition.angle_above", p_angle[first_conv], 0, "degree", "first convective angle");
-    s.add("transition.jump_I", p_i[first_conv] - p_i[last_uni], std::hypot(p_ie[first_conv], p_ie[last_uni]), "", "⟨I⟩ above − below");
-    s.add("transition.jump_nu", p_nu[first_conv] - p_nu[last_uni], std::hypot(p_nue[first_conv], p_nue[last_uni]), "", "ν̄ above − below");
-  }
+  if (below < 0 || above < 0) return;
+  s.add("transition.angle_below", angle[below], 0, "degree", "last unidirectional angle");
+  s.add("transition.angle_above", angle[above], 0, "degree", "first convective angle");
+  s.add("transition.jump_I", i[above] - i[below], std::hypot(ie[above], ie[below]), "", "⟨I⟩ above − below");
+  s.add("transition.jump_nu", nu[above] - nu[below], std::hypot(nue[above], nue[below]), "", "ν̄ above − below");
+}
+
+}  // namespace
+
+int branch_of(const std::string& regime) {
+  if (regime == "convective" || regime == "oscillating") return 1;
+  if (regime == "unidirectional-layered" || regime == "unidirectional") return 0;
+  return -1;
+}
+
+SweepFits fit_sweep(const std::vector<std::string>& dirs, double z0) {
+  if (dirs.empty()) throw FitError("no analysis directories given");
+  refuse_mixed_runs(dirs);
+  const std::vector<RunPoint> runs = read_runs(dirs);
+  SweepFits f;
+  fit_bagnold_runs(runs, z0, f.bagnold, f.collapse);
+  f.points = mu_i_points(runs);
+  fit_branches(f.points, f.parameters);
+  add_transition(f.points, f.parameters);
   return f;
 }
 
