@@ -303,6 +303,7 @@ class RunLoop {
     if (options_.progress)
       fmt::print(stderr, "stopped on request at step {} (t = {}): checkpoint written; continue with --resume\n", step,
                  sim_->time());
+    if (options_.profile) print_profile();  // the time split of the steps done, as at a run's end
     return step - first_;
   }
 

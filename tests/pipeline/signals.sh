@@ -17,14 +17,15 @@ term_after() {
   status=0
   wait "$2" || status=$?
 }
-"$sim" "${args[@]}" --out "$work/stopped" 2> "$work/stderr" &
+"$sim" "${args[@]}" --out "$work/stopped" --profile 2> "$work/stderr" &
 term_after 0.6 $!
 test "$status" -eq 0 || { echo "exit status $status on SIGTERM, expected 0"; exit 1; }
 grep -q "stopped on request at step" "$work/stderr" || { echo "no message on SIGTERM:"; cat "$work/stderr"; exit 1; }
+grep -q "^profile: " "$work/stderr" || { echo "--profile printed no time split on SIGTERM:"; cat "$work/stderr"; exit 1; }
 test ! -e "$work/stopped/finished.txt" || { echo "the run finished before the signal: make it longer"; exit 1; }
 "$sim" "${args[@]}" --out "$work/stopped" --resume --quiet
 diff -r "$work/straight" "$work/stopped" > /dev/null || { echo "the resumed run differs from the straight one"; exit 1; }
-echo "SIGTERM: checkpoint, exit 0, and the resumed run is the same bytes"
+echo "SIGTERM: checkpoint, exit 0, the time split of --profile, and the resumed run is the same bytes"
 # A stop asked while the step is still starting (pipeline/step.py launching the simulation, which loads)
 # is held until the simulation can checkpoint: never a kill.
 rm -rf "$work/early"
