@@ -379,7 +379,10 @@ std::vector<ConfigKeyDoc> config_key_docs() {
   return docs;
 }
 
-void validate(const Config& c) {
+namespace {
+
+//! The step resolves the shortest contact, and the cell holds a neighbour search and the grains.
+void validate_scales(const Config& c) {
   const double d_max = 1 + c.polydispersity, d_min = 1 - c.polydispersity;
   const double m_min = d_min * d_min * d_min;  // mass of the smallest grain (m = d³ in reduced units)
   // The shortest contact: the two smallest grains (m_eff = m_min/2), or the smallest grain on a wall.
@@ -404,8 +407,10 @@ void validate(const Config& c) {
     throw ConfigError(fmt::format("config key 'initial.drop_height' = {} is too small: the lowest grains would touch the "
                                   "base; it must be at least D(1+p)/2 + initial.drop_jitter = {}",
                                   c.drop_height, 0.5 * d_max + c.drop_jitter));
-  if (c.initial == InitialKind::file && c.initial_file.empty())
-    throw ConfigError("config key 'initial.file' is empty: it is required when initial.kind = \"file\"");
+}
+
+//! Every interval of output and averaging is a whole number of steps, each a multiple of the one it samples.
+void validate_intervals(const Config& c) {
   c.total_steps();
   const auto series = c.steps_per(c.series_every, "output.series_every");
   if (c.averaging.sample_every > 0) {
@@ -422,14 +427,23 @@ void validate(const Config& c) {
                                     "least 3, of averaging.block = {} (the blocks give the error bars)",
                                     c.averaging.window, c.averaging.block));
   }
-  if (c.stop_when_averaged && !(c.averaging.sample_every > 0))
-    throw ConfigError("config key 'run.stop_when_averaged' = true needs averaging.sample_every > 0 (no averages, "
-                      "nothing to wait for)");
   auto snap = c.steps_per(c.snapshot_every, "output.snapshot_every");
   auto ckpt = c.steps_per(c.checkpoint_every, "output.checkpoint_every");
   if (ckpt % snap != 0)
     throw ConfigError(fmt::format("config key 'output.checkpoint_every' = {} is not allowed: it must be a multiple "
                                   "of output.snapshot_every = {}", c.checkpoint_every, c.snapshot_every));
+}
+
+}  // namespace
+
+void validate(const Config& c) {
+  validate_scales(c);
+  if (c.initial == InitialKind::file && c.initial_file.empty())
+    throw ConfigError("config key 'initial.file' is empty: it is required when initial.kind = \"file\"");
+  validate_intervals(c);
+  if (c.stop_when_averaged && !(c.averaging.sample_every > 0))
+    throw ConfigError("config key 'run.stop_when_averaged' = true needs averaging.sample_every > 0 (no averages, "
+                      "nothing to wait for)");
 }
 
 }  // namespace flatchute

@@ -29,16 +29,12 @@ std::vector<std::string> split_csv(const std::string& line) {
   return out;
 }
 
-Grains read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(fmt::format("cannot read grain file '{}'", path));
-  std::string line;
+//! The columns of a grain file's header (its first line that is neither empty nor a comment): name → index.
+std::map<std::string, std::size_t> read_header(std::istream& in, const std::string& path, int& line_no) {
   std::vector<std::string> header;
-  int line_no = 0;
-  while (header.empty() && std::getline(in, line)) {
+  for (std::string line; header.empty() && std::getline(in, line);) {
     ++line_no;
-    if (line.empty() || line[0] == '#') continue;
-    header = split_csv(line);
+    if (!line.empty() && line[0] != '#') header = split_csv(line);
   }
   static const std::vector<std::string> known = {"id", "diameter", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
   std::map<std::string, std::size_t> column;
@@ -46,34 +42,45 @@ Grains read_csv(const std::string& path) {
     if (std::find(known.begin(), known.end(), header[k]) == known.end())
       throw ConfigError(fmt::format("{}:{}: unknown column '{}'; allowed: id, diameter, x, y, z, vx, vy, vz, wx, wy, wz",
                                     path, line_no, header[k]));
-    column[header[k]] = k;
+    if (!column.emplace(header[k], k).second)
+      throw ConfigError(fmt::format("{}:{}: the column '{}' is named twice", path, line_no, header[k]));
   }
   for (const char* required : {"diameter", "x", "y", "z"})
     if (!column.count(required))
       throw ConfigError(fmt::format("{}: the header must name the column '{}' (diameter, x, y, z are required)", path,
                                     required));
+  return column;
+}
+
+double parse_number(const std::string& text, const std::string& where, const char* name) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(v))
+    throw ConfigError(fmt::format("{}: column '{}' = '{}' is not a finite number", where, name, text));
+  return v;
+}
+
+Grains read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(fmt::format("cannot read grain file '{}'", path));
+  int line_no = 0;
+  const auto column = read_header(in, path, line_no);
   Grains g;
-  while (std::getline(in, line)) {
+  for (std::string line; std::getline(in, line);) {
     ++line_no;
     if (line.empty() || line[0] == '#') continue;
     auto cells = split_csv(line);
-    if (cells.size() != header.size())
+    if (cells.size() != column.size())
       throw ConfigError(fmt::format("{}:{}: {} values, the header has {} columns", path, line_no, cells.size(),
-                                    header.size()));
+                                    column.size()));
     auto value = [&](const char* name, double fallback) {
       auto it = column.find(name);
-      if (it == column.end()) return fallback;
-      const std::string& text = cells[it->second];
-      std::size_t used = 0;
-      double v = 0;
-      try {
-        v = std::stod(text, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != text.size() || text.empty() || !std::isfinite(v))
-        throw ConfigError(fmt::format("{}:{}: column '{}' = '{}' is not a finite number", path, line_no, name, text));
-      return v;
+      return it == column.end() ? fallback : parse_number(cells[it->second], fmt::format("{}:{}", path, line_no), name);
     };
     const double id = value("id", static_cast<double>(g.size()));
     g.add(static_cast<std::int64_t>(id), value("diameter", 0), value("x", 0), value("y", 0), value("z", 0),

@@ -94,6 +94,12 @@ TEST_CASE("CSV grain files: read, validated, bad lines named", "[io]") {
   CHECK_THROWS_WITH(read_grain_file((dir / "wall.csv").string(), c), Contains("outside the walls"));
   std::ofstream(dir / "cols.csv") << "x,y,z,size\n1,2,3,1.0\n";
   CHECK_THROWS_WITH(read_grain_file((dir / "cols.csv").string(), c), Contains("unknown column 'size'"));
+  std::ofstream(dir / "twice.csv") << "x,y,z,diameter,x\n1,2,3,1.0,4\n";
+  CHECK_THROWS_WITH(read_grain_file((dir / "twice.csv").string(), c), Contains("twice.csv:1: the column 'x' is named twice"));
+  std::ofstream(dir / "short.csv") << "x,y,z,diameter\n1,2,3\n";
+  CHECK_THROWS_WITH(read_grain_file((dir / "short.csv").string(), c), Contains("short.csv:2: 3 values, the header has 4"));
+  std::ofstream(dir / "nan.csv") << "x,y,z,diameter\n1,2,nan,1\n";
+  CHECK_THROWS_WITH(read_grain_file((dir / "nan.csv").string(), c), Contains("nan.csv:2: column 'z' = 'nan' is not a finite number"));
 }
 
 TEST_CASE("the XDMF sidecar references datasets that exist", "[io]") {
