@@ -82,24 +82,24 @@ TEST_CASE("truncated or foreign files give clear errors", "[io]") {
 TEST_CASE("CSV grain files: read, validated, bad lines named", "[io]") {
   const auto dir = test::scratch_dir("grain_csv");
   const Config c = small_channel();
-  std::ofstream(dir / "ok.csv") << "# two grains\nx,y,z,diameter,vx\n1,2,3,1.0,0.5\n6.5,3,1.2,0.9,0\n";
-  const Grains g = read_grain_file((dir / "ok.csv").string(), c);
+  auto file = [&](const char* name, const char* text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const Grains g = read_grain_file(file("ok.csv", "# two grains\nx,y,z,diameter,vx\n1,2,3,1.0,0.5\n6.5,3,1.2,0.9,0\n"), c);
   REQUIRE(g.size() == 2);
   CHECK(g.vx[0] == 0.5);
   CHECK(g.x[1] == Approx(1.5));  // wrapped into the period L = 5
   CHECK(grain_mass(g.diameter[1]) == Approx(0.729));
-  std::ofstream(dir / "bad.csv") << "x,y,z,diameter\n1,2,3,1.0\n1,2,abc,1.0\n";
-  CHECK_THROWS_WITH(read_grain_file((dir / "bad.csv").string(), c), Contains("bad.csv:3"));
-  std::ofstream(dir / "wall.csv") << "x,y,z,diameter\n1,7,3,1.0\n";
-  CHECK_THROWS_WITH(read_grain_file((dir / "wall.csv").string(), c), Contains("outside the walls"));
-  std::ofstream(dir / "cols.csv") << "x,y,z,size\n1,2,3,1.0\n";
-  CHECK_THROWS_WITH(read_grain_file((dir / "cols.csv").string(), c), Contains("unknown column 'size'"));
-  std::ofstream(dir / "twice.csv") << "x,y,z,diameter,x\n1,2,3,1.0,4\n";
-  CHECK_THROWS_WITH(read_grain_file((dir / "twice.csv").string(), c), Contains("twice.csv:1: the column 'x' is named twice"));
-  std::ofstream(dir / "short.csv") << "x,y,z,diameter\n1,2,3\n";
-  CHECK_THROWS_WITH(read_grain_file((dir / "short.csv").string(), c), Contains("short.csv:2: 3 values, the header has 4"));
-  std::ofstream(dir / "nan.csv") << "x,y,z,diameter\n1,2,nan,1\n";
-  CHECK_THROWS_WITH(read_grain_file((dir / "nan.csv").string(), c), Contains("nan.csv:2: column 'z' = 'nan' is not a finite number"));
+  CHECK_THROWS_WITH(read_grain_file(file("bad.csv", "x,y,z,diameter\n1,2,3,1.0\n1,2,abc,1.0\n"), c), Contains("bad.csv:3"));
+  CHECK_THROWS_WITH(read_grain_file(file("wall.csv", "x,y,z,diameter\n1,7,3,1.0\n"), c), Contains("outside the walls"));
+  CHECK_THROWS_WITH(read_grain_file(file("cols.csv", "x,y,z,size\n1,2,3,1.0\n"), c), Contains("unknown column 'size'"));
+  CHECK_THROWS_WITH(read_grain_file(file("twice.csv", "x,y,z,diameter,x\n1,2,3,1.0,4\n"), c),
+                    Contains("twice.csv:1: the column 'x' is named twice"));
+  CHECK_THROWS_WITH(read_grain_file(file("short.csv", "x,y,z,diameter\n1,2,3\n"), c),
+                    Contains("short.csv:2: 3 values, the header has 4"));
+  CHECK_THROWS_WITH(read_grain_file(file("nan.csv", "x,y,z,diameter\n1,2,nan,1\n"), c),
+                    Contains("nan.csv:2: column 'z' = 'nan' is not a finite number"));
 }
 
 TEST_CASE("the XDMF sidecar references datasets that exist", "[io]") {
