@@ -30,6 +30,13 @@ void catch_stop_signals() {
   sigaddset(&stops, SIGINT);
   sigprocmask(SIG_UNBLOCK, &stops, nullptr);
 }
+//! docs/config.md's table: every key with its default, units and allowed values.
+void print_config_docs() {
+  fmt::print("| key | default | units | allowed | meaning |\n|---|---|---|---|---|\n");
+  for (const auto& k : flatchute::config_key_docs())
+    fmt::print("| `{}` | `{}` | {} | {} | {} |\n", k.key, k.default_value, k.units.empty() ? "–" : k.units,
+               k.allowed, k.meaning);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -71,10 +78,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   if (config_docs) {
-    fmt::print("| key | default | units | allowed | meaning |\n|---|---|---|---|---|\n");
-    for (const auto& k : config_key_docs())
-      fmt::print("| `{}` | `{}` | {} | {} | {} |\n", k.key, k.default_value, k.units.empty() ? "–" : k.units,
-                 k.allowed, k.meaning);
+    print_config_docs();
     return 0;
   }
   try {
