@@ -16,14 +16,25 @@ STYLE = {"flatchute": ("tab:blue", "-"), "lammps": ("tab:red", "-"), "lammps-cod
          "only-dashpot_velocity": ("tab:purple", ":"), "only-spring_turn": ("tab:brown", ":")}
 
 
+# What each run is, in the words of docs/fidelity.md.
+NAMES = {"flatchute": "flatchute default", "lammps": "flatchute, LAMMPS's readings", "lammps-code": "LAMMPS 20220106",
+         "only-sliding_spring": "LAMMPS's sliding rule alone", "only-damping": "LAMMPS's damping alone",
+         "only-dashpot_velocity": "LAMMPS's dashpot velocity alone", "only-spring_turn": "LAMMPS's spring turn alone"}
+
+
 def label(r):
     return "lammps-code" if r["code"] == "lammps" else r["model"]
+
+
+def start_name(state):
+    """settled-s1 → pack s1, developed-21 → developed."""
+    return state.replace("settled-", "pack ").replace("developed-21", "developed")
 
 
 def write_report(runs, read_series, window_mean, out_dir):
     os.makedirs(out_dir, exist_ok=True)
     rows = []
-    header = "| run | code / contact.model | end t | " + " | ".join(f"KE, v_x over [{a}, {b}]" for a, b in WINDOWS) + " |"
+    header = "| θ, start | code, contact.model | end t | " + " | ".join(f"KE, v_x over [{a}, {b}]" for a, b in WINDOWS) + " |"
     rows.append(header)
     rows.append("|" + "---|" * (3 + len(WINDOWS)))
     for r in runs:
@@ -34,17 +45,19 @@ def write_report(runs, read_series, window_mean, out_dir):
         for a, b in WINDOWS:
             ke, vx = window_mean(s, a, b, 1), window_mean(s, a, b, 2)
             cells.append("–" if ke is None else f"{ke:.3g}, {vx:.3g}")
-        who = "LAMMPS 20220106" if r["code"] == "lammps" else f"flatchute {r['model']}"
+        who = NAMES[label(r)]
         end = f"{s[-1][0]:g}" + ("" if s[-1][0] >= r["duration"] else " (running)")
-        rows.append(f"| a{r['angle']} {r['state']} | {who} | {end} | " + " | ".join(cells) + " |")
+        rows.append(f"| {r['angle']}°, {start_name(r['state'])} | {who} | {end} | " + " | ".join(cells) + " |")
     with open(os.path.join(out_dir, "table.md"), "w") as f:
         f.write("Mean translational kinetic energy per grain (mgD) and mean v_x (sqrt(gD)) over time windows "
                 "(sqrt(D/g)), from docs/fidelity/series/ (pipeline/compare_lammps.py report).\n\n")
         f.write("\n".join(rows) + "\n")
     write_parting(runs, read_series, out_dir)
     angles = sorted({r["angle"] for r in runs})
-    fig, axes = plt.subplots(1, len(angles), figsize=(4 * len(angles), 3.4), squeeze=False)
-    for ax, angle in zip(axes[0], angles):
+    # A row of panels, and below each its legend (the 16° panel holds a dozen runs).
+    fig, axes = plt.subplots(2, len(angles), figsize=(4 * len(angles), 5.6), squeeze=False,
+                             gridspec_kw={"height_ratios": [3, 2]})
+    for ax, key, angle in zip(axes[0], axes[1], angles):
         for r in runs:
             s = read_series(r["name"]) if r["angle"] == angle else None
             if s is None:
@@ -52,13 +65,16 @@ def write_report(runs, read_series, window_mean, out_dir):
             colour, ls = STYLE[label(r)]
             alpha = 1.0 if r["state"] in ("settled-s1", "developed-21") else 0.45
             ax.plot([p[0] for p in s], [p[2] for p in s], color=colour, ls=ls, lw=1, alpha=alpha,
-                    label=f"{label(r)} ({r['state']}, {r['duration']:g})")
+                    label=f"{NAMES[label(r)]}, {start_name(r['state'])}" + ("" if r["duration"] == 500 else f", to {r['duration']:g}"))
         ax.set_title(f"θ = {angle}°", fontsize=9)
         ax.set_xlabel("t  ($\\sqrt{D/g}$)")
         ax.set_ylabel("mean $v_x$  ($\\sqrt{gD}$)")
         ax.grid(alpha=0.3)
+        key.axis("off")
         if ax.lines:
-            ax.legend(fontsize=6)
+            handles, names = ax.get_legend_handles_labels()
+            key.legend(handles, names, fontsize=6.5 if len(names) <= 10 else 5.5, ncol=1 if len(names) <= 10 else 2,
+                       loc="upper center", frameon=False)
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "vx_t.png"), dpi=130, metadata={"Software": None})
     plt.close(fig)
@@ -79,7 +95,7 @@ def write_parting(runs, read_series, out_dir):
             if a in series and b in series:
                 cells = [f"{abs(series[a][t] - series[b][t]) / series[b][t]:.1e}"
                          if t in series[a] and t in series[b] else "–" for t in PARTING_TIMES]
-                rows.append(f"| {angle}°, {state} | {a} against {b} | " + " | ".join(cells) + " |")
+                rows.append(f"| {angle}°, {start_name(state)} | {NAMES[a]} against {NAMES[b]} | " + " | ".join(cells) + " |")
     with open(os.path.join(out_dir, "parting.md"), "w") as f:
         f.write("Relative difference of the mean translational kinetic energy per grain of two runs from one state, "
                 "at times t (sqrt(D/g)), from docs/fidelity/series/ (pipeline/compare_lammps.py report).\n\n")
