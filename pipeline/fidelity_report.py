@@ -7,9 +7,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 # When two runs from one state part: LAMMPS against the variant that is its model (round-off, then
-# chaos), and our default against that variant (the readings).
+# chaos), our default against that variant (the readings), and each reading alone against the default
+# (what that reading does before chaos swamps it).
 PARTING_TIMES = [1, 2, 3, 5, 10, 20, 50]
-PAIRS = [("lammps-code", "lammps"), ("flatchute", "lammps")]
+PAIRS = [("lammps-code", "lammps"), ("flatchute", "lammps")] + [
+    (f"only-{key}", "flatchute") for key in ("sliding_spring", "damping", "dashpot_velocity", "spring_turn")]
 WINDOWS = [(0, 20), (20, 50), (90, 110), (190, 210), (290, 310), (390, 410), (450, 500)]
 STYLE = {"flatchute": ("tab:blue", "-"), "lammps": ("tab:red", "-"), "lammps-code": ("k", "--"),
          "only-sliding_spring": ("tab:orange", ":"), "only-damping": ("tab:green", ":"),
@@ -82,7 +84,7 @@ def write_report(runs, read_series, window_mean, out_dir):
 
 
 def write_parting(runs, read_series, out_dir):
-    """parting.md: |KE_a − KE_b| / KE_b of two runs from one state at a few early times."""
+    """parting.md: (KE_a − KE_b) / KE_b of two runs from one state at a few early times."""
     by_start = {}
     for r in runs:
         s = read_series(r["name"])
@@ -93,10 +95,10 @@ def write_parting(runs, read_series, out_dir):
     for (angle, state), series in sorted(by_start.items()):
         for a, b in PAIRS:
             if a in series and b in series:
-                cells = [f"{abs(series[a][t] - series[b][t]) / series[b][t]:.1e}"
+                cells = [f"{(series[a][t] - series[b][t]) / series[b][t]:+.1e}"
                          if t in series[a] and t in series[b] else "–" for t in PARTING_TIMES]
                 rows.append(f"| {angle}°, {start_name(state)} | {NAMES[a]} against {NAMES[b]} | " + " | ".join(cells) + " |")
     with open(os.path.join(out_dir, "parting.md"), "w") as f:
-        f.write("Relative difference of the mean translational kinetic energy per grain of two runs from one state, "
-                "at times t (sqrt(D/g)), from docs/fidelity/series/ (pipeline/compare_lammps.py report).\n\n")
+        f.write("Relative difference (KE_a − KE_b) / KE_b of the mean translational kinetic energy per grain of two runs "
+                "from one state, at times t (sqrt(D/g)), from docs/fidelity/series/ (pipeline/compare_lammps.py report).\n\n")
         f.write("\n".join(rows) + "\n")
