@@ -64,5 +64,7 @@ add_test(NAME make_figures_from_committed_results COMMAND ${CMAKE_SOURCE_DIR}/te
 add_test(NAME theta_min_bounds COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/onset_check.py)
 # Each outcome of a pipeline step (ok, failed, a declared output missing, interrupted) as logged and left.
 add_test(NAME step_outcomes COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/step_check.py)
+# The fidelity report's table, parting and figure from series whose numbers are known by hand.
+add_test(NAME fidelity_report COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/fidelity_report_check.py)
 # Every include points down the layers (docs/architecture.md).
 add_test(NAME includes_point_down_the_layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/architecture/check_layers.py)
