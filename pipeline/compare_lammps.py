@@ -101,6 +101,21 @@ def run_list():
     return runs
 
 
+# What each run is, in the words of docs/fidelity.md.
+NAMES = {"flatchute": "flatchute default", "lammps": "flatchute, LAMMPS's readings", "lammps-code": "LAMMPS 20220106",
+         "only-sliding_spring": "LAMMPS's sliding rule alone", "only-damping": "LAMMPS's damping alone",
+         "only-dashpot_velocity": "LAMMPS's dashpot velocity alone", "only-spring_turn": "LAMMPS's spring turn alone"}
+
+
+def label(r):
+    return "lammps-code" if r["code"] == "lammps" else r["model"]
+
+
+def start_name(state):
+    """settled-s1 → pack s1, developed-21 → developed."""
+    return state.replace("settled-", "pack ").replace("developed-21", "developed")
+
+
 def state_file(name):
     return os.path.join(WORK, "states", f"{name}.h5")
 
@@ -413,14 +428,13 @@ def cmd_maps(args):
         f.write("The runs' x-averaged maps and profiles by flatchute-analyze (`pipeline/compare_lammps.py maps`) over "
                 f"their last {MAP_WINDOW:g} time units (all of a shorter run), in {MAP_BLOCKS} blocks, the errors the "
                 "blocks' standard error: ours from their snapshots, LAMMPS's from its restart files (one every 10 time "
-                "units) as snapshots. Units: sqrt(gD), mgD.\n\n| run | code / contact.model | instants (t, sqrt(D/g)) | regime | "
+                "units) as snapshots. Units: sqrt(gD), mgD.\n\n| θ, start | code, contact.model | instants (t, sqrt(D/g)) | regime | "
                 + " | ".join(label for _, label in MAP_QUANTITIES) + " |\n" + "|---" * (4 + len(MAP_QUANTITIES)) + "|\n")
         for r, count, first, s in rows:
             cells = [f"{s[q][0]:.3g} ± {s[q][1]:.2g}" if s[q][1] > 0 else f"{s[q][0]:.3g}" for q, _ in MAP_QUANTITIES]
             every = RESTART_INTERVAL if r["code"] == "lammps" else r["snapshot_every"]
             last = first + (count - 1) * every
-            code = "LAMMPS 20220106" if r["code"] == "lammps" else f"flatchute {r['model']}"
-            f.write(f"| a{r['angle']} {r['state']} | {code} | {count}: {first:g} … {last:g} | {s['regime'][2]} | "
+            f.write(f"| {r['angle']}°, {start_name(r['state'])} | {NAMES[label(r)]} | {count}: {first:g} … {last:g} | {s['regime'][2]} | "
                     + " | ".join(cells) + " |\n")
     os.replace(path + ".part", path)
     print(f"written: {path}")

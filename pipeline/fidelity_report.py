@@ -6,6 +6,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from compare_lammps import NAMES, label, start_name  # noqa: E402
+
 # When two runs from one state part: LAMMPS against the variant that is its model (round-off, then
 # chaos), our default against that variant (the readings), and each reading alone against the default
 # (what that reading does before chaos swamps it).
@@ -16,21 +18,6 @@ WINDOWS = [(0, 20), (20, 50), (90, 110), (190, 210), (290, 310), (390, 410), (45
 STYLE = {"flatchute": ("tab:blue", "-"), "lammps": ("tab:red", "-"), "lammps-code": ("k", "--"),
          "only-sliding_spring": ("tab:orange", ":"), "only-damping": ("tab:green", ":"),
          "only-dashpot_velocity": ("tab:purple", ":"), "only-spring_turn": ("tab:brown", ":")}
-
-
-# What each run is, in the words of docs/fidelity.md.
-NAMES = {"flatchute": "flatchute default", "lammps": "flatchute, LAMMPS's readings", "lammps-code": "LAMMPS 20220106",
-         "only-sliding_spring": "LAMMPS's sliding rule alone", "only-damping": "LAMMPS's damping alone",
-         "only-dashpot_velocity": "LAMMPS's dashpot velocity alone", "only-spring_turn": "LAMMPS's spring turn alone"}
-
-
-def label(r):
-    return "lammps-code" if r["code"] == "lammps" else r["model"]
-
-
-def start_name(state):
-    """settled-s1 → pack s1, developed-21 → developed."""
-    return state.replace("settled-", "pack ").replace("developed-21", "developed")
 
 
 def write_report(runs, read_series, window_mean, out_dir):
