@@ -58,6 +58,9 @@ set_tests_properties(campaign_commit_and_resume PROPERTIES TIMEOUT 900)
 # campaign-status's "at rest since t" against where a real run of a settling pile stops.
 add_test(NAME campaign_status_at_rest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_status_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(campaign_status_at_rest PROPERTIES TIMEOUT 300)
+# The local campaign's schedule: a slot freed once nothing waits goes to the run still going, as threads.
+add_test(NAME campaign_schedule COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_schedule_check.py)
+set_tests_properties(campaign_schedule PROPERTIES TIMEOUT 120)
 # make figures with part of a preset's results committed (stops, points to the campaign) and with all.
 add_test(NAME make_figures_from_committed_results COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/make_messages.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 # θ_min of a sweep, or the bound a one-sided sweep gives, against the paper's range.
