@@ -79,18 +79,9 @@ def iso(text):
     return True
 
 
-def check(path):
-    """The RO-Crate 1.1 requirements (metadata descriptor, root data entity, data entities, context) and
-    the files themselves. Returns a list of problems."""
+def root_problems(by_id):
+    """The metadata descriptor's and the root data entity's requirements."""
     problems = []
-    crate = json.load(open(path))
-    if crate.get("@context") != "https://w3id.org/ro/crate/1.1/context":
-        problems.append("@context is not the RO-Crate 1.1 context")
-    graph = crate.get("@graph", [])
-    ids = [e.get("@id") for e in graph]
-    if len(ids) != len(set(ids)):
-        problems.append("duplicate @id in @graph")
-    by_id = {e["@id"]: e for e in graph}
     d = by_id.get("ro-crate-metadata.json")
     if not d or d.get("@type") != "CreativeWork" or d.get("about", {}).get("@id") != "./" or \
             not d.get("conformsTo", {}).get("@id", "").startswith(SPEC):
@@ -108,8 +99,13 @@ def check(path):
         iso(r.get("datePublished", ""))
     except ValueError:
         problems.append("root data entity: datePublished is not ISO 8601")
-    crate_dir = os.path.dirname(os.path.abspath(path))
-    for part in r.get("hasPart", []):
+    return problems
+
+
+def part_problems(by_id, crate_dir):
+    """Each data entity of the root's hasPart: a File in @graph, on disk, with the crate's SHA-256."""
+    problems = []
+    for part in by_id.get("./", {}).get("hasPart", []):
         e = by_id.get(part["@id"])
         if e is None:
             problems.append(f"hasPart {part['@id']} has no entity in @graph")
@@ -121,6 +117,12 @@ def check(path):
             problems.append(f"{part['@id']}: not on disk")
         elif sha256(on_disk) != e.get("sha256"):
             problems.append(f"{part['@id']}: SHA-256 differs from the crate's")
+    return problems
+
+
+def action_problems(graph, by_id):
+    """Each CreateAction (a pipeline step): its instrument, times and results, all in @graph."""
+    problems = []
     for a in (e for e in graph if e.get("@type") == "CreateAction"):
         for key in ("instrument", "startTime", "endTime", "result"):
             if key not in a:
@@ -134,6 +136,22 @@ def check(path):
             except ValueError:
                 problems.append(f"{a['@id']}: {key} is not ISO 8601")
     return problems
+
+
+def check(path):
+    """The RO-Crate 1.1 requirements (metadata descriptor, root data entity, data entities, context) and
+    the files themselves. Returns a list of problems."""
+    problems = []
+    crate = json.load(open(path))
+    if crate.get("@context") != "https://w3id.org/ro/crate/1.1/context":
+        problems.append("@context is not the RO-Crate 1.1 context")
+    graph = crate.get("@graph", [])
+    ids = [e.get("@id") for e in graph]
+    if len(ids) != len(set(ids)):
+        problems.append("duplicate @id in @graph")
+    by_id = {e["@id"]: e for e in graph}
+    return problems + root_problems(by_id) + part_problems(by_id, os.path.dirname(os.path.abspath(path))) + \
+        action_problems(graph, by_id)
 
 
 def main():

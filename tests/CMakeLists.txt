@@ -58,6 +58,8 @@ set_tests_properties(campaign_commit_and_resume PROPERTIES TIMEOUT 900)
 # campaign-status's "at rest since t" against where a real run of a settling pile stops.
 add_test(NAME campaign_status_at_rest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_status_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(campaign_status_at_rest PROPERTIES TIMEOUT 300)
+# make crate's --check: a valid RO-Crate passes, each breakage of it is named.
+add_test(NAME crate_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/crate_check.py)
 # The local campaign's schedule: a slot freed once nothing waits goes to the run still going, as threads.
 add_test(NAME campaign_schedule COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_schedule_check.py)
 set_tests_properties(campaign_schedule PROPERTIES TIMEOUT 120)
