@@ -22,8 +22,8 @@ A run that finishes is analysed by the next `run`, `status` or `commit` (on this
 `commit` copies, for each finished run, its analysis tables, averages.h5 (its grids in single precision:
 pipeline/single_precision.py), series.csv and event-log lines to data/results/PRESET/NAME/, and for each unfinished one its checkpoint, series and averages to
 data/campaign/PRESET/NAME/ (removed once the run is finished): `git add data/` and commit.
-`status` prints each run's state, simulated time and the hours left at its measured speed (with
-Slurm, the job's state in the queue too).
+`status` prints each run's state, simulated time and the hours left at its measured speed (a running
+run's at its speed now; with Slurm, the job's state in the queue too).
 """
 import argparse
 import csv
@@ -382,6 +382,22 @@ def speeds(preset):
     return {run: 3600 * t / s for run, (t, s) in total.items() if s > 0 and t > 0}
 
 
+def current_speed(preset, run, recent=600):
+    """A running simulation's speed now (time units per wall-clock hour), from its latest progress line
+    ("[run] step N/M t=T (..%) S steps/s ..."), when its log was written in the last `recent` seconds;
+    None otherwise. Closer to what is left than the speed over all its segments, which counts the
+    stretches it shared a core with other work."""
+    import re
+    path = os.path.join(preset.sim_dir, f"{run}.log")
+    if not os.path.exists(path) or time.time() - os.path.getmtime(path) > recent:
+        return None
+    m = re.search(r"step (\d+)/\d+ t=([0-9.]+) .*?([0-9.]+) steps/s", last_progress(preset, run))
+    if not m or int(m.group(1)) == 0:
+        return None
+    step, t, per_second = int(m.group(1)), float(m.group(2)), float(m.group(3))
+    return 3600 * per_second * t / step
+
+
 def run_status(preset, run, speed):
     cfg = os.path.join(preset.runs_dir, f"{run}.toml")
     duration = toml_value(cfg, "run", "duration", 100.0)
@@ -433,7 +449,7 @@ def cmd_status(args):
     print(f"{'run':16} {'t sqrt(D/g)':>11} {'hours left':>10}  state")
     total_hours, unknown = 0.0, 0
     for run in preset.runs:
-        speed = measured.get(run, typical / holdup[run] if typical else None)
+        speed = current_speed(preset, run) or measured.get(run, typical / holdup[run] if typical else None)
         state, t, hours = run_status(preset, run, speed)
         if hours is None and not state.startswith("done") and state != "stopped":
             unknown += 1

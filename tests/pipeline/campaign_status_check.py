@@ -2,15 +2,17 @@
 """`make campaign-status` says when a run's pile is at rest, and when the simulation will call it
 stopped: a real run of grains dropped on a level base (they settle within a few time units) ends
 once its kinetic energy has stayed below the stopped threshold for the steady-state interval; the
-status's at_rest_since() on that run's series must put the stop where the simulation put it.
+status's at_rest_since() on that run's series must put the stop where the simulation put it. And a
+running run's hours left go by its speed now, read from its latest progress line.
 Run by CTest: campaign_status_check.py BUILD_DIR."""
 import os
 import shutil
 import subprocess
 import sys
+import types
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-from campaign import at_rest_since  # noqa: E402
+from campaign import at_rest_since, current_speed  # noqa: E402
 
 build = sys.argv[1]
 work = os.path.join(build, "test-scratch", "campaign_status")
@@ -47,3 +49,16 @@ with open(empty, "w") as f:
     f.write(open(series).readline())
 assert at_rest_since(empty) is None
 print(f"at rest since t = {rest:g}; the simulation called it stopped at t = {end:g} (interval {interval:g})")
+
+# The speed now: 500 steps/s of dt = 10⁻⁴ is 180 time units an hour; a log not written for an hour is
+# not a running run's.
+preset = types.SimpleNamespace(sim_dir=work)
+with open(os.path.join(work, "r.log"), "w") as f:
+    f.write("[r] step 1000/2000 t=0.10 (50.0%) 400 steps/s ETA 3s KE=1 mgD\n"
+            "[r] step 2000/4000 t=0.20 (50.0%) 500 steps/s ETA 4s KE=1 mgD contacts=9\n")
+speed = current_speed(preset, "r")
+assert speed is not None and abs(speed - 180) < 1e-9, speed
+os.utime(os.path.join(work, "r.log"), (0, os.path.getmtime(os.path.join(work, "r.log")) - 3600))
+assert current_speed(preset, "r") is None
+assert current_speed(preset, "absent") is None
+print("a running run's speed now from its progress line: 180 time units an hour")
