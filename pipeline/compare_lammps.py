@@ -20,7 +20,9 @@ into snapshots) into docs/fidelity/maps.md.
 from their checkpoints, LAMMPS's from its restart files (a run stopped by the deadline loses at most
 its last 10 time units; a LAMMPS run continues statistically, not bit for bit). Runs live
 in build/compare-lammps/; each finished one's series is copied, decimated to one row per time unit,
-to docs/fidelity/series/NAME.csv. Units: time sqrt(D/g), energy mgD per grain, velocity sqrt(gD).
+to docs/fidelity/series/NAME.csv. A run that another `run` is running is left to it (a lock per run in
+build/compare-lammps/locks/, held by the simulation too). Units: time sqrt(D/g), energy mgD per grain,
+velocity sqrt(gD).
 """
 import argparse
 import csv
@@ -242,9 +244,34 @@ def lammps_finish(out, target):
     os.replace(target + ".part", target)
 
 
+def claim(name):
+    """An exclusive lock on run `name` (WORK/locks/NAME.lock: outside the run's folder, which a fresh
+    start empties), held by the returned file and by every process it is passed to; None when another
+    compare job holds it. LAMMPS has no lock of its own, and two jobs appending to one run's restarts and
+    series would spoil it."""
+    import fcntl
+    os.makedirs(os.path.join(WORK, "locks"), exist_ok=True)
+    f = open(os.path.join(WORK, "locks", f"{name}.lock"), "w")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        f.close()
+        return None
+    return f
+
+
+SKIPPED = []  # the runs another compare job was running
+
+
 def start(job):
-    """The job's process, started; None when it is done already."""
+    """The job's process, started; None when it is done already or another compare job runs it."""
     if os.path.exists(job["product"]):
+        return None
+    lock = claim(job["name"])
+    if lock is None:
+        print(f"[{time.strftime('%H:%M:%S')}] {job['name']}: another compare job is running it, left to that one",
+              flush=True)
+        SKIPPED.append(job["name"])
         return None
     os.makedirs(job["out"], exist_ok=True)
     log = open(os.path.join(job["out"], "stdout.log"), "a")
@@ -259,10 +286,13 @@ def start(job):
             log = open(os.path.join(job["out"], "stdout.log"), "a")
         env = dict(os.environ)
     print(f"[{time.strftime('%H:%M:%S')}] start {job['name']}", flush=True)
-    return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=job["out"])
+    # The simulation holds the lock too (it outlives this job if this job is killed); this job, until finish.
+    job["lock"] = lock
+    return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=job["out"], pass_fds=(lock.fileno(),))
 
 
 def finish(job, code):
+    job.pop("lock").close()
     if code != 0:
         print(f"[{time.strftime('%H:%M:%S')}] {job['name']} FAILED (exit {code}); see {job['out']}/stdout.log", flush=True)
         return False
@@ -322,7 +352,8 @@ def cmd_run(args):
     if failed or stopped:
         sys.exit("the starting states are not all made")
     failed, stopped = run_queue([run_job(r) for r in runs], args.jobs, deadline)
-    print(f"{failed} failed; {'stopped at the deadline' if stopped else 'all done'}")
+    print(f"{failed} failed; {'stopped at the deadline' if stopped else 'all done'}"
+          + (f"; left to the other compare job that runs them: {', '.join(SKIPPED)}" if SKIPPED else ""))
     sys.exit(1 if failed else 0)
 
 

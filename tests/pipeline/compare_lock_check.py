@@ -1,0 +1,39 @@
+#!/usr/bin/python3
+"""make compare-lammps's lock per run (pipeline/compare_lammps.py): while a job runs a comparison run,
+another job's start leaves it alone (no process, named as left to the other); the lock lives with the
+simulation it was passed to, so a killed job's LAMMPS still holds it; once that ends the run can be
+taken again. Run by CTest."""
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
+import compare_lammps  # noqa: E402
+
+
+def expect(condition, what):
+    if not condition:
+        sys.exit(f"compare lock: {what}")
+
+
+def main():
+    compare_lammps.WORK = tempfile.mkdtemp()
+    job = {"name": "a16-settled-s9-lammps", "product": os.path.join(compare_lammps.WORK, "none.csv"),
+           "out": os.path.join(compare_lammps.WORK, "a16-settled-s9-lammps")}
+    held = compare_lammps.claim(job["name"])
+    expect(held is not None, "a free run could not be claimed")
+    expect(compare_lammps.start(job) is None and compare_lammps.SKIPPED == [job["name"]],
+           "a run held by another job was started again")
+    # A simulation the lock was passed to holds it after the job lets go (or is killed).
+    child = subprocess.Popen(["sleep", "30"], pass_fds=(held.fileno(),))
+    held.close()
+    expect(compare_lammps.claim(job["name"]) is None, "the lock went with the job, not with its simulation")
+    child.kill(), child.wait()
+    again = compare_lammps.claim(job["name"])
+    expect(again is not None, "the run could not be taken again once its simulation ended")
+    print("compare lock: a run being run is left alone; the lock lives with its simulation")
+
+
+if __name__ == "__main__":
+    main()
