@@ -53,11 +53,12 @@ void check_fit_input(const std::string& what, const std::vector<double>& x, cons
     throw FitError(fmt::format("{}: every point has the same x = {}; the curve is undetermined", what, x.front()));
 }
 
-FitResult least_squares(const Model& m, const std::vector<double>& x, const std::vector<double>& y,
-                        const std::vector<double>& sigma, std::vector<double> start, const std::vector<double>& lower,
-                        const std::vector<double>& upper, bool global) {
+namespace {
+//! Minimises the χ² of `pr` from `start` (replaced by the minimum) within the bounds: a seeded global
+//! search first when `global`, then a local polish. Returns the least χ².
+double minimise(Problem& pr, std::vector<double>& start, const std::vector<double>& lower,
+                const std::vector<double>& upper, bool global) {
   const unsigned n = static_cast<unsigned>(start.size());
-  Problem pr{&m, &x, &y, &sigma, std::vector<double>(n)};
   double best = 0;
   if (global) {
     nlopt::opt g(nlopt::GN_CRS2_LM, n);
@@ -83,30 +84,45 @@ FitResult least_squares(const Model& m, const std::vector<double>& x, const std:
     local.optimize(start, best);
   } catch (const nlopt::roundoff_limited&) {
   }
+  return best;
+}
 
-  FitResult r;
-  r.parameters = start;
-  r.chi2 = best;
-  r.dof = static_cast<int>(x.size()) - static_cast<int>(n);
+//! The parameters' errors (from the covariance of the weighted Jacobian at the fit, scaled by χ²/dof
+//! when the points have no error bars), R² and the rms residual of the fit `r`.
+void add_errors_and_quality(const Model& m, const std::vector<double>& x, const std::vector<double>& y,
+                            const std::vector<double>& sigma, std::vector<double>& g, FitResult& r) {
+  const std::size_t n = r.parameters.size();
   gsl_matrix* J = gsl_matrix_alloc(x.size(), n);
   gsl_matrix* cov = gsl_matrix_alloc(n, n);
   double ss_res = 0, ss_tot = 0, mean = 0;
   for (double v : y) mean += v / y.size();
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double w = sigma.empty() ? 1.0 : 1.0 / sigma[i];
-    m.gradient(x[i], start, pr.g);
-    for (unsigned k = 0; k < n; ++k) gsl_matrix_set(J, i, k, pr.g[k] * w);
-    const double res = y[i] - m.value(x[i], start);
+    m.gradient(x[i], r.parameters, g);
+    for (std::size_t k = 0; k < n; ++k) gsl_matrix_set(J, i, k, g[k] * w);
+    const double res = y[i] - m.value(x[i], r.parameters);
     ss_res += res * res;
     ss_tot += (y[i] - mean) * (y[i] - mean);
   }
   gsl_multifit_covar(J, 1e-12, cov);
   const double scale = sigma.empty() && r.dof > 0 ? r.chi2 / r.dof : 1.0;
-  for (unsigned k = 0; k < n; ++k) r.errors.push_back(std::sqrt(gsl_matrix_get(cov, k, k) * scale));
+  for (std::size_t k = 0; k < n; ++k) r.errors.push_back(std::sqrt(gsl_matrix_get(cov, k, k) * scale));
   gsl_matrix_free(J);
   gsl_matrix_free(cov);
   r.r2 = ss_tot > 0 ? 1 - ss_res / ss_tot : std::nan("");
   r.rms = std::sqrt(ss_res / x.size());
+}
+}  // namespace
+
+FitResult least_squares(const Model& m, const std::vector<double>& x, const std::vector<double>& y,
+                        const std::vector<double>& sigma, std::vector<double> start, const std::vector<double>& lower,
+                        const std::vector<double>& upper, bool global) {
+  Problem pr{&m, &x, &y, &sigma, std::vector<double>(start.size())};
+  FitResult r;
+  r.chi2 = minimise(pr, start, lower, upper, global);
+  r.parameters = start;
+  r.dof = static_cast<int>(x.size()) - static_cast<int>(start.size());
+  add_errors_and_quality(m, x, y, sigma, pr.g, r);
   return r;
 }
 

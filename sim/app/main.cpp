@@ -37,10 +37,70 @@ void print_config_docs() {
     fmt::print("| `{}` | `{}` | {} | {} | {} |\n", k.key, k.default_value, k.units.empty() ? "–" : k.units,
                k.allowed, k.meaning);
 }
+
+//! What the command line asks for.
+struct Arguments {
+  std::string config_path, out_dir;
+  std::vector<std::string> overrides;
+  flatchute::RunOptions options;
+  int threads = 0;
+  bool quiet = false, print_config = false, config_docs = false;
+};
+
+//! The options, each with its help line, bound to `a`.
+void declare_options(CLI::App& app, Arguments& a) {
+  app.add_option("--config", a.config_path, "TOML run description (default: the paper's defaults)");
+  app.add_option("--set", a.overrides, "override one key, e.g. --set geometry.angle_deg=21 (repeatable)");
+  app.add_option("--out", a.out_dir, "run directory (created; must not hold a run unless --resume)");
+  app.add_flag("--resume", a.options.resume, "continue the run in --out from its latest checkpoint");
+  app.add_option("--threads", a.threads, "OpenMP threads (default: OMP_NUM_THREADS); results do not depend on it")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--quiet", a.quiet, "no progress lines on stderr");
+  app.add_option("--progress-every", a.options.progress_every, "seconds between two progress lines (default 5)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--label", a.options.label, "put [LABEL] before each progress line (runs side by side)");
+  app.add_flag("--profile", a.options.profile,
+               "print the time split (neighbour build, contacts, walls, integration, output) and each thread's work");
+  app.add_flag("--serial-reference", a.options.serial_reference,
+               "step by the plain serial path (one thread, every listed pair through the contact law): the same "
+               "bytes as the threaded step, several times slower; for checking it");
+  app.add_flag("--print-config", a.print_config, "print the resolved configuration as TOML and exit");
+  app.set_version_flag("--version", flatchute::build_info(),
+                       "print the code version, build flags, compiler and library versions");
+  app.add_flag("--config-docs", a.config_docs, "print every config key with default, units and allowed values (Markdown)");
+  app.add_option("--stop-after-step", a.options.stop_after_step, "stop at this step as if killed (restart tests)")
+      ->group("");
+}
+
+//! Does what `a` asks; returns the exit status (2: a bad config or command line, 1: a failed run).
+int run(Arguments& a) {
+  using namespace flatchute;
+  try {
+    Config c = a.config_path.empty() ? parse_config("", a.overrides, "<defaults>") : load_config(a.config_path, a.overrides);
+    if (a.print_config) {
+      fmt::print("{}", to_toml(c));
+      return 0;
+    }
+    if (a.out_dir.empty()) {
+      fmt::print(stderr, "error: --out DIR is required (see --help)\n");
+      return 2;
+    }
+    if (a.threads > 0) omp_set_num_threads(a.threads);
+    a.options.progress = !a.quiet;
+    a.options.stop_requested = &stop_signal;
+    run_simulation(c, a.out_dir, a.options);
+  } catch (const ConfigError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace flatchute;
   catch_stop_signals();
   CLI::App app{
       "flatchute-sim: DEM simulation of a granular flow down a flat frictional channel (Brodu, Richard & Delannay).\n"
@@ -50,57 +110,12 @@ int main(int argc, char** argv) {
       "(or --config-docs). On SIGTERM or SIGINT the run finishes its stretch of steps (at most 1,000), writes a\n"
       "checkpoint and exits 0: --resume continues it, to the same bytes as a run that never stopped.\n"
       "Example: flatchute-sim --config data/presets/channel.toml --set geometry.angle_deg=21 --out runs/a21"};
-  std::string config_path, out_dir;
-  std::vector<std::string> overrides;
-  RunOptions options;
-  int threads = 0;
-  bool quiet = false, print_config = false, config_docs = false;
-  app.add_option("--config", config_path, "TOML run description (default: the paper's defaults)");
-  app.add_option("--set", overrides, "override one key, e.g. --set geometry.angle_deg=21 (repeatable)");
-  app.add_option("--out", out_dir, "run directory (created; must not hold a run unless --resume)");
-  app.add_flag("--resume", options.resume, "continue the run in --out from its latest checkpoint");
-  app.add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS); results do not depend on it")
-      ->check(CLI::PositiveNumber);
-  app.add_flag("--quiet", quiet, "no progress lines on stderr");
-  app.add_option("--progress-every", options.progress_every, "seconds between two progress lines (default 5)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--label", options.label, "put [LABEL] before each progress line (runs side by side)");
-  app.add_flag("--profile", options.profile,
-               "print the time split (neighbour build, contacts, walls, integration, output) and each thread's work");
-  app.add_flag("--serial-reference", options.serial_reference,
-               "step by the plain serial path (one thread, every listed pair through the contact law): the same "
-               "bytes as the threaded step, several times slower; for checking it");
-  app.add_flag("--print-config", print_config, "print the resolved configuration as TOML and exit");
-  app.set_version_flag("--version", build_info(), "print the code version, build flags, compiler and library versions");
-  app.add_flag("--config-docs", config_docs, "print every config key with default, units and allowed values (Markdown)");
-  app.add_option("--stop-after-step", options.stop_after_step, "stop at this step as if killed (restart tests)")
-      ->group("");
+  Arguments a;
+  declare_options(app, a);
   CLI11_PARSE(app, argc, argv);
-
-  if (config_docs) {
+  if (a.config_docs) {
     print_config_docs();
     return 0;
   }
-  try {
-    Config c = config_path.empty() ? parse_config("", overrides, "<defaults>") : load_config(config_path, overrides);
-    if (print_config) {
-      fmt::print("{}", to_toml(c));
-      return 0;
-    }
-    if (out_dir.empty()) {
-      fmt::print(stderr, "error: --out DIR is required (see --help)\n");
-      return 2;
-    }
-    if (threads > 0) omp_set_num_threads(threads);
-    options.progress = !quiet;
-    options.stop_requested = &stop_signal;
-    run_simulation(c, out_dir, options);
-  } catch (const ConfigError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 1;
-  }
-  return 0;
+  return run(a);
 }
