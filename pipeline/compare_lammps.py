@@ -11,7 +11,7 @@ figure of docs/fidelity.md, from the series committed under docs/fidelity/series
 finished runs' roll pair, layering and ν̄ with flatchute-analyze (LAMMPS's from its restart files made
 into snapshots) into docs/fidelity/maps.md.
 
-    pipeline/compare_lammps.py run [--only NAME ...] [--deadline-minutes M] [--jobs 2]
+    pipeline/compare_lammps.py run [--only NAME ...] [--deadline-minutes M] [--jobs 2] [--nice N]
     pipeline/compare_lammps.py report
     pipeline/compare_lammps.py maps
     pipeline/compare_lammps.py list
@@ -263,8 +263,21 @@ def claim(name):
 SKIPPED = []  # the runs another compare job was running
 
 
-def start(job):
-    """The job's process, started; None when it is done already or another compare job runs it."""
+def lower_priority(pid, nice):
+    """Gives process `pid`, alone in its session, the CPU priority `nice`. Linux shares the CPU between
+    sessions first (autogroups), then between the processes of each, so a plain nice would not make a
+    comparison run yield to the campaign's, each in a session of its own: the session's nice does (its
+    children, LAMMPS under mpirun, share it). Without autogroups, the process's own nice."""
+    try:
+        with open(f"/proc/{pid}/autogroup", "w") as f:
+            f.write(str(nice))
+    except OSError:
+        os.setpriority(os.PRIO_PROCESS, pid, nice)
+
+
+def start(job, nice=0):
+    """The job's process, started in a session of its own at CPU priority `nice`; None when it is done
+    already or another compare job runs it."""
     if os.path.exists(job["product"]):
         return None
     lock = claim(job["name"])
@@ -288,7 +301,11 @@ def start(job):
     print(f"[{time.strftime('%H:%M:%S')}] start {job['name']}", flush=True)
     # The simulation holds the lock too (it outlives this job if this job is killed); this job, until finish.
     job["lock"] = lock
-    return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=job["out"], pass_fds=(lock.fileno(),))
+    p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=job["out"], pass_fds=(lock.fileno(),),
+                         start_new_session=True)
+    if nice:
+        lower_priority(p.pid, nice)
+    return p
 
 
 def finish(job, code):
@@ -312,14 +329,14 @@ def stop_queue(number, frame):
     print(f"signal {number}: every running simulation stops at its next checkpoint", flush=True)
 
 
-def run_queue(jobs, parallel, deadline):
+def run_queue(jobs, parallel, deadline, nice=0):
     pending, running, failed = list(jobs), [], 0
     while pending or running:
         if STOP:
             deadline = min(deadline, time.time())
         while pending and len(running) < parallel and time.time() < deadline:
             job = pending.pop(0)
-            p = start(job)
+            p = start(job, nice)
             if p is not None:
                 running.append((job, p))
         if not running:
@@ -348,10 +365,10 @@ def cmd_run(args):
     runs = [r for r in run_list() if not args.only or r["name"] in args.only]
     needed = sorted({r["state"] for r in runs})
     os.makedirs(os.path.join(WORK, "states"), exist_ok=True)
-    failed, stopped = run_queue([state_job(s) for s in needed], args.jobs, deadline)
+    failed, stopped = run_queue([state_job(s) for s in needed], args.jobs, deadline, args.nice)
     if failed or stopped:
         sys.exit("the starting states are not all made")
-    failed, stopped = run_queue([run_job(r) for r in runs], args.jobs, deadline)
+    failed, stopped = run_queue([run_job(r) for r in runs], args.jobs, deadline, args.nice)
     print(f"{failed} failed; {'stopped at the deadline' if stopped else 'all done'}"
           + (f"; left to the other compare job that runs them: {', '.join(SKIPPED)}" if SKIPPED else ""))
     sys.exit(1 if failed else 0)
@@ -485,6 +502,8 @@ def main():
     r.add_argument("--only", nargs="*", help="run names (see `list`)")
     r.add_argument("--deadline-minutes", type=float, default=0, help="stop (resumably) after this many minutes")
     r.add_argument("--jobs", type=int, default=2, help="simulations at once, one thread each")
+    r.add_argument("--nice", type=int, default=0, choices=range(0, 20), metavar="0..19",
+                   help="CPU priority of the simulations (e.g. 5: they yield most of the cores to a campaign's runs)")
     r.set_defaults(func=cmd_run)
     sub.add_parser("report", help="table and figure of docs/fidelity.md from the committed series").set_defaults(func=cmd_report)
     sub.add_parser("maps", help="the finished runs' roll pair, layering and ν̄ by flatchute-analyze, LAMMPS's "

@@ -141,15 +141,16 @@ bench: build
 .PHONY: bench
 
 # compare-lammps: the two codes from the same states, and each contact-model reading alone
-# (docs/fidelity.md). Runs what is missing (resumable; MINUTES sets a deadline), then the report and the
-# finished runs' maps.
+# (docs/fidelity.md). Runs what is missing (resumable; MINUTES sets a deadline, NICE the runs' CPU
+# priority beside a campaign), then the report and the finished runs' maps.
 LAMMPS_DEPS := command -v lmp >/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq lammps; }; \
   $(PY) -c "import h5py, matplotlib" 2>/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; \
   $$sudo apt-get install -y -qq python3-h5py python3-matplotlib python3-numpy; }
 MINUTES ?= 0
+NICE ?= 0
 compare-lammps: build
 	@$(LAMMPS_DEPS)
-	$(PY) pipeline/compare_lammps.py run --deadline-minutes $(MINUTES)
+	$(PY) pipeline/compare_lammps.py run --deadline-minutes $(MINUTES) --nice $(NICE)
 	$(PY) pipeline/compare_lammps.py report
 	$(PY) pipeline/compare_lammps.py maps
 

@@ -60,8 +60,8 @@ add_test(NAME campaign_status_at_rest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DI
 set_tests_properties(campaign_status_at_rest PROPERTIES TIMEOUT 300)
 # make crate's --check: a valid RO-Crate passes, each breakage of it is named.
 add_test(NAME crate_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/crate_check.py)
-# make compare-lammps's lock per run: a run another job runs is left alone; the lock lives with the simulation.
-add_test(NAME compare_lammps_lock COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/compare_lock_check.py)
+# make compare-lammps's jobs: a run another job runs is left alone (the lock lives with the simulation); --nice.
+add_test(NAME compare_lammps_jobs COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/compare_jobs_check.py)
 # The local campaign's schedule: a slot freed once nothing waits goes to the run still going, as threads.
 add_test(NAME campaign_schedule COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_schedule_check.py)
 set_tests_properties(campaign_schedule PROPERTIES TIMEOUT 120)

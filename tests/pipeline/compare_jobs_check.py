@@ -1,8 +1,9 @@
 #!/usr/bin/python3
-"""make compare-lammps's lock per run (pipeline/compare_lammps.py): while a job runs a comparison run,
-another job's start leaves it alone (no process, named as left to the other); the lock lives with the
+"""make compare-lammps's jobs (pipeline/compare_lammps.py): while a job runs a comparison run, another
+job's start leaves it alone (no process, named as left to the other); the lock lives with the
 simulation it was passed to, so a killed job's LAMMPS still holds it; once that ends the run can be
-taken again. Run by CTest."""
+taken again. And `--nice` puts a simulation's session (its autogroup, or the process without them) at
+that CPU priority. Run by CTest."""
 import os
 import subprocess
 import sys
@@ -14,7 +15,7 @@ import compare_lammps  # noqa: E402
 
 def expect(condition, what):
     if not condition:
-        sys.exit(f"compare lock: {what}")
+        sys.exit(f"compare jobs: {what}")
 
 
 def main():
@@ -32,7 +33,13 @@ def main():
     child.kill(), child.wait()
     again = compare_lammps.claim(job["name"])
     expect(again is not None, "the run could not be taken again once its simulation ended")
-    print("compare lock: a run being run is left alone; the lock lives with its simulation")
+    sleeper = subprocess.Popen(["sleep", "30"], start_new_session=True)
+    compare_lammps.lower_priority(sleeper.pid, 7)
+    group = f"/proc/{sleeper.pid}/autogroup"
+    nice = int(open(group).read().split()[-1]) if os.path.exists(group) else os.getpriority(os.PRIO_PROCESS, sleeper.pid)
+    sleeper.kill(), sleeper.wait()
+    expect(nice == 7, f"the simulation's session is at nice {nice}, not 7")
+    print("compare jobs: a run being run is left alone; the lock lives with its simulation; --nice 7 is nice 7")
 
 
 if __name__ == "__main__":
