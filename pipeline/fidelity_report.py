@@ -15,9 +15,23 @@ PARTING_TIMES = [1, 2, 3, 5, 10, 20, 50]
 PAIRS = [("lammps-code", "lammps"), ("flatchute", "lammps")] + [
     (f"only-{key}", "flatchute") for key in ("sliding_spring", "damping", "dashpot_velocity", "spring_turn")]
 WINDOWS = [(0, 20), (20, 50), (90, 110), (190, 210), (290, 310), (390, 410), (450, 500)]
+# In the figure the colour is the code and its readings; the packs other than s1 are paler, each with a
+# line of its own.
 STYLE = {"flatchute": ("tab:blue", "-"), "lammps": ("tab:red", "-"), "lammps-code": ("k", "--"),
          "only-sliding_spring": ("tab:orange", ":"), "only-damping": ("tab:green", ":"),
          "only-dashpot_velocity": ("tab:purple", ":"), "only-spring_turn": ("tab:brown", ":")}
+PACK_LINE = {"settled-s2": "-", "settled-s3": "-.", "settled-s4": (0, (1, 1))}
+
+
+def line_style(r, runs):
+    """Colour, line, width and opacity of run r's curve: its reading's, paler for the other packs, and
+    wide and faint under a longer run of the same reading from the same state (whose start it is)."""
+    colour, ls = STYLE[label(r)]
+    ls, alpha = PACK_LINE.get(r["state"], ls), 1.0 if r["state"] in ("settled-s1", "developed-21") else 0.5
+    outlasted = any(o is not r and label(o) == label(r) and o["state"] == r["state"] and o["angle"] == r["angle"]
+                    and o["duration"] > r["duration"] for o in runs)
+    return {"color": colour, "ls": ls, "lw": 3 if outlasted else 1, "alpha": 0.3 if outlasted else alpha,
+            "zorder": 1 if outlasted else 2}
 
 
 def write_report(runs, read_series, window_mean, out_dir):
@@ -51,9 +65,7 @@ def write_report(runs, read_series, window_mean, out_dir):
             s = read_series(r["name"]) if r["angle"] == angle else None
             if s is None:
                 continue
-            colour, ls = STYLE[label(r)]
-            alpha = 1.0 if r["state"] in ("settled-s1", "developed-21") else 0.45
-            ax.plot([p[0] for p in s], [p[2] for p in s], color=colour, ls=ls, lw=1, alpha=alpha,
+            ax.plot([p[0] for p in s], [p[2] for p in s], **line_style(r, runs),
                     label=f"{NAMES[label(r)]}, {start_name(r['state'])}" + ("" if r["duration"] == 500 else f", to {r['duration']:g}"))
         ax.set_title(f"θ = {angle}°", fontsize=9)
         ax.set_xlabel("t  ($\\sqrt{D/g}$)")
