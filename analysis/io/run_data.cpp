@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "io/hdf5_file.hpp"
+
 namespace fs = std::filesystem;
 
 namespace flatchute::analysis {
@@ -63,6 +65,11 @@ RunData open_run(const std::string& dir) {
   for (const auto& [index, path] : found) {
     r.snapshots.push_back(path);
     r.snapshot_times.push_back(static_cast<double>(index) * r.config.snapshot_every);
+  }
+  // A flow that stopped between two snapshots left its pile (docs/snapshot-format.md), the run's last state.
+  if (fs::exists(d / "pile.h5")) {
+    r.snapshots.push_back((d / "pile.h5").string());
+    r.snapshot_times.push_back(h5::File::open(r.snapshots.back()).attribute_double("/", "time"));
   }
   return r;
 }

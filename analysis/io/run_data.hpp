@@ -17,7 +17,7 @@ struct RunData {
   std::string dir;
   Config config;
   Series series;
-  std::vector<std::string> snapshots;  //!< paths, in time order
+  std::vector<std::string> snapshots;  //!< paths, in time order; a stopped flow's pile.h5 last
   std::vector<double> snapshot_times;  //!< sqrt(D/g)
 };
 

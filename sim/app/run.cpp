@@ -181,7 +181,10 @@ class RunLoop {
     if (finished() && options_.progress)
       fmt::print(stderr, "{} is complete at t = {} (nothing to run; a longer run.duration extends a run that ran to "
                          "its duration)\n", dir_.string(), sim_->time());
-    if (!finished()) fs::remove(dir_ / "finished.txt");
+    if (!finished()) {
+      fs::remove(dir_ / "finished.txt");
+      fs::remove(dir_ / "pile.h5");
+    }
     while (!finished()) {
       const std::int64_t step = advance_stretch();
       const auto output_start = clock::now();
@@ -279,12 +282,18 @@ class RunLoop {
     const bool stop_now = c_.stop_when_averaged && averaging_over(averages_);
     if (step % snapshot_every_ == 0 || stop_now) {
       sim_->release_build_storage();  // the writes below are the run's peak of memory
-      if (step % snapshot_every_ == 0) {
+      const bool on_snapshot = step % snapshot_every_ == 0;
+      if (on_snapshot) {
         write_snapshot((dir_ / snapshot_name(step / snapshot_every_)).string(), make_snapshot(*sim_, snapshot_walls_), c_);
         snapshot_walls_.reset();
         update_xdmf(dir_, c_, step, sim_->grains().mobile_count);
+      } else if (stop_now && averages_.state() == TimeAverages::State::stopped) {
+        // The pile the flow stopped as, kept with the run's results: snapshots of earlier sittings of a
+        // campaign are not kept, and the analysis of a stopped run is of its pile.
+        write_snapshot((dir_ / "pile.h5").string(), make_snapshot(*sim_, snapshot_walls_), c_);
       }
-      if (step % checkpoint_every_ == 0 || step == total_ || stop_now) write_run_checkpoint(nullptr);
+      if (step % checkpoint_every_ == 0 || step == total_ || stop_now)
+        write_run_checkpoint(on_snapshot ? nullptr : &snapshot_walls_);
     }
     if (stop_now && averages_.state() == TimeAverages::State::stopped)
       write_averages(averages_path_.string(), c_, averages_, blocks_);  // the file says the flow stopped

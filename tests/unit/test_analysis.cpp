@@ -10,6 +10,7 @@
 #include "app/analyze.hpp"
 #include "app/run.hpp"
 #include "io/run_data.hpp"
+#include "io/snapshot.hpp"
 #include "unit/synthetic_run.hpp"
 #include "average/steady_state.hpp"
 
@@ -370,6 +371,25 @@ TEST_CASE("a flow that stops, before its window or inside it, is a stopped run a
     const Summary cut = analyse_run((dir / "run").string(), low).summary;
     CHECK(cut.get("grid_holdup").value < 1.0);
     CHECK_THAT(cut.get("warnings").note, Contains("raise averaging.height"));
+    // It stopped between two snapshots: its pile is in pile.h5, with the walls' forces since the last
+    // snapshot, and is all the analysis needs once the snapshots are gone (a campaign run resumed on
+    // another machine has only those of its last sitting).
+    const Snapshot pile = read_snapshot((dir / "run" / "pile.h5").string());
+    CHECK(pile.time == Approx(run.series.time.back()));
+    CHECK(pile.wall_steps > 0);
+    CHECK(pile.wall_steps < 10000);  // since the last snapshot (output.snapshot_every = 1 = 10^4 steps)
+    std::filesystem::remove_all(dir / "run" / "snapshots");
+    const Summary from_pile = analyse_run((dir / "run").string(), options()).summary;
+    CHECK(from_pile.get("regime").note == "stopped");
+    CHECK(from_pile.get("snapshots").value == 1);
+    CHECK(from_pile.get("grid_holdup").value == Approx(2.0).epsilon(0.01));
+    CHECK(a.summary.get("snapshots").value == 2);  // with its snapshots: the one at rest inside the interval, and the pile
+    // Going on past the stop, the run is no longer at rest where the pile was taken: pile.h5 goes.
+    auto past = overrides;
+    past.push_back("run.stop_when_averaged=false");
+    run_simulation(test::config_with(past), (dir / "run").string(),
+                   {.resume = true, .progress = false, .stop_after_step = pile.step + 10});
+    CHECK_FALSE(std::filesystem::exists(dir / "run" / "pile.h5"));
     std::filesystem::remove_all(dir);
   }
 }
