@@ -1,6 +1,7 @@
 """Shared reading and drawing for the paper's figures: one table reader, one figure writer."""
 import argparse
 import csv
+import gzip
 import math
 import os
 
@@ -25,8 +26,10 @@ def arguments(description):
 
 
 def read_table(path):
-    """A flatchute CSV table: '#' lines skipped, then a header; returns name -> numpy array."""
-    with open(path) as f:
+    """A flatchute CSV table: '#' lines skipped, then a header; returns name -> numpy array. A table
+    committed gzipped (pipeline/campaign.py, LARGEST_PLAIN_TABLE) is read from PATH.gz."""
+    opened = open(path) if os.path.exists(path) or not os.path.exists(path + ".gz") else gzip.open(path + ".gz", "rt")
+    with opened as f:
         rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))]
     header, data = rows[0], rows[1:]
     return {name: np.array([float(r[k]) for r in data]) for k, name in enumerate(header)}

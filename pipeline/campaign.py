@@ -17,7 +17,7 @@ and the next segment resumes it to the same bytes.
   its wall-time (`--signal=B:TERM@grace`); a job whose run is not finished submits the next one.
   `run --wait` stays until the queue holds none of the preset's jobs.
 A run that finishes is analysed by the next `run`, `status` or `commit` (on this machine: at once).
-`commit` copies, for each finished run, its analysis tables, averages.h5 (its grids in single precision:
+`commit` copies, for each finished run, its analysis tables (one over 2 MiB gzipped, as NAME.csv.gz), averages.h5 (its grids in single precision:
 pipeline/single_precision.py), series.csv and event-log lines to data/results/PRESET/NAME/, and for each unfinished one its checkpoint, series and averages to
 data/campaign/PRESET/NAME/ (removed once the run is finished): `git add data/` and commit.
 `status` prints each run's state, simulated time and the hours left at its measured speed (a running
@@ -25,6 +25,7 @@ run's at its speed now; with Slurm, the job's state in the queue too).
 """
 import argparse
 import csv
+import gzip
 import json
 import os
 import shutil
@@ -443,11 +444,23 @@ def cmd_status(args):
               f"({particle_steps / seconds:.3g} particle-steps/s a run; data/results/{preset.name}/*/cost.csv)")
 
 
+# A committed table larger than this goes in as NAME.gz (gzip without a timestamp: the same bytes on a
+# rerun), which paper_figures/common.py reads as it reads NAME: an H̃ = 20 run's (y, z) map is 3.4 MB.
+LARGEST_PLAIN_TABLE = 2 * 1024 * 1024
+
+
 def copy_files(source, target, names):
     os.makedirs(target, exist_ok=True)
     for name in names:
         path = os.path.join(source, name)
-        if os.path.exists(path):
+        if not os.path.exists(path):
+            continue
+        if name.endswith(".csv") and os.path.getsize(path) > LARGEST_PLAIN_TABLE:
+            with open(path, "rb") as f, gzip.GzipFile(os.path.join(target, name + ".gz"), "wb", mtime=0) as z:
+                shutil.copyfileobj(f, z)
+            if os.path.exists(os.path.join(target, name)):
+                os.remove(os.path.join(target, name))
+        else:
             shutil.copy2(path, os.path.join(target, name))
 
 
