@@ -280,6 +280,7 @@ class RunLoop {
         write_averages(averages_path_.string(), c_, averages_, blocks_);
       }
     const bool stop_now = c_.stop_when_averaged && averaging_over(averages_);
+    const bool stopped_flow = stop_now && averages_.state() == TimeAverages::State::stopped;
     if (step % snapshot_every_ == 0 || stop_now) {
       sim_->release_build_storage();  // the writes below are the run's peak of memory
       const bool on_snapshot = step % snapshot_every_ == 0;
@@ -287,7 +288,7 @@ class RunLoop {
         write_snapshot((dir_ / snapshot_name(step / snapshot_every_)).string(), make_snapshot(*sim_, snapshot_walls_), c_);
         snapshot_walls_.reset();
         update_xdmf(dir_, c_, step, sim_->grains().mobile_count);
-      } else if (stop_now && averages_.state() == TimeAverages::State::stopped) {
+      } else if (stopped_flow) {
         // The pile the flow stopped as, kept with the run's results: snapshots of earlier sittings of a
         // campaign are not kept, and the analysis of a stopped run is of its pile.
         write_snapshot((dir_ / "pile.h5").string(), make_snapshot(*sim_, snapshot_walls_), c_);
@@ -295,7 +296,7 @@ class RunLoop {
       if (step % checkpoint_every_ == 0 || step == total_ || stop_now)
         write_run_checkpoint(on_snapshot ? nullptr : &snapshot_walls_);
     }
-    if (stop_now && averages_.state() == TimeAverages::State::stopped)
+    if (stopped_flow)
       write_averages(averages_path_.string(), c_, averages_, blocks_);  // the file says the flow stopped
   }
 
