@@ -160,6 +160,15 @@ for name, claim in pub["claims"].items():
     if "untested" in claim:
         row(f"{claim['group']}: not tested by the preset", "", claim["untested"], None, "", None, status="untested")
 
+
+def repository_path(path):
+    """PATH as seen from the repository's root when it lies inside it: the committed table must not
+    depend on where the checkout is (make campaign-commit passes absolute paths)."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    relative = os.path.relpath(os.path.abspath(path), root)
+    return path if relative.startswith("..") else relative
+
+
 def write_markdown(path, counts):
     """The table for people checking the numbers: each FAIL with the measured sentences that explain it."""
     why = {}
@@ -168,7 +177,7 @@ def write_markdown(path, counts):
             why = tomllib.load(f).get("fail", {})
     unexplained = [r[0] for r in rows if r[4] == "FAIL" and r[0] not in why]
     with open(path + ".tmp", "w") as f:
-        f.write(f"# The paper's numbers against ours ({args.results})\n\n")
+        f.write(f"# The paper's numbers against ours ({repository_path(args.results)})\n\n")
         f.write("Written by `make check-published` (`pipeline/check_published.py`, the paper's values and tolerances "
                 "in `data/published.toml`). Units: degrees, mgD, sqrt(gD); the errors are the spread of the "
                 "averaging window's blocks (standard error).\n\n")

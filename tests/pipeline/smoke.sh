@@ -37,6 +37,12 @@ for q in "θ_min, side walls" "regime at 18°" "μ̂_W at 23°" "μ(I) convectiv
   grep -q "$q" <<<"$out" || { echo "check-published did not report '$q'"; exit 1; }
   grep -q "^| $q" "$md" || { echo "$md has no row '$q'"; exit 1; }
 done
+# The table names the results from the repository's root, whatever path make was given (a committed
+# table must not depend on where the checkout is).
+case "$(cd "$build" && pwd)/" in "$(pwd)/"*)
+  grep -q "^# The paper's numbers against ours (${build#"$(pwd)/"}/results/smoke)" "$md" ||
+    { echo "$md does not name its results from the repository's root: $(head -1 "$md")"; exit 1; } ;;
+esac
 # Every FAIL of the Markdown table has its explanation, or says it has none yet.
 fails=$(grep -c '| \*\*FAIL\*\* |' "$md" || true)
 explained=$(grep '| \*\*FAIL\*\* |' "$md" | grep -vc '| no explanation yet |$' || true)
