@@ -574,8 +574,12 @@ def commit_final(preset):
     if subprocess.run(drawn + ["figures"], cwd=ROOT).returncode != 0:
         sys.exit("error: the figures could not be drawn from the committed results")
     figures = os.path.join(preset.work, "figures", preset.name)
-    copy_files(figures, os.path.join(preset.committed_results, "figures"),
-               sorted(f for f in os.listdir(figures) if f.endswith(".png")))
+    target = os.path.join(preset.committed_results, "figures")
+    copy_files(figures, target, sorted(f for f in os.listdir(figures) if f.endswith(".png")))
+    with open(os.path.join(target, "README.md"), "w") as f:  # in place of figures-so-far's, which names fewer runs
+        f.write(f"# The {preset.name} preset's figures\n\nFrom all {len(preset.runs)} runs, drawn by `make campaign-commit "
+                f"PRESET={preset.name}` as `make figures PRESET={preset.name}` draws them from the committed results "
+                f"(data/results/{preset.name}/), each group's fits from all its runs.\n")
     subprocess.run(drawn + ["check-published"], cwd=ROOT)  # exits 1 when a row fails: the table says which
     print(f"figures and check-published.md: in {preset.committed_results}")
 

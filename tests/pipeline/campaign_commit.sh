@@ -74,6 +74,10 @@ test -s "$work/data/results/smoke/fits-main/fits.csv" || { echo "no fits committ
 figures=$(ls "$work"/data/results/smoke/figures/*.png | wc -l)
 test "$figures" -ge 16 || { echo "only $figures figures committed"; exit 1; }
 grep -q '^| θ_min, side walls' "$work/data/results/smoke/check-published.md" || { echo "no check-published.md"; exit 1; }
+# A second commit draws the figures again from every run, and its README says so in place of figures-so-far's.
+campaign commit --work "$work/second" --data "$work/data" > "$work/third-commit.log"
+grep -q "^From all 6 runs" "$work/data/results/smoke/figures/README.md" ||
+  { echo "figures/README.md still names the runs so far"; cat "$work/data/results/smoke/figures/README.md"; exit 1; }
 # A run left alone gets every slot as threads, to the same bytes.
 lone=$(echo "$runs" | head -1)
 rm -rf "$work/straight/runs/smoke/$lone" "$work/straight/runs/smoke/$lone.done"
