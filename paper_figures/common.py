@@ -27,7 +27,7 @@ def arguments(description):
 
 def read_table(path):
     """A flatchute CSV table: '#' lines skipped, then a header; returns name -> numpy array. A table
-    committed gzipped (pipeline/campaign.py, LARGEST_PLAIN_TABLE) is read from PATH.gz."""
+    committed gzipped (pipeline/campaign.py, LARGEST_COMMITTED_FILE) is read from PATH.gz."""
     opened = open(path) if os.path.exists(path) or not os.path.exists(path + ".gz") else gzip.open(path + ".gz", "rt")
     with opened as f:
         rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))]

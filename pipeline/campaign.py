@@ -18,7 +18,7 @@ and the next segment resumes it to the same bytes.
   `run --wait` stays until the queue holds none of the preset's jobs.
 A run that finishes is analysed by the next `run`, `status` or `commit` (on this machine: at once).
 `commit` copies, for each finished run, its analysis tables (one over 2 MiB gzipped, as NAME.csv.gz), averages.h5 (its grids in single precision:
-pipeline/single_precision.py), series.csv and event-log lines to data/results/PRESET/NAME/, and for each unfinished one its checkpoint, series and averages to
+pipeline/single_precision.py; left out, with averages.txt saying why, when even that is over 2 MiB), series.csv and event-log lines to data/results/PRESET/NAME/, and for each unfinished one its checkpoint, series and averages to
 data/campaign/PRESET/NAME/ (removed once the run is finished): `git add data/` and commit.
 `status` prints each run's state, simulated time and the hours left at its measured speed (a running
 run's at its speed now; with Slurm, the job's state in the queue too).
@@ -444,9 +444,10 @@ def cmd_status(args):
               f"({particle_steps / seconds:.3g} particle-steps/s a run; data/results/{preset.name}/*/cost.csv)")
 
 
-# A committed table larger than this goes in as NAME.gz (gzip without a timestamp: the same bytes on a
-# rerun), which paper_figures/common.py reads as it reads NAME: an H̃ = 20 run's (y, z) map is 3.4 MB.
-LARGEST_PLAIN_TABLE = 2 * 1024 * 1024
+# No committed file is larger than this: a table over it goes in as NAME.gz (gzip without a timestamp:
+# the same bytes on a rerun), which paper_figures/common.py reads as it reads NAME (an H̃ = 20 run's (y, z)
+# map is 3.4 MB); averages over it even in single precision stay out (commit_averages).
+LARGEST_COMMITTED_FILE = 2 * 1024 * 1024
 
 
 def copy_files(source, target, names):
@@ -455,7 +456,7 @@ def copy_files(source, target, names):
         path = os.path.join(source, name)
         if not os.path.exists(path):
             continue
-        if name.endswith(".csv") and os.path.getsize(path) > LARGEST_PLAIN_TABLE:
+        if name.endswith(".csv") and os.path.getsize(path) > LARGEST_COMMITTED_FILE:
             with open(path, "rb") as f, gzip.GzipFile(os.path.join(target, name + ".gz"), "wb", mtime=0) as z:
                 shutil.copyfileobj(f, z)
             if os.path.exists(os.path.join(target, name)):
@@ -464,8 +465,27 @@ def copy_files(source, target, names):
             shutil.copy2(path, os.path.join(target, name))
 
 
-def cmd_commit(args):
+def commit_averages(source, target):
+    """TARGET/averages.h5, the run's averages with their grids in single precision; when that is still
+    over LARGEST_COMMITTED_FILE (its grids' mantissas are noise, which no lossless filter shrinks: an
+    H̃ = 20 run's five blocks are 3.2 MB), TARGET/averages.txt in its place, saying why and how to get it."""
     from single_precision import write_single_precision  # h5py: only here (make campaign-commit installs it)
+    copy, note = os.path.join(target, "averages.h5"), os.path.join(target, "averages.txt")
+    write_single_precision(source, copy)
+    size = os.path.getsize(copy)
+    if size <= LARGEST_COMMITTED_FILE:
+        if os.path.exists(note):
+            os.remove(note)
+        return
+    os.remove(copy)
+    with open(note, "w") as f:
+        f.write(f"averages.h5 is not committed: its single-precision copy is {size} bytes, over the "
+                f"{LARGEST_COMMITTED_FILE} bytes a committed file may have. The tables beside this file were computed "
+                "from the run's full-precision averages; rerunning the run (make campaign, same config and seed) "
+                "writes them again, the same bytes.\n")
+
+
+def cmd_commit(args):
     preset = Preset(args)
     analyse_finished(preset)
     events = [json.loads(l) for l in open(preset.events)] if os.path.exists(preset.events) else []
@@ -478,7 +498,7 @@ def cmd_commit(args):
             copy_files(results, target, sorted(os.listdir(results)))
             copy_files(run_dir, target, ["series.csv", "config.toml", "finished.txt"])
             if os.path.exists(os.path.join(run_dir, "averages.h5")):
-                write_single_precision(os.path.join(run_dir, "averages.h5"), os.path.join(target, "averages.h5"))
+                commit_averages(os.path.join(run_dir, "averages.h5"), target)
             mine = run_events(events, run, [os.path.join(target, "events.jsonl"),
                                             os.path.join(preset.committed_progress, run, "events.jsonl")])
             write_events(mine, os.path.join(target, "events.jsonl"))

@@ -55,8 +55,9 @@ set_tests_properties(campaign_on_slurm PROPERTIES TIMEOUT 900)
 # A campaign stopped part-way, committed, continued elsewhere from the commit, and committed again.
 add_test(NAME campaign_commit_and_resume COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_commit.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(campaign_commit_and_resume PROPERTIES TIMEOUT 900)
-# A table over 2 MiB committed gzipped, byte-identical on a rerun, read back as the table (campaign.py, common.py).
-add_test(NAME large_table_committed_gzipped COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/large_table_check.py)
+# No committed file over 2 MiB: a table gzipped, byte-identical on a rerun, read back as the table
+# (campaign.py, common.py); averages still over it in single precision left out with a note.
+add_test(NAME large_files_within_commit_limit COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/large_files_check.py)
 # campaign-status's "at rest since t" against where a real run of a settling pile stops.
 add_test(NAME campaign_status_at_rest COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_status_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(campaign_status_at_rest PROPERTIES TIMEOUT 300)

@@ -281,9 +281,9 @@ class RunLoop {
       }
     const bool stop_now = c_.stop_when_averaged && averaging_over(averages_);
     const bool stopped_flow = stop_now && averages_.state() == TimeAverages::State::stopped;
-    if (step % snapshot_every_ == 0 || stop_now) {
+    const bool on_snapshot = step % snapshot_every_ == 0;
+    if (on_snapshot || stop_now) {
       sim_->release_build_storage();  // the writes below are the run's peak of memory
-      const bool on_snapshot = step % snapshot_every_ == 0;
       if (on_snapshot) {
         write_snapshot((dir_ / snapshot_name(step / snapshot_every_)).string(), make_snapshot(*sim_, snapshot_walls_), c_);
         snapshot_walls_.reset();
