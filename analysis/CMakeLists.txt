@@ -10,7 +10,8 @@ add_library(flatchute_analysis STATIC
   fit/mu_i.cpp
   fit/sweep.cpp)
 target_include_directories(flatchute_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flatchute_analysis PUBLIC flatchute_sim PkgConfig::GSL NLopt::nlopt)
+find_package(ZLIB REQUIRED)
+target_link_libraries(flatchute_analysis PUBLIC flatchute_sim PkgConfig::GSL NLopt::nlopt ZLIB::ZLIB)
 
 add_executable(flatchute-analyze app/analyze_main.cpp)
 target_link_libraries(flatchute-analyze PRIVATE flatchute_analysis CLI11::CLI11)

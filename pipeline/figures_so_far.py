@@ -36,11 +36,23 @@ def stage(done, manifest, committed, scratch):
     return results
 
 
-def fit_groups(build, results, done):
+def fit_options(preset_name):
+    """group -> flatchute-fit's options, as `make` passes them (PRESET_FIT_GROUP of the preset's runs.mk)."""
+    options = {}
+    with open(os.path.join(ROOT, "data", "runs", preset_name, "runs.mk")) as f:
+        for line in f:
+            name, _, value = line.partition(" := ")
+            if name.startswith("PRESET_FIT_"):
+                options[name[len("PRESET_FIT_"):]] = value.split()
+    return options
+
+
+def fit_groups(preset_name, build, results, done):
     fit = os.path.join(os.path.abspath(build), "bin", "flatchute-fit")
+    options = fit_options(preset_name)
     for group in sorted({r["group"] for r in done}):
         dirs = [os.path.join(results, r["name"]) for r in done if r["group"] == group]
-        subprocess.run([fit, *dirs, "--out", os.path.join(results, f"fits-{group}")], check=True,
+        subprocess.run([fit, *dirs, *options.get(group, []), "--out", os.path.join(results, f"fits-{group}")], check=True,
                        stdout=subprocess.DEVNULL)
 
 
@@ -94,7 +106,7 @@ def main():
     if not done:
         sys.exit(f"error: no run of the {args.preset} preset is committed in {committed} yet")
     scratch = os.path.join(os.path.abspath(args.work or args.build), "figures-so-far", args.preset)
-    fit_groups(args.build, stage(done, manifest, committed, scratch), done)
+    fit_groups(args.preset, args.build, stage(done, manifest, committed, scratch), done)
     failed = draw(args.preset, scratch, done)
     pngs = publish(args.preset, os.path.join(scratch, "figures"), os.path.join(committed, "figures"), done, manifest, failed)
     print(f"{len(pngs)} figures from {len(done)} of {len(manifest)} runs in {committed}/figures"

@@ -3,7 +3,7 @@
 # with; --slurm: the Slurm test's cluster). Needs root (or sudo).
 set -euo pipefail
 packages=(cmake g++ make pkg-config git libeigen3-dev libhdf5-dev libgsl-dev libnlopt-dev libnlopt-cxx-dev
-          libfmt-dev catch2 libtomlplusplus-dev libcli11-dev librandom123-dev)
+          libfmt-dev catch2 libtomlplusplus-dev libcli11-dev librandom123-dev zlib1g-dev)
 # --figures: the Debian Python that draws the figures and reads the files in the tests (/usr/bin/python3
 # with matplotlib, numpy, h5py and pandas).
 [ "${1:-}" = "--figures" ] && packages=(python3 python3-matplotlib python3-numpy python3-h5py python3-pandas)

@@ -39,6 +39,24 @@ def run_toml(preset_name, run, overrides):
     return "\n".join(lines) + "\n"
 
 
+def fit_options(path, preset, groups):
+    """flatchute-fit's options per group from the preset's [fits.GROUP] tables: `convective_from`, the
+    angle (degree) from which the group's flowing runs are on the convective branch."""
+    options = {}
+    for group, table in preset.get("fits", {}).items():
+        if group not in groups:
+            sys.exit(f"error: {path}: [fits.{group}] names no group of the preset's runs")
+        unknown = set(table) - {"convective_from"}
+        if unknown:
+            sys.exit(f"error: {path}: [fits.{group}] has {', '.join(sorted(unknown))}; the one key allowed is convective_from")
+        angle = table.get("convective_from")
+        if angle is not None:
+            if isinstance(angle, bool) or not isinstance(angle, (int, float)) or not 0 <= angle <= 90:
+                sys.exit(f"error: {path}: [fits.{group}] convective_from = {angle!r} must be an angle in [0, 90] degrees")
+            options[group] = f"--convective-from {float(angle)!r}"
+    return options
+
+
 def write_if_changed(path, text):
     if os.path.exists(path) and open(path).read() == text:
         return False
@@ -96,6 +114,7 @@ def main():
           f"PRESET_LAYERED := {preset.get('map_layered', '')}",
           f"PRESET_CONVECTIVE := {preset.get('map_convective', '')}"]
     mk += [f"PRESET_GROUP_{g} := {' '.join(v)}" for g, v in sorted(groups.items())]
+    mk += [f"PRESET_FIT_{g} := {options}" for g, options in fit_options(path, preset, groups).items()]
     write_if_changed(os.path.join(out, "manifest.csv"), "\n".join(manifest) + "\n")
     write_if_changed(os.path.join(out, "runs.mk"), "\n".join(mk) + "\n")
 

@@ -80,7 +80,7 @@ define fit_group
 $(WORK)/results/$(PRESET)/fits-$(1)/fits.csv: $(call summaries,$(1)) | $(FIT)
 	$$(STEP) --name fit:$(1) $(foreach s,$(call summaries,$(1)),--in $(s)) --out $$@ \
 	  --out-dir $(WORK)/results/$(PRESET)/fits-$(1) -- \
-	  $(FIT) $(foreach r,$(PRESET_GROUP_$(1)),$(RES_DIR)/$(r)) --out $(WORK)/results/$(PRESET)/fits-$(1)
+	  $(FIT) $(foreach r,$(PRESET_GROUP_$(1)),$(RES_DIR)/$(r)) $(PRESET_FIT_$(1)) --out $(WORK)/results/$(PRESET)/fits-$(1)
 endef
 $(foreach g,$(PRESET_GROUPS),$(eval $(call fit_group,$(g))))
 
@@ -114,7 +114,7 @@ figures-so-far: build figure-deps
 # check-published: the table on the screen and in RES_DIR/check-published.md, each FAIL explained by
 # data/results/PRESET/explanations.toml when it has a line for it.
 EXPLANATIONS := data/results/$(PRESET)/explanations.toml
-check-published: $(if $(CAMPAIGN_PART),,figures)
+check-published: $(if $(CAMPAIGN_PART),figure-deps,figures)
 	$(PY) pipeline/check_published.py --results $(CHECK_DIR) --manifest $(RUNS_DIR)/manifest.csv \
 	  --published data/published.toml --markdown $(CHECK_DIR)/check-published.md \
 	  $(if $(wildcard $(EXPLANATIONS)),--explanations $(EXPLANATIONS))

@@ -10,15 +10,38 @@
 
 #include "fit/bagnold.hpp"
 #include "fit/mu_i.hpp"
+#include "profiles/flow_profiles.hpp"
+#include "profiles/smoothing.hpp"
 
 namespace flatchute::analysis {
 namespace {
+
+//! v_x(z) as the plain average over the width of the x-averaged field v̄_x(y, z), over the cells that
+//! are part of the flow (ν above AnalysisOptions::dense): the profile whose z-derivative is the
+//! y-average ⟨∂v_x/∂z⟩ of ⟨γ̇⟩(z), and so of ⟨I⟩ (docs/check.md, "Bagnold's A").
+struct WidthAveraged {
+  std::vector<double> z, vx;
+};
+
+WidthAveraged width_averaged_vx(const Table& map) {
+  const double dense = AnalysisOptions{}.dense;
+  const auto &z = map.column("z"), &nu = map.column("packing_fraction"), &vx = map.column("vx");
+  std::map<double, std::pair<double, int>> rows;  // z → (Σ v_x, cells)
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    auto& row = rows[z[k]];
+    if (nu[k] > dense && std::isfinite(vx[k])) row.first += vx[k], ++row.second;
+  }
+  WidthAveraged p;
+  for (const auto& [height, sum] : rows)
+    p.z.push_back(height), p.vx.push_back(sum.second > 0 ? sum.first / sum.second : std::nan(""));
+  return p;
+}
 
 struct RunPoint {
   std::string dir, regime;
   double angle;
   Summary summary;
-  Table profile;
+  WidthAveraged profile;
   double value(const std::string& q) const { return summary.get(q).value; }
   double error(const std::string& q) const { return summary.get(q).error; }
 };
@@ -82,7 +105,7 @@ std::vector<RunPoint> read_runs(const std::vector<std::string>& dirs) {
     RunPoint p;
     p.dir = d;
     p.summary = read_summary((std::filesystem::path(d) / "summary.csv").string());
-    p.profile = read_table((std::filesystem::path(d) / "profile_z.csv").string());
+    p.profile = width_averaged_vx(read_table((std::filesystem::path(d) / "map_yz.csv").string()));
     p.regime = p.summary.get("regime").note;
     p.angle = p.value("angle_deg");
     runs.push_back(std::move(p));
@@ -91,11 +114,19 @@ std::vector<RunPoint> read_runs(const std::vector<std::string>& dirs) {
   return runs;
 }
 
+//! A run's branch: by its label, or, given the angle from which a sweep's flows are convective (the
+//! paper's reading of its own sweep), by its angle when it flows.
+int branch_of_run(const RunPoint& r, std::optional<double> convective_from) {
+  const int by_label = branch_of(r.regime);
+  if (!convective_from || by_label < 0) return by_label;
+  return r.angle >= *convective_from ? 1 : 0;
+}
+
 //! Every run's ⟨I⟩, μ and ν̄, with its branch (0 unidirectional, 1 convective, −1 neither).
-Table mu_i_points(const std::vector<RunPoint>& runs) {
+Table mu_i_points(const std::vector<RunPoint>& runs, std::optional<double> convective_from) {
   std::vector<double> angle, i, ie, mu, mue, nu, nue, branch;
   for (const auto& r : runs) {
-    angle.push_back(r.angle), branch.push_back(branch_of(r.regime));
+    angle.push_back(r.angle), branch.push_back(branch_of_run(r, convective_from));
     i.push_back(r.value("mean_inertial_number")), ie.push_back(r.error("mean_inertial_number"));
     mu.push_back(r.value("effective_friction")), mue.push_back(r.error("effective_friction"));
     nu.push_back(r.value("bulk_packing_fraction")), nue.push_back(r.error("bulk_packing_fraction"));
@@ -114,19 +145,19 @@ void fit_bagnold_runs(const std::vector<RunPoint>& runs, double z0, Table& bagno
   std::vector<double> c_angle, c_z, c_v, c_shape;
   for (const auto& r : runs) {
     if (branch_of(r.regime) < 0) continue;
-    const BagnoldFit bf = fit_bagnold(r.profile.column("z"), r.profile.column("vx"), r.value("hydrostatic_height"), z0);
+    const BagnoldFit bf = fit_bagnold(r.profile.z, r.profile.vx, r.value("hydrostatic_height"), z0);
     const double cos_t = std::cos(r.angle * M_PI / 180);
     const double pred = bagnold_prediction(r.value("mean_inertial_number"), r.value("bulk_packing_fraction"), cos_t);
     const double pred_e = std::abs(pred) * std::hypot(r.error("mean_inertial_number") / r.value("mean_inertial_number"),
                                             0.5 * r.error("bulk_packing_fraction") / r.value("bulk_packing_fraction"));
     b_angle.push_back(r.angle), b_A.push_back(bf.A), b_Ae.push_back(bf.A_error);
     b_vs.push_back(bf.sliding_velocity), b_vse.push_back(bf.sliding_velocity_error);
-    b_vsm.push_back(r.value("sliding_velocity")), b_vsme.push_back(r.error("sliding_velocity"));
+    b_vsm.push_back(interpolate(r.profile.z, r.profile.vx, z0)), b_vsme.push_back(r.error("sliding_velocity"));
     b_h.push_back(bf.h_prime), b_r2.push_back(bf.r2), b_rms.push_back(bf.rms);
     b_pred.push_back(pred), b_prede.push_back(pred_e), b_ratio.push_back(bf.A / pred);
     b_ratioe.push_back(std::abs(bf.A / pred) * std::hypot(bf.A_error / bf.A, pred_e / pred));  // an error is ≥ 0, whatever the sign of A
-    const auto& z = r.profile.column("z");
-    const auto& vx = r.profile.column("vx");
+    const auto& z = r.profile.z;
+    const auto& vx = r.profile.vx;
     for (std::size_t k = 0; k < z.size(); ++k)
       if (z[k] >= z0 && z[k] <= r.value("hydrostatic_height") && std::isfinite(vx[k])) {
         c_angle.push_back(r.angle), c_z.push_back(z[k] - z0);
@@ -200,13 +231,13 @@ int branch_of(const std::string& regime) {
   return -1;
 }
 
-SweepFits fit_sweep(const std::vector<std::string>& dirs, double z0) {
+SweepFits fit_sweep(const std::vector<std::string>& dirs, std::optional<double> convective_from, double z0) {
   if (dirs.empty()) throw FitError("no analysis directories given");
   refuse_mixed_runs(dirs);
   const std::vector<RunPoint> runs = read_runs(dirs);
   SweepFits f;
   fit_bagnold_runs(runs, z0, f.bagnold, f.collapse);
-  f.points = mu_i_points(runs);
+  f.points = mu_i_points(runs, convective_from);
   fit_branches(f.points, f.parameters);
   add_transition(f.points, f.parameters);
   return f;

@@ -1,4 +1,5 @@
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,12 @@ struct SweepFits {
 //! (unidirectional-layered, unidirectional), −1 no branch (stopped).
 int branch_of(const std::string& regime);
 
-//! Reads every analysis directory (summary.csv + profile_z.csv of flatchute-analyze) and fits.
-SweepFits fit_sweep(const std::vector<std::string>& analysis_dirs, double z0 = 1.5);
+//! Reads every analysis directory (summary.csv + map_yz.csv of flatchute-analyze) and fits. A is fitted
+//! to the width-averaged v̄_x(z), the profile ⟨I⟩ is made of. `convective_from`: flowing runs at this
+//! angle or above are on the convective branch, those below on the unidirectional one (the paper's
+//! assignment of its sweep, its oscillating 18° with the convective points); without it, by label.
+SweepFits fit_sweep(const std::vector<std::string>& analysis_dirs, std::optional<double> convective_from = std::nullopt,
+                    double z0 = 1.5);
 void write_sweep_fits(const std::string& out_dir, const SweepFits& f, const std::string& provenance);
 
 }  // namespace flatchute::analysis

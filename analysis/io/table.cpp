@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <gsl/gsl_version.h>
 #include <nlopt.h>
+#include <zlib.h>
 
 namespace flatchute::analysis {
 namespace {
@@ -39,9 +40,30 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-std::vector<std::vector<std::string>> read_rows(const std::string& path, std::vector<std::string>& header) {
-  std::ifstream in(path);
+//! The whole text of PATH, or of PATH.gz when only that exists (a committed table over 2 MiB is
+//! committed gzipped: pipeline/campaign.py).
+std::string read_text(const std::string& path) {
+  if (!std::filesystem::exists(path) && std::filesystem::exists(path + ".gz")) {
+    gzFile in = gzopen((path + ".gz").c_str(), "rb");
+    if (!in) throw std::runtime_error(fmt::format("cannot read table '{}.gz'", path));
+    std::string text;
+    char buffer[1 << 16];
+    int got;
+    while ((got = gzread(in, buffer, sizeof buffer)) > 0) text.append(buffer, static_cast<std::size_t>(got));
+    const bool failed = got < 0;
+    gzclose(in);
+    if (failed) throw std::runtime_error(fmt::format("'{}.gz' is not a readable gzip file", path));
+    return text;
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("cannot read table '{}'", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::vector<std::string>> read_rows(const std::string& path, std::vector<std::string>& header) {
+  std::istringstream in(read_text(path));
   std::vector<std::vector<std::string>> rows;
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;

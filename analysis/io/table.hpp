@@ -35,6 +35,7 @@ struct Summary {
 //! Writes atomically (temp + rename): `# ...` provenance lines, `# units:` line, header, rows.
 void write_table(const std::string& path, const Table& t, const std::string& provenance);
 void write_summary(const std::string& path, const Summary& s, const std::string& provenance);
+//! PATH, or PATH.gz when only the gzipped copy exists.
 Table read_table(const std::string& path);
 Summary read_summary(const std::string& path);
 

@@ -86,6 +86,34 @@ TEST_CASE("degenerate fit input gives a clear error, not a number", "[fit]") {
   CHECK_THROWS_WITH(fit_bagnold({1.0, 2.0}, {1.0, 2.0}, 1.8, 1.5), Contains("cannot determine"));
 }
 
+namespace {
+
+//! A (y, z) map whose width average over the flowing cells is `vx(z)`: v_x faster and ν larger in the
+//! middle (a mass-weighted average would be faster than vx(z)), and a dilute column (ν below the flow's
+//! threshold, v_x wild) at the wall that the average must leave out.
+Table map_across(const std::vector<double>& z, const std::vector<double>& vx) {
+  std::vector<double> y, zz, nu, v, zero;
+  const int ny = 9;
+  for (std::size_t k = 0; k < z.size(); ++k)
+    for (int j = 0; j < ny; ++j) {
+      const double shape = j == 0 ? 0 : std::cos(M_PI * (j - 4.5) / 8.0) - 0.7;  // averages to ≈ 0 over j = 1…8
+      y.push_back(j + 0.5), zz.push_back(z[k]);
+      nu.push_back(j == 0 ? 0.01 : 0.5 + 0.1 * shape);
+      v.push_back(j == 0 ? 1e3 : vx[k] * (1 + 0.3 * shape)), zero.push_back(0);
+    }
+  // make the flowing cells' mean exactly vx(z): shift each row by its own offset
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    double mean = 0;
+    for (int j = 1; j < ny; ++j) mean += v[k * ny + j] / (ny - 1);
+    for (int j = 1; j < ny; ++j) v[k * ny + j] += vx[k] - mean;
+  }
+  Table t;
+  t.add("y", "D", y).add("z", "D", zz).add("packing_fraction", "", nu).add("vx", "sqrt(gD)", v);
+  return t;
+}
+
+}  // namespace
+
 TEST_CASE("a sweep splits the branches by label and finds the jump", "[fit]") {
   struct Run {
     double angle;
@@ -115,12 +143,10 @@ TEST_CASE("a sweep splits the branches by label and finds the jump", "[fit]") {
     s.add("bulk_packing_fraction", r.nu, 0.002, "");
     s.add("hydrostatic_height", h_p, 0.05, "D");
     s.add("sliding_velocity", 2.0, 0.01, "sqrt(gD)");
-    Table t;
-    t.add("z", "D", z).add("vx", "sqrt(gD)", bagnold_profile(z, A, 2.0, h_p, 0.0, 0));
     const auto d = root / fmt::format("a{}", r.angle);
     std::filesystem::create_directories(d);
     write_summary((d / "summary.csv").string(), s, "");
-    write_table((d / "profile_z.csv").string(), t, "");
+    write_table((d / "map_yz.csv").string(), map_across(z, bagnold_profile(z, A, 2.0, h_p, 0.0, 0)), "");
     dirs.push_back(d.string());
   }
   const SweepFits f = fit_sweep(dirs);
@@ -136,4 +162,9 @@ TEST_CASE("a sweep splits the branches by label and finds the jump", "[fit]") {
   for (double ratio : f.bagnold.column("A_ratio")) CHECK(ratio == Approx(1.0).epsilon(1e-6));
   for (std::size_t k = 0; k < f.collapse.rows(); ++k)
     CHECK(f.collapse.column("v_over_A")[k] == Approx(f.collapse.column("shape")[k]).margin(1e-6));
+  // By angle (--convective-from): 17° joins the convective branch, the stopped 13° stays on none.
+  const SweepFits g = fit_sweep(dirs, 17.0);
+  CHECK(g.parameters.get("unidirectional.points").value == 3);
+  CHECK(g.parameters.get("convective.points").value == 6);
+  CHECK(g.points.column("branch").front() == -1);
 }

@@ -13,3 +13,4 @@ PRESET_GROUP_mu06 := mu06_a21
 PRESET_GROUP_mugg04 := mugg04_a15 mugg04_a18 mugg04_a19
 PRESET_GROUP_periodic_y := pbc_a5 pbc_a6 pbc_a7 pbc_a8 pbc_a9
 PRESET_GROUP_poly20 := poly20_a21
+PRESET_FIT_main := --convective-from 18.0

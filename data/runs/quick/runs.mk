@@ -5,3 +5,4 @@ PRESET_WINDOW := 100.0
 PRESET_LAYERED := a15
 PRESET_CONVECTIVE := a21
 PRESET_GROUP_main := a15 a18 a21
+PRESET_FIT_main := --convective-from 18.0
