@@ -4,6 +4,7 @@ import csv
 import gzip
 import math
 import os
+import tomllib
 
 import matplotlib
 
@@ -13,6 +14,12 @@ import numpy as np  # noqa: E402
 
 plt.rcParams.update({"font.size": 9, "figure.dpi": 150, "axes.grid": True, "grid.alpha": 0.3,
                      "svg.hashsalt": "flatchute"})
+
+
+def published():
+    """data/published.toml: the paper's values and laws."""
+    with open(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data", "published.toml"), "rb") as f:
+        return tomllib.load(f)
 
 
 def arguments(description):
@@ -110,28 +117,72 @@ def quiver_with_key(ax, x, y, u, v, colour="w", where=(0.86, 1.04)):
     return q
 
 
+def yz_map(fig, ax, args, run, field, label, cmap, norm=None, whole_height=False):
+    """RUN's x-averaged (y, z) map of `field` (where the flow is: ν > 0.05) with its secondary flow
+    (v_y, v_z) as arrows every 1 D in z and 1.5 D in y, and a colour bar; up to 14 D (map_top), or
+    with `whole_height` to a grain above the flow's top (a thick flow, H̃ = 20)."""
+    m = table(args, run, "map_yz.csv")
+    y, z = np.unique(m["y"]), np.unique(m["z"])
+    shape = (len(z), len(y))
+    dense = m["packing_fraction"].reshape(shape) > 0.05
+    ax.grid(False)  # no grid lines over a map
+    im = ax.pcolormesh(y, z, np.where(dense, m[field].reshape(shape), np.nan), shading="nearest", cmap=cmap, norm=norm)
+    s = (slice(None, None, 4), slice(None, None, 6))
+    Y, Z = np.meshgrid(y, z)
+    quiver_with_key(ax, Y[s], Z[s], np.where(dense, m["vy"].reshape(shape), np.nan)[s],
+                    np.where(dense, m["vz"].reshape(shape), np.nan)[s])
+    ax.set_ylim(0, z[dense.any(axis=1)].max() + 1 if whole_height and dense.any() else map_top(z))
+    ax.set_ylabel("$z$  ($D$)")
+    bar = fig.colorbar(im, ax=ax, label=label)
+    if isinstance(norm, matplotlib.colors.LogNorm):
+        readable_log(bar.ax.yaxis)
+    return im
+
+
 def finite(x):
     return x is not None and math.isfinite(x)
 
 
-def per_angle(args, table_name, x, y, xlabel, ylabel, size=(4.5, 3.5), legend_columns=1, setup=None, each=None):
+def per_angle(args, table_name, x, y, xlabel, ylabel, size=(4.5, 3.5), legend_columns=1, setup=None, each=None,
+              draw_stopped=False, keep=None):
     """The figures with one curve per angle: column `x` against column `y` of each run's table.
 
-    `each(ax, run, angle, colour)` adds per-run extras; `setup(ax)` the axes' own (limits, scales, lines).
+    `each(ax, run, angle, colour)` adds per-run extras; `setup(ax)` the axes' own (limits, scales, lines);
+    `keep(table)` the rows to draw (a boolean array). Runs at rest are left out, and named in the
+    legend; `draw_stopped`: drawn grey, labelled "at rest".
     """
-    rs = runs(args)
+    rs, stopped = flowing_runs(args)
     col = colours([a for _, a in rs])
     fig, ax = plt.subplots(figsize=size)
+    if draw_stopped:
+        for run, angle in runs(args):
+            if angle in stopped:
+                t = table(args, run, table_name)
+                ax.plot(t[x], t[y], color="0.6", lw=1, ls=":", label=f"{angle_label(angle)} (at rest)")
+        stopped = []
     for run, angle in rs:
         t = table(args, run, table_name)
-        keep = np.isfinite(t[x]) & np.isfinite(t[y])
-        ax.plot(t[x][keep], t[y][keep], color=col[angle], label=angle_label(angle), lw=1)
+        # Gaps stay gaps (NaN breaks the line): joining across them drew stray straight segments.
+        gap = ~(np.isfinite(t[x]) & np.isfinite(t[y]) & (keep(t) if keep else True))
+        ax.plot(np.where(gap, np.nan, t[x]), np.where(gap, np.nan, t[y]), color=col[angle], label=angle_label(angle), lw=1)
         if each:
             each(ax, run, angle, col[angle])
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if setup:
         setup(ax)
-    ax.legend(fontsize=7, ncol=legend_columns)
+    ax.legend(fontsize=7, ncol=legend_columns, title=stopped_note(stopped), title_fontsize=6)
     fig.tight_layout()
     save(fig, args.out)
+
+
+def flowing_runs(args, group="main"):
+    """The group's runs that flow, and the angles of those that stopped (left out of the per-angle
+    figures: a pile at rest is no profile of a flow, and its near-zero values stretch the axes)."""
+    rs = runs(args, group)
+    stopped = [a for run, a in rs if summary(args, run)["regime"][2] == "stopped"]
+    return [(run, a) for run, a in rs if a not in stopped], stopped
+
+
+def stopped_note(stopped):
+    return f"at rest, not drawn: {', '.join(angle_label(a) for a in stopped)}" if stopped else None

@@ -2,7 +2,7 @@
 from common import *
 
 args = arguments(__doc__)
-rs = runs(args)
+rs, stopped = flowing_runs(args)
 col = colours([a for _, a in rs])
 fig, ax = plt.subplots(figsize=(4.5, 3.5))
 angles, hp, hpe, hv = [], [], [], []
@@ -17,7 +17,7 @@ for run, angle in rs:
 ax.set_xlabel(r"$P(z)/(\rho_g g \cos\theta)$, normalised to $\tilde H$ at the base  ($D$)")
 ax.set_ylabel("$z$  ($D$)")
 ax.set_ylim(0, 15)
-ax.legend(fontsize=7, loc="upper right")
+ax.legend(fontsize=7, loc="upper right", title=stopped_note(stopped), title_fontsize=6)
 inset = ax.inset_axes([0.45, 0.42, 0.3, 0.3])
 inset.errorbar(angles, hp, yerr=hpe, fmt="o-", ms=3, label="$H_p$")
 inset.plot(angles, hv, "s-", ms=3, label="$H_v$")

@@ -13,8 +13,10 @@ def basal_point(ax, run, angle, colour):
 def setup(ax):
     ax.set_xscale("log")
     readable_log(ax.xaxis)
-    ax.set_ylim(0, 15)
+    ax.set_ylim(0, 13)
 
 
+# Only where the flow is (ν above flatchute-analyze's 0.05): the few ballistic grains above it have
+# temperatures of no profile.
 per_angle(args, "profile_z.csv", "temperature", "z", "granular temperature $T$  ($gD$)", "$z$  ($D$)", setup=setup,
-          each=basal_point)
+          each=basal_point, keep=lambda t: t["packing_fraction"] > 0.05)

@@ -90,7 +90,7 @@ MAIN_SUMMARIES := $(call summaries,main)
 # plot: one target per figure of the paper, PNG and PDF (paper_figures/NAME.py).
 FIGURES := kinetic_energy packing_fraction_z packing_fraction_map wall_friction_z pressure_z base_pressure_y \
   velocity_y velocity_z bagnold_collapse temperature_z temperature_y flow_temperature_map inertial_number_z \
-  bagnold_ratio mu_i wall_friction_table regime_diagram
+  bagnold_ratio mu_i wall_friction_table regime_diagram comparison_groups
 FIGURE_FILES := $(foreach f,$(FIGURES),$(FIG_DIR)/$(f).png)
 FIGURE_ARGS = --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv --layered $(PRESET_LAYERED) \
   --convective $(PRESET_CONVECTIVE)
