@@ -4,7 +4,11 @@ execute_process(COMMAND git -C ${SRC} rev-parse HEAD OUTPUT_VARIABLE commit
 if(NOT rc EQUAL 0 OR commit STREQUAL "")
   set(commit "unknown")
 endif()
-execute_process(COMMAND git -C ${SRC} status --porcelain --untracked-files=no
+# Dirty: a tracked file other than committed results differs from the commit. What a campaign commits
+# (data/results, data/campaign) is output, not code: committing one group's fits must not mark the next
+# group's as made by a dirty tree.
+execute_process(COMMAND git -C ${SRC} status --porcelain --untracked-files=no -- .
+                        ":(exclude)data/results" ":(exclude)data/campaign"
                 OUTPUT_VARIABLE status OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(status STREQUAL "")
   set(dirty "false")
