@@ -54,6 +54,8 @@ for k, group in enumerate(groups):
         ax.errorbar([x], [rolls[0]], yerr=[rolls[1]], fmt="o" if s["rolls_present"][0] == 1 else "x", color=f"C{k % 10}", ms=4)
         if angle in main and main[angle]["regime"][2] != "stopped":
             ax.plot([x], [main[angle]["roll_amplitude"][0]], "_", color="k", ms=10)
+if not labels:
+    ax.text(0.5, 0.5, "no comparison run in this preset", transform=ax.transAxes, ha="center")
 ax.axhline(0, color="k", lw=0.6)
 ax.set_xticks(range(len(labels)), labels, rotation=60, fontsize=6, ha="right")
 ax.set_ylabel("roll amplitude  ($\\sqrt{gD}$)\n> 0: up along the walls")
