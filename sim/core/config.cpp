@@ -170,7 +170,7 @@ void add_averaging_keys(std::vector<KeySpec>& k) {
   real("window", &AveragingInputs::window, {0, inf, true, true}, "sqrt(D/g)",
        "duration averaged, in whole blocks (the paper's 500)");
   real("latest_start", &AveragingInputs::latest_start, {0, inf, false, true}, "sqrt(D/g)",
-       "with start = \"steady\": the window starts here at the latest, flagged not steady (the paper's 800)");
+       "with start = \"steady\": the window starts here at the latest, flagged not steady (ours: the paper gives no such time)");
   real("steady_interval", &AveragingInputs::steady_interval, {0, inf, true, true}, "sqrt(D/g)",
        "trailing interval of the steady-state test (long enough to tell a plateau from a slow decay: >= 200 "
        "near the smallest angles)");
