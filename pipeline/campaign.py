@@ -37,10 +37,16 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = "/usr/bin/python3"
 STOP = False  # set by SIGTERM/SIGINT to the local campaign
-# A flow has stopped once its mean kinetic energy per grain (mgD) stays below this for the steady-state
-# interval: the simulation's stopped_kinetic_energy (sim/average/steady_state.hpp), which
-# tests/pipeline/campaign_status_check.py holds this to.
-STOPPED_KINETIC_ENERGY = 1e-3
+# A pile is at rest once its mean kinetic energy per grain (mgD) has stayed below this, and its mean
+# distance along x has grown by less than 0.01 D, over the rest interval: the simulation's
+# rest_kinetic_energy and rest_interval() (sim/average/steady_state.hpp), which
+# tests/pipeline/campaign_status_check.py holds these to.
+REST_KINETIC_ENERGY = 1e-5
+LONGEST_REST_INTERVAL = 20.0
+
+
+def rest_interval(steady_interval):
+    return min(steady_interval, LONGEST_REST_INTERVAL)
 
 
 class Preset:
@@ -90,7 +96,7 @@ def last_time(series):
 
 def at_rest_since(series):
     """The time (sqrt(D/g)) from which a series.csv's kinetic energy has stayed below
-    STOPPED_KINETIC_ENERGY, or None when its last row is above it (or it has no rows)."""
+    REST_KINETIC_ENERGY, or None when its last row is above it (or it has no rows)."""
     if not os.path.exists(series):
         return None
     with open(series) as f:
@@ -99,7 +105,7 @@ def at_rest_since(series):
         time, energy = header.index("time"), header.index("kinetic_energy")
         since = None
         for row in rows:
-            if float(row[energy]) >= STOPPED_KINETIC_ENERGY:
+            if float(row[energy]) >= REST_KINETIC_ENERGY:
                 since = None
             elif since is None:
                 since = float(row[time])
@@ -398,7 +404,7 @@ def run_status(preset, run, speed):
     elif a is None or t == 0:
         state, left = ("waiting" if t == 0 else "running"), duration - t
     elif a[0] in ("waiting", "averaging") and rest is not None:
-        interval = toml_value(cfg, "averaging", "steady_interval", 200.0)
+        interval = rest_interval(toml_value(cfg, "averaging", "steady_interval", 200.0))
         state, left = f"at rest since t = {rest:g}: stopped at t ≈ {rest + interval:g} unless it moves", rest + interval - t
     elif a[0] == "waiting":
         state, left = "running, not steady yet", min(duration, latest + window) - t

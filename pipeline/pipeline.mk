@@ -172,11 +172,17 @@ campaign: build runs
 	$(call CAMPAIGN,run) $(CAMPAIGN_RUN)
 campaign-status:
 	@$(call CAMPAIGN,status)
+# campaign-estimate: each run's particle-steps and hours and the makespan on CORES cores, predicted from
+# the paper campaign's measured runs (pipeline/campaign_estimate.py; CHECK=1 also predicts each of those
+# from the others, against its cost.csv).
+CORES ?= 2
+campaign-estimate: runs
+	@$(PY) pipeline/campaign_estimate.py --preset $(PRESET) --cores $(CORES) $(if $(CHECK),--check)
 campaign-commit:
 	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures
 	$(call CAMPAIGN,commit)
 
-.PHONY: campaign campaign-status campaign-commit
+.PHONY: campaign campaign-status campaign-commit campaign-estimate
 
 # crate: the event log's provenance as an RO-Crate 1.1 (ro-crate-metadata.json at the repository root).
 crate:

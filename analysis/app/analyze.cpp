@@ -1,10 +1,12 @@
 #include "app/analyze.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include <fmt/format.h>
 
+#include "average/steady_state.hpp"
 #include "io/averages_file.hpp"
 #include "io/provenance.hpp"
 #include "io/run_data.hpp"
@@ -65,8 +67,10 @@ WindowBlocks blocks_of_pile(const RunData& run, const AnalyzeOptions& opt, Avera
   const Config& c = run.config;
   if (run.series.time.empty()) throw std::runtime_error(fmt::format("{}: the time series is empty", run.dir));
   AnalyzeOptions at_rest = opt;
-  at_rest.from = std::ceil((run.series.time.back() - c.averaging.steady_interval) / c.snapshot_every - 1e-9) *
-                 c.snapshot_every;
+  // The snapshots inside the rest interval, or the pile alone (pile.h5, the run's last) when none is.
+  const double end = run.series.time.back();
+  at_rest.from = std::min(end, std::ceil((end - rest_interval(c.averaging.steady_interval)) / c.snapshot_every - 1e-9) *
+                                   c.snapshot_every);
   WindowBlocks w = blocks_from_snapshots(run, at_rest);
   w.averages = std::move(averages);
   w.description = "the flow stopped (averages.h5): " + w.description;

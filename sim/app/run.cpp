@@ -95,17 +95,25 @@ class RunLock {
   int fd_;
 };
 
-//! The (time, kinetic energy) rows of series.csv from time `from` on: the trailing interval a resumed
-//! run's steady-state test needs.
-std::vector<std::pair<double, double>> series_energy(const fs::path& path, double from) {
+//! The (time, kinetic energy, mean distance along x) rows of series.csv from time `from` on: the
+//! trailing interval a resumed run's steady-state and rest tests need.
+struct EnergyRow {
+  double time, kinetic_energy, distance;
+};
+
+std::vector<EnergyRow> series_energy(const fs::path& path, double from) {
   std::ifstream in(path);
-  std::vector<std::pair<double, double>> rows;
+  std::vector<EnergyRow> rows;
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#' || line[0] == 's') continue;  // comments and the header
-    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1), c3 = line.find(',', c2 + 1);
-    const double t = std::stod(line.substr(c1 + 1, c2 - c1 - 1));
-    if (t >= from - 1e-9) rows.emplace_back(t, std::stod(line.substr(c2 + 1, c3 - c2 - 1)));
+    // step,time,kinetic_energy,mean_vx,mean_distance_x,...
+    std::size_t comma[5];
+    comma[0] = line.find(',');
+    for (int k = 1; k < 5; ++k) comma[k] = line.find(',', comma[k - 1] + 1);
+    auto cell = [&](int k) { return std::stod(line.substr(comma[k - 1] + 1, comma[k] - comma[k - 1] - 1)); };
+    const double t = cell(1);
+    if (t >= from - 1e-9) rows.push_back({t, cell(2), cell(4)});
   }
   return rows;
 }
@@ -214,7 +222,7 @@ class RunLoop {
     const SeriesRow first_row = measure_series(*sim_);
     // The header first (numpy.genfromtxt(names=True) reads it there), then the provenance comments.
     series_ << series_header() << provenance_comment("flatchute-series", c_) << format_series_row(first_row);
-    averages_.observe_energy(first_row.time, first_row.kinetic_energy);
+    averages_.observe_energy(first_row.time, first_row.kinetic_energy, first_row.mean_distance_x);
     sim_->release_build_storage();
     write_snapshot((dir_ / snapshot_name(0)).string(), make_snapshot(*sim_, snapshot_walls_), c_);
     update_xdmf(dir_, c_, 0, sim_->grains().mobile_count);
@@ -234,8 +242,8 @@ class RunLoop {
         throw ConfigError(fmt::format("{}: the checkpoint holds no time averages; resume with the config it was "
                                       "written with", checkpoint_.string()));
       averages_.restore(r.averaging->first, std::move(r.averaging->second));
-      for (const auto& [t, ke] : series_energy(series_path_, sim_->time() - c_.averaging.steady_interval))
-        averages_.observe_energy(t, ke);
+      for (const EnergyRow& row : series_energy(series_path_, sim_->time() - c_.averaging.steady_interval))
+        averages_.observe_energy(row.time, row.kinetic_energy, row.distance);
       blocks_ = closed_blocks(averages_path_, averages_.closed_blocks());
     }
     series_.open(series_path_, std::ios::binary | std::ios::app);
@@ -271,7 +279,7 @@ class RunLoop {
     if (step % series_every_ == 0) {
       const SeriesRow row = measure_series(*sim_);
       series_ << format_series_row(row);
-      averages_.observe_energy(row.time, row.kinetic_energy);
+      averages_.observe_energy(row.time, row.kinetic_energy, row.mean_distance_x);
     }
     if (averages_.is_sample(step))
       if (auto closed = averages_.sample(step, sim_->grains())) {
@@ -341,7 +349,7 @@ class RunLoop {
                           fmt::format("finished at t = {} sqrt(D/g) (step {}): {}\n", sim_->time(), sim_->step_index(),
                                       sim_->step_index() >= total_ ? "run.duration reached"
                                       : averages_.state() == TimeAverages::State::stopped
-                                          ? "the flow stopped (kinetic energy below 0.001 mgD over averaging.steady_interval)"
+                                          ? "the flow stopped (at rest: kinetic energy below 1e-5 mgD and the grains' mean drift along x below 0.01 D over 20 time units)"
                                           : "the averaging window is complete"));
   }
 

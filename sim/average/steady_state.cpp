@@ -34,4 +34,16 @@ bool steady_stretch(const double* t, const double* ke, std::size_t count) {
   return whole.steady() && level(first) && level(second) && std::abs(second.mean - first.mean) < 0.1 * whole.mean;
 }
 
+bool at_rest(const double* t, const double* ke, const double* x, std::size_t count, double interval) {
+  constexpr double eps = 1e-9;  // time comparisons of whole numbers of steps
+  if (count == 0) return false;
+  const double now = t[count - 1], from = now - interval;
+  if (t[0] > from + eps) return false;  // not long enough yet
+  std::size_t first = 0;
+  while (t[first] < from - eps) ++first;
+  for (std::size_t k = first; k < count; ++k)
+    if (!(ke[k] < rest_kinetic_energy)) return false;
+  return x[count - 1] - x[first] < rest_drift;
+}
+
 }  // namespace flatchute

@@ -3,9 +3,26 @@
 
 namespace flatchute {
 
-//! Below this mean kinetic energy per grain a flow has stopped (mgD): the regime label, and a run
-//! that stays below it over the steady-state interval, waiting for its window or inside it.
+//! Below this mean kinetic energy per grain a flow has stopped (mgD): the regime label of a run's
+//! window or pile.
 constexpr double stopped_kinetic_energy = 1e-3;
+
+//! \brief A pile at rest (docs/analysis.md, "When a flow has stopped"): over the trailing rest interval
+//! its mean kinetic energy per grain stays below 10⁻⁵ mgD (an RMS speed of 0.0045 sqrt(gD)) and its
+//! grains' mean distance travelled along x grows by less than 0.01 D (no creep as a block). The run
+//! ends there as a stopped flow.
+constexpr double rest_kinetic_energy = 1e-5;  //!< mgD
+constexpr double rest_drift = 0.01;           //!< D
+constexpr double longest_rest_interval = 20;  //!< sqrt(D/g)
+
+//! The rest interval: 20 time units, or the steady-state test's interval when that is shorter.
+inline double rest_interval(double steady_interval) {
+  return steady_interval < longest_rest_interval ? steady_interval : longest_rest_interval;
+}
+
+//! At rest at the last of `count` rows (times t, kinetic energies ke, mean distances x): the rows
+//! reach back over `interval`, and those within it satisfy the rest conditions above.
+bool at_rest(const double* t, const double* ke, const double* x, std::size_t count, double interval);
 
 //! \brief The least-squares line through a stretch of the kinetic-energy series, and what the
 //! steady-state test of docs/analysis.md makes of it.

@@ -38,25 +38,24 @@ void TimeAverages::add_walls(const WallForceProfile& stretch) {
   open_.add_walls(stretch.normal, stretch.tangential, static_cast<double>(stretch.steps), 1.0, stretch.bin_width);
 }
 
-void TimeAverages::observe_energy(double time, double kinetic_energy) {
-  energy_.emplace_back(time, kinetic_energy);
-  while (energy_.front().first < time - config_.averaging.steady_interval - eps) energy_.pop_front();
+void TimeAverages::observe_energy(double time, double kinetic_energy, double distance) {
+  energy_.push_back({time, kinetic_energy, distance});
+  while (energy_.front().time < time - config_.averaging.steady_interval - eps) energy_.pop_front();
 }
 
 bool TimeAverages::steady_now(double time) const {
   const double from = time - config_.averaging.steady_interval;
-  if (from < -eps || energy_.empty() || energy_.front().first > from + eps) return false;  // not long enough yet
+  if (from < -eps || energy_.empty() || energy_.front().time > from + eps) return false;  // not long enough yet
   std::vector<double> t, ke;
-  for (const auto& [ti, e] : energy_) t.push_back(ti), ke.push_back(e);
+  for (const auto& row : energy_) t.push_back(row.time), ke.push_back(row.kinetic_energy);
   return steady_stretch(t.data(), ke.data(), t.size());
 }
 
 bool TimeAverages::stopped_now(double time) const {
-  const double from = time - config_.averaging.steady_interval;
-  if (from < -eps || energy_.empty() || energy_.front().first > from + eps) return false;
-  for (const auto& row : energy_)
-    if (row.second >= stopped_kinetic_energy) return false;
-  return true;
+  if (energy_.empty() || energy_.back().time < time - eps) return false;
+  std::vector<double> t, ke, x;
+  for (const auto& row : energy_) t.push_back(row.time), ke.push_back(row.kinetic_energy), x.push_back(row.distance);
+  return at_rest(t.data(), ke.data(), x.data(), t.size(), rest_interval(config_.averaging.steady_interval));
 }
 
 std::optional<std::pair<int, WindowSums>> TimeAverages::sample(std::int64_t step, const Grains& g) {

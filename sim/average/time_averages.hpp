@@ -40,8 +40,9 @@ class TimeAverages {
   //! At a sample step: starts the window when it is time, adds the grains to the open block, and
   //! returns the block it closes, if any (with its index).
   std::optional<std::pair<int, WindowSums>> sample(std::int64_t step, const Grains& g);
-  //! A row of the time series (every row, in order; the trailing interval's rows are kept).
-  void observe_energy(double time, double kinetic_energy);
+  //! A row of the time series (every row, in order; the trailing interval's rows are kept): its
+  //! kinetic energy (mgD) and mean distance travelled along x (D).
+  void observe_energy(double time, double kinetic_energy, double distance);
 
   // What the window is, for the files and the summary.
   double window_start() const { return window_start_; }
@@ -75,7 +76,10 @@ class TimeAverages {
   bool started_steady_ = false;
   int closed_ = 0;
   WindowSums open_;
-  std::deque<std::pair<double, double>> energy_;  //!< (time, kinetic energy) over the trailing interval
+  struct EnergyRow {
+    double time, kinetic_energy, distance;
+  };
+  std::deque<EnergyRow> energy_;  //!< the series' rows over the trailing steady-state interval
 };
 
 }  // namespace flatchute

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """`make campaign-status` says when a run's pile is at rest, and when the simulation will call it
 stopped: a real run of grains dropped on a level base (they settle within a few time units) ends
-once its kinetic energy has stayed below the stopped threshold for the steady-state interval; the
+once its kinetic energy has stayed below the rest threshold for the rest interval; the
 status's at_rest_since() on that run's series must put the stop where the simulation put it. And a
 running run's hours left go by its speed now, read from its latest progress line.
 Run by CTest: campaign_status_check.py BUILD_DIR."""
@@ -12,7 +12,7 @@ import sys
 import types
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-from campaign import at_rest_since, current_speed  # noqa: E402
+from campaign import at_rest_since, current_speed, rest_interval  # noqa: E402
 
 build = sys.argv[1]
 work = os.path.join(build, "test-scratch", "campaign_status")
@@ -35,9 +35,11 @@ rows = [l.split(",") for l in open(series) if l[:1].isdigit()]
 end = float(rows[-1][1])
 rest = at_rest_since(series)
 assert rest is not None, "the settled pile is not at rest by at_rest_since()"
-# The simulation stops at its first averaging sample whose trailing interval holds no row above the
-# threshold: one sample (0.1) after rest + interval at the most.
-assert rest + interval - series_every <= end <= rest + interval + 0.1 + 1e-9, (rest, interval, end)
+# The simulation stops at its first averaging sample whose trailing rest interval holds no row above the
+# threshold (the pile does not drift): one sample (0.1) after rest + interval at the most.
+rest_for = rest_interval(interval)
+assert rest + rest_for - series_every <= end <= rest + rest_for + 0.1 + 1e-9, (rest, rest_for, end)
+assert rest_interval(200.0) == 20.0 and rest_interval(2.0) == 2.0
 
 # A series whose energy rises again at the end is not at rest; one without rows has no answer.
 moving = os.path.join(work, "moving.csv")
@@ -48,7 +50,7 @@ empty = os.path.join(work, "empty.csv")
 with open(empty, "w") as f:
     f.write(open(series).readline())
 assert at_rest_since(empty) is None
-print(f"at rest since t = {rest:g}; the simulation called it stopped at t = {end:g} (interval {interval:g})")
+print(f"at rest since t = {rest:g}; the simulation called it stopped at t = {end:g} (rest interval {rest_for:g})")
 
 # The speed now: 500 steps/s of dt = 10⁻⁴ is 180 time units an hour; a log not written for an hour is
 # not a running run's.

@@ -25,7 +25,7 @@ inline Config free_space(std::vector<std::string> extra = {}) {
 }
 
 //! Grains dropped on a level base: they settle within a few time units, and with
-//! run.stop_when_averaged the run ends as a stopped flow once at rest over steady_interval = 2.
+//! run.stop_when_averaged the run ends as a stopped flow once at rest over the rest interval (steady_interval = 2).
 inline std::vector<std::string> settling_pile(std::vector<std::string> extra = {}) {
   std::vector<std::string> o = {
       "geometry.length=6", "geometry.width=10", "grains.mass_holdup=2", "initial.drop_height=0.7",

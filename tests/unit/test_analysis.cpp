@@ -343,6 +343,34 @@ TEST_CASE("steady state: a plateau with noise or slow fluctuations is steady, a 
   CHECK_FALSE(steady_stretch(t.data(), burst.data(), t.size()));
 }
 
+TEST_CASE("at rest: 20 time units below 1e-5 mgD without drifting; a creeping, sliding or short-lived stillness is not", "[analysis][steady]") {
+  // Rows every 0.5 over [0, 40]: the pile's energy and its grains' mean distance along x.
+  std::vector<double> t, still, creeping, restart, x_still, x_sliding;
+  for (int k = 0; k <= 80; ++k) {
+    const double tk = 0.5 * k;
+    t.push_back(tk);
+    still.push_back(1e-3 * std::exp(-tk));                    // 10⁻⁵ mgD from t ≈ 4.6 on
+    creeping.push_back(tk < 10 ? 1e-3 : 2e-5);                // the H̃ = 20 pile's creep, 10⁻⁴-ish
+    restart.push_back(tk < 30 ? 1e-9 : 1e-2);                 // still for 30, then it moves
+    x_still.push_back(5.0 + 1e-4 * std::sin(tk));             // vibrating in place
+    x_sliding.push_back(5.0 + 0.002 * tk);                    // a block at 0.002 sqrt(gD): 0.04 D in 20
+  }
+  const double interval = rest_interval(200.0);
+  CHECK(interval == 20.0);
+  CHECK(rest_interval(2.0) == 2.0);
+  auto rest_at = [&](const std::vector<double>& ke, const std::vector<double>& x, double time) {
+    const std::size_t n = static_cast<std::size_t>(time / 0.5) + 1;
+    return at_rest(t.data(), ke.data(), x.data(), n, interval);
+  };
+  CHECK_FALSE(rest_at(still, x_still, 24.0));  // below 10⁻⁵ only since t ≈ 4.6: 19.4 time units
+  CHECK(rest_at(still, x_still, 25.0));
+  CHECK_FALSE(rest_at(still, x_sliding, 40.0));  // quiet, but sliding as a block
+  CHECK_FALSE(rest_at(creeping, x_still, 40.0));  // 2·10⁻⁵ mgD: creeping
+  CHECK(rest_at(restart, x_still, 25.0));         // still since the start: at rest from t = 20 on...
+  CHECK_FALSE(rest_at(restart, x_still, 31.0));   // ...and not once it moves
+  CHECK_FALSE(rest_at(restart, x_still, 19.5));   // nothing is at rest before a whole interval has passed
+}
+
 TEST_CASE("a flow that stops, before its window or inside it, is a stopped run analysed from its pile at rest", "[analysis][averaging]") {
   // Grains dropped on a level base settle within a few time units; the pile then passes the
   // steady-state test, and without the stop test it would be averaged as a steady flow.
@@ -354,7 +382,16 @@ TEST_CASE("a flow that stops, before its window or inside it, is a stopped run a
     const auto dir = test::scratch_dir("stopped_flow");
     run_simulation(test::config_with(overrides), (dir / "run").string(), {.progress = false});
     const RunData run = open_run((dir / "run").string());
-    CHECK(run.series.time.back() < 20);  // it ends once the flow has been at rest over steady_interval
+    // It ends at the first sample (every 0.1) at which its series has been at rest over the rest interval.
+    const auto& series = run.series;
+    std::size_t first = 1;
+    while (first <= series.time.size() &&
+           !at_rest(series.time.data(), series.kinetic_energy.data(), series.distance.data(), first, rest_interval(2.0)))
+      ++first;
+    REQUIRE(first <= series.time.size());
+    CHECK(series.time.back() >= series.time[first - 1] - 1e-9);
+    CHECK(series.time.back() <= series.time[first - 1] + 0.1 + 1e-9);
+    CHECK(series.time.back() < 40);
     std::ifstream finished(dir / "run" / "finished.txt");
     std::string line;
     std::getline(finished, line);

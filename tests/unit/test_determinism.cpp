@@ -337,12 +337,12 @@ TEST_CASE("a run that stopped can go on past its stop with --resume, the steps b
   REQUIRE_THAT(test::file_bytes(dir / "finished.txt"), Catch::Matchers::Contains("the flow stopped"));
   auto on = pile;
   on.push_back("run.stop_when_averaged=false");
-  on.push_back("run.duration=15");
+  on.push_back("run.duration=30");
   run_simulation(test::config_with(on), dir.string(), {.resume = true, .progress = false});
   const std::string continued = test::file_bytes(dir / "series.csv");
   CHECK(continued.substr(0, stopped.size()) == stopped);
   CHECK_THAT(continued, Catch::Matchers::Contains("run.stop_when_averaged = false (it was 40, true)"));
-  CHECK_THAT(test::file_bytes(dir / "finished.txt"), Catch::Matchers::Contains("t = 15 "));
+  CHECK_THAT(test::file_bytes(dir / "finished.txt"), Catch::Matchers::Contains("t = 30 "));
   CHECK_THAT(test::file_bytes(dir / "config.toml"), Catch::Matchers::Contains("stop_when_averaged = false"));
 }
 

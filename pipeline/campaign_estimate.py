@@ -1,0 +1,188 @@
+#!/usr/bin/python3
+"""make campaign-estimate PRESET=NAME [CORES=2]: each run's cost and the campaign's makespan, predicted
+from a committed campaign's measured runs (docs/performance.md, "The cost model").
+
+Each run of the preset is matched to its analog among the reference campaign's committed runs (the
+same side walls, base, holdup, friction and polydispersity if there is one, then the nearest angle):
+- its simulated time is the analog's (capped by the run's own run.duration, or its fixed averaging
+  start + window); an analog that stopped is replayed under the current stop rule on its committed
+  series (at rest over the rest interval: sim/average/steady_state.hpp);
+- its speed is the analog's measured particle-steps per second (cost.csv: one thread of a core shared
+  with a second run), so a dense run goes at a dense run's speed, a flowing one at a flowing one's;
+- its grains: H̃ L W / (π/6 (1 + p²)), the count the drop makes to within a grain.
+The makespan is that of the longest-first schedule on CORES cores, one run per core, beside the
+preset-order schedule. `--check` predicts every reference run from the others (leave one out) under
+the rule the reference was made with, against its cost.csv.
+"""
+import argparse
+import copy
+import math
+import os
+import sys
+import tomllib
+
+from campaign import REST_KINETIC_ENERGY, rest_interval
+from results import read_summary, read_table
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+FORMER_REST = (1e-3, None)  # the rule the paper campaign ran with: 10⁻³ mgD over the steady-state interval
+MATCHED = (("geometry", "side_walls"), ("geometry", "base"), ("grains", "mass_holdup"),
+           ("contact.grain_grain", "friction"), ("contact.grain_wall", "friction"), ("grains", "polydispersity"))
+
+
+def table_of(config, dotted):
+    section = config
+    for part in dotted.split("."):
+        section = section.setdefault(part, {})
+    return section
+
+
+def get(config, dotted, key, default=None):
+    section = config
+    for part in dotted.split("."):
+        section = section.get(part, {})
+    return section.get(key, default)
+
+
+class Reference:
+    """A committed run: its full config, measured cost, summary and series."""
+
+    def __init__(self, directory):
+        self.name = os.path.basename(directory)
+        with open(os.path.join(directory, "config.toml"), "rb") as f:
+            self.config = tomllib.load(f)
+        self.cost = {k: v[0] for k, v in read_table(os.path.join(directory, "cost.csv")).items()}
+        self.summary = read_summary(os.path.join(directory, "summary.csv"))
+        self.directory = directory
+
+    @property
+    def stopped(self):
+        return self.summary["regime"][2] == "stopped"
+
+    def stop_time(self, rule):
+        """When the run stops under `rule` (None: the current one), from its committed series."""
+        steady = get(self.config, "averaging", "steady_interval", 200.0)
+        series = read_table(os.path.join(self.directory, "series.csv"))
+        t, ke, x = series["time"], series["kinetic_energy"], series["mean_distance_x"]
+        threshold, interval = (REST_KINETIC_ENERGY, rest_interval(steady)) if rule is None else (rule[0], steady)
+        since = None
+        for k in range(len(t)):
+            if ke[k] >= threshold:
+                since = None
+                continue
+            since = k if since is None else since
+            drift_ok = rule is not None or x[k] - x[since] < 0.01
+            if t[k] - t[since] >= interval - 1e-9 and drift_ok:
+                return float(t[k])
+        return float(t[-1])
+
+
+def resolved(run_toml, base):
+    """A run description's overrides on a reference run's full config."""
+    config = copy.deepcopy(base)
+    with open(run_toml, "rb") as f:
+        overrides = tomllib.load(f)
+
+    def overlay(target, source):
+        for key, value in source.items():
+            if isinstance(value, dict):
+                overlay(target.setdefault(key, {}), value)
+            else:
+                target[key] = value
+    overlay(config, overrides)
+    return config
+
+
+def grains(config):
+    p = get(config, "grains", "polydispersity", 0.1)
+    volume = math.pi / 6 * (1 + p * p)
+    return round(get(config, "grains", "mass_holdup") * get(config, "geometry", "length") * get(config, "geometry", "width") / volume)
+
+
+def analog(config, references):
+    angle = get(config, "geometry", "angle_deg")
+
+    def distance(r):
+        mismatches = sum(get(config, s, k) != get(r.config, s, k) for s, k in MATCHED)
+        return (mismatches, abs(get(r.config, "geometry", "angle_deg") - angle))
+    return min(references, key=distance)
+
+
+def predict(config, references, rule):
+    """(grains, simulated time, particle-steps, hours, analog's name) of one run."""
+    ref = analog(config, references)
+    n = grains(config)
+    t = ref.stop_time(rule) if ref.stopped else ref.cost["simulated_time"]
+    start = get(config, "averaging", "start", "steady")
+    if isinstance(start, (int, float)) and not isinstance(start, bool):
+        t = start + get(config, "averaging", "window", 500.0)
+    t = min(t, get(config, "run", "duration"))
+    steps = round(t / get(config, "integration", "dt", 1e-4))
+    particle_steps = n * steps
+    return n, t, particle_steps, particle_steps / ref.cost["particle_steps_per_second"] / 3600, ref.name
+
+
+def makespan(hours, cores):
+    """Longest first onto the least loaded core; and in the given order (the campaign's today)."""
+    def schedule(order):
+        load = [0.0] * cores
+        for h in order:
+            load[load.index(min(load))] += h
+        return max(load)
+    return schedule(sorted(hours, reverse=True)), schedule(hours)
+
+
+def references_of(directory):
+    return [Reference(os.path.join(directory, d)) for d in sorted(os.listdir(directory))
+            if os.path.exists(os.path.join(directory, d, "cost.csv"))]
+
+
+def estimate(preset, references, cores, rule):
+    runs_dir = os.path.join(ROOT, "data", "runs", preset)
+    with open(os.path.join(runs_dir, "manifest.csv")) as f:
+        names = [line.split(",")[0] for line in f.read().splitlines()[1:]]
+    base = references[0].config
+    rows = [(name, *predict(resolved(os.path.join(runs_dir, f"{name}.toml"), base), references, rule)) for name in names]
+    print(f"| run | grains | t_end (sqrt(D/g)) | particle-steps | run-hours | analog |\n|---|---|---|---|---|---|")
+    for name, n, t, ps, h, ref in rows:
+        print(f"| {name} | {n} | {t:g} | {ps:.3g} | {h:.2f} | {ref} |")
+    hours = [r[4] for r in rows]
+    longest_first, in_order = makespan(hours, cores)
+    print(f"\n{preset}: {len(rows)} runs, {sum(r[3] for r in rows):.3g} particle-steps, {sum(hours):.1f} run-hours; "
+          f"makespan on {cores} cores {longest_first:.1f} h longest first ({in_order:.1f} h in preset order)")
+
+
+def check(references):
+    """Leave one out, under the rule the references ran with, against their cost.csv."""
+    print("| run | measured h | predicted h | analog |\n|---|---|---|---|")
+    measured = predicted = 0.0
+    for r in references:
+        others = [o for o in references if o is not r]
+        _, _, _, h, ref = predict(r.config, others, FORMER_REST)
+        m = r.cost["wall_seconds"] / 3600
+        measured, predicted = measured + m, predicted + h
+        print(f"| {r.name} | {m:.2f} | {h:.2f} | {ref} |")
+    print(f"\nall {len(references)}: measured {measured:.1f} run-hours, predicted {predicted:.1f} "
+          f"({100 * (predicted / measured - 1):+.0f} %)")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--preset", help="the preset to estimate (data/runs/PRESET/)")
+    ap.add_argument("--reference", default=os.path.join(ROOT, "data", "results", "paper"),
+                    help="a committed campaign's results (each run's config.toml, cost.csv, summary.csv, series.csv)")
+    ap.add_argument("--cores", type=int, default=2, help="cores for the makespan (one run per core)")
+    ap.add_argument("--former-stop-rule", action="store_true", help="the stop rule the paper campaign ran with")
+    ap.add_argument("--check", action="store_true", help="predict each reference run from the others")
+    args = ap.parse_args()
+    references = references_of(args.reference)
+    if not references:
+        sys.exit(f"error: {args.reference} holds no committed run with a cost.csv")
+    if args.check:
+        check(references)
+    if args.preset:
+        estimate(args.preset, references, args.cores, FORMER_REST if args.former_stop_rule else None)
+
+
+if __name__ == "__main__":
+    main()
