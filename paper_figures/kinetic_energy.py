@@ -14,4 +14,5 @@ def setup(ax):
 
 
 per_angle(arguments(__doc__), "energy.csv", "distance", "kinetic_energy", "mean distance travelled along x  ($D$)",
-          "translational kinetic energy per grain  ($mgD$)", size=(4.5, 3.2), legend_columns=2, setup=setup)
+          "translational kinetic energy per grain  ($mgD$)", size=(4.5, 3.2), legend_columns=2, setup=setup,
+          draw_stopped=True)

@@ -343,7 +343,7 @@ TEST_CASE("steady state: a plateau with noise or slow fluctuations is steady, a 
   CHECK_FALSE(steady_stretch(t.data(), burst.data(), t.size()));
 }
 
-TEST_CASE("at rest: 20 time units below 1e-5 mgD without drifting; a creeping, sliding or short-lived stillness is not", "[analysis][steady]") {
+TEST_CASE("at rest: 20 time units below 1e-5 mgD without drifting, not a creeping, sliding or short-lived stillness", "[analysis][steady]") {
   // Rows every 0.5 over [0, 40]: the pile's energy and its grains' mean distance along x.
   std::vector<double> t, still, creeping, restart, x_still, x_sliding;
   for (int k = 0; k <= 80; ++k) {
