@@ -77,6 +77,19 @@ class Preset:
             os.path.exists(os.path.join(self.committed_results, run, "summary.csv"))
 
 
+def selected_runs(preset, groups):
+    """The preset's runs of the comma-separated `groups` (all of them when None), in preset order: a
+    campaign whose runs in flight stay on the engine they started with runs the other groups beside
+    them from a second build."""
+    if not groups:
+        return list(preset.runs)
+    wanted = groups.split(",")
+    unknown = [g for g in wanted if g not in preset.groups]
+    if unknown:
+        sys.exit(f"error: the {preset.name} preset has no group {', '.join(unknown)}; its groups are: {', '.join(preset.groups)}")
+    return [r for r in preset.runs if any(r in preset.group_runs[g] for g in wanted)]
+
+
 def toml_value(path, section, key, default=None):
     import tomllib
     with open(path, "rb") as f:
@@ -230,7 +243,7 @@ def segment_command(args, run, resubmit=None, threads=1):
 def cmd_run(args):
     preset = Preset(args)
     os.makedirs(preset.sim_dir, exist_ok=True)
-    for run in preset.runs:
+    for run in selected_runs(preset, args.groups):
         if not preset.done(run) and restore(preset, run):
             print(f"{run}: resumed from {os.path.relpath(os.path.join(preset.committed_progress, run), ROOT)}", flush=True)
     if args.scheduler == "slurm":
@@ -262,9 +275,10 @@ def run_here(args, preset):
     deadline = time.time() + 3600 * args.hours
     for sig in (signal.SIGTERM, signal.SIGINT):  # Ctrl-C stops the campaign as the deadline does
         signal.signal(sig, stop_campaign)
-    pending = [r for r in preset.runs if not preset.done(r)]
+    selected = selected_runs(preset, args.groups)
+    pending = [r for r in selected if not preset.done(r)]
     running, progress_due = {}, time.time() + args.progress_every
-    print(f"campaign {preset.name}: {len(pending)} of {len(preset.runs)} runs to do, {args.jobs} at a time, "
+    print(f"campaign {preset.name}: {len(pending)} of {len(selected)} runs to do, {args.jobs} at a time, "
           f"until {time.strftime('%H:%M', time.localtime(deadline))}", flush=True)
     while pending or running:
         while pending and len(running) < args.jobs and time.time() < deadline:
@@ -337,7 +351,7 @@ def run_on_slurm(args, preset):
     os.makedirs(scripts, exist_ok=True)
     extra = "".join(f"#SBATCH --{key}={value}\n" for key, value in
                     (("partition", args.partition), ("account", args.account)) if value)
-    for run in preset.runs:
+    for run in selected_runs(preset, args.groups):
         if preset.done(run) or run in queued:
             continue
         script = os.path.join(scripts, f"{run}.sbatch")
@@ -630,6 +644,7 @@ def main():
             p.add_argument("--partition", help="Slurm: partition (default: the cluster's)")
             p.add_argument("--account", help="Slurm: account to charge")
             p.add_argument("--wait", action="store_true", help="Slurm: stay until the preset's jobs have all left the queue")
+            p.add_argument("--groups", help="comma-separated groups: run only theirs (default: every run)")
             p.add_argument("--segment-time", type=float, help="end each segment (resumably) after this much "
                            "simulated time, sqrt(D/g): shorter jobs, which a busy queue backfills sooner")
         if name == "segment":
