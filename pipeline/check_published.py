@@ -55,7 +55,7 @@ def measured(fn, *args):
     """fn(*args), or None when the tables cannot give it (a tiny or stopped run): the row is then missing."""
     try:
         x = fn(*args)
-    except (ValueError, IndexError, KeyError, ZeroDivisionError, np.linalg.LinAlgError, FloatingPointError):
+    except (OSError, ValueError, IndexError, KeyError, ZeroDivisionError, np.linalg.LinAlgError, FloatingPointError):
         return None
     if isinstance(x, tuple):
         return None if any(v is None or not math.isfinite(v) for v in x) else x
@@ -158,7 +158,7 @@ def energy_rows(table, pub, by_angle, main, res, steady_interval):
         table.add(f"kinetic energy at {a}° (mgD)", k["value"], ours, f"×/÷ {k['factor']} ({k['figure']})",
                   None if s is None else 1 / k["factor"] <= ours[0] / k["value"] <= k["factor"], steady=s is None or c.steady(s))
     d = pub["steady_distance"]
-    distance = lambda n, a, s: c.steady_distance(res.table(n, "series"), s, steady_interval)
+    distance = lambda n, a, s: c.steady_distance(res.table(n, "energy"), s, steady_interval)
     shown = lambda v: f"{v[0]:.0f} D" if v[1] else f"not steady by {v[0]:.0f} D"
     each(table, f"steady within 3 m = {d['distance']:g} D of travel ({min(d['steady_angles'])}–{max(d['steady_angles'])}°)",
          f"≤ {d['distance']:g} D", d["figure"], [r for r in at_angles(main, d["steady_angles"]) if flowing(r[3])],

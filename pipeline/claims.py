@@ -30,10 +30,11 @@ def in_bulk(z, summary):
     return (z > Z0) & (z < value(summary, "hydrostatic_height"))
 
 
-def steady_distance(series, summary, steady_interval):
+def steady_distance(energy, summary, steady_interval):
     """(distance travelled along x when the energy became steady (D), True) — the start of the trailing
-    stretch whose test opened the window — or (the distance at the run's end, False) when it never did."""
-    t, x = series["time"], series["mean_distance_x"]
+    stretch whose test opened the window — or (the distance at the run's end, False) when it never did.
+    `energy`: flatchute-analyze's energy.csv (time, distance, kinetic_energy)."""
+    t, x = energy["time"], energy["distance"]
     if value(summary, "window_started_steady") != 1:
         return float(x[-1]), False
     since = value(summary, "window_start") - steady_interval

@@ -36,7 +36,7 @@ class Results:
         return sorted([r for r in self.runs if r[1] == name and r[3] is not None], key=lambda r: r[2])
 
     def table(self, run, name):
-        """RUN's table NAME (profile_z, profile_y, map_yz, wall_z, series), read once."""
+        """RUN's table NAME (profile_z, profile_y, map_yz, wall_z, energy), read once."""
         key = (run, name)
         if key not in self._tables:
             self._tables[key] = read_table(os.path.join(self.dir, run, f"{name}.csv"))

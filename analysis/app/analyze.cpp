@@ -34,7 +34,7 @@ struct WindowBlocks {
 WindowBlocks blocks_from_snapshots(const RunData& run, const AnalyzeOptions& opt) {
   const Config& c = run.config;
   WindowBlocks w;
-  w.window = choose_window(run, opt.window, opt.from, opt.blocks);
+  w.window = choose_window(run, opt.window, opt.from, opt.blocks, opt.with_last);
   const GridYZ grid(c.width, opt.profiles.height, opt.profiles.cell, !c.side_walls);
   // One pass over the snapshots: each goes into its block; the window is the blocks merged.
   const auto& snaps = w.window.snapshots;
@@ -67,10 +67,9 @@ WindowBlocks blocks_of_pile(const RunData& run, const AnalyzeOptions& opt, Avera
   const Config& c = run.config;
   if (run.series.time.empty()) throw std::runtime_error(fmt::format("{}: the time series is empty", run.dir));
   AnalyzeOptions at_rest = opt;
-  // The snapshots inside the rest interval, or the pile alone (pile.h5, the run's last) when none is.
-  const double end = run.series.time.back();
-  at_rest.from = std::min(end, std::ceil((end - rest_interval(c.averaging.steady_interval)) / c.snapshot_every - 1e-9) *
-                                   c.snapshot_every);
+  // The rest interval's energy, its snapshots and the pile (pile.h5, the run's last snapshot).
+  at_rest.from = std::max(0.0, run.series.time.back() - rest_interval(c.averaging.steady_interval));
+  at_rest.with_last = true;
   WindowBlocks w = blocks_from_snapshots(run, at_rest);
   w.averages = std::move(averages);
   w.description = "the flow stopped (averages.h5): " + w.description;

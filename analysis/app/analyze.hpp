@@ -17,6 +17,7 @@ struct AnalyzeOptions {
   double window = 500;  //!< length of the averaging window at the end of the run (sqrt(D/g))
   double from = -1;     //!< start of the window instead (sqrt(D/g)); -1: use `window`
   int blocks = 5;       //!< blocks of snapshots for the error bars (averages.h5 has its own)
+  bool with_last = false;  //!< the run's last snapshot (a stopped run's pile) whatever its interval
 };
 
 //! \brief Everything flatchute-analyze writes for one run (docs/analysis.md).

@@ -72,12 +72,13 @@ TimeWindow energy_window(const RunData& run, double start, double end, int block
   return w;
 }
 
-TimeWindow choose_window(const RunData& run, double length, double from, int blocks) {
+TimeWindow choose_window(const RunData& run, double length, double from, int blocks, bool with_last) {
   if (run.series.time.size() < 2) throw std::runtime_error(fmt::format("{}: the time series has fewer than 2 rows", run.dir));
   const double end = run.series.time.back();
   TimeWindow w = energy_window(run, from >= 0 ? from : std::max(0.0, end - length), end, blocks);
   for (std::size_t k = 0; k < run.snapshots.size(); ++k)
-    if (run.snapshot_times[k] > 0 && run.snapshot_times[k] - run.config.snapshot_every >= w.start - 1e-9)
+    if ((run.snapshot_times[k] > 0 && run.snapshot_times[k] - run.config.snapshot_every >= w.start - 1e-9) ||
+        (with_last && k + 1 == run.snapshots.size()))
       w.snapshots.push_back(k);
   if (w.snapshots.empty())
     throw std::runtime_error(fmt::format("{}: no snapshot covers an interval inside the window [{}, {}]", run.dir,

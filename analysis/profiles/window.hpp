@@ -27,7 +27,10 @@ struct TimeWindow {
   std::vector<std::size_t> snapshots;  //!< indices into RunData::snapshots whose wall interval lies inside
 };
 
-TimeWindow choose_window(const RunData& run, double length, double from = -1, int blocks = 5);
+//! The window and its snapshots: those whose wall interval (the snapshot_every before them) lies
+//! inside it; `with_last`: the run's last snapshot too, whatever its interval (a stopped run's pile,
+//! pile.h5, at the end of a rest interval shorter than snapshot_every).
+TimeWindow choose_window(const RunData& run, double length, double from = -1, int blocks = 5, bool with_last = false);
 //! The kinetic-energy part of a window [start, end] given by the run's time averages (no snapshots).
 TimeWindow energy_window(const RunData& run, double start, double end, int blocks);
 

@@ -236,8 +236,9 @@ const std::vector<KeySpec>& schema() {
     sort.print = [](const Config& c) { return fmt::format("{}", c.sort_every); };
     k.push_back(sort);
     k.push_back(choice_key<InitialKind>("initial.kind", [](Config& c) -> InitialKind& { return c.initial; },
-                                        {{"drop", InitialKind::drop}, {"file", InitialKind::file}},
-                                        "drop: a loose agitated assembly dropped near the base; file: read initial.file"));
+                                        {{"drop", InitialKind::drop}, {"settled", InitialKind::settled}, {"file", InitialKind::file}},
+                                        "drop: a loose agitated assembly dropped near the base; settled: that drop settled "
+                                        "at θ = 0 until at rest, then tilted (the lowest-energy start); file: read initial.file"));
     KeySpec file{"initial.file", "string", "", "a path (CSV or HDF5), required when initial.kind = \"file\"",
                  "grain file: id?, diameter, position, velocity, angular velocity per grain", {}, {}};
     file.read = [](Config& c, const toml::node& n) {
@@ -403,7 +404,7 @@ void validate_scales(const Config& c) {
   if (c.side_walls && c.width < 2 * d_max)
     throw ConfigError(fmt::format("config key 'geometry.width' = {} is too small: it must hold the largest grain, "
                                   "2 D(1+p) = {}", c.width, 2 * d_max));
-  if (c.initial == InitialKind::drop && c.drop_height < 0.5 * d_max + c.drop_jitter)
+  if (c.initial != InitialKind::file && c.drop_height < 0.5 * d_max + c.drop_jitter)
     throw ConfigError(fmt::format("config key 'initial.drop_height' = {} is too small: the lowest grains would touch the "
                                   "base; it must be at least D(1+p)/2 + initial.drop_jitter = {}",
                                   c.drop_height, 0.5 * d_max + c.drop_jitter));

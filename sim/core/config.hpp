@@ -47,7 +47,7 @@ struct AveragingInputs {
 };
 
 enum class BaseKind { flat, bumpy };
-enum class InitialKind { drop, file };
+enum class InitialKind { drop, settled, file };
 
 //! \brief The fully resolved run description. Every field has a key in the TOML file (docs/config.md).
 struct Config {

@@ -1,14 +1,67 @@
 #include "io/initial_state.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "average/steady_state.hpp"
 #include "core/initial.hpp"
+#include "integrate/simulation.hpp"
 #include "io/grain_file.hpp"
+#include "io/series.hpp"
 
 namespace flatchute {
+namespace {
+
+constexpr double settle_row = 0.5;    // sqrt(D/g) between two looks at the settling pile
+constexpr double longest_settle = 500;  // sqrt(D/g)
+
+//! The grains as a fresh start: mobile ones by id, then the fixed ones by id, unwrapped x from 0 on.
+Grains restarted(const Grains& g) {
+  std::vector<std::size_t> order(g.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const bool fa = a >= g.mobile_count, fb = b >= g.mobile_count;
+    return fa != fb ? fb : g.id[a] < g.id[b];
+  });
+  Grains out;
+  for (std::size_t k : order)
+    out.add(g.id[k], g.diameter[k], g.x[k], g.y[k], g.z[k], g.vx[k], g.vy[k], g.vz[k], g.wx[k], g.wy[k], g.wz[k]);
+  out.mobile_count = g.mobile_count;
+  return out;
+}
+
+}  // namespace
+
+Grains settled(const Config& c, Grains dropped) {
+  Config level = c;
+  level.angle_deg = 0;
+  Simulation sim(level, std::move(dropped));
+  const std::int64_t steps = std::llround(settle_row / c.dt);
+  std::vector<double> t, ke, x;
+  fmt::print(stderr, "settling the drop at θ = 0 until at rest (initial.kind = \"settled\")\n");
+  for (;;) {
+    const SeriesRow row = measure_series(sim);
+    t.push_back(row.time), ke.push_back(row.kinetic_energy), x.push_back(row.mean_distance_x);
+    if (at_rest(t.data(), ke.data(), x.data(), t.size(), longest_rest_interval)) break;
+    if (row.time >= longest_settle)
+      throw ConfigError(fmt::format("initial.kind = \"settled\": the drop is not at rest after {} time units on a level "
+                                    "channel (kinetic energy {:.3g} mgD); use initial.kind = \"drop\"",
+                                    longest_settle, row.kinetic_energy));
+    sim.advance(steps);
+  }
+  fmt::print(stderr, "settled at t = {} (kinetic energy {:.3g} mgD): tilted to {}°, the clock back at 0\n", t.back(),
+             ke.back(), c.angle_deg);
+  return restarted(sim.grains());
+}
 
 Grains initial_grains(const Config& c) {
-  Grains g = c.initial == InitialKind::drop ? drop_assembly(c) : read_grain_file(c.initial_file, c);
+  Grains g = c.initial == InitialKind::file ? read_grain_file(c.initial_file, c) : drop_assembly(c);
   if (c.base == BaseKind::bumpy) add_bumpy_base(c, g);
-  return g;
+  return c.initial == InitialKind::settled ? settled(c, std::move(g)) : g;
 }
 
 }  // namespace flatchute

@@ -98,7 +98,7 @@ for chi2, dof in ((3.841, 1), (5.991, 2), (7.815, 3), (9.488, 4)):
     assert abs(c.chi2_survival(chi2, dof) - 0.05) < 1e-3, (chi2, dof)
 
 # Steady within a distance: the distance at the start of the steady stretch, or the run's last one.
-series = {"time": np.arange(0, 1000.0, 0.5), "mean_distance_x": 2 * np.arange(0, 1000.0, 0.5)}
+series = {"time": np.arange(0, 1000.0, 0.5), "distance": 2 * np.arange(0, 1000.0, 0.5)}
 assert c.steady_distance(series, SUMMARY, 200) == (800.0, True)
 assert c.steady_distance(series, dict(SUMMARY, window_started_steady=(0, 0, "")), 200) == (1999.0, False)
 

@@ -15,6 +15,7 @@
 #include "app/run.hpp"
 #include "helpers.hpp"
 #include "integrate/simulation.hpp"
+#include "average/steady_state.hpp"
 #include "io/initial_state.hpp"
 #include "io/snapshot.hpp"
 #include "walls/wall_force_profile.hpp"
@@ -94,6 +95,41 @@ TEST_CASE("byte-identical output for 1 and 2 threads", "[determinism]") {
     o.push_back(base);
     INFO(base);
     check_thread_counts(channel(o), 2, "threads");
+  }
+}
+
+TEST_CASE("a settled start: the drop at rest on a level channel, then tilted, the same bytes for 1 and 2 threads", "[determinism][initial]") {
+  for (const char* base : {"geometry.base=flat", "geometry.base=bumpy"}) {
+    INFO(base);
+    const Config c = channel({"initial.kind=settled", "grains.mass_holdup=2", "geometry.angle_deg=25", base});
+    Config dropped_config = c;
+    dropped_config.initial = InitialKind::drop;
+    const Grains dropped = initial_grains(dropped_config), start = initial_grains(c);
+    // The drop's grains, by id, the bumpy base's last, all at rest and none travelled yet.
+    REQUIRE(start.size() == dropped.size());
+    CHECK(start.mobile_count == dropped.mobile_count);
+    CHECK(start.id == dropped.id);
+    CHECK(start.diameter == dropped.diameter);
+    double ke = 0, lowest = 1e9;
+    for (std::size_t i = 0; i < start.mobile_count; ++i) {
+      ke += 0.5 * grain_mass(start.diameter[i]) * (start.vx[i] * start.vx[i] + start.vy[i] * start.vy[i] + start.vz[i] * start.vz[i]);
+      lowest = std::min(lowest, start.z[i]);
+      CHECK(start.x_start[i] == start.x[i]);
+    }
+    CHECK(ke / start.mobile_count < rest_kinetic_energy);
+    CHECK(lowest < 0.6);  // on the base (the drop started at 0.8)
+    const auto one = test::scratch_dir("settled_1"), two = test::scratch_dir("settled_2");
+    {
+      test::ThreadCount t(1);
+      run_simulation(c, one.string(), {.progress = false});
+    }
+    {
+      test::ThreadCount t(2);
+      run_simulation(c, two.string(), {.progress = false});
+    }
+    CHECK(test::tree_bytes(one) == test::tree_bytes(two));
+    const Snapshot first = read_snapshot((one / "snapshots" / "snap_000000.h5").string());
+    CHECK(first.time == 0);
   }
 }
 
