@@ -9,7 +9,8 @@ same side walls, base, holdup, friction and polydispersity if there is one, then
   series (at rest over the rest interval: sim/average/steady_state.hpp);
 - its speed is the analog's measured particle-steps per second (cost.csv: one thread of a core shared
   with a second run), so a dense run goes at a dense run's speed, a flowing one at a flowing one's;
-- its grains: H̃ L W / (π/6 (1 + p²)), the count the drop makes to within a grain.
+- its grains: H̃ L W / (π/6 (1 + p²)), the count the drop makes to within a grain;
+- a settled start adds its settling (SETTLING) at the same speed.
 The makespan is that of the longest-first schedule on CORES cores, one run per core, beside the
 preset-order schedule. `--check` predicts every reference run from the others (leave one out) under
 the rule the reference was made with, against its cost.csv.
@@ -25,6 +26,9 @@ from campaign import REST_KINETIC_ENERGY, rest_interval
 from results import read_summary, read_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# initial.kind = "settled": the drop settles on a level channel first, at rest after ≈ 35 time units
+# (a 6 × 8 D channel: 35.5; docs/model.md), taken as 40 at the run's speed.
+SETTLING = 40.0
 FORMER_REST = (1e-3, None)  # the rule the paper campaign ran with: 10⁻³ mgD over the steady-state interval
 MATCHED = (("geometry", "side_walls"), ("geometry", "base"), ("grains", "mass_holdup"),
            ("contact.grain_grain", "friction"), ("contact.grain_wall", "friction"), ("grains", "polydispersity"))
@@ -117,6 +121,8 @@ def predict(config, references, rule):
     if isinstance(start, (int, float)) and not isinstance(start, bool):
         t = start + get(config, "averaging", "window", 500.0)
     t = min(t, get(config, "run", "duration"))
+    if get(config, "initial", "kind", "drop") == "settled":
+        t += SETTLING  # the settle on a level channel comes first
     steps = round(t / get(config, "integration", "dt", 1e-4))
     particle_steps = n * steps
     return n, t, particle_steps, particle_steps / ref.cost["particle_steps_per_second"] / 3600, ref.name

@@ -158,7 +158,7 @@ void summarise_setup(Summary& s, const Config& c, WindowBlocks& w, const FlowPro
   s.add("mass_holdup", c.mass_holdup, 0, "D", "H̃");
   s.add("width", c.width, 0, "D", "W");
   s.add("side_walls", c.side_walls ? 1 : 0, 0, "", "1: flat side walls, 0: periodic y");
-  s.add("bumpy_base", c.base == BaseKind::bumpy ? 1 : 0, 0, "", "1: fixed grains on the base");
+  s.add("bumpy_base", is_bumpy(c.base) ? 1 : 0, 0, "", "1: fixed grains on the base");
   s.add("window_start", window.start, 0, "sqrt(D/g)", "");
   s.add("window_end", window.end, 0, "sqrt(D/g)", "");
   s.add("snapshots", static_cast<double>(window.snapshots.size()), 0, "", "in the window (0: from averages.h5)");

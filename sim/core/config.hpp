@@ -46,7 +46,9 @@ struct AveragingInputs {
   double basal_height = 1.0;    //!< grains with centres below are the basal layer (D)
 };
 
-enum class BaseKind { flat, bumpy };
+enum class BaseKind { flat, bumpy, bumpy_sparse, bumpy_small };
+//! Fixed grains on the base (core/initial.hpp, add_bumpy_base): any base but the flat plane.
+inline bool is_bumpy(BaseKind b) { return b != BaseKind::flat; }
 enum class InitialKind { drop, settled, file };
 
 //! \brief The fully resolved run description. Every field has a key in the TOML file (docs/config.md).

@@ -60,8 +60,7 @@ Grains drop_assembly(const Config& c) {
     auto centred = [](double u) { return 2 * u - 1; };
     const double px = (ix + 0.5) * ax + c.drop_jitter * centred(jitter[0]);
     const double py = y0 + iy * ay + c.drop_jitter * centred(jitter[1]);
-    const double surface = c.base == BaseKind::bumpy ? 0.5 : 0.0;  // the top of the fixed grains
-    const double pz = surface + c.drop_height + spacing * static_cast<double>(layer) + c.drop_jitter * centred(jitter[2]);
+    const double pz = base_surface(c) + c.drop_height + spacing * static_cast<double>(layer) + c.drop_jitter * centred(jitter[2]);
     g.add(static_cast<std::int64_t>(k), draw_diameter(c, k), std::fmod(px + c.length, c.length), py, pz,
           c.stream_velocity + c.drop_velocity * centred(velocity[0]), c.drop_velocity * centred(velocity[1]),
           c.drop_velocity * centred(velocity[2]));
@@ -70,23 +69,33 @@ Grains drop_assembly(const Config& c) {
   return g;
 }
 
+BumpyLattice bumpy_lattice(BaseKind base) {
+  switch (base) {
+    case BaseKind::bumpy_sparse: return {1.0, 1.5};
+    case BaseKind::bumpy_small: return {0.5, 0.5};
+    default: return {1.0, 1.0};
+  }
+}
+
 void add_bumpy_base(const Config& c, Grains& g) {
-  const int nx = std::max(1, static_cast<int>(std::round(c.length)));
+  const BumpyLattice lattice = bumpy_lattice(c.base);
+  const double a = lattice.spacing, r = 0.5 * lattice.diameter, jitter = 0.05 * a;
+  const int nx = std::max(1, static_cast<int>(std::round(c.length / a)));
   const double ax = c.length / nx;
-  const double row = std::sqrt(3.0) / 2;
-  const double y_lo = c.side_walls ? 0.5 : 0.0, y_hi = c.side_walls ? c.width - 0.5 : c.width;
+  const double row = std::sqrt(3.0) / 2 * a;
+  const double y_lo = c.side_walls ? r : 0.0, y_hi = c.side_walls ? c.width - r : c.width;
   const int rows = std::max(1, static_cast<int>((y_hi - y_lo) / row) + (c.side_walls ? 1 : 0));
   std::int64_t next_id = 0;
   for (auto id : g.id) next_id = std::max(next_id, id + 1);
   std::uint64_t k = 0;
-  for (int r = 0; r < rows; ++r)
+  for (int rw = 0; rw < rows; ++rw)
     for (int i = 0; i < nx; ++i, ++k) {
       double u[4];
       uniform4(c.seed, RandomPurpose::base_grain, k, 0, u);
-      const double px = std::fmod((i + 0.5 * (r % 2)) * ax + 0.05 * (2 * u[0] - 1) + c.length, c.length);
-      double py = y_lo + r * row + 0.05 * (2 * u[1] - 1);
-      py = c.side_walls ? std::clamp(py, 0.5, c.width - 0.5) : std::fmod(py + c.width, c.width);
-      g.add(next_id++, 1.0, px, py, 0.0);
+      const double px = std::fmod((i + 0.5 * (rw % 2)) * ax + jitter * (2 * u[0] - 1) + c.length, c.length);
+      double py = y_lo + rw * row + jitter * (2 * u[1] - 1);
+      py = c.side_walls ? std::clamp(py, r, c.width - r) : std::fmod(py + c.width, c.width);
+      g.add(next_id++, lattice.diameter, px, py, 0.0);
     }
 }
 

@@ -17,8 +17,20 @@ std::size_t grain_count_for_holdup(const Config& c);
 //! (seed, purpose, grain id).
 Grains drop_assembly(const Config& c);
 
-//! \brief The bumpy base: fixed grains of diameter D, centres on the plane z = 0, on a triangular
-//! lattice of spacing D with a seeded jitter of 0.05 D in x and y; appended after the mobile grains.
+//! \brief A bumpy base: fixed grains with their centres on the plane z = 0 on a triangular lattice,
+//! jittered by 5 % of the spacing, rows along x (docs/model.md): `bumpy`, equal D grains touching (the
+//! smoothest bumpy base there is); `bumpy_sparse`, D grains 1.5 D apart (gaps a grain nests in);
+//! `bumpy_small`, D/2 grains touching (a finer roughness). Ids follow the mobile grains'.
+struct BumpyLattice {
+  double diameter, spacing;  //!< D
+};
+BumpyLattice bumpy_lattice(BaseKind base);
+
+//! The top of a bumpy base's grains (z), where the drop's lowest layer is measured from; 0 when flat.
+inline double base_surface(const Config& c) {
+  return is_bumpy(c.base) ? 0.5 * bumpy_lattice(c.base).diameter : 0.0;
+}
+
 void add_bumpy_base(const Config& c, Grains& g);
 
 }  // namespace flatchute

@@ -47,6 +47,8 @@ Grains settled(const Config& c, Grains dropped) {
     const SeriesRow row = measure_series(sim);
     t.push_back(row.time), ke.push_back(row.kinetic_energy), x.push_back(row.mean_distance_x);
     if (at_rest(t.data(), ke.data(), x.data(), t.size(), longest_rest_interval)) break;
+    if (t.size() % 20 == 1 && t.size() > 1)  // a progress line every 10 time units
+      fmt::print(stderr, "settling: t = {}, kinetic energy {:.3g} mgD\n", row.time, row.kinetic_energy);
     if (row.time >= longest_settle)
       throw ConfigError(fmt::format("initial.kind = \"settled\": the drop is not at rest after {} time units on a level "
                                     "channel (kinetic energy {:.3g} mgD); use initial.kind = \"drop\"",
@@ -60,7 +62,7 @@ Grains settled(const Config& c, Grains dropped) {
 
 Grains initial_grains(const Config& c) {
   Grains g = c.initial == InitialKind::file ? read_grain_file(c.initial_file, c) : drop_assembly(c);
-  if (c.base == BaseKind::bumpy) add_bumpy_base(c, g);
+  if (is_bumpy(c.base)) add_bumpy_base(c, g);
   return c.initial == InitialKind::settled ? settled(c, std::move(g)) : g;
 }
 

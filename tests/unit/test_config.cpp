@@ -1,6 +1,7 @@
 // Config: every bad input is rejected before anything is written, with the key and what is allowed.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
 
 #include "app/run.hpp"
@@ -96,7 +97,7 @@ TEST_CASE("docs/config.md documents every key with its default", "[config]") {
 }
 
 TEST_CASE("the dropped assembly starts without overlaps, on flat and bumpy bases", "[config][initial]") {
-  for (const char* base : {"geometry.base=flat", "geometry.base=bumpy"})
+  for (const char* base : {"geometry.base=flat", "geometry.base=bumpy", "geometry.base=bumpy_sparse", "geometry.base=bumpy_small"})
     for (const char* walls : {"geometry.side_walls=true", "geometry.side_walls=false"}) {
       INFO(base << ", " << walls);
       const Config c = test::config_with({"geometry.length=8", "geometry.width=9", base, walls, "initial.drop_height=0.65",
@@ -111,4 +112,34 @@ TEST_CASE("the dropped assembly starts without overlaps, on flat and bumpy bases
       if (c.base == BaseKind::bumpy) CHECK(g.size() > g.mobile_count + 60);
     }
   CHECK_THROWS_WITH(test::config_with({"initial.drop_height=0.6"}), Contains("initial.drop_height"));
+}
+
+TEST_CASE("the bumpy bases: their lattices' grains, spacing and tops, the drop above them", "[config][initial]") {
+  // L = 6, W = 10 between walls: rows every sqrt(3)/2 a from y = r to W − r, L/a grains a row.
+  struct Expected {
+    const char* base;
+    double diameter, spacing;
+    std::size_t fixed;
+  };
+  for (const Expected e : {Expected{"geometry.base=bumpy", 1.0, 1.0, 6 * 11}, Expected{"geometry.base=bumpy_sparse", 1.0, 1.5, 4 * 7},
+                           Expected{"geometry.base=bumpy_small", 0.5, 0.5, 12 * 22}}) {
+    INFO(e.base);
+    const Config c = test::config_with({"geometry.length=6", "geometry.width=10", e.base, "initial.drop_height=0.65"});
+    const Grains g = initial_grains(c);
+    CHECK(g.size() - g.mobile_count == e.fixed);
+    CHECK(base_surface(c) == 0.5 * e.diameter);
+    double nearest = 1e9;
+    for (std::size_t i = g.mobile_count; i < g.size(); ++i) {
+      CHECK(g.diameter[i] == e.diameter);
+      CHECK(g.z[i] == 0.0);
+      CHECK((g.y[i] >= 0.5 * e.diameter && g.y[i] <= c.width - 0.5 * e.diameter));
+      for (std::size_t j = i + 1; j < g.size(); ++j) {
+        const double dx = std::remainder(g.x[i] - g.x[j], c.length), dy = g.y[i] - g.y[j];
+        nearest = std::min(nearest, std::hypot(dx, dy));
+      }
+    }
+    CHECK(nearest > 0.85 * e.spacing);  // the lattice's spacing, less twice the 5 % jitter
+    CHECK(nearest < e.spacing);
+    for (std::size_t i = 0; i < g.mobile_count; ++i) CHECK(g.z[i] - 0.5 * g.diameter[i] > base_surface(c));
+  }
 }
