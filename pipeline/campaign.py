@@ -34,19 +34,12 @@ import subprocess
 import sys
 import time
 
+import campaign_estimate
+from stop_rule import REST_KINETIC_ENERGY, rest_interval
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = "/usr/bin/python3"
 STOP = False  # set by SIGTERM/SIGINT to the local campaign
-# A pile is at rest once its mean kinetic energy per grain (mgD) has stayed below this, and its mean
-# distance along x has grown by less than 0.01 D, over the rest interval: the simulation's
-# rest_kinetic_energy and rest_interval() (sim/average/steady_state.hpp), which
-# tests/pipeline/campaign_status_check.py holds these to.
-REST_KINETIC_ENERGY = 1e-5
-LONGEST_REST_INTERVAL = 20.0
-
-
-def rest_interval(steady_interval):
-    return min(steady_interval, LONGEST_REST_INTERVAL)
 
 
 class Preset:
@@ -88,6 +81,24 @@ def selected_runs(preset, groups):
     if unknown:
         sys.exit(f"error: the {preset.name} preset has no group {', '.join(unknown)}; its groups are: {', '.join(preset.groups)}")
     return [r for r in preset.runs if any(r in preset.group_runs[g] for g in wanted)]
+
+
+def longest_first(preset, runs):
+    """The runs by their hours left, longest first (the cost model, pipeline/campaign_estimate.py, from
+    the paper campaign's measured runs; what a run has simulated already comes off): the schedule with
+    the shortest makespan a greedy one gets. Preset order when there is no committed campaign to go by."""
+    if not os.path.isdir(campaign_estimate.REFERENCE):
+        return list(runs)
+    references = campaign_estimate.references_of(campaign_estimate.REFERENCE)
+    if not references:
+        return list(runs)
+    predicted = {r[0]: (r[4], r[2]) for r in campaign_estimate.predictions(preset.name, references)}
+
+    def left(run):
+        hours, t_end = predicted.get(run, (0.0, 1.0))
+        done = last_time(os.path.join(preset.run_dir(run), "series.csv"))
+        return hours * max(0.0, 1 - done / t_end) if t_end > 0 else hours
+    return sorted(runs, key=lambda r: -left(r))
 
 
 def toml_value(path, section, key, default=None):
@@ -277,6 +288,8 @@ def run_here(args, preset):
         signal.signal(sig, stop_campaign)
     selected = selected_runs(preset, args.groups)
     pending = [r for r in selected if not preset.done(r)]
+    if args.order == "longest":
+        pending = longest_first(preset, pending)
     running, progress_due = {}, time.time() + args.progress_every
     print(f"campaign {preset.name}: {len(pending)} of {len(selected)} runs to do, {args.jobs} at a time, "
           f"until {time.strftime('%H:%M', time.localtime(deadline))}", flush=True)
@@ -645,6 +658,8 @@ def main():
             p.add_argument("--account", help="Slurm: account to charge")
             p.add_argument("--wait", action="store_true", help="Slurm: stay until the preset's jobs have all left the queue")
             p.add_argument("--groups", help="comma-separated groups: run only theirs (default: every run)")
+            p.add_argument("--order", choices=("longest", "preset"), default="longest",
+                           help="on this machine: longest first by the cost model (make campaign-estimate), or preset order")
             p.add_argument("--segment-time", type=float, help="end each segment (resumably) after this much "
                            "simulated time, sqrt(D/g): shorter jobs, which a busy queue backfills sooner")
         if name == "segment":

@@ -22,10 +22,11 @@ import os
 import sys
 import tomllib
 
-from campaign import REST_KINETIC_ENERGY, rest_interval
+from stop_rule import REST_KINETIC_ENERGY, rest_interval
 from results import read_summary, read_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+REFERENCE = os.path.join(ROOT, "data", "results", "paper")
 # initial.kind = "settled": the drop settles on a level channel first, at rest after ≈ 35 time units
 # (a 6 × 8 D channel: 35.5; docs/model.md), taken as 40 at the run's speed.
 SETTLING = 40.0
@@ -143,12 +144,17 @@ def references_of(directory):
             if os.path.exists(os.path.join(directory, d, "cost.csv"))]
 
 
-def estimate(preset, references, cores, rule):
+def predictions(preset, references, rule=None):
+    """(run, grains, simulated time, particle-steps, run-hours, analog) of every run of the preset."""
     runs_dir = os.path.join(ROOT, "data", "runs", preset)
     with open(os.path.join(runs_dir, "manifest.csv")) as f:
         names = [line.split(",")[0] for line in f.read().splitlines()[1:]]
     base = references[0].config
-    rows = [(name, *predict(resolved(os.path.join(runs_dir, f"{name}.toml"), base), references, rule)) for name in names]
+    return [(name, *predict(resolved(os.path.join(runs_dir, f"{name}.toml"), base), references, rule)) for name in names]
+
+
+def estimate(preset, references, cores, rule):
+    rows = predictions(preset, references, rule)
     print(f"| run | grains | t_end (sqrt(D/g)) | particle-steps | run-hours | analog |\n|---|---|---|---|---|---|")
     for name, n, t, ps, h, ref in rows:
         print(f"| {name} | {n} | {t:g} | {ps:.3g} | {h:.2f} | {ref} |")
@@ -175,7 +181,7 @@ def check(references):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--preset", help="the preset to estimate (data/runs/PRESET/)")
-    ap.add_argument("--reference", default=os.path.join(ROOT, "data", "results", "paper"),
+    ap.add_argument("--reference", default=REFERENCE,
                     help="a committed campaign's results (each run's config.toml, cost.csv, summary.csv, series.csv)")
     ap.add_argument("--cores", type=int, default=2, help="cores for the makespan (one run per core)")
     ap.add_argument("--former-stop-rule", action="store_true", help="the stop rule the paper campaign ran with")

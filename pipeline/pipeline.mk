@@ -160,7 +160,8 @@ compare-lammps: build
 # copies the results and the unfinished runs' checkpoints into data/. On this machine two at a time
 # until HOURS from now; with SCHEDULER=slurm one batch job per run (SLURM_TIME each, resubmitted until
 # done; SLURM_PARTITION, SLURM_ACCOUNT and SLURM_WAIT=--wait as the cluster needs). GROUPS=a,b: only those
-# groups' runs (a second campaign beside one whose runs in flight stay on the build they started with).
+# groups' runs (a second campaign beside one whose runs in flight stay on the build they started with);
+# the runs start longest first by make campaign-estimate's model (ORDER=preset: in the preset's order).
 HOURS ?= 1
 SCHEDULER ?= local
 SLURM_TIME ?= 04:00:00
@@ -168,7 +169,7 @@ SLURM_GRACE ?= 300
 CAMPAIGN = $(PY) pipeline/campaign.py $(1) --preset $(PRESET) --build $(BUILD) --work $(WORK) --scheduler $(SCHEDULER)
 CAMPAIGN_RUN := $(if $(filter slurm,$(SCHEDULER)),--time $(SLURM_TIME) --grace $(SLURM_GRACE) \
   $(if $(SLURM_PARTITION),--partition $(SLURM_PARTITION)) $(if $(SLURM_ACCOUNT),--account $(SLURM_ACCOUNT)) $(SLURM_WAIT),--hours $(HOURS)) \
-  $(if $(GROUPS),--groups $(GROUPS))
+  $(if $(GROUPS),--groups $(GROUPS)) $(if $(ORDER),--order $(ORDER))
 campaign: build runs
 	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures
 	$(call CAMPAIGN,run) $(CAMPAIGN_RUN)

@@ -12,7 +12,8 @@ import sys
 import types
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-from campaign import at_rest_since, current_speed, rest_interval  # noqa: E402
+from campaign import at_rest_since, current_speed  # noqa: E402
+from stop_rule import rest_interval  # noqa: E402
 
 build = sys.argv[1]
 work = os.path.join(build, "test-scratch", "campaign_status")
