@@ -16,6 +16,7 @@
 #include "helpers.hpp"
 #include "integrate/simulation.hpp"
 #include "average/steady_state.hpp"
+#include "core/initial.hpp"
 #include "io/initial_state.hpp"
 #include "io/snapshot.hpp"
 #include "walls/wall_force_profile.hpp"
@@ -117,7 +118,7 @@ TEST_CASE("a settled start: the drop at rest on a level channel, then tilted, th
       CHECK(start.x_start[i] == start.x[i]);
     }
     CHECK(ke / start.mobile_count < rest_kinetic_energy);
-    CHECK(lowest < 0.6);  // on the base (the drop started at 0.8)
+    CHECK(lowest < base_surface(c) + 0.6);  // on the base or the bumps (the drop's lowest started 0.8 above them)
     const auto one = test::scratch_dir("settled_1"), two = test::scratch_dir("settled_2");
     {
       test::ThreadCount t(1);
