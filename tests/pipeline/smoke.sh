@@ -44,9 +44,11 @@ case "$(cd "$build" && pwd)/" in "$(pwd)/"*)
     { echo "$md does not name its results from the repository's root: $(head -1 "$md")"; exit 1; } ;;
 esac
 # Every FAIL of the Markdown table has its explanation, or says it has none yet.
-fails=$(grep -c '| \*\*FAIL\*\* |' "$md" || true)
-explained=$(grep '| \*\*FAIL\*\* |' "$md" | grep -vc '| no explanation yet |$' || true)
-test "$fails" -eq "$(grep -c ' FAIL ' <<<"$out" || true)" || { echo "$md and the printed table disagree on the FAILs"; exit 1; }
+# (A FAIL measured on a window its run flagged as not steady reads "FAIL (not steady)".)
+fails=$(grep -cE '\| \*\*FAIL( \(not steady\))?\*\* \|' "$md" || true)
+explained=$(grep -E '\| \*\*FAIL( \(not steady\))?\*\* \|' "$md" | grep -vc '| no explanation yet |$' || true)
+printed=$(grep -cE '  FAIL( \(not steady\))? *$' <<<"$out" || true)
+test "$fails" -eq "$printed" || { echo "$md ($fails) and the printed table ($printed) disagree on the FAILs"; exit 1; }
 test "$explained" -eq 0 || { echo "the smoke preset has no explanations, yet $md explains a FAIL"; exit 1; }
 # A run whose marker is deleted is simulated again, and what follows from it is redone; no other run.
 run=$(sed -n 's/^PRESET_RUNS := \([^ ]*\).*/\1/p' data/runs/smoke/runs.mk)
