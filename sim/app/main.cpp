@@ -21,13 +21,14 @@ extern "C" void request_stop(int signal) { stop_signal = signal; }
 // A stop asked at any moment, even before the run starts, is a checkpointed stop, never a kill: the
 // handlers go in first, then the signals are unblocked (pipeline/step.py starts us with them blocked,
 // so that one sent while we load is held until here).
+// SIGHUP (a closed terminal or ssh session) stops the run the same way: a checkpoint, not a loss.
 void catch_stop_signals() {
-  std::signal(SIGTERM, request_stop);
-  std::signal(SIGINT, request_stop);
   sigset_t stops;
   sigemptyset(&stops);
-  sigaddset(&stops, SIGTERM);
-  sigaddset(&stops, SIGINT);
+  for (int s : {SIGTERM, SIGINT, SIGHUP}) {
+    std::signal(s, request_stop);
+    sigaddset(&stops, s);
+  }
   sigprocmask(SIG_UNBLOCK, &stops, nullptr);
 }
 //! docs/config.md's table: every key with its default, units and allowed values.
@@ -107,7 +108,7 @@ int main(int argc, char** argv) {
       "Reduced units: D (mean diameter), m (mass of a grain of diameter D), g; time in sqrt(D/g).\n"
       "Writes DIR/config.toml, DIR/series.csv, DIR/snapshots/snap_NNNNNN.h5 (+ snapshots.xdmf for ParaView)\n"
       "and DIR/checkpoint.h5 (and DIR/averages.h5 with [averaging]). Every config key is listed in docs/config.md\n"
-      "(or --config-docs). On SIGTERM or SIGINT the run finishes its stretch of steps (at most 1,000), writes a\n"
+      "(or --config-docs). On SIGTERM, SIGINT or SIGHUP the run finishes its stretch of steps (at most 1,000), writes a\n"
       "checkpoint and exits 0: --resume continues it, to the same bytes as a run that never stopped.\n"
       "Example: flatchute-sim --config data/presets/channel.toml --set geometry.angle_deg=21 --out runs/a21"};
   Arguments a;

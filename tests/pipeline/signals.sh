@@ -26,6 +26,19 @@ test ! -e "$work/stopped/finished.txt" || { echo "the run finished before the si
 "$sim" "${args[@]}" --out "$work/stopped" --resume --quiet
 diff -r "$work/straight" "$work/stopped" > /dev/null || { echo "the resumed run differs from the straight one"; exit 1; }
 echo "SIGTERM: checkpoint, exit 0, the time split of --profile, and the resumed run is the same bytes"
+# SIGHUP (the terminal or ssh session closed) is a stop as well, not a kill.
+"$sim" "${args[@]}" --out "$work/hung_up" 2> "$work/hup_stderr" &
+pid=$!
+sleep 0.6
+kill -HUP "$pid"
+status=0
+wait "$pid" || status=$?
+test "$status" -eq 0 || { echo "exit status $status on SIGHUP, expected 0"; exit 1; }
+grep -q "stopped on request at step" "$work/hup_stderr" || { echo "no checkpointed stop on SIGHUP:"; cat "$work/hup_stderr"; exit 1; }
+test ! -e "$work/hung_up/finished.txt" || { echo "the run finished before SIGHUP: make it longer"; exit 1; }
+"$sim" "${args[@]}" --out "$work/hung_up" --resume --quiet
+diff -r "$work/straight" "$work/hung_up" > /dev/null || { echo "the run resumed after SIGHUP differs from the straight one"; exit 1; }
+echo "SIGHUP: checkpoint, exit 0, and the resumed run is the same bytes"
 # A stop asked while the step is still starting (pipeline/step.py launching the simulation, which loads)
 # is held until the simulation can checkpoint: never a kill.
 rm -rf "$work/early"
