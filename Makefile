@@ -3,8 +3,9 @@ BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all build test deps clean
+.PHONY: all build test deps clean help
 
+## all: the same as build
 all: build
 
 # Configure; when CMake cannot find a library, install the missing Debian packages and retry.
@@ -14,17 +15,26 @@ $(BUILD)/CMakeCache.txt:
 	    cmake -S . -B $(BUILD) $(CMAKE_FLAGS); }
 	@rm -f $(BUILD).configure.log
 
+## build: configure (installing missing Debian packages) and compile into BUILD (default build/)
 build: $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
+## deps: install the Debian packages the build needs
 deps:
 	pipeline/install-deps.sh
 
 # The tests draw figures and read HDF5 from Python (Debian's /usr/bin/python3 with matplotlib, numpy, h5py).
+## test: build and run every test through CTest (the smoke pipeline, its audit and the check included)
 test: build figure-deps
 	cd $(BUILD) && OMP_NUM_THREADS=1 ctest --output-on-failure -j $(JOBS)
 
 include pipeline/pipeline.mk
 
+## clean: remove BUILD
 clean:
 	rm -rf $(BUILD)
+
+## help: this list
+help:
+	@grep -h '^## ' $(MAKEFILE_LIST) | sed 's/^## //' | awk '{i = index($$0, ": "); printf "  %-18s %s\n", substr($$0, 1, i - 1), substr($$0, i + 2)}'
+

@@ -50,6 +50,7 @@ $(SIM) $(ANALYZE) $(FIT): build
 $(RUNS_DIR)/runs.mk: data/presets/$(PRESET).toml pipeline/make_runs.py
 	$(PY) pipeline/make_runs.py $(PRESET)
 
+## runs: the preset's run descriptions (data/runs/PRESET/) from data/presets/PRESET.toml
 runs: $(RUNS_DIR)/runs.mk
 
 # simulate: the run directory, resumed from its checkpoint after a crash or a stop. A finished run whose
@@ -66,6 +67,7 @@ $(SIM_DIR)/%.done: $(RUNS_DIR)/%.toml | $(SIM)
 # keeps them, and a deleted one is simulated again, and what follows from it redone. (A bare
 # `.SECONDARY:` kept them too, but left a deleted marker deleted: nothing was rerun.)
 SIM_DONE := $(foreach r,$(PRESET_RUNS),$(SIM_DIR)/$(r).done)
+## simulations: simulate every run of PRESET that is missing or out of date
 simulations: $(SIM_DONE)
 
 # analyse: fields, profiles, scalars of one run.
@@ -100,29 +102,35 @@ $(FIG_DIR)/%.png: paper_figures/%.py paper_figures/common.py $(MAIN_SUMMARIES) $
 	$(STEP) --name plot:$* --in $< $(foreach s,$(MAIN_SUMMARIES),--in $(s)) --out $@ --out-prefix $(FIG_DIR)/$* -- \
 	  $(PY) $< $(FIGURE_ARGS) --out $(FIG_DIR)/$*
 
+## figures: every figure of the paper for PRESET (from the committed results when complete; SIMULATE=1 simulates)
 figures: $(FIGURE_FILES) $(FITS)
 	@$(PY) pipeline/summary.py --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv --figures $(FIG_DIR)
 
+## figure-deps: install Debian's Python with matplotlib, numpy, h5py, pandas when missing
 figure-deps:
 	@$(PY) -c "import matplotlib, numpy, h5py, pandas" 2>/dev/null || pipeline/install-deps.sh --figures
 
 # figures-so-far: while a campaign is under way, every figure from the runs committed so far, into
 # data/results/PRESET/figures/ (pipeline/figures_so_far.py).
+## figures-so-far: while a campaign is under way, every figure from the runs committed so far
 figures-so-far: build figure-deps
 	$(PY) pipeline/figures_so_far.py --preset $(PRESET) --build $(BUILD) --work $(WORK)
 
 # check-published: the table on the screen and in RES_DIR/check-published.md, each FAIL explained by
 # data/results/PRESET/explanations.toml when it has a line for it.
 EXPLANATIONS := data/results/$(PRESET)/explanations.toml
+## check-published: every claim of the paper against ours (data/results/PRESET/check-published.md, docs/check.md)
 check-published: $(if $(CAMPAIGN_PART),figure-deps,figures)
 	$(PY) pipeline/check_published.py --results $(CHECK_DIR) --manifest $(RUNS_DIR)/manifest.csv \
 	  --published data/published.toml --markdown $(CHECK_DIR)/check-published.md \
 	  $(if $(wildcard $(EXPLANATIONS)),--explanations $(EXPLANATIONS))
 
+## audit: replay the event log's steps with a fresh build and compare bytes
 audit: build
 	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK)
 
 # verify: only the files on disk against the event log's SHA-256 (fast).
+## verify: check the files the event log names against their SHA-256
 verify:
 	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK) --verify-only
 
@@ -132,6 +140,7 @@ verify:
 # of other code (its bin/flatchute-sim) timed beside ours in every round, for a change's before and after.
 BASELINE ?=
 REPEATS ?= 5
+## bench: flatchute against LAMMPS on the paper's channel (docs/performance.md; BASELINE=DIR for a before)
 bench: build
 	@command -v lmp >/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq lammps; }
 	@$(PY) -c "import h5py" 2>/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq python3-h5py; }
@@ -148,6 +157,7 @@ LAMMPS_DEPS := command -v lmp >/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || 
   $$sudo apt-get install -y -qq python3-h5py python3-matplotlib python3-numpy; }
 MINUTES ?= 0
 NICE ?= 0
+## compare-lammps: the two codes from the same states, and each contact reading alone (docs/fidelity.md)
 compare-lammps: build
 	@$(LAMMPS_DEPS)
 	$(PY) pipeline/compare_lammps.py run --deadline-minutes $(MINUTES) --nice $(NICE)
@@ -170,17 +180,21 @@ CAMPAIGN = $(PY) pipeline/campaign.py $(1) --preset $(PRESET) --build $(BUILD) -
 CAMPAIGN_RUN := $(if $(filter slurm,$(SCHEDULER)),--time $(SLURM_TIME) --grace $(SLURM_GRACE) \
   $(if $(SLURM_PARTITION),--partition $(SLURM_PARTITION)) $(if $(SLURM_ACCOUNT),--account $(SLURM_ACCOUNT)) $(SLURM_WAIT),--hours $(HOURS)) \
   $(if $(GROUPS),--groups $(GROUPS)) $(if $(ORDER),--order $(ORDER))
+## campaign: a long preset in resumable chunks: HOURS=h, GROUPS=a,b, ORDER=preset, SCHEDULER=slurm
 campaign: build runs
 	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures
 	$(call CAMPAIGN,run) $(CAMPAIGN_RUN)
+## campaign-status: each run of a campaign: state, simulated time, hours left
 campaign-status:
 	@$(call CAMPAIGN,status)
 # campaign-estimate: each run's particle-steps and hours and the makespan on CORES cores, predicted from
 # the paper campaign's measured runs (pipeline/campaign_estimate.py; CHECK=1 also predicts each of those
 # from the others, against its cost.csv).
 CORES ?= 2
+## campaign-estimate: each run's cost and the makespan on CORES cores, from the paper campaign's measured runs
 campaign-estimate: runs
 	@$(PY) pipeline/campaign_estimate.py --preset $(PRESET) --cores $(CORES) $(if $(CHECK),--check)
+## campaign-commit: copy a campaign's finished runs and progress into data/ to be committed
 campaign-commit:
 	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures
 	$(call CAMPAIGN,commit)
@@ -188,6 +202,7 @@ campaign-commit:
 .PHONY: campaign campaign-status campaign-commit campaign-estimate
 
 # crate: the event log's provenance as an RO-Crate 1.1 (ro-crate-metadata.json at the repository root).
+## crate: the event log as an RO-Crate 1.1 (ro-crate-metadata.json), validated
 crate:
 	$(PY) pipeline/crate.py --log $(EVENTS)
 	$(PY) pipeline/crate.py --log $(EVENTS) --check
