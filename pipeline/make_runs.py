@@ -10,8 +10,12 @@ changes, so Make does not rerun a simulation whose description did not change.
 """
 import argparse
 import os
+import re
 import sys
 import tomllib
+
+# A run's or a group's name: it becomes a file name, a make target and a CSV cell.
+NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]{0,63}")
 
 
 def toml_value(v):
@@ -72,6 +76,9 @@ def main():
     ap.add_argument("preset", help="name of a file data/presets/NAME.toml")
     ap.add_argument("--root", default=".", help="repository root")
     args = ap.parse_args()
+    if not NAME.fullmatch(args.preset):
+        sys.exit(f"error: preset {args.preset!r} is not allowed: the name of a file data/presets/NAME.toml, 1–64 "
+                 f"ASCII letters, digits, '-' or '_'")
     path = os.path.join(args.root, "data", "presets", args.preset + ".toml")
     try:
         with open(path, "rb") as f:
@@ -91,8 +98,10 @@ def main():
     names, manifest = [], ["name,group,angle_deg"]
     for run in runs:
         name, group = run.get("name"), run.get("group", "main")
-        if not name or not name.replace("_", "").replace("-", "").isalnum():
-            sys.exit(f"error: {path}: run name {name!r} must be letters, digits, '-' or '_'")
+        for what, value in (("run name", name), ("group", group)):
+            if not isinstance(value, str) or not NAME.fullmatch(value):
+                sys.exit(f"error: {path}: {what} {value!r} is not allowed: 1–64 ASCII letters, digits, '-' or '_', "
+                         f"starting with a letter or a digit (it becomes a file name and a make target)")
         if name in names:
             sys.exit(f"error: {path}: run name '{name}' is used twice")
         names.append(name)

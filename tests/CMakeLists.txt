@@ -69,6 +69,8 @@ add_test(NAME compare_lammps_jobs COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/t
 add_test(NAME make_figures_from_committed_results COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/make_messages.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 # θ_min of a sweep, or the bound a one-sided sweep gives, against the paper's range.
 add_test(NAME theta_min_bounds COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/onset_check.py)
+# A preset's run, group and preset names: a plain name or refused before anything is written.
+add_test(NAME preset_names_refused COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/preset_names_check.py)
 # make help: every .PHONY target with its one line.
 add_test(NAME make_help_lists_every_target COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/make_help_check.py)
 # make campaign GROUPS=...: only those groups' runs; an unknown group refused.
