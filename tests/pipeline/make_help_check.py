@@ -17,6 +17,7 @@ for name in ("Makefile", os.path.join("pipeline", "pipeline.mk")):
             documented[m.group(1)] = m.group(2)
 assert phony == set(documented), f"without a line: {sorted(phony - set(documented))}; a line without a target: {sorted(set(documented) - phony)}"
 out = subprocess.run(["make", "--no-print-directory", "-C", root, "help"], capture_output=True, text=True, check=True).stdout
-listed = {line.split()[0]: line.split(None, 1)[1] for line in out.splitlines() if line.strip()}
+# Only help's own lines ("  target  text"): make may first remake the preset's runs.mk, and echo it.
+listed = {m.group(1): m.group(2) for m in (re.match(r"^  ([a-z][a-z-]*) +(.+)$", line) for line in out.splitlines()) if m}
 assert listed == documented, (listed, documented)
 print(f"make help: {len(listed)} targets, each with its line")
