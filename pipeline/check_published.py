@@ -81,6 +81,19 @@ def at_angles(runs, angles):
     return [r for r in runs if round(r[2]) in angles]
 
 
+def branches_compared(table, quantity, pub, main, measure, figure):
+    """A row: the mean of `measure(name, angle, summary)` over the paper's unidirectional angles above
+    its mean over the convective ones (flowing runs only)."""
+    means = {}
+    for label in ("unidirectional", "convective"):
+        values = [measured(measure, n, a, s) for n, _, a, s in at_angles(main, pub["regimes"][label]) if flowing(s)]
+        values = [v for v in values if v is not None]
+        means[label] = np.mean(values) if values else None
+    ok = None if None in means.values() else means["unidirectional"] > means["convective"]
+    table.add(quantity, "unidirectional > convective",
+              None if ok is None else f"{means['unidirectional']:.3f} against {means['convective']:.3f}", figure, ok)
+
+
 # ---- the side-wall sweep: flow, structure, walls ----
 
 def theta_min_row(table, quantity, runs, paper, low, high, tolerance):
@@ -227,14 +240,8 @@ def wall_rows(table, pub, main, res, width):
     each(table, "P_B(y) largest at the centre (centre − sides)", "> 0", f"> 0 ({bp['figure']})", flows,
          lambda n, a, s: (lambda p: c.centre_minus_sides(p["base_y"], p["base_pressure"], width))(res.table(n, "profile_y")),
          lambda v: v > 0, lambda v: f"{v:+.3f}")
-    spread = {label: [measured(lambda n: c.base_pressure_spread(res.table(n, "profile_y"), width), n)
-                      for n, _, a, s in at_angles(main, pub["regimes"][label]) if flowing(s)]
-              for label in ("unidirectional", "convective")}
-    spread = {k: [v for v in vs if v is not None] for k, vs in spread.items()}
-    ok = None if not all(spread.values()) else np.mean(spread["unidirectional"]) > np.mean(spread["convective"])
-    table.add("P_B(y) fluctuates more in unidirectional flows", "unidirectional > convective",
-              None if ok is None else f"relative RMS {np.mean(spread['unidirectional']):.3f} against {np.mean(spread['convective']):.3f}",
-              bp["figure"], ok)
+    branches_compared(table, "P_B(y) fluctuates more in unidirectional flows (relative RMS)", pub, main,
+                      lambda n, a, s: c.base_pressure_spread(res.table(n, "profile_y"), width), bp["figure"])
     sl = pub["shear_layer"]
     shear = lambda n, a, s: c.shear_layer_width(res.table(n, "profile_y"), width, sl["level"])
     each(table, "walls' shear layer, unidirectional (14–17°, fraction of W)", "≈ 1/3",
@@ -262,13 +269,7 @@ def temperature_rows(table, pub, main, res, width):
     spread = lambda n, a, s: c.inertial_number_spread(res.table(n, "profile_z"))
     each(table, "I(z) ≈ ⟨I⟩, convective (relative RMS over 1.5–6.5 D)", f"≤ {ip['spread']}", ip["figure"],
          at_angles(main, pub["regimes"]["convective"]), spread, lambda v: v <= ip["spread"], lambda v: f"{v:.3f}")
-    means = {label: [measured(spread, n, a, s) for n, _, a, s in at_angles(main, pub["regimes"][label])]
-             for label in ("unidirectional", "convective")}
-    means = {k: [v for v in vs if v is not None] for k, vs in means.items()}
-    ok = None if not all(means.values()) else np.mean(means["unidirectional"]) > np.mean(means["convective"])
-    table.add("I(z) oscillates more in unidirectional flows", "unidirectional > convective",
-              None if ok is None else f"{np.mean(means['unidirectional']):.3f} against {np.mean(means['convective']):.3f}",
-              ip["figure"], ok)
+    branches_compared(table, "I(z) oscillates more in unidirectional flows (relative RMS)", pub, main, spread, ip["figure"])
     dw = pub["downwelling"]
     corr = lambda n, a, s: c.downwelling_correlations(res.table(n, "map_yz"), s, width)
     each(table, "down-welling faster: corr(v_z, v_x), convective", "< 0", dw["figure"],
@@ -310,6 +311,14 @@ def branch_points(pub, points):
             for name in ("unidirectional", "convective")]
 
 
+def chi2_of(fits, branch):
+    """(χ², degrees of freedom) of a branch's μ(I) fit (flatchute-fit notes "N degrees of freedom"); (NaN, 0)
+    when it has none."""
+    value, _, note = fits.get(f"{branch}.mu_i_chi2", (math.nan, 0, ""))
+    words = note.split()
+    return value, int(words[0]) if words and words[0].isdigit() else 0
+
+
 def mu_i_rows(table, pub, res, by_angle):
     m, points, fits = pub["mu_i"], res.fit_table("main", "mu_i_points"), res.fits("main")
     if points is None:
@@ -324,8 +333,7 @@ def mu_i_rows(table, pub, res, by_angle):
                   None if worst is None else f"{residual[worst]:.4f} (at {points['angle_deg'][ks[worst]]:g}°)",
                   f"{m['tolerance_mu']} ({m['figure']})", None if worst is None else residual[worst] <= m["tolerance_mu"],
                   steady=all(c.steady(by_angle[round(points["angle_deg"][k])]) for k in ks))
-        chi2, dof_note = fits.get(f"{name}.mu_i_chi2", (math.nan, 0, ""))[0], fits.get(f"{name}.mu_i_chi2", (0, 0, "0"))[2]
-        dof = int(dof_note.split()[0]) if dof_note.split() and dof_note.split()[0].isdigit() else 0
+        chi2, dof = chi2_of(fits, name)
         p = measured(c.chi2_survival, chi2, dof)
         table.add(f"μ(I) {name}: the law describes our points (χ² p-value)", f"≥ {m['chi2_p']}",
                   None if p is None else f"{p:.3g} (χ² {chi2:.4g}, {dof} dof)", "p ≥ 0.001", None if p is None else p >= m["chi2_p"])
@@ -335,14 +343,14 @@ def mu_i_rows(table, pub, res, by_angle):
 
 def convective_parameter_rows(table, m, fits):
     """μ_s, μ_2, I_0 of the convective branch, where our I range brackets I_0; errors scaled by sqrt(χ²/dof)."""
-    chi2 = fits.get("convective.mu_i_chi2", (math.nan, 0, "1"))
-    dof = int(chi2[2].split()[0]) if chi2[2].split() and chi2[2].split()[0].isdigit() else 0
-    scale = math.sqrt(max(chi2[0] / dof, 1.0)) if dof > 0 and math.isfinite(chi2[0]) else math.nan
+    chi2, dof = chi2_of(fits, "convective")
+    scale = math.sqrt(max(chi2 / dof, 1.0)) if dof > 0 and math.isfinite(chi2) else math.nan
     values = {q: fits.get(f"convective.{q}", (math.nan, math.nan))[:2] for q in ("mu_s", "mu_2", "I_0")}
     physical = 0 <= values["mu_s"][0] < values["mu_2"][0] and values["I_0"][0] > 0
-    described = dof > 0 and c.chi2_survival(chi2[0], dof) >= m["chi2_p"]
-    caveat = "" if physical else "; not a physical set"
-    caveat += "" if described else "; the law does not describe the points (χ² row)"
+    described = dof > 0 and c.chi2_survival(chi2, dof) >= m["chi2_p"]
+    fitted = all(math.isfinite(v[0]) for v in values.values())
+    caveat = "" if physical or not fitted else "; not a physical set"
+    caveat += "" if described or not fitted else "; the law does not describe the points (χ² row)"
     for q in ("mu_s", "mu_2", "I_0"):
         ours, err = values[q][0], values[q][1] * scale
         tol = m["sigmas"] * err + m["convective"]["rounding"][q]
