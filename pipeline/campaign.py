@@ -28,6 +28,7 @@ import csv
 import gzip
 import json
 import os
+import shlex
 import shutil
 import signal
 import subprocess
@@ -370,8 +371,8 @@ def run_on_slurm(args, preset):
         script = os.path.join(scripts, f"{run}.sbatch")
         with open(script, "w") as f:
             f.write(SBATCH.format(job=job_name(preset, run), time=args.time, grace=args.grace, extra=extra, run=run,
-                                  log=os.path.join(preset.sim_dir, f"{run}.slurm.log"), root=ROOT,
-                                  command=" ".join(segment_command(args, run, resubmit=script))))
+                                  log=os.path.join(preset.sim_dir, f"{run}.slurm.log"), root=shlex.quote(ROOT),
+                                  command=shlex.join(segment_command(args, run, resubmit=script))))
         job = subprocess.run(["sbatch", "--parsable", script], capture_output=True, text=True)
         if job.returncode != 0:
             sys.exit(f"error: sbatch {script} failed: {job.stderr.strip()}")

@@ -1,6 +1,8 @@
 # The pipeline: simulate -> analyse -> fit -> plot, one Make target per file, every recipe through
 # the event log (pipeline/step.py). Included by the top-level Makefile; PRESET selects the runs.
 PRESET ?= quick
+# Taken as text: a command-line PRESET='$(shell …)' is a name to refuse, not a function to call.
+override PRESET := $(value PRESET)
 PY := /usr/bin/python3
 RUNS_DIR := data/runs/$(PRESET)
 # Where runs, results, figures and the event log go (the binaries stay in BUILD): on a cluster, a
@@ -9,8 +11,11 @@ WORK ?= $(BUILD)
 SIM_DIR := $(WORK)/runs/$(PRESET)
 FIG_DIR := $(WORK)/figures/$(PRESET)
 EVENTS := $(WORK)/events-$(PRESET).jsonl
-ifeq ($(wildcard data/presets/$(PRESET).toml),)
-$(error no preset '$(PRESET)' (data/presets/$(PRESET).toml); the presets are: $(filter-out channel,$(basename $(notdir $(wildcard data/presets/*.toml)))))
+# PRESET names a file data/presets/NAME.toml, by its name alone (no '/', no '..', one word): what it
+# names is read, and runs are written under data/runs/NAME only.
+PRESETS := $(filter-out channel,$(basename $(notdir $(wildcard data/presets/*.toml))))
+ifneq ($(words $(PRESET))$(filter-out $(PRESETS),$(PRESET)),1)
+$(error no preset '$(PRESET)' (PRESET is the name of a file data/presets/NAME.toml); the presets are: $(PRESETS))
 endif
 # Not -include: a preset that cannot be turned into runs (bad TOML, a name used twice, no such preset)
 # must stop make, not leave it on a stale run list.
@@ -94,8 +99,8 @@ FIGURES := kinetic_energy packing_fraction_z packing_fraction_map wall_friction_
   velocity_y velocity_z bagnold_collapse temperature_z temperature_y flow_temperature_map inertial_number_z \
   bagnold_ratio mu_i wall_friction_table regime_diagram comparison_groups
 FIGURE_FILES := $(foreach f,$(FIGURES),$(FIG_DIR)/$(f).png)
-FIGURE_ARGS = --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv --layered $(PRESET_LAYERED) \
-  --convective $(PRESET_CONVECTIVE)
+FIGURE_ARGS = --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv --layered '$(PRESET_LAYERED)' \
+  --convective '$(PRESET_CONVECTIVE)'
 
 $(FIG_DIR)/%.png: paper_figures/%.py paper_figures/common.py $(MAIN_SUMMARIES) $(RES_DIR)/fits-main/fits.csv | figure-deps
 	@mkdir -p $(FIG_DIR)
