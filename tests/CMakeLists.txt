@@ -44,6 +44,9 @@ set_tests_properties(lammps_reference_dumps PROPERTIES SKIP_RETURN_CODE 77 TIMEO
 # LAMMPS's grains as flatchute snapshots, through a restart and back (compare_lammps.py maps).
 add_test(NAME lammps_restart_as_snapshot COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/lammps/restart_snapshot_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(lammps_restart_as_snapshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+# A failed write, huge and binary grain files, inputs the engine cannot simulate: a message and a non-zero exit.
+add_test(NAME simulator_faults_end_in_messages COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/faults.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(simulator_faults_end_in_messages PROPERTIES TIMEOUT 300)
 add_test(NAME simulator_stops_on_sigterm COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/signals.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(simulator_stops_on_sigterm PROPERTIES TIMEOUT 300)
 # Trajectories, HDF5 and CSV files read by other programs' readers (h5py, numpy, pandas).

@@ -78,15 +78,30 @@ std::map<std::string, std::string> shared_physics(const std::string& summary_pat
   return keys;
 }
 
-//! A sweep is fitted over runs that differ in their angle alone, each given once.
+//! A run's whole configuration, seed included, from the `# config:` lines of its summary.csv: a run
+//! is deterministic, so two directories with the same one hold the same run (a copy).
+std::string run_identity(const std::string& summary_path) {
+  std::ifstream in(summary_path);
+  std::string identity;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("# config: ", 0) == 0) identity += line + "\n";
+  return identity;
+}
+
+//! A sweep is fitted over runs that differ in their angle alone, each given once (by path or as a copy).
 void refuse_mixed_runs(const std::vector<std::string>& dirs) {
-  std::map<std::string, std::string> seen;
+  std::map<std::string, std::string> seen, same_run;
   std::map<std::string, std::string> first;
   for (const auto& d : dirs) {
     const std::string path = std::filesystem::weakly_canonical(d).string();
     if (!seen.emplace(path, d).second)
       throw FitError(fmt::format("the run {} is given twice (as {} and {}): each run counts once", path, seen[path], d));
-    const auto keys = shared_physics((std::filesystem::path(d) / "summary.csv").string());
+    const std::string summary = (std::filesystem::path(d) / "summary.csv").string();
+    const std::string identity = run_identity(summary);
+    if (!identity.empty() && !same_run.emplace(identity, d).second)
+      throw FitError(fmt::format("{} and {} are the same run given twice (the same configuration and seed: a copy?): "
+                                 "each run counts once", same_run[identity], d));
+    const auto keys = shared_physics(summary);
     if (d == dirs.front()) {
       first = keys;
       continue;

@@ -46,7 +46,11 @@ RunData open_run(const std::string& dir) {
   RunData r;
   r.dir = dir;
   const fs::path d(dir);
-  if (!fs::is_directory(d)) throw std::runtime_error(fmt::format("run directory '{}' does not exist", dir));
+  if (!fs::is_directory(d))
+    throw std::runtime_error(fs::exists(d) ? fmt::format("'{}' is a file, not a run directory: give the directory "
+                                                         "flatchute-sim --out wrote (config.toml, series.csv, "
+                                                         "snapshots/)", dir)
+                                           : fmt::format("run directory '{}' does not exist", dir));
   if (!fs::exists(d / "config.toml"))
     throw std::runtime_error(fmt::format("'{}' has no config.toml: not a flatchute run directory", dir));
   r.config = load_config((d / "config.toml").string(), {});

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <chrono>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -310,10 +312,20 @@ class RunLoop {
 
   //! The checkpoint, with the series flushed up to it (and, between snapshots, the walls' forces since the last).
   void write_run_checkpoint(const WallForceProfile* since_snapshot) {
-    series_.flush();
-    if (!series_) throw h5::Error(fmt::format("cannot write '{}'", series_path_.string()));
+    flush_series();
     write_checkpoint(checkpoint_.string(), *sim_, static_cast<std::int64_t>(fs::file_size(series_path_)), &averages_,
                      since_snapshot);
+  }
+
+  //! The series on disk up to the run's state, or an error naming the file (a full disk, an I/O error):
+  //! the run then stops with its last good checkpoint, from which --resume rewrites the rows after it.
+  void flush_series() {
+    errno = 0;
+    series_.flush();
+    if (!series_)
+      throw h5::Error(fmt::format("cannot write '{}' ({}): the run stops; its last good checkpoint is '{}'",
+                                  series_path_.string(), errno ? std::strerror(errno) : "a full disk or an I/O error",
+                                  checkpoint_.string()));
   }
 
   std::int64_t stop_on_request(std::int64_t step) {
@@ -330,7 +342,7 @@ class RunLoop {
   //! series.csv see where it is; then, unless quiet, the progress line.
   void report(clock::time_point now, std::int64_t step) {
     last_report_ = now;
-    series_.flush();
+    flush_series();
     if (!options_.progress) return;
     const double wall = std::chrono::duration<double>(now - started_).count();
     const double rate = static_cast<double>(step - first_) / std::max(wall, 1e-9);
@@ -344,7 +356,7 @@ class RunLoop {
   }
 
   void finish() {
-    series_.flush();
+    flush_series();
     write_text_atomically(dir_ / "finished.txt",
                           fmt::format("finished at t = {} sqrt(D/g) (step {}): {}\n", sim_->time(), sim_->step_index(),
                                       sim_->step_index() >= total_ ? "run.duration reached"

@@ -21,9 +21,16 @@ std::string real_literal(double x) {
   return s;
 }
 
+//! A TOML basic string: quotes, backslashes and control characters (a newline from --set) escaped, so
+//! that config.toml always reads back to the same value.
 std::string string_literal(const std::string& s) {
   std::string out = "\"";
   for (char ch : s) {
+    const auto code = static_cast<unsigned char>(ch);
+    if (code < 0x20 || code == 0x7F) {
+      out += fmt::format("\\u{:04X}", code);
+      continue;
+    }
     if (ch == '"' || ch == '\\') out += '\\';
     out += ch;
   }
@@ -320,6 +327,10 @@ void apply_override(toml::table& root, const std::string& assignment) {
 
 std::int64_t Config::steps_per(double every, const char* key) const {
   double n = every / dt;
+  // Step indices are 64-bit integers, and times their products with dt: beyond 2⁵³ neither is exact.
+  if (!(n < 0x1p53))
+    throw ConfigError(fmt::format("config key '{}' = {} is not allowed: it is {:.3g} time steps of integration.dt = {}, "
+                                  "and a run counts at most 2^53 ≈ 9.0e15 steps", key, every, n, dt));
   double r = std::round(n);
   if (r < 1 || std::abs(n - r) > 1e-9 * r)
     throw ConfigError(fmt::format("config key '{}' = {} is not allowed: it must be a whole number (≥ 1) of time steps "
@@ -383,20 +394,36 @@ std::vector<ConfigKeyDoc> config_key_docs() {
   return docs;
 }
 
-namespace {
-
-//! The step resolves the shortest contact, and the cell holds a neighbour search and the grains.
-void validate_scales(const Config& c) {
-  const double d_max = 1 + c.polydispersity, d_min = 1 - c.polydispersity;
+void validate_step_resolves(const Config& c, double d_min, double fastest, const std::string& what) {
   const double m_min = d_min * d_min * d_min;  // mass of the smallest grain (m = d³ in reduced units)
   // The shortest contact: the two smallest grains (m_eff = m_min/2), or the smallest grain on a wall.
-  double tc_gg = contact_duration(c.grain_grain, m_min / 2), tc_gw = contact_duration(c.grain_wall, m_min);
-  double tc = std::min(tc_gg, tc_gw);
+  const double tc_gg = contact_duration(c.grain_grain, m_min / 2), tc_gw = contact_duration(c.grain_wall, m_min);
+  const double tc = std::min(tc_gg, tc_gw);
   if (c.dt > tc / 20)
     throw ConfigError(fmt::format(
-        "config key 'integration.dt' = {} is too large: the shortest contact ({}, smallest grains) lasts "
-        "t_c = {:.4g} sqrt(D/g), and dt must be at most t_c/20 = {:.4g}",
-        c.dt, tc_gg < tc_gw ? "grain-grain" : "grain-wall", tc, tc / 20));
+        "config key 'integration.dt' = {} is too large for {}: the shortest contact ({}, grains of diameter {} D) "
+        "lasts t_c = {:.4g} sqrt(D/g), and dt must be at most t_c/20 = {:.4g}",
+        c.dt, what, tc_gg < tc_gw ? "grain-grain" : "grain-wall", d_min, tc, tc / 20));
+  const double k_n = std::min(c.grain_grain.stiffness_normal, c.grain_wall.stiffness_normal);
+  const double fastest_allowed = 0.1 * d_min / (2 * std::sqrt(m_min / 2 / k_n));
+  if (!(fastest <= fastest_allowed))
+    throw ConfigError(fmt::format(
+        "{}: a grain moves at {:.4g} sqrt(gD): two grains of diameter {} D meeting head-on at that speed would "
+        "overlap by more than a tenth of their diameter (k_n = {} mg/D); at most {:.4g} sqrt(gD) is allowed",
+        what, fastest, d_min, k_n, fastest_allowed));
+}
+
+namespace {
+
+//! The step resolves the shortest contact and the fastest start, and the cell holds a neighbour
+//! search and the grains.
+void validate_scales(const Config& c) {
+  const double d_max = 1 + c.polydispersity, d_min = 1 - c.polydispersity;
+  if (c.initial != InitialKind::file)
+    validate_step_resolves(c, d_min, std::abs(c.stream_velocity) + std::sqrt(3.0) * c.drop_velocity,
+                           "the dropped grains");
+  else  // the grain file's own diameters and speeds are checked when it is read
+    validate_step_resolves(c, d_min, 0, "the grains of the config's polydispersity");
   const double cutoff = d_max + c.skin;
   if (c.length < 3 * cutoff)
     throw ConfigError(fmt::format("config key 'geometry.length' = {} is too small: the period must be at least "

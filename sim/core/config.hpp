@@ -116,5 +116,10 @@ std::vector<std::string> differing_keys(const Config& a, const Config& b);
 std::vector<ConfigKeyDoc> config_key_docs();
 //! Checks relations between keys (time step against the contact duration, periods against the grain size).
 void validate(const Config& c);
+//! Refuses grains that integration.dt cannot follow (a ConfigError naming `what`): the shortest contact,
+//! that of the smallest grains (`d_min`, D), must last at least 20 steps, and the fastest grain
+//! (`fastest`: |v| + r|ω|, sqrt(gD)) must not push into a grain of that size by more than a tenth of its
+//! diameter (a head-on collision at twice that speed, linear spring: δ = 2 v sqrt(m_eff/k_n)).
+void validate_step_resolves(const Config& c, double d_min, double fastest, const std::string& what);
 
 }  // namespace flatchute

@@ -57,18 +57,20 @@ struct Grains {
   }
 };
 
-//! \brief A mobile grain whose position, velocity or force is not a finite number.
+//! \brief A mobile grain whose position, velocity, force, angular velocity or torque is not a finite number.
 struct NonFinite {
   std::size_t grain;     //!< its index
-  const char* quantity;  //!< "position", "velocity" or "force"
+  const char* quantity;  //!< "position", "velocity", "force", "angular velocity" or "torque"
   double value;
 };
 //! The first such grain, if any.
 inline std::optional<NonFinite> first_non_finite(const Grains& g) {
   for (std::size_t i = 0; i < g.mobile_count; ++i) {
-    const double values[] = {g.x[i], g.y[i], g.z[i], g.vx[i], g.vy[i], g.vz[i], g.fx[i], g.fy[i], g.fz[i]};
-    for (int k = 0; k < 9; ++k)
-      if (!std::isfinite(values[k])) return NonFinite{i, k < 3 ? "position" : (k < 6 ? "velocity" : "force"), values[k]};
+    const double values[] = {g.x[i],  g.y[i],  g.z[i],  g.vx[i], g.vy[i], g.vz[i], g.fx[i], g.fy[i],
+                             g.fz[i], g.wx[i], g.wy[i], g.wz[i], g.tx[i], g.ty[i], g.tz[i]};
+    static constexpr const char* quantity[] = {"position", "velocity", "force", "angular velocity", "torque"};
+    for (int k = 0; k < 15; ++k)
+      if (!std::isfinite(values[k])) return NonFinite{i, quantity[k / 3], values[k]};
   }
   return std::nullopt;
 }

@@ -1,9 +1,12 @@
 #include "core/initial.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include <fmt/format.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "core/random.hpp"
 
@@ -18,8 +21,27 @@ double draw_diameter(const Config& c, std::uint64_t id) {
 
 }  // namespace
 
+std::size_t most_grains() {
+  constexpr double bytes_per_grain = 2048;
+  double bytes = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  rlimit space{};
+  if (getrlimit(RLIMIT_AS, &space) == 0 && space.rlim_cur != RLIM_INFINITY)
+    bytes = std::min(bytes, static_cast<double>(space.rlim_cur));
+  return static_cast<std::size_t>(bytes / bytes_per_grain);
+}
+
 std::size_t grain_count_for_holdup(const Config& c) {
   const double target = c.mass_holdup * c.length * c.width;
+  // ⟨d³⟩ = 1 + p² for d uniform in [1 − p, 1 + p].
+  const double expected = target / (std::numbers::pi / 6 * (1 + c.polydispersity * c.polydispersity));
+  if (expected < 0.5)
+    throw ConfigError(fmt::format("config key 'grains.mass_holdup' = {} is too small: on a base of {} × {} D² it is "
+                                  "{:.3g} grains, and a run needs at least one (H̃ ≥ {:.3g})", c.mass_holdup, c.length,
+                                  c.width, expected, 0.5 * c.mass_holdup / expected));
+  if (expected > static_cast<double>(most_grains()))
+    throw ConfigError(fmt::format("config key 'grains.mass_holdup' = {} is too large: on a base of {} × {} D² it is "
+                                  "about {:.3g} grains, and this machine's memory holds at most {} (about 2 kB a "
+                                  "grain)", c.mass_holdup, c.length, c.width, expected, most_grains()));
   double volume = 0;
   for (std::size_t n = 0;; ++n) {
     const double d = draw_diameter(c, n);

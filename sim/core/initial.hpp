@@ -4,7 +4,12 @@
 
 namespace flatchute {
 
-//! The number of grains whose diameters, drawn in id order, add up closest to the volume H̃ L W.
+//! The most grains this machine's memory (or the process's address-space limit, ulimit -v) holds,
+//! at about 2 kB a grain at a run's peak (1.8 kB measured on the paper's channel).
+std::size_t most_grains();
+
+//! The number of grains whose diameters, drawn in id order, add up closest to the volume H̃ L W; a
+//! ConfigError, before any is drawn, when that is no grain or more than most_grains().
 std::size_t grain_count_for_holdup(const Config& c);
 
 //! \brief Paper, "Influence of the parameters and of the initial conditions": a loose assembly of

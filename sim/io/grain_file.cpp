@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "core/channel.hpp"
+#include "core/initial.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace flatchute {
@@ -29,10 +32,30 @@ std::vector<std::string> split_csv(const std::string& line) {
   return out;
 }
 
+//! The longest line of a grain file: eleven columns of 17 significant digits take about 300 characters.
+constexpr std::size_t longest_line = 4096;
+
+//! The next line of a CSV grain file into `line` (false at the end), read within longest_line
+//! characters of text: a binary or a huge one-line file is refused at its first line, in bounded memory.
+bool next_line(std::istream& in, std::string& line, const std::string& path, int line_no) {
+  line.clear();
+  for (int ch = in.get(); ch != std::char_traits<char>::eof(); ch = in.get()) {
+    if (ch == '\n') return true;
+    if ((ch < 0x20 && ch != '\t' && ch != '\r') || ch == 0x7F)
+      throw ConfigError(fmt::format("{}:{}: a control character (byte {:#04x}): a grain file is CSV text, or HDF5 "
+                                    "named *.h5", path, line_no, ch));
+    if (line.size() == longest_line)
+      throw ConfigError(fmt::format("{}:{}: a line longer than {} characters: a grain file is CSV text with one grain "
+                                    "a line, or HDF5 named *.h5", path, line_no, longest_line));
+    line += static_cast<char>(ch);
+  }
+  return !line.empty();
+}
+
 //! The columns of a grain file's header (its first line that is neither empty nor a comment): name → index.
 std::map<std::string, std::size_t> read_header(std::istream& in, const std::string& path, int& line_no) {
   std::vector<std::string> header;
-  for (std::string line; header.empty() && std::getline(in, line);) {
+  for (std::string line; header.empty() && next_line(in, line, path, line_no + 1);) {
     ++line_no;
     if (!line.empty() && line[0] != '#') header = split_csv(line);
   }
@@ -71,9 +94,13 @@ Grains read_csv(const std::string& path) {
   int line_no = 0;
   const auto column = read_header(in, path, line_no);
   Grains g;
-  for (std::string line; std::getline(in, line);) {
+  const std::size_t most = most_grains();
+  for (std::string line; next_line(in, line, path, line_no + 1);) {
     ++line_no;
     if (line.empty() || line[0] == '#') continue;
+    if (g.size() == most)
+      throw ConfigError(fmt::format("{}:{}: more grains than this machine's memory holds (at most {}, about 2 kB a "
+                                    "grain)", path, line_no, most));
     auto cells = split_csv(line);
     if (cells.size() != column.size())
       throw ConfigError(fmt::format("{}:{}: {} values, the header has {} columns", path, line_no, cells.size(),
@@ -83,6 +110,9 @@ Grains read_csv(const std::string& path) {
       return it == column.end() ? fallback : parse_number(cells[it->second], fmt::format("{}:{}", path, line_no), name);
     };
     const double id = value("id", static_cast<double>(g.size()));
+    if (id != std::floor(id) || std::abs(id) > 0x1p53)
+      throw ConfigError(fmt::format("{}:{}: column 'id' = {} is not allowed: an id is a whole number", path, line_no,
+                                    cells[column.at("id")]));
     g.add(static_cast<std::int64_t>(id), value("diameter", 0), value("x", 0), value("y", 0), value("z", 0),
           value("vx", 0), value("vy", 0), value("vz", 0), value("wx", 0), value("wy", 0), value("wz", 0));
   }
@@ -93,6 +123,9 @@ Grains read_csv(const std::string& path) {
 Grains read_hdf5(const std::string& path) {
   try {
     auto f = h5::File::open(path);
+    if (f.rows("/grains/id") > most_grains())
+      throw ConfigError(fmt::format("{}: {} grains, more than this machine's memory holds (at most {}, about 2 kB a "
+                                    "grain)", path, f.rows("/grains/id"), most_grains()));
     auto id = f.read_ints("/grains/id");
     auto d = f.read_doubles("/grains/diameter");
     auto p = f.read_doubles("/grains/position", 3);
@@ -152,9 +185,31 @@ void refuse_overlaps(const Grains& g, const Config& c, const std::string& path) 
   }
 }
 
+//! Every value finite (an HDF5 file's too; a CSV file's are checked as they are read), and none the time
+//! step cannot follow: the smallest diameter present and the fastest grain (validate_step_resolves).
+void refuse_unresolved(const Grains& g, const Config& c, const std::string& path) {
+  double d_min = std::numeric_limits<double>::infinity(), fastest = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double values[] = {g.diameter[i], g.x[i], g.y[i], g.z[i], g.vx[i], g.vy[i], g.vz[i], g.wx[i], g.wy[i], g.wz[i]};
+    for (const double v : values)
+      if (!std::isfinite(v))
+        throw ConfigError(fmt::format("grain file '{}', grain {} (id {}): a value is not finite ({})", path, i, g.id[i], v));
+    d_min = std::min(d_min, g.diameter[i]);
+    const double speed = std::hypot(g.vx[i], g.vy[i], g.vz[i]);
+    const double spin = 0.5 * g.diameter[i] * std::hypot(g.wx[i], g.wy[i], g.wz[i]);
+    fastest = std::max(fastest, speed + spin);
+  }
+  validate_step_resolves(c, d_min, fastest, fmt::format("the grains of '{}'", path));
+}
+
 }  // namespace
 
 Grains read_grain_file(const std::string& path, const Config& c) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error))
+    throw ConfigError(fmt::format("initial.file '{}' {}", path, std::filesystem::exists(path, error)
+                                      ? "is not a file (a directory?): it names a grain file, CSV or HDF5"
+                                      : "does not exist"));
   Grains g = ends_with(path, ".h5") || ends_with(path, ".hdf5") ? read_hdf5(path) : read_csv(path);
   if (g.size() == 0) throw ConfigError(fmt::format("grain file '{}' holds no grains", path));
   std::map<std::int64_t, std::size_t> seen;
@@ -174,6 +229,7 @@ Grains read_grain_file(const std::string& path, const Config& c) {
     g.x_start[i] = g.x[i];
   }
   refuse_overlaps(g, c, path);
+  refuse_unresolved(g, c, path);
   return g;
 }
 

@@ -1,21 +1,15 @@
 #include "io/hdf5_file.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include <fmt/format.h>
 
 namespace flatchute::h5 {
 namespace {
-
-void quiet_errors() {
-  static bool done = [] {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // we report errors ourselves, with the file name
-    return true;
-  }();
-  (void)done;
-}
 
 Handle no_timestamps(hid_t cls) {
   Handle p(H5Pcreate(cls), H5Pclose);
@@ -107,8 +101,19 @@ T read_scalar_attribute(hid_t file, const std::string& path, const std::string& 
 
 }  // namespace
 
+void use_library() {
+  static bool done = [] {
+    // A file whose writes failed (a full disk) stays open in the library however it is closed, and
+    // HDF5's own exit handler then crashes on it: every file is closed by its Handle instead.
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // we report errors ourselves, with the file name
+    return true;
+  }();
+  (void)done;
+}
+
 File File::create(const std::string& path) {
-  quiet_errors();
+  use_library();
   File f;
   f.path_ = path;
   f.tmp_path_ = path + ".tmp";
@@ -124,7 +129,7 @@ File File::create(const std::string& path) {
 }
 
 File File::open(const std::string& path) {
-  quiet_errors();
+  use_library();
   if (!std::filesystem::exists(path)) throw Error(fmt::format("HDF5 file '{}' does not exist", path));
   File f;
   f.path_ = path;
@@ -142,7 +147,10 @@ File::~File() {
 
 void File::commit() {
   if (!writing_) throw Error(fmt::format("{}: commit() on a file opened for reading", path_));
-  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) throw Error(fmt::format("{}: flush failed", tmp_path_));
+  errno = 0;
+  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0)
+    throw Error(fmt::format("cannot write '{}' ({}): '{}' is left as it was", tmp_path_,
+                            errno ? std::strerror(errno) : "a full disk or an I/O error", path_));
   file_ = Handle();
   writing_ = false;
   std::error_code ec;

@@ -8,6 +8,12 @@
 
 namespace flatchute::h5 {
 
+//! Sets the HDF5 library up as every file of ours needs it, before its first call (File does it; a
+//! direct call of the library, such as for its version, calls this first): errors reported by us with
+//! the file's name, and no exit handler of the library's own (with a file whose writes failed, a full
+//! disk, it crashes the process at exit: every file is closed by its Handle instead).
+void use_library();
+
 //! \brief Any HDF5 failure, with the file and object it concerns.
 struct Error : std::runtime_error {
   using std::runtime_error::runtime_error;

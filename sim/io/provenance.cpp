@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 
 #include "core/version.hpp"
+#include "io/hdf5_file.hpp"
 
 namespace flatchute {
 
@@ -35,6 +36,7 @@ namespace flatchute {
 
 std::string build_info() {
   unsigned h5_major = 0, h5_minor = 0, h5_release = 0;
+  h5::use_library();
   H5get_libversion(&h5_major, &h5_minor, &h5_release);
   return fmt::format(
       "code_commit: {}\ncode_dirty: {}\nbuild_flags: {}\ncompiler: {}\nhdf5: {}.{}.{}\nfmt: {}\neigen: {}.{}.{}\n"

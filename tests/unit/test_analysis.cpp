@@ -254,6 +254,8 @@ TEST_CASE("wall friction, base pressure and the walls' share of the force balanc
 TEST_CASE("bad run directories give clear errors", "[analysis]") {
   CHECK_THROWS_WITH(analyse_run("/nonexistent/run", options()), Contains("does not exist"));
   const auto dir = test::scratch_dir("analysis_bad");
+  std::ofstream(dir / "summary.csv") << "a file\n";
+  CHECK_THROWS_WITH(analyse_run((dir / "summary.csv").string(), options()), Contains("is a file, not a run directory"));
   test::SyntheticRun run;
   run.config = synthetic_config(false, 4);
   run.snapshots = 4;

@@ -128,7 +128,7 @@ TEST_CASE("the analysis warns of a clipped window and of missing snapshots", "[r
   CHECK_THROWS_WITH(analysis::analyse_run(dir.string(), o), Contains("no snapshot"));
 }
 
-TEST_CASE("a fit refuses a run given twice and runs of different geometry or contacts", "[reliability]") {
+TEST_CASE("a fit refuses a run given twice, by path or as a copy, and runs of different geometry or contacts", "[reliability]") {
   const auto root = test::scratch_dir("fit_inputs");
   analysis::AnalyzeOptions o;
   o.window = 0.3;
@@ -141,6 +141,57 @@ TEST_CASE("a fit refuses a run given twice and runs of different geometry or con
   const auto a = analysed("a", {}), b = analysed("b", {"geometry.angle_deg=23"}),
              w = analysed("w", {"geometry.width=9"}), mu = analysed("mu", {"contact.grain_wall.friction=0.4"});
   CHECK_THROWS_WITH(analysis::fit_sweep({a, b, a}), Contains("given twice"));
+  fs::copy(a, root / "a-copy", fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  CHECK_THROWS_WITH(analysis::fit_sweep({a, b, (root / "a-copy").string()}), Contains("the same run given twice"));
   CHECK_THROWS_WITH(analysis::fit_sweep({a, w}), Contains("geometry.width"));
   CHECK_THROWS_WITH(analysis::fit_sweep({a, mu}), Contains("contact.grain_wall.friction"));
+}
+
+TEST_CASE("a grain file the step cannot follow, or that is not one, is refused before anything runs", "[reliability]") {
+  const Config c = small();
+  auto refused = [&](const std::string& name, const std::string& text, const std::string& why) {
+    const auto path = test::scratch_dir("grain_files") / (name + ".csv");
+    std::ofstream(path, std::ios::binary) << text;
+    CHECK_THROWS_AS(read_grain_file(path.string(), c), ConfigError);
+    CHECK_THROWS_WITH(read_grain_file(path.string(), c), Contains(why));
+  };
+  refused("fast", "diameter,x,y,z,vx\n1,2,4,3,1e300\n", "a grain moves at 1e+300 sqrt(gD)");
+  refused("spin", "diameter,x,y,z,wy\n1,2,4,3,1e5\n", "at most 31.62 sqrt(gD) is allowed");
+  // dt = 1e-4 resolves contacts of grains of 0.9 D, not of a 0.05 D grain (t_c/20 = 2.8e-6).
+  refused("tiny", "diameter,x,y,z\n0.05,2,4,3\n1,4,4,3\n", "grains of diameter 0.05 D");
+  refused("half_id", "id,diameter,x,y,z\n1.5,1,2,4,3\n", "an id is a whole number");
+  refused("binary", std::string("diameter,x,y,z\n1,2,\0\0\0", 21), "a control character (byte 0x00)");
+  refused("one_line", "diameter,x,y,z\n" + std::string(10000, '1'), "a line longer than 4096 characters");
+  refused("infinite", "diameter,x,y,z\n1,2,4,inf\n", "not a finite number");
+  const auto dir = test::scratch_dir("grain_files");
+  CHECK_THROWS_WITH(read_grain_file(dir.string(), c), Contains("is not a file (a directory?)"));
+  // An HDF5 grain file's values are checked too.
+  const auto h5_path = (dir / "nan.h5").string();
+  {
+    auto f = h5::File::create(h5_path);
+    f.create_group("/grains");
+    f.write("/grains/id", "", std::vector<std::int64_t>{0});
+    f.write("/grains/diameter", "D", std::vector<double>{1});
+    f.write("/grains/position", "D", std::vector<double>{2, 4, 3}, 3);
+    f.write("/grains/velocity", "sqrt(gD)", std::vector<double>{std::nan(""), 0, 0}, 3);
+    f.write("/grains/angular_velocity", "sqrt(g/D)", std::vector<double>{0, 0, 0}, 3);
+    f.commit();
+  }
+  CHECK_THROWS_WITH(read_grain_file(h5_path, c), Contains("a value is not finite"));
+}
+
+TEST_CASE("a holdup of no grain or of more than memory holds, and a step count past 2^53, are refused", "[reliability]") {
+  CHECK_THROWS_WITH(run_simulation(small({"grains.mass_holdup=0.001"}), test::scratch_dir("empty").string(), {.progress = false}),
+                    Contains("and a run needs at least one"));
+  CHECK_THROWS_WITH(run_simulation(small({"grains.mass_holdup=1e9"}), test::scratch_dir("huge").string(), {.progress = false}),
+                    Contains("this machine's memory holds at most"));
+  CHECK_THROWS_WITH(test::config_with({"run.duration=1e15"}), Contains("a run counts at most 2^53"));
+  CHECK_THROWS_WITH(small({"initial.stream_velocity=100"}), Contains("at most 33.33 sqrt(gD)"));
+}
+
+TEST_CASE("a string value with a newline or a quote is written to config.toml as TOML that reads back", "[reliability]") {
+  Config c = small();
+  c.initial_file = "a\nb\"c\\d\te";
+  const Config back = parse_config(to_toml(c), {});
+  CHECK(back.initial_file == c.initial_file);
 }
