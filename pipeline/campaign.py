@@ -24,6 +24,7 @@ data/campaign/PRESET/NAME/ (removed once the run is finished): `git add data/` a
 run's at its speed now; with Slurm, the job's state in the queue too).
 """
 import argparse
+import contextlib
 import csv
 import gzip
 import json
@@ -36,6 +37,7 @@ import sys
 import time
 
 import campaign_estimate
+import committed
 from stop_rule import REST_KINETIC_ENERGY, rest_interval
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -239,8 +241,18 @@ def cmd_segment(args):
     sys.exit(rc)
 
 
+# A segment's exit status: done, stopped (resumable), left alone (its directory is another process's:
+# flatchute-sim and step.py exit 3), or anything else, failed.
+LEFT_ALONE = 3
+
+
 def state_word(rc):
-    return {0: "done", 75: "stopped, to be resumed"}.get(rc, f"FAILED (exit {rc})")
+    return {0: "done", 75: "stopped, to be resumed",
+            LEFT_ALONE: "left alone: another campaign is running it"}.get(rc, f"FAILED (exit {rc})")
+
+
+def failed(rc):
+    return rc not in (0, 75, LEFT_ALONE)
 
 
 def segment_command(args, run, resubmit=None, threads=1):
@@ -260,9 +272,13 @@ def cmd_run(args):
             print(f"{run}: resumed from {os.path.relpath(os.path.join(preset.committed_progress, run), ROOT)}", flush=True)
     if args.scheduler == "slurm":
         run_on_slurm(args, preset)
+        failures = []
     else:
-        run_here(args, preset)
+        failures = run_here(args, preset)
     cmd_status(args)
+    if failures:
+        sys.exit(f"error: {len(failures)} segment(s) failed: {', '.join(failures)} (their logs: "
+                 f"{os.path.relpath(preset.sim_dir, ROOT)}/NAME.log)")
 
 
 def last_progress(preset, run):
@@ -291,7 +307,7 @@ def run_here(args, preset):
     pending = [r for r in selected if not preset.done(r)]
     if args.order == "longest":
         pending = longest_first(preset, pending)
-    running, progress_due = {}, time.time() + args.progress_every
+    running, progress_due, failures = {}, time.time() + args.progress_every, []
     print(f"campaign {preset.name}: {len(pending)} of {len(selected)} runs to do, {args.jobs} at a time, "
           f"until {time.strftime('%H:%M', time.localtime(deadline))}", flush=True)
     while pending or running:
@@ -320,8 +336,11 @@ def run_here(args, preset):
                 del running[run]
                 if p.returncode == 0:
                     analyse(preset, run)
+                elif failed(p.returncode):
+                    failures.append(run)
         if time.time() >= deadline and not running:
             break
+    return failures
 
 
 SBATCH = """#!/bin/bash
@@ -484,6 +503,22 @@ def cmd_status(args):
 LARGEST_COMMITTED_FILE = 2 * 1024 * 1024
 
 
+@contextlib.contextmanager
+def staged(target):
+    """A committed directory written whole or not at all: into TARGET.partial, then swapped in. A commit
+    killed half-way leaves TARGET as it was (a run's results are then not there yet, or there whole:
+    make figures never reads half a run), and the next commit starts its TARGET.partial afresh."""
+    partial, old = target + ".partial", target + ".old"
+    shutil.rmtree(partial, ignore_errors=True)
+    os.makedirs(partial)
+    yield partial
+    shutil.rmtree(old, ignore_errors=True)
+    if os.path.exists(target):
+        os.rename(target, old)
+    os.rename(partial, target)
+    shutil.rmtree(old, ignore_errors=True)
+
+
 def copy_files(source, target, names):
     os.makedirs(target, exist_ok=True)
     for name in names:
@@ -529,21 +564,30 @@ def cmd_commit(args):
             os.path.exists(os.path.join(results, "summary.csv"))
         if finished:
             target = os.path.join(preset.committed_results, run)
-            copy_files(results, target, sorted(os.listdir(results)))
-            copy_files(run_dir, target, ["series.csv", "config.toml", "finished.txt"])
-            if os.path.exists(os.path.join(run_dir, "averages.h5")):
-                commit_averages(os.path.join(run_dir, "averages.h5"), target)
             mine = run_events(events, run, [os.path.join(target, "events.jsonl"),
                                             os.path.join(preset.committed_progress, run, "events.jsonl")])
-            write_events(mine, os.path.join(target, "events.jsonl"))
-            write_cost(run_dir, mine, os.path.join(target, "cost.csv"))
+            with staged(target) as partial:
+                copy_files(results, partial, sorted(os.listdir(results)))
+                copy_files(run_dir, partial, ["series.csv", "config.toml", "finished.txt"])
+                if os.path.exists(os.path.join(run_dir, "averages.h5")):
+                    commit_averages(os.path.join(run_dir, "averages.h5"), partial)
+                write_events(mine, os.path.join(partial, "events.jsonl"))
+                write_cost(run_dir, mine, os.path.join(partial, "cost.csv"))
+            made = [os.path.join(target, f) for f in ("averages.h5", "averages.txt", "cost.csv")
+                    if os.path.exists(os.path.join(target, f))]
+            source = os.path.join(run_dir, "averages.h5")
+            committed.record_event(preset.committed_results, f"commit:{run}", made,
+                                   inputs={source: committed.sha256(source)} if os.path.exists(source) else {},
+                                   note="campaign.py commit: averages.h5 with its grids in single precision "
+                                        "(single_precision.py), cost.csv from the last checkpoint and the events")
             shutil.rmtree(os.path.join(preset.committed_progress, run), ignore_errors=True)
             print(f"{run}: results in {os.path.relpath(target, ROOT)}")
         elif os.path.exists(os.path.join(run_dir, "checkpoint.h5")) and not preset.done(run):
             progress = os.path.join(preset.committed_progress, run)
-            copy_files(run_dir, progress, ["checkpoint.h5", "series.csv", "averages.h5", "config.toml"])
-            events_path = os.path.join(progress, "events.jsonl")
-            write_events(run_events(events, run, [events_path]), events_path)
+            mine = run_events(events, run, [os.path.join(progress, "events.jsonl")])
+            with staged(progress) as partial:
+                copy_files(run_dir, partial, ["checkpoint.h5", "series.csv", "averages.h5", "config.toml"])
+                write_events(mine, os.path.join(partial, "events.jsonl"))
             print(f"{run}: progress (t = {last_time(os.path.join(run_dir, 'series.csv')):g}) in "
                   f"{os.path.relpath(os.path.join(preset.committed_progress, run), ROOT)}")
     commit_fits(preset)
@@ -614,7 +658,14 @@ def commit_fits(preset):
         fits = os.path.join(preset.results, f"fits-{group}")
         if subprocess.run(make_committed(preset) + [os.path.join(fits, "fits.csv")], cwd=ROOT).returncode != 0:
             sys.exit(f"error: the fits of group {group} failed")
-        copy_files(fits, os.path.join(preset.committed_results, f"fits-{group}"), sorted(os.listdir(fits)))
+        target = os.path.join(preset.committed_results, f"fits-{group}")
+        with staged(target) as partial:
+            copy_files(fits, partial, sorted(os.listdir(fits)))
+        summaries = [os.path.join(preset.committed_results, r, "summary.csv") for r in preset.group_runs[group]]
+        committed.record_event(preset.committed_results, f"commit:fits-{group}",
+                               [os.path.join(target, f) for f in sorted(os.listdir(target))],
+                               inputs={os.path.relpath(p, preset.committed_results): committed.sha256(p) for p in summaries},
+                               note="make fits from the committed results (flatchute-fit)")
         print(f"fits-{group}: in {os.path.relpath(preset.committed_results, ROOT)}/fits-{group}")
 
 
@@ -628,12 +679,12 @@ def commit_final(preset):
     if subprocess.run(drawn + ["figures"], cwd=ROOT).returncode != 0:
         sys.exit("error: the figures could not be drawn from the committed results")
     figures = os.path.join(preset.work, "figures", preset.name)
-    target = os.path.join(preset.committed_results, "figures")
-    copy_files(figures, target, sorted(f for f in os.listdir(figures) if f.endswith(".png")))
-    with open(os.path.join(target, "README.md"), "w") as f:  # in place of figures-so-far's, which names fewer runs
-        f.write(f"# The {preset.name} preset's figures\n\nFrom all {len(preset.runs)} runs, drawn by `make campaign-commit "
-                f"PRESET={preset.name}` as `make figures PRESET={preset.name}` draws them from the committed results "
-                f"(data/results/{preset.name}/), each group's fits from all its runs.\n")
+    with staged(os.path.join(preset.committed_results, "figures")) as target:
+        copy_files(figures, target, sorted(f for f in os.listdir(figures) if f.endswith(".png")))
+        with open(os.path.join(target, "README.md"), "w") as f:  # in place of figures-so-far's, which names fewer runs
+            f.write(f"# The {preset.name} preset's figures\n\nFrom all {len(preset.runs)} runs, drawn by `make campaign-commit "
+                    f"PRESET={preset.name}` as `make figures PRESET={preset.name}` draws them from the committed results "
+                    f"(data/results/{preset.name}/), each group's fits from all its runs.\n")
     subprocess.run(drawn + ["check-published"], cwd=ROOT)  # exits 1 when a row fails: the table says which
     print(f"figures and check-published.md: in {preset.committed_results}")
 

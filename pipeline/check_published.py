@@ -15,6 +15,7 @@ import tomllib
 import numpy as np
 
 import claims as c
+import committed
 from onset import onset
 from results import Results
 
@@ -509,7 +510,7 @@ def counts_line(table):
             f"{table.count('untested')} not testable by the preset")
 
 
-def write_markdown(path, table, results, explanations):
+def write_markdown(path, table, results, explanations, edited=()):
     """The table for people checking the numbers: each FAIL with the measured sentences that explain it."""
     why = {}
     if explanations:
@@ -522,6 +523,9 @@ def write_markdown(path, table, results, explanations):
                 "the tolerances with their reasons in `data/published.toml`; the definitions in `docs/check.md`). Units: "
                 "degrees, mgD, D, sqrt(gD); the errors are the spread of the averaging window's blocks (standard error). "
                 "`(not steady)`: measured on a window its run flagged as not steady.\n\n")
+        if edited:
+            f.write(f"**Made from {len(edited)} edited committed file(s), whose hashes their logs do not give "
+                    f"(`--accept-edited`): {', '.join(repository_path(p) for p in edited)}.**\n\n")
         f.write(f"**{counts_line(table)}.**\n\n")
         f.write("| quantity | paper | ours (± error) | tolerance | status | why (measured) |\n|---|---|---|---|---|---|\n")
         for quantity, paper, ours, tolerance, status in table.rows:
@@ -540,7 +544,10 @@ def main():
     ap.add_argument("--published", required=True)
     ap.add_argument("--markdown", help="also write the table as Markdown there, each FAIL with its explanation")
     ap.add_argument("--explanations", help="TOML: [fail] \"quantity\" = \"what was measured that explains the FAIL\"")
+    ap.add_argument("--accept-edited", action="store_true",
+                    help="committed results whose hashes their logs do not give: warn and mark the table, not refuse")
     args = ap.parse_args()
+    edited = committed.verify(args.results, args.accept_edited)
     with open(args.published, "rb") as f:
         pub = tomllib.load(f)
     with np.errstate(all="ignore"):
@@ -552,7 +559,7 @@ def main():
         print("  ".join(str(x).ljust(w) for x, w in zip(r, widths)))
     print(f"\n{counts_line(table)} (results: {args.results})")
     if args.markdown:
-        write_markdown(args.markdown, table, args.results, args.explanations)
+        write_markdown(args.markdown, table, args.results, args.explanations, edited)
         print(f"written: {args.markdown}")
     sys.exit(1 if table.count("FAIL") else 0)
 

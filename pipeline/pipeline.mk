@@ -40,6 +40,16 @@ $(error the $(PRESET) preset's campaign is under way ($(words $(wildcard data/re
   SIMULATE=1 simulates every run here in one go)
 endif
 endif
+# Committed results are checked against the hashes their logs give before anything reads them
+# (pipeline/committed.py, docs/reliability.md); EDITED=1 reads an edited copy on purpose: the files are
+# named as warnings, and the check table says it was made from them.
+EDITED_FLAG := $(if $(EDITED),--accept-edited)
+COMMITTED_DIR := $(if $(COMMITTED),$(RES_DIR),data/results/$(PRESET))
+COMMITTED_VERIFIED := $(if $(wildcard $(COMMITTED_DIR)/*/events.jsonl),$(WORK)/committed-$(PRESET)$(if $(EDITED),-edited).verified)
+$(WORK)/committed-$(PRESET).verified $(WORK)/committed-$(PRESET)-edited.verified: $(shell find $(COMMITTED_DIR) -type f 2>/dev/null)
+	@mkdir -p $(WORK)
+	@$(PY) pipeline/committed.py verify $(COMMITTED_DIR) $(EDITED_FLAG)
+	@touch $@
 STEP = $(PY) pipeline/step.py --log $(EVENTS) --binaries $(BUILD)/bin
 # OpenMP threads per simulation (results do not depend on it); with `make -j2`, SIM_THREADS=1.
 SIM_THREADS ?= $(JOBS)
@@ -84,7 +94,7 @@ $(WORK)/results/$(PRESET)/%/summary.csv: $(SIM_DIR)/%.done | $(ANALYZE)
 # fit: one set of fits per group of runs (main = the paper's sweep).
 summaries = $(foreach r,$(PRESET_GROUP_$(1)),$(RES_DIR)/$(r)/summary.csv)
 define fit_group
-$(WORK)/results/$(PRESET)/fits-$(1)/fits.csv: $(call summaries,$(1)) | $(FIT)
+$(WORK)/results/$(PRESET)/fits-$(1)/fits.csv: $(call summaries,$(1)) | $(FIT) $(COMMITTED_VERIFIED)
 	$$(STEP) --name fit:$(1) $(foreach s,$(call summaries,$(1)),--in $(s)) --out $$@ \
 	  --out-dir $(WORK)/results/$(PRESET)/fits-$(1) -- \
 	  $(FIT) $(foreach r,$(PRESET_GROUP_$(1)),$(RES_DIR)/$(r)) $(PRESET_FIT_$(1)) --out $(WORK)/results/$(PRESET)/fits-$(1)
@@ -102,7 +112,7 @@ FIGURE_FILES := $(foreach f,$(FIGURES),$(FIG_DIR)/$(f).png)
 FIGURE_ARGS = --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv --layered '$(PRESET_LAYERED)' \
   --convective '$(PRESET_CONVECTIVE)'
 
-$(FIG_DIR)/%.png: paper_figures/%.py paper_figures/common.py $(MAIN_SUMMARIES) $(RES_DIR)/fits-main/fits.csv | figure-deps
+$(FIG_DIR)/%.png: paper_figures/%.py paper_figures/common.py $(MAIN_SUMMARIES) $(RES_DIR)/fits-main/fits.csv | figure-deps $(COMMITTED_VERIFIED)
 	@mkdir -p $(FIG_DIR)
 	$(STEP) --name plot:$* --in $< $(foreach s,$(MAIN_SUMMARIES),--in $(s)) --out $@ --out-prefix $(FIG_DIR)/$* -- \
 	  $(PY) $< $(FIGURE_ARGS) --out $(FIG_DIR)/$*
@@ -118,7 +128,7 @@ figure-deps:
 # figures-so-far: while a campaign is under way, every figure from the runs committed so far, into
 # data/results/PRESET/figures/ (pipeline/figures_so_far.py).
 ## figures-so-far: while a campaign is under way, every figure from the runs committed so far
-figures-so-far: build figure-deps
+figures-so-far: build figure-deps $(COMMITTED_VERIFIED)
 	$(PY) pipeline/figures_so_far.py --preset $(PRESET) --build $(BUILD) --work $(WORK)
 
 # check-published: the table on the screen and in RES_DIR/check-published.md, each FAIL explained by
@@ -127,17 +137,19 @@ EXPLANATIONS := data/results/$(PRESET)/explanations.toml
 ## check-published: every claim of the paper against ours (data/results/PRESET/check-published.md, docs/check.md)
 check-published: $(if $(CAMPAIGN_PART),figure-deps,figures)
 	$(PY) pipeline/check_published.py --results $(CHECK_DIR) --manifest $(RUNS_DIR)/manifest.csv \
-	  --published data/published.toml --markdown $(CHECK_DIR)/check-published.md \
+	  --published data/published.toml --markdown $(CHECK_DIR)/check-published.md $(EDITED_FLAG) \
 	  $(if $(wildcard $(EXPLANATIONS)),--explanations $(EXPLANATIONS))
 
 ## audit: replay the event log's steps with a fresh build and compare bytes
 audit: build
+	$(if $(wildcard data/results/$(PRESET)),$(PY) pipeline/committed.py verify data/results/$(PRESET))
 	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK)
 
 # verify: only the files on disk against the event log's SHA-256 (fast).
-## verify: check the files the event log names against their SHA-256
+## verify: committed results and the files the event log names, against their logged SHA-256
 verify:
-	$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK) --verify-only
+	$(if $(wildcard data/results/$(PRESET)),$(PY) pipeline/committed.py verify data/results/$(PRESET))
+	$(if $(wildcard $(EVENTS)),$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK) --verify-only)
 
 .PHONY: runs simulations figures figure-deps figures-so-far check-published audit verify
 

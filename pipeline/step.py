@@ -10,7 +10,8 @@ every input and output file, start and end time (UTC) and the exit status. A fai
 failed and its outputs are removed (--keep-on-failure keeps a simulation's checkpoint for --resume).
 A SIGTERM or SIGINT is passed on to the command (a simulation checkpoints and exits 0); a command
 that exits 0 without writing its --done-file (a simulation stopped before its end) is logged as
-interrupted, keeps its outputs for --resume and makes this script exit 75 (EX_TEMPFAIL): no marker.
+interrupted, keeps its outputs for --resume and makes this script exit 75 (EX_TEMPFAIL): no marker; one
+whose directory another simulation holds (flatchute-sim's exit 3) is logged as in_use, left alone, exit 3.
 Steps run with SOURCE_DATE_EPOCH=0 so that figures carry no creation date.
 """
 import signal
@@ -101,8 +102,15 @@ def run(command, holds_stops):
     return child.wait()
 
 
+# flatchute-sim's exit status when the run directory is another flatchute-sim's: nothing was done.
+IN_USE = 3
+
+
 def outcome(args, status):
-    """ok, failed or interrupted (exit 0 without the done file: a simulation stopped before its end)."""
+    """ok, failed, interrupted (exit 0 without the done file: a simulation stopped before its end) or
+    in_use (a simulation whose directory another one holds: left alone)."""
+    if status == IN_USE and args.done_file:
+        return "in_use", None
     if status != 0:
         return "failed", None
     if args.done_file and not os.path.isfile(args.done_file):
@@ -163,6 +171,9 @@ def finish(args, event):
     if event["status"] == "ok" and args.touch:
         with open(args.touch, "w") as f:
             f.write(f"event {event['id']} of {args.log}\n")
+    if event["status"] == "in_use":
+        print(f"[{args.name}] left alone: another process is running it (it holds the run's lock)", file=sys.stderr)
+        sys.exit(IN_USE)
     if event["status"] == "interrupted":
         print(f"[{args.name}] interrupted before its end (resumable); logged in {args.log}", file=sys.stderr)
         sys.exit(75)

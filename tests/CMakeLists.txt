@@ -76,6 +76,13 @@ add_test(NAME theta_min_bounds COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/test
 add_test(NAME preset_names_refused COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/preset_names_check.py)
 # make help: every .PHONY target with its one line.
 add_test(NAME make_help_lists_every_target COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/make_help_check.py)
+# A campaign's exit status: 0 when a lock left a run alone, non-zero when a segment failed.
+add_test(NAME campaign_exit_status COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_exit_check.py ${CMAKE_BINARY_DIR})
+set_tests_properties(campaign_exit_status PROPERTIES TIMEOUT 300)
+# campaign-commit killed half-way: the committed directory as it was.
+add_test(NAME campaign_commit_whole_or_nothing COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/commit_staging_check.py)
+# Edited committed results: named and refused by their readers, read on purpose with --accept-edited.
+add_test(NAME committed_results_guarded COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/committed_check.py)
 # make campaign GROUPS=...: only those groups' runs; an unknown group refused.
 add_test(NAME campaign_groups COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_groups_check.py)
 # The referee's rows (claims of the paper) on synthetic tables with known answers, each able to fail.

@@ -73,7 +73,8 @@ void declare_options(CLI::App& app, Arguments& a) {
       ->group("");
 }
 
-//! Does what `a` asks; returns the exit status (2: a bad config or command line, 1: a failed run).
+//! Does what `a` asks; returns the exit status (2: a bad config or command line, 3: the run directory
+//! is in use by another flatchute-sim, 1: a failed run).
 int run(Arguments& a) {
   using namespace flatchute;
   try {
@@ -90,6 +91,9 @@ int run(Arguments& a) {
     a.options.progress = !a.quiet;
     a.options.stop_requested = &stop_signal;
     run_simulation(c, a.out_dir, a.options);
+  } catch (const RunInUse& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 3;
   } catch (const ConfigError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
@@ -110,6 +114,8 @@ int main(int argc, char** argv) {
       "and DIR/checkpoint.h5 (and DIR/averages.h5 with [averaging]). Every config key is listed in docs/config.md\n"
       "(or --config-docs). On SIGTERM, SIGINT or SIGHUP the run finishes its stretch of steps (at most 1,000), writes a\n"
       "checkpoint and exits 0: --resume continues it, to the same bytes as a run that never stopped.\n"
+      "Exit status: 0 done or stopped on a signal, 1 the run failed (a message says why; the last checkpoint is\n"
+      "kept), 2 a bad config, grain file or command line (nothing written), 3 DIR is another flatchute-sim's.\n"
       "Example: flatchute-sim --config data/presets/channel.toml --set geometry.angle_deg=21 --out runs/a21"};
   Arguments a;
   declare_options(app, a);

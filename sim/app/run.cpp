@@ -85,7 +85,7 @@ class RunLock {
     if (fd_ < 0) throw ConfigError(fmt::format("cannot create the lock file '{}'", path.string()));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
-      throw ConfigError(fmt::format("'{}' is in use by another flatchute-sim (it holds the lock '{}'); wait for it to "
+      throw RunInUse(fmt::format("'{}' is in use by another flatchute-sim (it holds the lock '{}'); wait for it to "
                                     "end, or stop it (SIGTERM checkpoints it)", path.parent_path().string(), path.string()));
     }
   }

@@ -21,6 +21,12 @@ struct RunOptions {
   const volatile std::sig_atomic_t* stop_requested = nullptr;
 };
 
+//! \brief The run directory is another flatchute-sim's (it holds the directory's lock): nothing was
+//! done to it. flatchute-sim exits 3, which tells a campaign to leave the run alone, not that it failed.
+struct RunInUse : ConfigError {
+  using ConfigError::ConfigError;
+};
+
 //! \brief Runs a simulation into `out_dir`: config.toml, series.csv, snapshots/snap_NNNNNN.h5 with
 //! snapshots.xdmf, checkpoint.h5 (docs/snapshot-format.md). Refuses a directory that already holds
 //! a run unless resuming. Returns the number of steps done in this call.
