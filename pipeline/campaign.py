@@ -8,11 +8,13 @@
 
 `run` restores the committed progress (data/campaign/PRESET/NAME/: checkpoint, series, averages) of every
 unfinished run into WORK/runs/PRESET/, then simulates what is not done, one segment at a time per run,
-each on one thread through the event log (pipeline/step.py). A segment ends when its run is finished
-or when it is sent SIGTERM: the simulation finishes its stretch of steps, writes a checkpoint and exits,
-and the next segment resumes it to the same bytes.
+each on one thread (the last runs on the free cores' too) through the event log (pipeline/step.py). A
+segment ends when its run is finished or when it is sent SIGTERM: the simulation finishes its stretch
+of steps, writes a checkpoint and exits, and the next segment resumes it to the same bytes.
 - on this machine, `--jobs` runs at a time until the deadline (H hours from now), when every running
-  segment is sent SIGTERM; every `--progress-every` seconds a line per running simulation;
+  segment is sent SIGTERM; every `--progress-every` seconds a line per running simulation. Once no
+  run waits, a slot that a finished run frees goes to a run still going: stopped at its next step,
+  it resumes on more threads (the same bytes);
 - with Slurm, one batch job per run (`sbatch`, one CPU, `--time`), signalled `--grace` seconds before
   its wall-time (`--signal=B:TERM@grace`); a job whose run is not finished submits the next one.
   `run --wait` stays until the queue holds none of the preset's jobs.
@@ -221,6 +223,7 @@ def segment(preset, run, length=None, threads=1):
                 break
             time.sleep(0.05)
         rc = p.wait()
+        signal.pthread_sigmask(signal.SIG_BLOCK, stops)  # held from here on, as in step.py: nothing left to stop
     t1 = last_time(os.path.join(preset.run_dir(run), "series.csv"))
     log_speed(preset, run, t0, t1, time.time() - started)
     return rc
@@ -297,6 +300,40 @@ def stop_campaign(number, frame):
     print(f"signal {number}: every running simulation stops at its next checkpoint", flush=True)
 
 
+def start_segment(command):
+    """A segment in a session of its own, started with SIGTERM and SIGINT held (blocked): one that
+    arrives while Python is still starting, before the segment can pass it on, waits for it instead of
+    killing it (which left the run neither stopped nor failed, and dropped it from the campaign)."""
+    stops = {signal.SIGTERM, signal.SIGINT}
+    return subprocess.Popen(command, cwd=ROOT, start_new_session=True,
+                            preexec_fn=lambda: signal.pthread_sigmask(signal.SIG_BLOCK, stops))
+
+
+def start_runs(args, preset, pending, running, threads, deadline):
+    """Starts pending runs while a slot is free, before the deadline."""
+    while pending and len(running) < args.jobs and time.time() < deadline:
+        run = pending.pop(0)
+        # The last runs share the cores: a run that starts with fewer runs left than slots gets the
+        # free ones as threads (the bytes do not depend on the thread count, resumed or not).
+        threads[run] = max(1, args.jobs // min(args.jobs, len(running) + 1 + len(pending)))
+        running[run] = start_segment(segment_command(args, run, threads=threads[run]))
+        print(f"[{time.strftime('%H:%M:%S')}] start {run} at t = "
+              f"{last_time(os.path.join(preset.run_dir(run), 'series.csv')):g}"
+              + (f" on {threads[run]} threads" if threads[run] > 1 else ""), flush=True)
+
+
+def regrow(args, running, threads, regrowing):
+    """Once nothing waits, a slot freed by a finished run goes to the runs still going: each with fewer
+    threads than its share is stopped at its next step (a checkpoint) and started again on more."""
+    share = args.jobs // max(1, len(running))
+    for run, p in running.items():
+        if threads[run] < share and run not in regrowing:
+            p.send_signal(signal.SIGTERM)
+            regrowing.add(run)
+            print(f"[{time.strftime('%H:%M:%S')}] {run}: a core is free, stopping to resume on {share} threads",
+                  flush=True)
+
+
 def run_here(args, preset):
     if args.hours is None:
         sys.exit("error: --hours is required on this machine (make campaign HOURS=h)")
@@ -307,20 +344,12 @@ def run_here(args, preset):
     pending = [r for r in selected if not preset.done(r)]
     if args.order == "longest":
         pending = longest_first(preset, pending)
-    running, progress_due, failures = {}, time.time() + args.progress_every, []
+    running, threads, regrowing, failures = {}, {}, set(), []
+    progress_due = time.time() + args.progress_every
     print(f"campaign {preset.name}: {len(pending)} of {len(selected)} runs to do, {args.jobs} at a time, "
           f"until {time.strftime('%H:%M', time.localtime(deadline))}", flush=True)
     while pending or running:
-        while pending and len(running) < args.jobs and time.time() < deadline:
-            run = pending.pop(0)
-            # The last runs share the cores: a run that starts with fewer runs left than slots gets the
-            # free ones as threads (the bytes do not depend on the thread count, resumed or not).
-            threads = max(1, args.jobs // min(args.jobs, len(running) + 1 + len(pending)))
-            running[run] = subprocess.Popen(segment_command(args, run, threads=threads), cwd=ROOT,
-                                            start_new_session=True)
-            print(f"[{time.strftime('%H:%M:%S')}] start {run} at t = "
-                  f"{last_time(os.path.join(preset.run_dir(run), 'series.csv')):g}"
-                  + (f" on {threads} threads" if threads > 1 else ""), flush=True)
+        start_runs(args, preset, pending, running, threads, deadline)
         time.sleep(1)
         if STOP:
             deadline = min(deadline, time.time())
@@ -336,8 +365,13 @@ def run_here(args, preset):
                 del running[run]
                 if p.returncode == 0:
                     analyse(preset, run)
+                elif run in regrowing and p.returncode == 75 and time.time() < deadline:
+                    pending.insert(0, run)
                 elif failed(p.returncode):
                     failures.append(run)
+                regrowing.discard(run)
+        if not pending and time.time() < deadline:
+            regrow(args, running, threads, regrowing)
         if time.time() >= deadline and not running:
             break
     return failures
@@ -491,10 +525,11 @@ def cmd_status(args):
     print(f"\n{done} of {len(preset.runs)} runs done; about {total_hours:.1f} run-hours left at the measured speeds"
           + (f" ({unknown} runs without a measured speed yet)" if unknown else "")
           + f", {total_hours / max(1, args.jobs):.1f} h with {args.jobs} at a time")
-    runs, particle_steps, seconds = committed_cost(preset)
+    runs, particle_steps, seconds, core_seconds = committed_cost(preset)
     if runs:
-        print(f"the {runs} committed runs cost {particle_steps:.3g} particle-steps in {seconds / 3600:.1f} run-hours "
-              f"({particle_steps / seconds:.3g} particle-steps/s a run; data/results/{preset.name}/*/cost.csv)")
+        print(f"the {runs} committed runs cost {particle_steps:.3g} particle-steps in {seconds / 3600:.1f} run-hours, "
+              f"{core_seconds / 3600:.1f} core-hours ({particle_steps / seconds:.3g} particle-steps/s a run; "
+              f"data/results/{preset.name}/*/cost.csv)")
 
 
 # No committed file is larger than this: a table over it goes in as NAME.gz (gzip without a timestamp:
@@ -612,9 +647,16 @@ def write_events(events, path):
     os.replace(path + ".tmp", path)
 
 
+def segment_threads(event):
+    """How many threads a simulation segment of the event log ran on (its command's --threads)."""
+    command = event.get("command", [])
+    return int(command[command.index("--threads") + 1]) if "--threads" in command else 1
+
+
 def write_cost(run_dir, events, path):
     """What the run cost: its grains, steps and particle-steps, and the wall-clock seconds of its
-    simulation segments (from the event log, whichever machines they ran on)."""
+    simulation segments (from the event log, whichever machines they ran on), and those times their
+    threads."""
     import datetime
     import re
     import h5py
@@ -622,24 +664,29 @@ def write_cost(run_dir, events, path):
         grains, steps = int(f.attrs["mobile_count"]), int(f.attrs["step"])
     with open(os.path.join(run_dir, "finished.txt")) as f:
         time_end = float(re.search(r"t = ([0-9.e+-]+)", f.read()).group(1))
-    seconds = sum((datetime.datetime.fromisoformat(e["end"]) - datetime.datetime.fromisoformat(e["start"])).total_seconds()
-                  for e in events if e["step"].startswith("simulate:") and e.get("end"))
+    segments = [((datetime.datetime.fromisoformat(e["end"]) - datetime.datetime.fromisoformat(e["start"])).total_seconds(),
+                 segment_threads(e)) for e in events if e["step"].startswith("simulate:") and e.get("end")]
+    seconds, core_seconds = sum(s for s, _ in segments), sum(s * n for s, n in segments)
     with open(path, "w") as f:
-        f.write("grains,steps,simulated_time,particle_steps,wall_seconds,particle_steps_per_second\n"
-                "# units: simulated_time sqrt(D/g); wall_seconds of the simulation segments (one thread each, on "
-                "cores shared with other work)\n")
-        f.write(f"{grains},{steps},{time_end:g},{grains * steps},{seconds:.0f},{grains * steps / max(seconds, 1e-9):.4g}\n")
+        f.write("grains,steps,simulated_time,particle_steps,wall_seconds,particle_steps_per_second,core_seconds\n"
+                "# units: simulated_time sqrt(D/g); wall_seconds of the simulation segments (on cores shared with "
+                "other work), core_seconds the same times their threads\n")
+        f.write(f"{grains},{steps},{time_end:g},{grains * steps},{seconds:.0f},{grains * steps / max(seconds, 1e-9):.4g},"
+                f"{core_seconds:.0f}\n")
 
 
 def committed_cost(preset):
-    """(runs, particle-steps, wall seconds) over the committed runs' cost.csv."""
-    runs, particle_steps, seconds = 0, 0, 0.0
+    """(runs, particle-steps, wall seconds, core seconds) over the committed runs' cost.csv (a file
+    written before core_seconds was: one thread)."""
+    runs, particle_steps, seconds, core_seconds = 0, 0, 0.0, 0.0
     for run in preset.runs:
         path = os.path.join(preset.committed_results, run, "cost.csv")
         if os.path.exists(path):
             row = next(csv.DictReader(l for l in open(path) if not l.startswith("#")))
-            runs, particle_steps, seconds = runs + 1, particle_steps + int(row["particle_steps"]), seconds + float(row["wall_seconds"])
-    return runs, particle_steps, seconds
+            runs, particle_steps = runs + 1, particle_steps + int(row["particle_steps"])
+            seconds += float(row["wall_seconds"])
+            core_seconds += float(row.get("core_seconds") or row["wall_seconds"])
+    return runs, particle_steps, seconds, core_seconds
 
 
 def make_committed(preset):
@@ -698,7 +745,7 @@ def main():
         p.add_argument("--build", default=os.path.join(ROOT, "build"), help="where the binaries are (BUILD/bin)")
         p.add_argument("--work", help="where runs, results and logs go (make's WORK; default: --build)")
         p.add_argument("--data", default=os.path.join(ROOT, "data"), help="where results and progress are committed")
-        p.add_argument("--jobs", type=int, default=2, help="simulations at once on this machine, one thread each")
+        p.add_argument("--jobs", type=int, default=2, help="simulations at once on this machine, one thread each (the last ones share the free slots as threads)")
         p.add_argument("--scheduler", choices=("local", "slurm"), default="local")
         p.set_defaults(func=func)
         if name == "run":

@@ -99,7 +99,12 @@ def run(command, holds_stops):
     for sig in STOPS:
         signal.signal(sig, lambda number, frame: child.send_signal(number))
     signal.pthread_sigmask(signal.SIG_UNBLOCK, STOPS)
-    return child.wait()
+    status = child.wait()
+    # Nothing is left to stop: a stop asked from here on (a campaign's deadline, a core handed over)
+    # is held to the end, where it would otherwise kill this script as Python restores the default
+    # handlers on exit, after the step was logged and before its exit status told the caller.
+    signal.pthread_sigmask(signal.SIG_BLOCK, STOPS)
+    return status
 
 
 # flatchute-sim's exit status when the run directory is another flatchute-sim's: nothing was done.

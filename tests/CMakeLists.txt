@@ -68,6 +68,9 @@ set_tests_properties(campaign_status_at_rest PROPERTIES TIMEOUT 300)
 add_test(NAME crate_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/crate_check.py)
 # make compare-lammps's jobs: a run another job runs is left alone (the lock lives with the simulation); --nice.
 add_test(NAME compare_lammps_jobs COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/compare_jobs_check.py)
+# The local campaign's schedule: a slot freed once nothing waits goes to the run still going, as threads.
+add_test(NAME campaign_schedule COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_schedule_check.py)
+set_tests_properties(campaign_schedule PROPERTIES TIMEOUT 120)
 # make figures with part of a preset's results committed (stops, points to the campaign) and with all.
 add_test(NAME make_figures_from_committed_results COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/make_messages.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 # θ_min of a sweep, or the bound a one-sided sweep gives, against the paper's range.

@@ -202,7 +202,9 @@ class RunLoop {
       const auto now = clock::now();
       output_seconds_ += std::chrono::duration<double>(now - output_start).count();
       if (step == options_.stop_after_step) return step - first_;
-      if (options_.stop_requested && *options_.stop_requested && !finished()) return stop_on_request(step);
+      const bool requested = (options_.stop_requested && *options_.stop_requested) ||
+                             (options_.stop_requested_at_step >= 0 && step >= options_.stop_requested_at_step);
+      if (requested && !finished()) return stop_on_request(step);
       if (now - last_report_ > std::chrono::duration<double>(options_.progress_every) || finished())
         report(now, step);
     }

@@ -19,6 +19,9 @@ struct RunOptions {
   //! Checked between stretches of steps (at most 1,000): when it reads true, the run writes a checkpoint
   //! and returns, to be resumed later (flatchute-sim sets it on SIGTERM and SIGINT).
   const volatile std::sig_atomic_t* stop_requested = nullptr;
+  //! As if stop_requested turned true in the stretch that ends at or after this step (tests of the
+  //! stop's checkpoint at every kind of step); -1: never.
+  std::int64_t stop_requested_at_step = -1;
 };
 
 //! \brief The run directory is another flatchute-sim's (it holds the directory's lock): nothing was

@@ -46,7 +46,8 @@ for run in $runs; do
   done
   # Its cost: both segments' wall time (run on two "machines"), and grains × steps.
   test "$(grep -c '"step": "simulate:' "$committed/events.jsonl")" -eq 2 || { echo "$run: not both segments in its events"; exit 1; }
-  awk -F, 'NR == 3 && !($4 > 0 && $5 >= 0 && $4 == $1 * $2) { exit 1 }' "$committed/cost.csv" ||
+  # (Both segments on one thread: as many core-seconds as seconds.)
+  awk -F, 'NR == 3 && !($4 > 0 && $5 >= 0 && $4 == $1 * $2 && $7 == $5) { exit 1 }' "$committed/cost.csv" ||
     { echo "$run: cost.csv is wrong"; cat "$committed/cost.csv"; exit 1; }
 done
 # The committed averages: single precision, readable by the analysis to the same labels.

@@ -1,13 +1,18 @@
 #!/usr/bin/python3
 """A campaign's exit status says what its segments did (issue 41): a run whose directory another process
 holds (its lock) is left alone, reported so and not as FAILED, and the campaign exits 0; a segment that
-really failed makes the campaign exit non-zero, naming it. On the smoke preset's periodic_y group (one
-run), with the real flatchute-sim and with one that fails. Run by CTest: argument the build directory."""
+really failed makes the campaign exit non-zero, naming it; a SIGTERM that reaches a segment as it starts
+(as the campaign's deadline, or a freed core handed to a run, can) stops it resumably, never kills it. On
+the smoke preset's periodic_y group (one run), with the real flatchute-sim and with one that fails. Run by
+CTest: argument the build directory."""
 import fcntl
 import os
+import signal
 import subprocess
 import sys
 import tempfile
+import time
+import types
 
 build = os.path.abspath(sys.argv[1])
 root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
@@ -45,5 +50,16 @@ for name in ("flatchute-sim", "flatchute-analyze"):
 failing = run_campaign(fake, tempfile.mkdtemp())
 assert failing.returncode == 1, (failing.returncode, failing.stdout, failing.stderr)
 assert "segment(s) failed: pbc_a6" in failing.stderr, failing.stderr
+# A SIGTERM at once, or soon, after a segment starts: stopped (exit 75) or done (0), never killed.
+sys.path.insert(0, os.path.join(root, "pipeline"))
+import campaign  # noqa: E402
+work = tempfile.mkdtemp()
+os.makedirs(os.path.join(work, "runs", "smoke"))
+args = types.SimpleNamespace(preset="smoke", build=build, work=work, data=work, segment_time=None)
+for delay in (0, 0.02, 0.2, 1):
+    p = campaign.start_segment(campaign.segment_command(args, "pbc_a6"))
+    time.sleep(delay)
+    p.send_signal(signal.SIGTERM)
+    assert p.wait(timeout=300) in (0, 75), (delay, p.returncode)
 print("campaign exit: a run another process holds is left alone (segment exit 3, campaign exit 0); "
       "a failed segment makes the campaign exit 1, naming it")

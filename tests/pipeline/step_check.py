@@ -2,10 +2,12 @@
 """pipeline/step.py's four outcomes, each as its event and what it leaves on disk: ok (outputs hashed,
 marker written), failed (outputs removed, or the output directory kept with --keep-on-failure), a
 declared output missing (failed, exit 1) and interrupted (exit 0 without the done file: exit 75,
-outputs kept). Run by CTest."""
+outputs kept); and a stop that arrives once the command has ended is held to step.py's end (as Python
+exits it restores the default handlers: a stop then killed a step already logged ok). Run by CTest."""
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -49,7 +51,24 @@ def main():
         expect(status == 75 and event["status"] == "interrupted", f"no done file: exit {status}, {event['status']}")
         expect(os.path.isfile(os.path.join(folder, "checkpoint")) and not os.path.exists(marker),
                "interrupted: its checkpoint went or a marker was written")
-        print("step.py: ok, failed, missing output and interrupted each logged and left as they should be")
+        # The command done, step.py hashing its outputs (held on a FIFO): SIGTERM is blocked, pending.
+        shutil.rmtree(folder)
+        os.makedirs(folder)
+        os.mkfifo(os.path.join(folder, "fifo"))
+        log = os.path.join(work, "events.jsonl")
+        p = subprocess.Popen(["/usr/bin/python3", STEP, "--log", log, "--name", "t", "--binaries", work, "--out-dir",
+                              folder, "--done-file", done, "--", "sh", "-c", "echo d > dir/finished.txt"], cwd=work)
+        with open(os.path.join(folder, "fifo"), "w") as fifo:  # opens once step.py reads it: the command has ended
+            p.send_signal(signal.SIGTERM)
+            status = dict(line.split(":\t") for line in open(f"/proc/{p.pid}/status").read().splitlines() if ":\t" in line)
+            term = 1 << (signal.SIGTERM - 1)
+            expect(int(status["SigBlk"], 16) & term and (int(status["SigPnd"], 16) | int(status["ShdPnd"], 16)) & term,
+                   f"a stop after the command ended is not held: SigBlk {status['SigBlk']}, ShdPnd {status['ShdPnd']}")
+            fifo.write("x")
+        expect(p.wait() == 0 and json.loads(open(log).readlines()[-1])["status"] == "ok",
+               f"a step stopped after its command ended: exit {p.returncode}")
+        print("step.py: ok, failed, missing output and interrupted each logged and left as they should be; a stop "
+              "after the command ended held to the end")
     finally:
         shutil.rmtree(work)
 

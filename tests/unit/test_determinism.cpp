@@ -485,3 +485,32 @@ TEST_CASE("a run stopped on request between two snapshots resumes to the same by
   run_simulation(c, stopped.string(), {.resume = true, .progress = false});
   CHECK(test::tree_bytes(straight) == test::tree_bytes(stopped));
 }
+
+TEST_CASE("a run stopped on request at any kind of step and resumed on 2 threads gives the bytes of one that never stopped",
+          "[determinism][averaging]") {
+  // What a campaign does when it hands a freed core to a run still going: a stop on request (SIGTERM)
+  // where the run is, a checkpoint, and a resume on more threads. The stops land on the first stretch,
+  // a checkpoint step, the window's start (t = 1.3), a block's end (1.7), a plain stretch inside a
+  // block, and the last stretch before the run's end (t = 2.5).
+  const Config c = averaged();
+  const auto straight = test::scratch_dir("regrow_straight");
+  {
+    test::ThreadCount t(1);
+    run_simulation(c, straight.string(), {.progress = false});
+  }
+  const auto expected = test::tree_bytes(straight);
+  for (const std::int64_t step : {1, 4000, 13000, 17000, 20550, 24900}) {
+    const auto stopped = test::scratch_dir("regrow_" + std::to_string(step));
+    {
+      test::ThreadCount t(1);
+      run_simulation(c, stopped.string(), {.progress = false, .stop_requested_at_step = step});
+    }
+    INFO("stopped on request at step " << step);
+    CHECK_FALSE(std::filesystem::exists(stopped / "finished.txt"));
+    {
+      test::ThreadCount t(2);
+      run_simulation(c, stopped.string(), {.resume = true, .progress = false});
+    }
+    CHECK(test::tree_bytes(stopped) == expected);
+  }
+}

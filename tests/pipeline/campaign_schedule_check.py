@@ -1,0 +1,81 @@
+#!/usr/bin/python3
+"""The local campaign's schedule (pipeline/campaign.py, `run` on this machine) with stand-in segments
+that only wait out their run's seconds: runs start on one thread each while others wait; once none
+waits, the slot a finished run frees goes to the run still going, stopped (exit 75) and started again
+on two threads from where it stopped; at the deadline every segment is stopped and none started again.
+Run by CTest."""
+import argparse
+import os
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
+import campaign  # noqa: E402
+
+# A run's stand-in: it works until its seconds are spent (over all its segments, kept in a file) or until
+# SIGTERM (started with it blocked, as every segment is), and exits as a simulation does: 0 finished,
+# 75 stopped to be resumed.
+SEGMENT = """
+import os, signal, sys, time
+need, path = float(sys.argv[1]), sys.argv[2]
+spent = float(open(path).read()) if os.path.exists(path) else 0.0
+stop = []
+signal.signal(signal.SIGTERM, lambda *a: stop.append(1))
+signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})  # as a segment does, its handler in place
+start = time.time()
+while spent + time.time() - start < need and not stop:
+    time.sleep(0.02)
+spent += time.time() - start
+open(path, "w").write(str(spent))
+sys.exit(0 if spent >= need else 75)
+"""
+
+
+class StandInPreset:
+    def __init__(self, work, runs):
+        self.name, self.runs, self.work = "schedule", list(runs), work
+
+    def run_dir(self, run):
+        return os.path.join(self.work, run)
+
+    def done(self, run):
+        return False
+
+
+def schedule(seconds, hours):
+    """The segments started, as (run, threads), and the runs analysed, for runs needing `seconds`."""
+    work = tempfile.mkdtemp()
+    started, analysed = [], []
+
+    def segment_command(args, run, resubmit=None, threads=1):
+        started.append((run, threads))
+        return ["/usr/bin/python3", "-c", SEGMENT, str(seconds[run]), os.path.join(work, run)]
+
+    campaign.segment_command, campaign.analyse = segment_command, lambda preset, run: analysed.append(run)
+    args = argparse.Namespace(hours=hours, jobs=2, progress_every=3600, groups=None, order="preset")
+    campaign.run_here(args, StandInPreset(work, seconds))
+    return started, analysed
+
+
+def expect(condition, what):
+    if not condition:
+        sys.exit(f"campaign schedule: {what}")
+
+
+def main():
+    began = time.time()
+    started, analysed = schedule({"short": 1, "long": 5}, hours=1)
+    expect(started == [("short", 1), ("long", 1), ("long", 2)],
+           f"the slot `short` freed did not go to `long` on 2 threads: {started}")
+    expect(sorted(analysed) == ["long", "short"], f"not every finished run analysed: {analysed}")
+    expect(time.time() - began < 30, "the campaign did not end once its runs were done")
+    # A deadline 4 s on: `long` stopped there, once, and not started again.
+    started, analysed = schedule({"short": 1, "long": 60}, hours=4 / 3600)
+    expect(started == [("short", 1), ("long", 1), ("long", 2)], f"before the deadline: {started}")
+    expect(analysed == ["short"], f"a run stopped by the deadline was analysed: {analysed}")
+    print("campaign schedule: a freed slot goes to the run still going (2 threads), the deadline stops all")
+
+
+if __name__ == "__main__":
+    main()
