@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all build test deps clean help
+.PHONY: all build test deps clean help client-deps test-clients
 
 ## all: the same as build
 all: build
@@ -25,8 +25,16 @@ deps:
 
 # The tests draw figures and read HDF5 from Python (Debian's /usr/bin/python3 with matplotlib, numpy, h5py).
 ## test: build and run every test through CTest (the smoke pipeline, its audit and the check included)
-test: build figure-deps
+test: build figure-deps client-deps
 	cd $(BUILD) && OMP_NUM_THREADS=1 ctest --output-on-failure -j $(JOBS)
+
+## client-deps: install LAMMPS and ASE, the programs the tests open our files with
+client-deps:
+	@pipeline/install-deps.sh --clients
+
+## test-clients: the tests that open our files with LAMMPS and ASE (installing them)
+test-clients: build client-deps
+	cd $(BUILD) && ctest --output-on-failure -L clients
 
 include pipeline/pipeline.mk
 

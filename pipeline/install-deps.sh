@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages flatchute builds with, when they are missing (--figures: those it draws
-# with; --slurm: the Slurm test's cluster). Needs root (or sudo).
+# with; --slurm: the Slurm test's cluster; --clients: LAMMPS and ASE, which the tests open our files with).
+# Needs root (or sudo).
 set -euo pipefail
 packages=(cmake g++ make pkg-config git libeigen3-dev libhdf5-dev libgsl-dev libnlopt-dev libnlopt-cxx-dev
           libfmt-dev catch2 libtomlplusplus-dev libcli11-dev librandom123-dev zlib1g-dev)
@@ -9,6 +10,8 @@ packages=(cmake g++ make pkg-config git libeigen3-dev libhdf5-dev libgsl-dev lib
 [ "${1:-}" = "--figures" ] && packages=(python3 python3-matplotlib python3-numpy python3-h5py python3-pandas)
 # --slurm: a one-node Slurm cluster for the campaign's Slurm test (tests/pipeline/slurm.sh).
 [ "${1:-}" = "--slurm" ] && packages=(slurm-wlm munge)
+# --clients: the programs our files are tested with (tests/pipeline/clients_check.py): LAMMPS, ASE.
+[ "${1:-}" = "--clients" ] && packages=(lammps python3-ase)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

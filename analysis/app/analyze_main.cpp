@@ -7,6 +7,7 @@
 
 #include "app/analyze.hpp"
 #include "core/config.hpp"
+#include "io/command_line.hpp"
 
 int main(int argc, char** argv) {
   using namespace flatchute::analysis;
@@ -14,7 +15,8 @@ int main(int argc, char** argv) {
       "flatchute-analyze: turns the HDF5 snapshots of one run into the paper's fields and profiles\n"
       "(packing fraction, velocity, granular temperature, wall friction, pressure P(z), H_p, H_v, V_s,\n"
       "strain rate, inertial number I(z)), scalars with block-averaged error bars and a regime label.\n"
-      "Writes CSV tables with a provenance header into RUN_DIR/analysis (or --out); docs/analysis.md."};
+      "Writes CSV tables with a provenance header into RUN_DIR/analysis (or --out); docs/analysis.md.\n"
+      "Exit status: 0 written, 1 a run that cannot be analysed (a message says why), 2 a bad command line."};
   std::string run_dir, out_dir;
   AnalyzeOptions o;
   app.add_option("run_dir", run_dir, "run directory written by flatchute-sim (required)");
@@ -31,7 +33,7 @@ int main(int argc, char** argv) {
   app.add_option("--height", o.profiles.height, "top of the analysis grid, D")->check(CLI::PositiveNumber);
   app.set_version_flag("--version", flatchute::build_info() + analysis_build_info(),
                        "print the code version, build flags, compiler and library versions");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = flatchute::parse_command_line(app, argc, argv)) return *status;
   if (run_dir.empty()) {
     fmt::print(stderr, "error: RUN_DIR is required (see --help)\n");
     return 2;

@@ -10,6 +10,7 @@
 
 #include "core/version.hpp"
 #include "fit/sweep.hpp"
+#include "io/command_line.hpp"
 
 int main(int argc, char** argv) {
   using namespace flatchute::analysis;
@@ -18,7 +19,8 @@ int main(int argc, char** argv) {
       "Bagnold constant A(θ) with V_s free, the collapse, A/A_pred, the two-branch μ(⟨I⟩) law and\n"
       "ν̄(⟨I⟩) lines (branches from the regime labels, or from --convective-from), the jump at the\n"
       "transition and θ_min. A is fitted to the width-averaged v_x(z) of map_yz.csv (docs/check.md).\n"
-      "Writes bagnold.csv, collapse.csv, mu_i_points.csv and fits.csv into --out."};
+      "Writes bagnold.csv, collapse.csv, mu_i_points.csv and fits.csv into --out.\n"
+      "Exit status: 0 written, 1 runs that cannot be fitted together (a message says why), 2 a bad command line."};
   std::vector<std::string> dirs;
   std::string out;
   std::optional<double> convective_from;
@@ -31,7 +33,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 90.0));
   app.set_version_flag("--version", flatchute::build_info() + analysis_build_info(),
                        "print the code version, build flags, compiler and library versions");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = flatchute::parse_command_line(app, argc, argv)) return *status;
   if (dirs.empty() || out.empty()) {
     fmt::print(stderr, "error: ANALYSIS_DIR... and --out DIR are required (see --help)\n");
     return 2;

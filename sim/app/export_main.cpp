@@ -8,23 +8,29 @@
 #include "io/hdf5_file.hpp"
 #include "io/provenance.hpp"
 #include "io/trajectory_export.hpp"
+#include "io/command_line.hpp"
 
 int main(int argc, char** argv) {
   using namespace flatchute;
   namespace fs = std::filesystem;
   CLI::App app{
       "flatchute-export: writes the snapshots of a run directory as one trajectory: a LAMMPS text dump\n"
-      "(OVITO opens it as a trajectory: ids, types, positions, velocities, angular velocities, radii, the\n"
-      "channel's box) or extended XYZ (ASE, OVITO). Reduced units: D, sqrt(gD), sqrt(g/D).\n"
+      "(LAMMPS's read_dump and rerun and OVITO read it: ids from 1, types 1 mobile and 2 a bumpy base's fixed\n"
+      "grains, positions, velocities, angular velocities, radii, the channel's box) or extended XYZ (ASE,\n"
+      "OVITO: species X, the type and id in columns). Reduced units: D, sqrt(gD), sqrt(g/D).\n"
+      "Exit status: 0 written, 1 a run directory or snapshot that cannot be read, 2 a bad command line.\n"
       "Example: flatchute-export runs/a21 --format lammps-dump --every 5"};
   std::string run_dir, format = "lammps-dump", out;
   int every = 1;
+  std::int64_t id_offset = lammps_id_offset;
   app.add_option("run_dir", run_dir, "run directory written by flatchute-sim")->required();
   app.add_option("--format", format, "lammps-dump or xyz")->check(CLI::IsMember({"lammps-dump", "xyz"}));
   app.add_option("--out", out, "output file (default RUN_DIR/trajectory.dump or RUN_DIR/trajectory.xyz)");
   app.add_option("--every", every, "export every n-th snapshot")->check(CLI::PositiveNumber);
+  app.add_option("--id-offset", id_offset, "added to each grain's id in a dump (LAMMPS numbers atoms from 1)")
+      ->check(CLI::NonNegativeNumber);
   app.set_version_flag("--version", build_info(), "print the code version, build flags, compiler and library versions");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = flatchute::parse_command_line(app, argc, argv)) return *status;
   try {
     const fs::path snapshots = fs::path(run_dir) / "snapshots";
     if (!fs::is_directory(snapshots)) throw h5::Error(fmt::format("'{}' holds no snapshots/ folder", run_dir));
@@ -39,7 +45,7 @@ int main(int argc, char** argv) {
     const Config c = parse_config(frames.front().config_toml, {}, paths.front());
     const bool dump = format == "lammps-dump";
     if (out.empty()) out = (fs::path(run_dir) / (dump ? "trajectory.dump" : "trajectory.xyz")).string();
-    export_trajectory(frames, c, dump ? TrajectoryFormat::lammps_dump : TrajectoryFormat::extended_xyz, out);
+    export_trajectory(frames, c, dump ? TrajectoryFormat::lammps_dump : TrajectoryFormat::extended_xyz, out, id_offset);
     fmt::print("{}: {} frames of {} grains\n", out, frames.size(), frames.front().grain_count());
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -13,6 +13,7 @@
 #include "core/config.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/provenance.hpp"
+#include "io/command_line.hpp"
 
 namespace {
 volatile std::sig_atomic_t stop_signal = 0;
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
       "Example: flatchute-sim --config data/presets/channel.toml --set geometry.angle_deg=21 --out runs/a21"};
   Arguments a;
   declare_options(app, a);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = flatchute::parse_command_line(app, argc, argv)) return *status;
   if (a.config_docs) {
     print_config_docs();
     return 0;

@@ -2,7 +2,8 @@
 # Faults and inputs the engine cannot simulate end in a message and a non-zero exit, never a signal
 # (issue 41, docs/reliability.md): a full disk during a checkpoint (RLIMIT_FSIZE, the same failed
 # write) leaves the last good checkpoint, from which --resume gives the bytes of a run that never
-# failed; a 2 GB sparse or a binary grain file is refused within seconds in bounded memory. Run by CTest.
+# failed; a 2 GB sparse or a binary grain file is refused within seconds in bounded memory; an unknown
+# option is exit 2 for every program. Run by CTest.
 set -euo pipefail
 build=$1
 sim="$build/bin/flatchute-sim"
@@ -57,3 +58,12 @@ for case in "grains.mass_holdup=0.001" "grains.mass_holdup=1e5" "grains.mass_hol
   n=$((n + 1))
 done
 echo "$n inputs the engine cannot simulate: each refused with a message and exit 2, nothing written"
+
+# A bad command line is exit 2 for every program (CLI11's own code for an unknown option was 109).
+for program in flatchute-sim flatchute-export flatchute-analyze flatchute-fit; do
+  status=0
+  "$build/bin/$program" --no-such-option > /dev/null 2>&1 || status=$?
+  test "$status" -eq 2 || { echo "$program --no-such-option: exit $status, expected 2"; exit 1; }
+  "$build/bin/$program" --help | grep -q "Exit status" || { echo "$program --help names no exit status"; exit 1; }
+done
+echo "an unknown option: exit 2 for the four programs, each --help naming its exit statuses"

@@ -80,7 +80,7 @@ for fmt, ext in (("lammps-dump", "dump"), ("xyz", "xyz")):
         c = frame["columns"]
         if ext == "dump":
             mobile = c["type"] == 1
-            got_id, got_x = c["id"][mobile], np.stack([c["x"], c["y"], c["z"]], 1)[mobile]
+            got_id, got_x = c["id"][mobile] - 1, np.stack([c["x"], c["y"], c["z"]], 1)[mobile]
             got_v = np.stack([c["vx"], c["vy"], c["vz"]], 1)[mobile]
             got_w = np.stack([c["omegax"], c["omegay"], c["omegaz"]], 1)[mobile]
             got_r = c["radius"][mobile]
@@ -88,7 +88,8 @@ for fmt, ext in (("lammps-dump", "dump"), ("xyz", "xyz")):
             assert frame["bounds"] == ["pp", "ff", "ff"], frame["bounds"]
             assert int((c["type"] == 2).sum()) > 0, "the bumpy base's grains are missing"
         else:
-            mobile = np.array([s[0] == "G" for s in c["species"]])
+            assert all(s[0] == "X" for s in c["species"]), "species other than X"
+            mobile = c["type"][:, 0] == 1
             got_id, got_x, got_v, got_w = c["id"][mobile][:, 0], c["pos"][mobile], c["velo"][mobile], c["omega"][mobile]
             got_r = c["radius"][mobile][:, 0]
             assert frame["info"]["pbc"] == "T F F" and frame["info"]["Lattice"].split()[:5:4] == ["6", "8"]
