@@ -28,11 +28,11 @@ deps:
 test: build figure-deps client-deps
 	cd $(BUILD) && OMP_NUM_THREADS=1 ctest --output-on-failure -j $(JOBS)
 
-## client-deps: install LAMMPS and ASE, the programs the tests open our files with
+## client-deps: install LAMMPS, ASE and pyld, the programs the tests open our files with
 client-deps:
 	@pipeline/install-deps.sh --clients
 
-## test-clients: the tests that open our files with LAMMPS and ASE (installing them)
+## test-clients: the tests that open our files with LAMMPS, ASE and pyld (installing them)
 test-clients: build client-deps
 	cd $(BUILD) && ctest --output-on-failure -L clients
 

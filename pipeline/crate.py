@@ -22,6 +22,11 @@ from event_log import latest_successful, sha256  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SPEC = "https://w3id.org/ro/crate/1.1"
+# RO-Crate 1.1's context, and the one term we use that it lacks: each file's SHA-256, mapped as RO-Crate
+# 1.2's context maps it (a JSON-LD processor drops a term no context defines).
+CONTEXT = ["https://w3id.org/ro/crate/1.1/context", {"sha256": "http://schema.org/sha256"}]
+# What a run directory holds that is no result: the run's lock (empty), temporary files.
+NOT_RESULTS = (".lock", ".tmp")
 
 
 def relative(path):
@@ -45,6 +50,8 @@ def build_crate(log):
         def entities(paths):
             out = []
             for path, digest in sorted(paths.items()):
+                if path.endswith(NOT_RESULTS):
+                    continue
                 name = relative(path)
                 if name not in files:
                     size = os.path.getsize(os.path.join(ROOT, path)) if os.path.exists(os.path.join(ROOT, path)) else None
@@ -70,7 +77,7 @@ def build_crate(log):
                   "about": {"@id": "./"}}
     license_entity = {"@id": "#license", "@type": "CreativeWork", "name": "the repository's license terms",
                       "description": "as stated in the repository holding this crate"}
-    return {"@context": "https://w3id.org/ro/crate/1.1/context",
+    return {"@context": CONTEXT,
             "@graph": [descriptor, root, license_entity] + software + actions + [files[n] for n in sorted(files)]}
 
 
@@ -143,8 +150,8 @@ def check(path):
     the files themselves. Returns a list of problems."""
     problems = []
     crate = json.load(open(path))
-    if crate.get("@context") != "https://w3id.org/ro/crate/1.1/context":
-        problems.append("@context is not the RO-Crate 1.1 context")
+    if crate.get("@context") != CONTEXT:
+        problems.append("@context is not the RO-Crate 1.1 context with the sha256 term")
     graph = crate.get("@graph", [])
     ids = [e.get("@id") for e in graph]
     if len(ids) != len(set(ids)):

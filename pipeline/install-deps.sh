@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian packages flatchute builds with, when they are missing (--figures: those it draws
-# with; --slurm: the Slurm test's cluster; --clients: LAMMPS and ASE, which the tests open our files with).
+# with; --slurm: the Slurm test's cluster; --clients: LAMMPS, ASE and pyld, which the tests open our files with).
 # Needs root (or sudo).
 set -euo pipefail
 packages=(cmake g++ make pkg-config git libeigen3-dev libhdf5-dev libgsl-dev libnlopt-dev libnlopt-cxx-dev
@@ -10,8 +10,9 @@ packages=(cmake g++ make pkg-config git libeigen3-dev libhdf5-dev libgsl-dev lib
 [ "${1:-}" = "--figures" ] && packages=(python3 python3-matplotlib python3-numpy python3-h5py python3-pandas)
 # --slurm: a one-node Slurm cluster for the campaign's Slurm test (tests/pipeline/slurm.sh).
 [ "${1:-}" = "--slurm" ] && packages=(slurm-wlm munge)
-# --clients: the programs our files are tested with (tests/pipeline/clients_check.py): LAMMPS, ASE.
-[ "${1:-}" = "--clients" ] && packages=(lammps python3-ase)
+# --clients: the programs our files are tested with (clients_check.py, crate_jsonld_check.py): LAMMPS,
+# ASE, pyld (a JSON-LD processor).
+[ "${1:-}" = "--clients" ] && packages=(lammps python3-ase python3-pyld)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

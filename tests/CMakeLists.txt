@@ -52,6 +52,9 @@ set_tests_properties(simulator_stops_on_sigterm PROPERTIES TIMEOUT 300)
 # The exported trajectories opened by LAMMPS (read_dump, rerun) and ASE, each when installed.
 add_test(NAME clients_open_exports COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/clients_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(clients_open_exports PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS clients)
+# The RO-Crate expanded by a JSON-LD processor (pyld) offline: no property dropped.
+add_test(NAME crate_expands_as_json_ld COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/crate_jsonld_check.py ${CMAKE_BINARY_DIR})
+set_tests_properties(crate_expands_as_json_ld PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS clients)
 # Trajectories, HDF5 and CSV files read by other programs' readers (h5py, numpy, pandas).
 add_test(NAME files_open_in_other_tools COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/interchange_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(files_open_in_other_tools PROPERTIES TIMEOUT 300)

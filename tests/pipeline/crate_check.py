@@ -10,7 +10,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-from crate import SPEC, check  # noqa: E402
+from crate import CONTEXT, SPEC, check  # noqa: E402
 
 
 def valid_crate(folder):
@@ -18,7 +18,7 @@ def valid_crate(folder):
     with open(os.path.join(folder, "summary.csv"), "w") as f:
         f.write("quantity,value\n")
     digest = hashlib.sha256(open(os.path.join(folder, "summary.csv"), "rb").read()).hexdigest()
-    return {"@context": "https://w3id.org/ro/crate/1.1/context", "@graph": [
+    return {"@context": CONTEXT, "@graph": [
         {"@id": "ro-crate-metadata.json", "@type": "CreativeWork", "conformsTo": {"@id": SPEC}, "about": {"@id": "./"}},
         {"@id": "./", "@type": "Dataset", "name": "n", "description": "d", "datePublished": "2026-12-22",
          "license": {"@id": "#license"}, "hasPart": [{"@id": "summary.csv"}]},
@@ -50,7 +50,7 @@ def main():
     if found:
         sys.exit(f"crate check: a valid crate has problems: {found}")
     cases = {
-        "@context is not the RO-Crate 1.1 context": lambda e, c: c.update({"@context": "https://schema.org"}),
+        "@context is not the RO-Crate 1.1 context with the sha256 term": lambda e, c: c.update({"@context": "https://schema.org"}),
         "root data entity: license is required": lambda e, c: e["./"].pop("license"),
         "summary.csv: SHA-256 differs from the crate's": lambda e, c: e["summary.csv"].update({"sha256": "0" * 64}),
         "hasPart summary.csv has no entity in @graph": lambda e, c: c["@graph"].remove(e["summary.csv"]),
