@@ -24,6 +24,7 @@ add_library(flatchute_sim STATIC
   io/averages_file.cpp
   io/xdmf.cpp
   io/trajectory_export.cpp
+  io/lammps_data.cpp
   app/run.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 add_dependencies(flatchute_sim flatchute_version)

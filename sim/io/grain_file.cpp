@@ -13,6 +13,7 @@
 #include "core/channel.hpp"
 #include "core/initial.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/lammps_data.hpp"
 
 namespace flatchute {
 namespace {
@@ -210,7 +211,9 @@ Grains read_grain_file(const std::string& path, const Config& c) {
     throw ConfigError(fmt::format("initial.file '{}' {}", path, std::filesystem::exists(path, error)
                                       ? "is not a file (a directory?): it names a grain file, CSV or HDF5"
                                       : "does not exist"));
-  Grains g = ends_with(path, ".h5") || ends_with(path, ".hdf5") ? read_hdf5(path) : read_csv(path);
+  Grains g = ends_with(path, ".h5") || ends_with(path, ".hdf5") ? read_hdf5(path)
+             : ends_with(path, ".data")                     ? read_lammps_data(path, c, lammps_id_offset)
+                                                            : read_csv(path);
   if (g.size() == 0) throw ConfigError(fmt::format("grain file '{}' holds no grains", path));
   std::map<std::int64_t, std::size_t> seen;
   for (std::size_t i = 0; i < g.size(); ++i) {

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "io/lammps_data.hpp"
 #include "io/snapshot.hpp"
 
 namespace flatchute {
@@ -13,10 +14,6 @@ enum class TrajectoryFormat {
   lammps_dump,   //!< LAMMPS text dump: id type x y z vx vy vz omegax omegay omegaz radius diameter
   extended_xyz,  //!< extended XYZ: Lattice, Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:radius:R:1:id:I:1:type:I:1
 };
-
-//! LAMMPS numbers atoms from 1 (an id of 0 is refused by read_dump and rerun): a dump writes a grain's
-//! id plus this, unless asked otherwise.
-constexpr std::int64_t lammps_id_offset = 1;
 
 //! Writes every snapshot as one frame of `path` (through a temporary file and a rename). Mobile grains
 //! are type 1, the fixed grains of a bumpy base type 2 (zero velocity), with ids after the mobile

@@ -4,6 +4,11 @@ small run on a bumpy base (mobile grains type 1, the base's fixed grains type 2)
 - LAMMPS (Debian's lmp): `read_dump ... add keep box yes` takes every grain with its own id (ours + 1),
   `rerun` steps through every frame, and the atoms it writes back are the dump's last frame, ids,
   positions and velocities to the last digit;
+- the round trip flatchute → LAMMPS → flatchute: the last snapshot as a data file
+  (`flatchute-export --format lammps-data`), read and written again by LAMMPS (`read_data`,
+  `write_data`), is a run's start (`initial.file` *.data): the same ids, diameters, positions,
+  velocities and angular velocities (to 2·10⁻¹⁶ relative: LAMMPS writes 16 significant digits), and
+  the input written beside the data file (state.in) runs it in LAMMPS;
 - ASE (python3-ase): `ase.io.read(..., index=":")` reads every frame of the extended XYZ, every grain a
   dummy atom X, with its id, type, position, velocity and angular velocity those of the dump.
 Each part runs when its program is installed (make test-clients installs them); exit 77 (skipped) when
@@ -34,7 +39,7 @@ subprocess.run([os.path.join(build, "bin", "flatchute-sim"), "--set", "geometry.
                 "--set", 'geometry.base="bumpy"', "--set", "run.duration=1", "--set", "output.snapshot_every=0.5",
                 "--set", "output.checkpoint_every=1", "--set", "initial.drop_height=0.8", "--quiet", "--out", run],
                check=True)
-for fmt in ("lammps-dump", "xyz"):
+for fmt in ("lammps-dump", "xyz", "lammps-data"):
     subprocess.run([os.path.join(build, "bin", "flatchute-export"), run, "--format", fmt], check=True,
                    capture_output=True)
 
@@ -79,6 +84,33 @@ write_dump all custom {work}/back.dump id x y z vx vy vz modify sort id format f
     for column in ("x", "y", "z", "vx", "vy", "vz"):
         assert np.array_equal(back[column], last[column][order]), column
     done.append(f"LAMMPS read_dump kept {len(back['id'])} ids and values, rerun read {len(ours)} frames")
+    with open(os.path.join(work, "in.data"), "w") as f:
+        f.write(f"units lj\natom_style sphere\nboundary p f f\nread_data {run}/state.data\nwrite_data {work}/back.data\n")
+    out = subprocess.run(["lmp", "-in", "in.data", "-log", "none"], cwd=work, capture_output=True, text=True)
+    assert out.returncode == 0 and "ERROR" not in out.stdout, out.stdout[-2000:]
+    again = os.path.join(work, "again")
+    subprocess.run([os.path.join(build, "bin", "flatchute-sim"), "--set", "geometry.length=6", "--set",
+                    "geometry.width=8", "--set", 'geometry.base="bumpy"', "--set", "initial.kind=file", "--set",
+                    f"initial.file={work}/back.data", "--set", "run.duration=0.5", "--set", "output.snapshot_every=0.5",
+                    "--set", "output.checkpoint_every=0.5", "--quiet", "--out", again], check=True)
+    import h5py
+    snapshots = sorted(os.listdir(os.path.join(run, "snapshots")))
+    with h5py.File(os.path.join(run, "snapshots", snapshots[-1])) as a, \
+            h5py.File(os.path.join(again, "snapshots", "snap_000000.h5")) as b:
+        first, second = np.argsort(a["/grains/id"][:]), np.argsort(b["/grains/id"][:])
+        assert np.array_equal(a["/grains/id"][:][first], b["/grains/id"][:][second]), "ids"
+        for name in ("diameter", "position", "velocity", "angular_velocity"):
+            x, y = a[f"/grains/{name}"][:][first], b[f"/grains/{name}"][:][second]
+            assert np.allclose(x, y, rtol=2e-16, atol=1e-300), (name, np.abs(x - y).max())
+        same = sum(np.array_equal(a[f"/grains/{n}"][:][first], b[f"/grains/{n}"][:][second])
+                   for n in ("diameter", "position", "velocity", "angular_velocity"))
+    # The input written beside the data file runs it in LAMMPS.
+    with open(os.path.join(run, "go.in"), "w") as f:
+        f.write("include state.in\nrun 200\n")
+    out = subprocess.run(["lmp", "-in", "go.in", "-log", "none"], cwd=run, capture_output=True, text=True)
+    assert out.returncode == 0 and "ERROR" not in out.stdout and "for 200 steps" in out.stdout, out.stdout[-2000:]
+    done.append(f"flatchute → LAMMPS data → flatchute kept {len(first)} ids and every value "
+                f"({same} of 4 arrays bit for bit)")
 if has_ase:
     frames = ase.io.read(os.path.join(run, "trajectory.xyz"), index=":")
     assert len(frames) == len(ours), (len(frames), len(ours))

@@ -195,3 +195,27 @@ TEST_CASE("a string value with a newline or a quote is written to config.toml as
   const Config back = parse_config(to_toml(c), {});
   CHECK(back.initial_file == c.initial_file);
 }
+
+TEST_CASE("a LAMMPS data file is a start: ids less 1, its density and atoms checked", "[reliability]") {
+  const Config c = small();
+  auto data = [&](const std::string& name, const std::string& atoms, const std::string& velocities) {
+    const auto path = test::scratch_dir("lammps_data") / (name + ".data");
+    std::ofstream(path) << "title\n\n2 atoms\n1 atom types\n\n0 6 xlo xhi\n0 8 ylo yhi\n0 20 zlo zhi\n\nAtoms # sphere\n\n"
+                        << atoms << "\nVelocities\n\n" << velocities;
+    return path.string();
+  };
+  const std::string rho = "1.909859317102744";
+  const Grains g = read_grain_file(data("good", "1 1 1 " + rho + " 2 4 3\n2 1 0.9 " + rho + " 4 4 3\n",
+                                        "1 0.5 0 0 0 1 0\n2 0 0 0 0 0 0\n"), c);
+  REQUIRE(g.size() == 2);
+  CHECK(g.id[0] == 0);
+  CHECK(g.id[1] == 1);
+  CHECK(g.vx[0] == 0.5);
+  CHECK(g.wy[0] == 1);
+  CHECK(g.diameter[1] == 0.9);
+  CHECK_THROWS_WITH(read_grain_file(data("dense", "1 1 1 2.5 2 4 3\n", "1 0 0 0 0 0 0\n"), c), Contains("is not 6/π"));
+  CHECK_THROWS_WITH(read_grain_file(data("type", "1 3 1 " + rho + " 2 4 3\n", "1 0 0 0 0 0 0\n"), c), Contains("atom type 3"));
+  CHECK_THROWS_WITH(read_grain_file(data("still", "1 1 1 " + rho + " 2 4 3\n", ""), c), Contains("has no line in Velocities"));
+  CHECK_THROWS_WITH(read_grain_file(data("base", "1 1 1 " + rho + " 2 4 3\n2 2 1 " + rho + " 2 4 0\n",
+                                         "1 0 0 0 0 0 0\n2 0 0 0 0 0 0\n"), c), Contains("geometry.base = flat"));
+}
