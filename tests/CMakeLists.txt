@@ -49,6 +49,9 @@ add_test(NAME simulator_faults_end_in_messages COMMAND ${CMAKE_SOURCE_DIR}/tests
 set_tests_properties(simulator_faults_end_in_messages PROPERTIES TIMEOUT 300)
 add_test(NAME simulator_stops_on_sigterm COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/signals.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(simulator_stops_on_sigterm PROPERTIES TIMEOUT 300)
+# The engine built for baseline x86-64 gives the default (AVX2/AVX-512) build's bytes.
+add_test(NAME isa_does_not_change_results COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/isa_check.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(isa_does_not_change_results PROPERTIES TIMEOUT 900)
 # The exported trajectories opened by LAMMPS (read_dump, rerun) and ASE, each when installed.
 add_test(NAME clients_open_exports COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/clients_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(clients_open_exports PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS clients)
