@@ -49,6 +49,9 @@ add_test(NAME simulator_faults_end_in_messages COMMAND ${CMAKE_SOURCE_DIR}/tests
 set_tests_properties(simulator_faults_end_in_messages PROPERTIES TIMEOUT 300)
 add_test(NAME simulator_stops_on_sigterm COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/signals.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(simulator_stops_on_sigterm PROPERTIES TIMEOUT 300)
+# make audit on a committed campaign: traced, its derived files made again, an edited copy caught.
+add_test(NAME audit_of_committed_campaign COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/audit_committed_check.py ${CMAKE_BINARY_DIR})
+set_tests_properties(audit_of_committed_campaign PROPERTIES TIMEOUT 600)
 # The engine built for baseline x86-64 gives the default (AVX2/AVX-512) build's bytes.
 add_test(NAME isa_does_not_change_results COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/isa_check.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(isa_does_not_change_results PROPERTIES TIMEOUT 900)

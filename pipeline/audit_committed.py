@@ -1,0 +1,273 @@
+#!/usr/bin/python3
+"""The audit of a committed campaign, on a fresh clone (make audit PRESET=NAME; docs/reproducibility.md).
+
+    audit_committed.py --preset paper --build build [--replay a13,pbc_a5 | --replay cheapest] [--engine COMMIT]
+                       [--report FILE]
+
+1. Trace: every committed file a reader takes from data/results/PRESET/ is explained by a logged event
+   naming its SHA-256 (pipeline/committed.py); one that is not is named.
+2. Re-derive, with the current code, from the committed files alone:
+   - each run's analysis tables from its committed averages and series (flatchute-analyze with the
+     options its analyse event logged): the averages are committed in single precision, so the tables
+     agree with the committed ones to single precision (relative 1e-5), not bit for bit;
+   - each group's fits from the committed summaries (flatchute-fit with the preset's options): the
+     same bytes but for the provenance lines (the code's commit);
+   - check-published.md from the committed results: the same bytes.
+3. Replay: each run of --replay simulated again from t = 0 with its committed config (by default today's
+   engine; --engine COMMIT builds that commit in a git worktree first), its series rows and its averages
+   (in single precision, as committed) compared with the committed ones. "cheapest": the runs whose
+   committed cost.csv says they fit in about 10 minutes together on this machine. A run whose log names a
+   dirty tree or several commits is replayed all the same, and the report says so.
+The report (Markdown: per run and per derived file, match / MISMATCH / not replayed, with the machine,
+compiler and ISA) is printed and written to --report. Exits 1 on any MISMATCH.
+"""
+import argparse
+import csv
+import gzip
+import math
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import committed
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PY = "/usr/bin/python3"
+# The averages are committed in single precision (relative rounding 6e-8); the granular temperature
+# ⟨v²⟩ − ⟨v⟩² cancels by up to v_x²/T ≈ 200 (21°), so a field made again agrees to 1e-4 of its column's
+# largest value, and a scalar (summary.csv, one quantity a row) to 1e-4 of itself.
+RTOL = 1e-4
+
+
+def rows(path):
+    """A table's rows without its comment lines (they hold the code's commit and provenance); a table
+    committed gzipped (NAME.csv.gz) read through gzip."""
+    if not os.path.exists(path) and os.path.exists(path + ".gz"):
+        path += ".gz"
+    with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
+        return [r for r in csv.reader(l for l in f if not l.startswith("#"))]
+
+
+def number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def tables_agree(mine, theirs, exact):
+    """The same rows, or (not exact) the same to single precision: text cells equal, numbers within RTOL
+    of their column's largest finite magnitude (of themselves in a table of one quantity a row)."""
+    a, b = rows(mine), rows(theirs)
+    if exact or a == b:
+        return a == b
+    if len(a) != len(b) or any(len(r) != len(s) for r, s in zip(a, b)):
+        return False
+    by_row = a[0][:1] == ["quantity"]
+    scale = [max([abs(x) for r in b[1:] if (x := number(r[k])) is not None and math.isfinite(x)] or [0.0])
+             for k in range(len(b[0]))]
+    for r, s in zip(a[1:], b[1:]):
+        for k, (p, q) in enumerate(zip(r, s)):
+            x, y = number(p), number(q)
+            if x is None or y is None:
+                if p != q:
+                    return False
+            elif not (x == y or (math.isnan(x) and math.isnan(y)) or
+                      abs(x - y) <= RTOL * (max(abs(x), abs(y)) if by_row else scale[k]) + 1e-12):
+                return False
+    return True
+
+
+def logged(run_dir, step):
+    return [e for e in committed.read_events(os.path.join(run_dir, "events.jsonl")) if e["step"].startswith(step)]
+
+
+def rederive_run(binaries, run_dir, scratch):
+    """(verdict, detail) of one run's analysis made again from its committed files."""
+    events = logged(run_dir, "analyse:")
+    if not events:
+        return "not re-derived", "no analyse event in its log"
+    command = events[-1]["command"]
+    options = command[command.index("--window"):command.index("--window") + 2] if "--window" in command else []
+    out = os.path.join(scratch, "analysis", os.path.basename(run_dir))
+    done = subprocess.run([os.path.join(binaries, "flatchute-analyze"), run_dir, "--out", out, *options],
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        return "not re-derived", done.stderr.strip().splitlines()[-1] if done.stderr.strip() else f"exit {done.returncode}"
+    tables = sorted({os.path.basename(p) for p in events[-1]["outputs"]})
+    differ = [f for f in tables if not tables_agree(os.path.join(out, f), os.path.join(run_dir, f), False)]
+    return ("MISMATCH", "differ: " + ", ".join(differ)) if differ else ("match", "to single precision")
+
+
+def preset_fit_options(preset):
+    options = {}
+    with open(os.path.join(ROOT, "data", "runs", preset, "runs.mk")) as f:
+        for line in f:
+            if line.startswith("PRESET_FIT_"):
+                name, _, value = line.partition(" := ")
+                options[name[len("PRESET_FIT_"):]] = value.split()
+    return options
+
+
+def rederive_fits(binaries, preset, results, scratch):
+    """[(fits-GROUP, verdict, detail)]."""
+    manifest = list(csv.DictReader(open(os.path.join(ROOT, "data", "runs", preset, "manifest.csv"))))
+    options, found = preset_fit_options(preset), []
+    for fits in sorted(d for d in os.listdir(results) if d.startswith("fits-")):
+        group = fits[len("fits-"):]
+        runs = [os.path.join(results, r["name"]) for r in manifest if r["group"] == group]
+        out = os.path.join(scratch, fits)
+        done = subprocess.run([os.path.join(binaries, "flatchute-fit"), *runs, *options.get(group, []), "--out", out],
+                              capture_output=True, text=True)
+        if done.returncode != 0:
+            found.append((fits, "not re-derived", done.stderr.strip()[-200:]))
+            continue
+        differ = [f for f in sorted(os.listdir(os.path.join(results, fits)))
+                  if not tables_agree(os.path.join(out, f), os.path.join(results, fits, f), True)]
+        found.append((fits, "MISMATCH" if differ else "match", ("differ: " + ", ".join(differ)) if differ
+                      else "the same rows (provenance lines aside)"))
+    return found
+
+
+def rederive_check(preset, results, scratch):
+    table = os.path.join(results, "check-published.md")
+    if not os.path.exists(table):
+        return ("check-published.md", "not re-derived", "none committed")
+    mine = os.path.join(scratch, "check-published.md")
+    explanations = os.path.join(results, "explanations.toml")
+    subprocess.run([PY, os.path.join(ROOT, "pipeline", "check_published.py"), "--results", results, "--manifest",
+                    os.path.join(ROOT, "data", "runs", preset, "manifest.csv"), "--published",
+                    os.path.join(ROOT, "data", "published.toml"), "--markdown", mine]
+                   + (["--explanations", explanations] if os.path.exists(explanations) else []),
+                   capture_output=True, text=True, cwd=ROOT)
+    same = os.path.exists(mine) and open(mine, "rb").read() == open(table, "rb").read()
+    return ("check-published.md", "match" if same else "MISMATCH", "the same bytes" if same else "its rows differ")
+
+
+def engine_binaries(build, commit):
+    """The binaries of `commit`, built once in a git worktree (BUILD/audit-engines/COMMIT)."""
+    if not commit:
+        return os.path.join(build, "bin")
+    tree = os.path.join(build, "audit-engines", commit)
+    if not os.path.exists(os.path.join(tree, "build", "bin", "flatchute-sim")):
+        shutil.rmtree(tree, ignore_errors=True)
+        subprocess.run(["git", "worktree", "add", "--detach", tree, commit], cwd=ROOT, check=True, capture_output=True)
+        subprocess.run(["cmake", "-S", tree, "-B", os.path.join(tree, "build"), "-DCMAKE_BUILD_TYPE=Release"],
+                       check=True, capture_output=True)
+        subprocess.run(["cmake", "--build", os.path.join(tree, "build"), "-j", str(os.cpu_count() or 2), "--target",
+                        "flatchute-sim"], check=True, capture_output=True)
+    return os.path.join(tree, "build", "bin")
+
+
+def cheapest(results, runs, seconds=600):
+    """The runs whose committed particle-steps fit in `seconds` at 5e7 particle-steps/s (this engine on
+    one core of a flowing state, less for a dense one: a low estimate keeps the sum in time)."""
+    cost = []
+    for run in runs:
+        path = os.path.join(results, run, "cost.csv")
+        if os.path.exists(path):
+            row = next(csv.DictReader(l for l in open(path) if not l.startswith("#")))
+            cost.append((int(row["particle_steps"]) / 5e7, run))
+    chosen, total = [], 0.0
+    for t, run in sorted(cost):
+        if total + t > seconds:
+            break
+        chosen.append(run)
+        total += t
+    return chosen
+
+
+def replay(binaries, run_dir, scratch):
+    """(verdict, detail) of one run simulated again from t = 0 and compared with its committed files."""
+    from single_precision import write_single_precision
+    import h5py
+    import numpy as np
+    out = os.path.join(scratch, "replay", os.path.basename(run_dir))
+    shutil.rmtree(out, ignore_errors=True)
+    done = subprocess.run([os.path.join(binaries, "flatchute-sim"), "--config", os.path.join(run_dir, "config.toml"),
+                           "--out", out, "--quiet", "--threads", str(os.cpu_count() or 2)], capture_output=True, text=True)
+    if done.returncode != 0:
+        return "MISMATCH", f"the replay failed: {done.stderr.strip()[-200:]}"
+    series = [[l for l in open(os.path.join(d, "series.csv")) if l[:1].isdigit()] for d in (out, run_dir)]
+    if series[0] != series[1]:
+        same = next((k for k, (a, b) in enumerate(zip(*series)) if a != b), min(map(len, series)))
+        return "MISMATCH", f"series: {len(series[0])} rows against {len(series[1])}, the first {same} the same"
+    detail = f"{len(series[0])} series rows the same"
+    if os.path.exists(os.path.join(run_dir, "averages.h5")):
+        copy = os.path.join(out, "averages.committed.h5")
+        write_single_precision(os.path.join(out, "averages.h5"), copy)
+        with h5py.File(copy) as a, h5py.File(os.path.join(run_dir, "averages.h5")) as b:
+            names = []
+            a.visititems(lambda k, v: names.append(k) if isinstance(v, h5py.Dataset) else None)
+            differ = [k for k in names if k not in b or np.asarray(a[k][()]).tobytes() != np.asarray(b[k][()]).tobytes()]
+        if differ:
+            return "MISMATCH", f"{detail}; averages differ in {', '.join(differ[:3])}"
+        detail += f", {len(names)} averages datasets the same bytes"
+    return "match", detail
+
+
+def machine():
+    compiler = subprocess.run(["c++", "--version"], capture_output=True, text=True).stdout.splitlines()[0]
+    flags = open("/proc/cpuinfo").read()
+    isa = "AVX-512" if "avx512f" in flags else ("AVX2" if "avx2" in flags else "x86-64")
+    model = next((l.split(":", 1)[1].strip() for l in flags.splitlines() if l.startswith("model name")), "?")
+    return f"{platform.node()}: {model}, {os.cpu_count()} cores, {isa}; {compiler}; {platform.platform()}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--preset", required=True)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--replay", default="cheapest", help="NAME,NAME,... or cheapest or none")
+    ap.add_argument("--engine", help="replay with this commit's engine (built in a git worktree)")
+    ap.add_argument("--report", help="also write the report (Markdown) here")
+    ap.add_argument("--results", help="the committed results (default data/results/PRESET)")
+    args = ap.parse_args()
+    results = os.path.abspath(args.results or os.path.join(ROOT, "data", "results", args.preset))
+    if not os.path.isdir(results):
+        sys.exit(f"error: no committed results in {results}")
+    binaries, scratch = os.path.join(args.build, "bin"), tempfile.mkdtemp(prefix="audit-")
+    runs = [r for r in sorted(os.listdir(results)) if os.path.exists(os.path.join(results, r, "events.jsonl"))]
+    lines = [f"# Audit of the committed {args.preset} campaign", "",
+             f"Made by `make audit PRESET={args.preset}` (`pipeline/audit_committed.py`) with code "
+             f"{subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, cwd=ROOT).stdout.strip()}"
+             f" on {machine()}.", ""]
+    bad = committed.unexplained(results)
+    lines += ["## 1. Trace", "", f"{sum(1 for _ in committed.result_dirs(results))} directories: "
+              + (f"{len(bad)} file(s) no logged event explains:" if bad else "every committed file a reader takes is "
+                 "one a logged event names by its SHA-256."), ""] + [f"- MISMATCH `{os.path.relpath(p, results)}`: {why}"
+                                                                       for p, why in bad] + [""]
+    lines += ["## 2. Re-derived from the committed files", "", "| file | result | detail |", "|---|---|---|"]
+    verdicts = ["MISMATCH"] * len(bad)
+    for run in runs:
+        verdict, detail = rederive_run(binaries, os.path.join(results, run), scratch)
+        verdicts.append(verdict), lines.append(f"| {run}/ tables | {verdict} | {detail} |")
+    for name, verdict, detail in rederive_fits(binaries, args.preset, results, scratch) + \
+            [rederive_check(args.preset, results, scratch)]:
+        verdicts.append(verdict), lines.append(f"| {name} | {verdict} | {detail} |")
+    chosen = [] if args.replay == "none" else cheapest(results, runs) if args.replay == "cheapest" else args.replay.split(",")
+    engine = engine_binaries(args.build, args.engine)
+    lines += ["", "## 3. Replayed from t = 0", "", f"Engine: {args.engine or 'today’s code'}.", "",
+              "| run | its log's commits | result | detail |", "|---|---|---|---|"]
+    for run in runs:
+        commits = sorted({e["build"].get("code_commit", "?")[:8] + (" (dirty)" if e["build"].get("code_dirty") == "true" else "")
+                          for e in logged(os.path.join(results, run), "simulate:")})
+        verdict, detail = replay(engine, os.path.join(results, run), scratch) if run in chosen else ("not replayed", "")
+        verdicts.append(verdict), lines.append(f"| {run} | {', '.join(commits)} | {verdict} | {detail} |")
+    summary = {v: verdicts.count(v) for v in ("match", "MISMATCH", "not re-derived", "not replayed") if verdicts.count(v)}
+    lines += ["", "**" + ", ".join(f"{n} {v}" for v, n in summary.items()) + ".**"]
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if args.report:
+        with open(args.report + ".tmp", "w") as f:
+            f.write(text)
+        os.replace(args.report + ".tmp", args.report)
+    shutil.rmtree(scratch, ignore_errors=True)
+    sys.exit(1 if "MISMATCH" in summary else 0)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,37 @@
+#!/usr/bin/python3
+"""make audit on a committed campaign (pipeline/audit_committed.py, issue 40), on the paper preset's
+committed results without replays: every file traced, each run's tables made again from its committed
+averages to single precision, the fits and check-published.md the same; then on a copy whose fits table
+and one summary value were edited: the trace names both, the re-derived fits and tables differ, exit 1.
+Run by CTest: audit_committed_check.py BUILD_DIR."""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+build = os.path.abspath(sys.argv[1])
+root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+audit = [sys.executable, os.path.join(root, "pipeline", "audit_committed.py"), "--preset", "paper", "--build", build,
+         "--replay", "none"]
+report = os.path.join(tempfile.mkdtemp(), "audit.md")
+ok = subprocess.run(audit + ["--report", report], capture_output=True, text=True, cwd=root)
+text = open(report).read()
+assert ok.returncode == 0 and "MISMATCH" not in text, ok.stdout[-3000:] + ok.stderr[-2000:]
+for row in ("| a21/ tables | match | to single precision |", "| fits-main | match |", "| check-published.md | match |",
+            "every committed file a reader takes is one a logged event names"):
+    assert row in text, (row, text)
+copy = os.path.join(tempfile.mkdtemp(), "paper")
+shutil.copytree(os.path.join(root, "data", "results", "paper"), copy)
+with open(os.path.join(copy, "fits-main", "fits.csv"), "a") as f:
+    f.write("an_added_row,1,0,,\n")
+summary = os.path.join(copy, "a21", "summary.csv")
+text = open(summary).read().replace("\nwall_friction,", "\nwall_friction,1", 1)
+open(summary, "w").write(text)
+bad = subprocess.run(audit + ["--results", copy], capture_output=True, text=True, cwd=root)
+assert bad.returncode == 1, bad.stdout[-2000:]
+for line in ("MISMATCH `fits-main/fits.csv`", "MISMATCH `a21/summary.csv`", "| fits-main | MISMATCH | differ: fits.csv |",
+             "| a21/ tables | MISMATCH | differ: summary.csv |"):
+    assert line in bad.stdout, (line, bad.stdout[-3000:])
+print("audit of a committed campaign: the paper preset traced and made again (tables to single precision, fits and "
+      "check the same); an edited fits table and summary value named by the trace and the re-derivation, exit 1")
