@@ -1,6 +1,6 @@
 # The pipeline: simulate -> analyse -> fit -> plot, one Make target per file, every recipe through
 # the event log (pipeline/step.py). Included by the top-level Makefile; PRESET selects the runs.
-PRESET ?= quick
+PRESET ?= paper
 # Taken as text: a command-line PRESET='$(shell …)' is a name to refuse, not a function to call.
 override PRESET := $(value PRESET)
 PY := /usr/bin/python3
@@ -167,9 +167,7 @@ BASELINE ?=
 REPEATS ?= 5
 ## bench: flatchute against LAMMPS on the paper's channel (docs/performance.md; BASELINE=DIR for a before)
 bench: build
-	@command -v lmp >/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq lammps; }
-	@$(PY) -c "import h5py" 2>/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq python3-h5py; }
-	@test -x /usr/bin/time || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq time; }
+	@pipeline/install-deps.sh --bench --figures
 	$(PY) pipeline/bench/run_bench.py --build $(BUILD) --repeats $(REPEATS) $(if $(BASELINE),--baseline $(BASELINE))
 
 .PHONY: bench
@@ -177,14 +175,11 @@ bench: build
 # compare-lammps: the two codes from the same states, and each contact-model reading alone
 # (docs/fidelity.md). Runs what is missing (resumable; MINUTES sets a deadline, NICE the runs' CPU
 # priority beside a campaign), then the report and the finished runs' maps.
-LAMMPS_DEPS := command -v lmp >/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; $$sudo apt-get install -y -qq lammps; }; \
-  $(PY) -c "import h5py, matplotlib" 2>/dev/null || { sudo=""; [ "$$(id -u)" -eq 0 ] || sudo=sudo; \
-  $$sudo apt-get install -y -qq python3-h5py python3-matplotlib python3-numpy; }
 MINUTES ?= 0
 NICE ?= 0
 ## compare-lammps: the two codes from the same states, and each contact reading alone (docs/fidelity.md)
 compare-lammps: build
-	@$(LAMMPS_DEPS)
+	@pipeline/install-deps.sh --bench --figures
 	$(PY) pipeline/compare_lammps.py run --deadline-minutes $(MINUTES) --nice $(NICE)
 	$(PY) pipeline/compare_lammps.py report
 	$(PY) pipeline/compare_lammps.py maps
