@@ -14,6 +14,7 @@
 #include "core/initial.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/lammps_data.hpp"
+#include "io/text_number.hpp"
 
 namespace flatchute {
 namespace {
@@ -76,18 +77,6 @@ std::map<std::string, std::size_t> read_header(std::istream& in, const std::stri
   return column;
 }
 
-double parse_number(const std::string& text, const std::string& where, const char* name) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(v))
-    throw ConfigError(fmt::format("{}: column '{}' = '{}' is not a finite number", where, name, text));
-  return v;
-}
 
 Grains read_csv(const std::string& path) {
   std::ifstream in(path);
@@ -108,7 +97,7 @@ Grains read_csv(const std::string& path) {
                                     column.size()));
     auto value = [&](const char* name, double fallback) {
       auto it = column.find(name);
-      return it == column.end() ? fallback : parse_number(cells[it->second], fmt::format("{}:{}", path, line_no), name);
+      return it == column.end() ? fallback : finite_number(cells[it->second], fmt::format("{}:{}: column '{}'", path, line_no, name));
     };
     const double id = value("id", static_cast<double>(g.size()));
     if (id != std::floor(id) || std::abs(id) > 0x1p53)

@@ -14,6 +14,7 @@
 #include "contact/pair_law.hpp"
 #include "core/initial.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/text_number.hpp"
 
 namespace flatchute {
 namespace {
@@ -101,17 +102,7 @@ namespace {
 std::vector<double> numbers(const std::string& line, std::size_t at_least, const std::string& where) {
   std::istringstream in(line.substr(0, line.find('#')));
   std::vector<double> v;
-  for (std::string word; in >> word;) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(word, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != word.size() || !std::isfinite(x)) throw ConfigError(fmt::format("{}: '{}' is not a finite number", where, word));
-    v.push_back(x);
-  }
+  for (std::string word; in >> word;) v.push_back(finite_number(word, where));
   if (v.size() < at_least)
     throw ConfigError(fmt::format("{}: {} values, at least {} expected", where, v.size(), at_least));
   return v;
