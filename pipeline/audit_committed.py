@@ -12,7 +12,7 @@
      agree with the committed ones to single precision (relative 1e-5), not bit for bit;
    - each group's fits from the committed summaries (flatchute-fit with the preset's options): the
      same bytes but for the provenance lines (the code's commit);
-   - check-published.md from the committed results: the same bytes.
+   - check-published.md and the figures (make figures) from the committed results: the same bytes.
 3. Replay: each run of --replay simulated again from t = 0 with its committed config (by default today's
    engine; --engine COMMIT builds that commit in a git worktree first), its series rows and its averages
    (in single precision, as committed) compared with the committed ones. "cheapest": the runs whose
@@ -147,6 +147,22 @@ def rederive_check(preset, results, scratch):
     return ("check-published.md", "match" if same else "MISMATCH", "the same bytes" if same else "its rows differ")
 
 
+def rederive_figures(preset, results, build, scratch):
+    """The committed figures drawn again by make figures from the committed results: the same bytes."""
+    committed_figures = os.path.join(results, "figures")
+    if not os.path.isdir(committed_figures):
+        return ("figures/", "not re-derived", "none committed")
+    drawn = subprocess.run(["make", "--no-print-directory", f"PRESET={preset}", f"BUILD={build}", f"WORK={scratch}",
+                            f"RES_DIR={results}", "COMMITTED=1", "figures"], cwd=ROOT, capture_output=True, text=True)
+    if drawn.returncode != 0:
+        return ("figures/", "not re-derived", (drawn.stderr.strip().splitlines() or ["?"])[-1][:200])
+    pngs = sorted(f for f in os.listdir(committed_figures) if f.endswith(".png"))
+    differ = [f for f in pngs if not os.path.exists(os.path.join(scratch, "figures", preset, f)) or
+              open(os.path.join(scratch, "figures", preset, f), "rb").read() != open(os.path.join(committed_figures, f), "rb").read()]
+    return ("figures/", "MISMATCH" if differ else "match",
+            f"{len(differ)} of {len(pngs)} PNGs differ: {', '.join(differ[:4])}" if differ else f"{len(pngs)} PNGs the same bytes")
+
+
 def engine_binaries(build, commit):
     """The binaries of `commit`, built once in a git worktree (BUILD/audit-engines/COMMIT)."""
     if not commit:
@@ -225,6 +241,7 @@ def main():
     ap.add_argument("--engine", help="replay with this commit's engine (built in a git worktree)")
     ap.add_argument("--report", help="also write the report (Markdown) here")
     ap.add_argument("--results", help="the committed results (default data/results/PRESET)")
+    ap.add_argument("--no-figures", action="store_true", help="do not draw the figures again")
     args = ap.parse_args()
     results = os.path.abspath(args.results or os.path.join(ROOT, "data", "results", args.preset))
     if not os.path.isdir(results):
@@ -246,7 +263,8 @@ def main():
         verdict, detail = rederive_run(binaries, os.path.join(results, run), scratch)
         verdicts.append(verdict), lines.append(f"| {run}/ tables | {verdict} | {detail} |")
     for name, verdict, detail in rederive_fits(binaries, args.preset, results, scratch) + \
-            [rederive_check(args.preset, results, scratch)]:
+            [rederive_check(args.preset, results, scratch)] + \
+            ([] if args.no_figures else [rederive_figures(args.preset, results, args.build, scratch)]):
         verdicts.append(verdict), lines.append(f"| {name} | {verdict} | {detail} |")
     chosen = [] if args.replay == "none" else cheapest(results, runs) if args.replay == "cheapest" else args.replay.split(",")
     engine = engine_binaries(args.build, args.engine)

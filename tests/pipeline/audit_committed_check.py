@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """make audit on a committed campaign (pipeline/audit_committed.py, issue 40), on the paper preset's
 committed results without replays: every file traced, each run's tables made again from its committed
-averages to single precision, the fits and check-published.md the same; then on a copy whose fits table
+averages to single precision, the fits, check-published.md and the figures the same; then on a copy whose fits table
 and one summary value were edited: the trace names both, the re-derived fits and tables differ, exit 1.
 Run by CTest: audit_committed_check.py BUILD_DIR."""
 import os
@@ -19,6 +19,7 @@ ok = subprocess.run(audit + ["--report", report], capture_output=True, text=True
 text = open(report).read()
 assert ok.returncode == 0 and "MISMATCH" not in text, ok.stdout[-3000:] + ok.stderr[-2000:]
 for row in ("| a21/ tables | match | to single precision |", "| fits-main | match |", "| check-published.md | match |",
+            "| figures/ | match | 26 PNGs the same bytes |",
             "every committed file a reader takes is one a logged event names"):
     assert row in text, (row, text)
 copy = os.path.join(tempfile.mkdtemp(), "paper")
@@ -28,10 +29,10 @@ with open(os.path.join(copy, "fits-main", "fits.csv"), "a") as f:
 summary = os.path.join(copy, "a21", "summary.csv")
 text = open(summary).read().replace("\nwall_friction,", "\nwall_friction,1", 1)
 open(summary, "w").write(text)
-bad = subprocess.run(audit + ["--results", copy], capture_output=True, text=True, cwd=root)
+bad = subprocess.run(audit + ["--results", copy, "--no-figures"], capture_output=True, text=True, cwd=root)
 assert bad.returncode == 1, bad.stdout[-2000:]
 for line in ("MISMATCH `fits-main/fits.csv`", "MISMATCH `a21/summary.csv`", "| fits-main | MISMATCH | differ: fits.csv |",
              "| a21/ tables | MISMATCH | differ: summary.csv |"):
     assert line in bad.stdout, (line, bad.stdout[-3000:])
-print("audit of a committed campaign: the paper preset traced and made again (tables to single precision, fits and "
+print("audit of a committed campaign: the paper preset traced and made again (tables to single precision; fits, figures and "
       "check the same); an edited fits table and summary value named by the trace and the re-derivation, exit 1")
