@@ -733,6 +733,16 @@ def commit_final(preset):
                     f"PRESET={preset.name}` as `make figures PRESET={preset.name}` draws them from the committed results "
                     f"(data/results/{preset.name}/), each group's fits from all its runs.\n")
     subprocess.run(drawn + ["check-published"], cwd=ROOT)  # exits 1 when a row fails: the table says which
+    results = preset.committed_results
+    summaries = {os.path.relpath(p, results): committed.sha256(p)
+                 for p in (os.path.join(results, r, "summary.csv") for r in preset.runs) if os.path.exists(p)}
+    figures_dir = os.path.join(results, "figures")
+    committed.record_event(results, "commit:figures", [os.path.join(figures_dir, f) for f in sorted(os.listdir(figures_dir))],
+                           inputs=summaries, note="make figures from the committed results")
+    table = os.path.join(results, "check-published.md")
+    if os.path.exists(table):
+        committed.record_event(results, "commit:check-published", [table], inputs=summaries,
+                               note="make check-published from the committed results")
     print(f"figures and check-published.md: in {preset.committed_results}")
 
 

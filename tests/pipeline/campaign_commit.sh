@@ -75,6 +75,13 @@ test -s "$work/data/results/smoke/fits-main/fits.csv" || { echo "no fits committ
 figures=$(ls "$work"/data/results/smoke/figures/*.png | wc -l)
 test "$figures" -ge 16 || { echo "only $figures figures committed"; exit 1; }
 grep -q '^| θ_min, side walls' "$work/data/results/smoke/check-published.md" || { echo "no check-published.md"; exit 1; }
+# Every committed file a reader takes is logged (commits.jsonl: the commit's own transformations), and so
+# are the figures and the check table the commit made.
+/usr/bin/python3 "$root/pipeline/committed.py" verify "$work/data/results/smoke" ||
+  { echo "committed files the logs do not explain"; exit 1; }
+for step in commit:figures commit:check-published commit:fits-main; do
+  grep -q "\"step\": \"$step\"" "$work/data/results/smoke/commits.jsonl" || { echo "commits.jsonl has no $step"; exit 1; }
+done
 # A second commit draws the figures again from every run, and its README says so in place of figures-so-far's.
 campaign commit --work "$work/second" --data "$work/data" > "$work/third-commit.log"
 grep -q "^From all 6 runs" "$work/data/results/smoke/figures/README.md" ||
