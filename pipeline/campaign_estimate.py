@@ -11,7 +11,8 @@ same side walls, base, holdup, friction and polydispersity if there is one, then
   with a second run), so a dense run goes at a dense run's speed, a flowing one at a flowing one's;
 - its grains: H̃ L W / (π/6 (1 + p²)), the count the drop makes to within a grain;
 - a settled start adds its settling (SETTLING) at the same speed.
-The makespan is that of the longest-first schedule on CORES cores, one run per core, beside the
+The makespan is that of the campaign's schedule on CORES cores (one run a core; once none waits, a freed
+core goes to the run with the most left, as a second thread: SECOND_THREAD faster), longest first beside the
 preset-order schedule. `--check` predicts every reference run from the others (leave one out) under
 the rule the reference was made with, against its cost.csv.
 """
@@ -129,13 +130,34 @@ def predict(config, references, rule):
     return n, t, particle_steps, particle_steps / ref.cost["particle_steps_per_second"] / 3600, ref.name
 
 
+# What a second thread gives a run (make bench, docs/performance.md: 1.83 flowing, 1.91 dense): a run a
+# freed core goes to (campaign.py's regrow) then goes this much faster.
+SECOND_THREAD = 1.8
+
+
 def makespan(hours, cores):
-    """Longest first onto the least loaded core; and in the given order (the campaign's today)."""
+    """The campaign's schedule, as campaign.py runs it: runs start in the given order, one per core; once
+    none waits, a core a finished run frees goes to the run with the most left, which then runs on two
+    threads (SECOND_THREAD faster). Returns the hours until the last run ends, longest first and in the
+    given order."""
     def schedule(order):
-        load = [0.0] * cores
-        for h in order:
-            load[load.index(min(load))] += h
-        return max(load)
+        pending, clock = list(order), 0.0
+        running = []  # [hours left at one thread's speed, threads]
+        while pending or running:
+            while pending and sum(t for _, t in running) < cores:
+                running.append([pending.pop(0), 1])
+            if not pending:  # freed cores to the runs with the most left
+                free = cores - sum(t for _, t in running)
+                for run in sorted(running, key=lambda r: -r[0]):
+                    if free and run[1] == 1:
+                        run[1], free = 2, free - 1
+            speed = [SECOND_THREAD if t == 2 else 1.0 for _, t in running]
+            step = min(left / v for (left, _), v in zip(running, speed))
+            clock += step
+            for run, v in zip(running, speed):
+                run[0] -= step * v
+            running = [r for r in running if r[0] > 1e-12]
+        return clock
     return schedule(sorted(hours, reverse=True)), schedule(hours)
 
 

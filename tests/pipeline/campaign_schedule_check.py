@@ -74,7 +74,14 @@ def main():
     started, analysed = schedule({"short": 1, "long": 60}, hours=4 / 3600)
     expect(started == [("short", 1), ("long", 1), ("long", 2)], f"before the deadline: {started}")
     expect(analysed == ["short"], f"a run stopped by the deadline was analysed: {analysed}")
-    print("campaign schedule: a freed slot goes to the run still going (2 threads), the deadline stops all")
+    # The cost model schedules the same way (make campaign-estimate's makespan): runs of 1, 1 and 4 h on 2
+    # cores, longest first, end at 2 h but for the 4-h run's last 2 h, which the freed core speeds up by
+    # SECOND_THREAD; in the given order the 4-h run starts at 1 h, alone, on both cores.
+    longest, in_order = campaign.campaign_estimate.makespan([1, 1, 4], 2)
+    expect(abs(longest - (2 + 2 / campaign.campaign_estimate.SECOND_THREAD)) < 1e-9, f"estimated makespan {longest}")
+    expect(abs(in_order - (1 + 4 / campaign.campaign_estimate.SECOND_THREAD)) < 1e-9, f"in preset order {in_order}")
+    print("campaign schedule: a freed slot goes to the run still going (2 threads), the deadline stops all; the cost "
+          "model's makespan schedules the same way")
 
 
 if __name__ == "__main__":
