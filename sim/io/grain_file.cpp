@@ -202,6 +202,7 @@ Grains read_grain_file(const std::string& path, const Config& c) {
                                       : "does not exist"));
   Grains g = ends_with(path, ".h5") || ends_with(path, ".hdf5") ? read_hdf5(path)
              : ends_with(path, ".data")                     ? read_lammps_data(path, c, lammps_id_offset)
+             : ends_with(path, ".dump")                     ? read_lammps_dump(path, c, lammps_id_offset)
                                                             : read_csv(path);
   if (g.size() == 0) throw ConfigError(fmt::format("grain file '{}' holds no grains", path));
   std::map<std::int64_t, std::size_t> seen;

@@ -165,4 +165,59 @@ Grains read_lammps_data(const std::string& path, const Config& c, std::int64_t i
   return g;
 }
 
+Grains read_lammps_dump(const std::string& path, const Config& c, std::int64_t id_offset) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(fmt::format("cannot read LAMMPS dump '{}'", path));
+  // The last frame: each "ITEM: ATOMS" header starts a frame afresh.
+  std::map<std::string, std::size_t> column;
+  std::vector<std::vector<double>> atoms;
+  int line_no = 0, base_atoms = 0;
+  bool in_atoms = false;
+  for (std::string line; std::getline(in, line);) {
+    const std::string where = fmt::format("{}:{}", path, ++line_no);
+    if (line.rfind("ITEM:", 0) == 0) {
+      in_atoms = line.rfind("ITEM: ATOMS", 0) == 0;
+      if (in_atoms) {
+        column.clear(), atoms.clear(), base_atoms = 0;
+        std::istringstream names(line.substr(11));
+        std::size_t k = 0;
+        for (std::string name; names >> name;) column[name] = k++;
+        for (const char* required : {"id", "type", "x", "y", "z"})
+          if (!column.count(required))
+            throw ConfigError(fmt::format("{}: the atoms have no column '{}' (id, type, x, y, z and diameter or radius "
+                                          "are required)", where, required));
+        if (!column.count("diameter") && !column.count("radius"))
+          throw ConfigError(fmt::format("{}: the atoms have neither a diameter nor a radius column", where));
+      }
+      continue;
+    }
+    if (!in_atoms || trimmed(line).empty()) continue;
+    auto a = numbers(line, column.size(), where);
+    if (a[column.at("type")] == 2) {
+      ++base_atoms;
+      continue;
+    }
+    if (a[column.at("type")] != 1)
+      throw ConfigError(fmt::format("{}: atom type {}: 1 (a grain) or 2 (a bumpy base's) expected", where, a[column.at("type")]));
+    atoms.push_back(std::move(a));
+  }
+  if (atoms.empty()) throw ConfigError(fmt::format("'{}' holds no frame of atoms of type 1", path));
+  if (base_atoms > 0 && !is_bumpy(c.base))
+    throw ConfigError(fmt::format("'{}' holds {} fixed base grains (type 2), and geometry.base = flat: use a bumpy "
+                                  "base (the run makes its own from the config)", path, base_atoms));
+  auto value = [&](const std::vector<double>& a, const char* name) {
+    const auto it = column.find(name);
+    return it == column.end() ? 0.0 : a[it->second];
+  };
+  std::sort(atoms.begin(), atoms.end(), [&](const auto& a, const auto& b) { return value(a, "id") < value(b, "id"); });
+  Grains g;
+  for (const auto& a : atoms)
+    g.add(static_cast<std::int64_t>(value(a, "id")) - id_offset,
+          column.count("diameter") ? value(a, "diameter") : 2 * value(a, "radius"), value(a, "x"), value(a, "y"),
+          value(a, "z"), value(a, "vx"), value(a, "vy"), value(a, "vz"), value(a, "omegax"), value(a, "omegay"),
+          value(a, "omegaz"));
+  g.mobile_count = g.size();
+  return g;
+}
+
 }  // namespace flatchute

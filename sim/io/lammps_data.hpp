@@ -36,4 +36,10 @@ void write_lammps_input(const Config& c, const std::string& data_file, const std
 //! without its velocities, a type other than 1 or 2.
 Grains read_lammps_data(const std::string& path, const Config& c, std::int64_t id_offset);
 
+//! The mobile grains (type 1) of a LAMMPS text dump's last frame, ids less `id_offset`: its columns
+//! named (`ITEM: ATOMS id type x y z ...`), id, type, x, y, z and diameter (or radius) required, vx vy vz
+//! and omegax omegay omegaz read when there (else 0); type-2 atoms (a bumpy base's) left out as in
+//! read_lammps_data. What `flatchute-export --format lammps-dump` and LAMMPS's `write_dump custom` write.
+Grains read_lammps_dump(const std::string& path, const Config& c, std::int64_t id_offset);
+
 }  // namespace flatchute

@@ -9,6 +9,8 @@ small run on a bumpy base (mobile grains type 1, the base's fixed grains type 2)
   `write_data`), is a run's start (`initial.file` *.data): the same ids, diameters, positions,
   velocities and angular velocities (to 2·10⁻¹⁶ relative: LAMMPS writes 16 significant digits), and
   the input written beside the data file (state.in) runs it in LAMMPS;
+- the same atoms as LAMMPS dumps them (`write_dump custom id type x y z vx vy vz omegax omegay omegaz
+  diameter`) are a run's start too (`initial.file` *.dump);
 - ASE (python3-ase): `ase.io.read(..., index=":")` reads every frame of the extended XYZ, every grain a
   dummy atom X, with its id, type, position, velocity and angular velocity those of the dump.
 Each part runs when its program is installed (make test-clients installs them); exit 77 (skipped) when
@@ -85,32 +87,36 @@ write_dump all custom {work}/back.dump id x y z vx vy vz modify sort id format f
         assert np.array_equal(back[column], last[column][order]), column
     done.append(f"LAMMPS read_dump kept {len(back['id'])} ids and values, rerun read {len(ours)} frames")
     with open(os.path.join(work, "in.data"), "w") as f:
-        f.write(f"units lj\natom_style sphere\nboundary p f f\nread_data {run}/state.data\nwrite_data {work}/back.data\n")
+        f.write(f"units lj\natom_style sphere\nboundary p f f\nread_data {run}/state.data\nwrite_data {work}/back.data\n"
+                f"write_dump all custom {work}/state.dump id type x y z vx vy vz omegax omegay omegaz diameter "
+                f"modify sort id format float %.17g\n")
     out = subprocess.run(["lmp", "-in", "in.data", "-log", "none"], cwd=work, capture_output=True, text=True)
     assert out.returncode == 0 and "ERROR" not in out.stdout, out.stdout[-2000:]
-    again = os.path.join(work, "again")
-    subprocess.run([os.path.join(build, "bin", "flatchute-sim"), "--set", "geometry.length=6", "--set",
-                    "geometry.width=8", "--set", 'geometry.base="bumpy"', "--set", "initial.kind=file", "--set",
-                    f"initial.file={work}/back.data", "--set", "run.duration=0.5", "--set", "output.snapshot_every=0.5",
-                    "--set", "output.checkpoint_every=0.5", "--quiet", "--out", again], check=True)
     import h5py
     snapshots = sorted(os.listdir(os.path.join(run, "snapshots")))
-    with h5py.File(os.path.join(run, "snapshots", snapshots[-1])) as a, \
-            h5py.File(os.path.join(again, "snapshots", "snap_000000.h5")) as b:
-        first, second = np.argsort(a["/grains/id"][:]), np.argsort(b["/grains/id"][:])
-        assert np.array_equal(a["/grains/id"][:][first], b["/grains/id"][:][second]), "ids"
-        for name in ("diameter", "position", "velocity", "angular_velocity"):
-            x, y = a[f"/grains/{name}"][:][first], b[f"/grains/{name}"][:][second]
-            assert np.allclose(x, y, rtol=2e-16, atol=1e-300), (name, np.abs(x - y).max())
-        same = sum(np.array_equal(a[f"/grains/{n}"][:][first], b[f"/grains/{n}"][:][second])
-                   for n in ("diameter", "position", "velocity", "angular_velocity"))
+    kept = []
+    for start in ("back.data", "state.dump"):  # LAMMPS's write_data, and its write_dump of the same atoms
+        again = os.path.join(work, "from_" + start.replace(".", "_"))
+        subprocess.run([os.path.join(build, "bin", "flatchute-sim"), "--set", "geometry.length=6", "--set",
+                        "geometry.width=8", "--set", 'geometry.base="bumpy"', "--set", "initial.kind=file", "--set",
+                        f"initial.file={work}/{start}", "--set", "run.duration=0.5", "--set", "output.snapshot_every=0.5",
+                        "--set", "output.checkpoint_every=0.5", "--quiet", "--out", again], check=True)
+        with h5py.File(os.path.join(run, "snapshots", snapshots[-1])) as a, \
+                h5py.File(os.path.join(again, "snapshots", "snap_000000.h5")) as b:
+            first, second = np.argsort(a["/grains/id"][:]), np.argsort(b["/grains/id"][:])
+            assert np.array_equal(a["/grains/id"][:][first], b["/grains/id"][:][second]), (start, "ids")
+            for name in ("diameter", "position", "velocity", "angular_velocity"):
+                x, y = a[f"/grains/{name}"][:][first], b[f"/grains/{name}"][:][second]
+                assert np.allclose(x, y, rtol=2e-16, atol=1e-300), (start, name, np.abs(x - y).max())
+            kept.append(sum(np.array_equal(a[f"/grains/{n}"][:][first], b[f"/grains/{n}"][:][second])
+                            for n in ("diameter", "position", "velocity", "angular_velocity")))
     # The input written beside the data file runs it in LAMMPS.
     with open(os.path.join(run, "go.in"), "w") as f:
         f.write("include state.in\nrun 200\n")
     out = subprocess.run(["lmp", "-in", "go.in", "-log", "none"], cwd=run, capture_output=True, text=True)
     assert out.returncode == 0 and "ERROR" not in out.stdout and "for 200 steps" in out.stdout, out.stdout[-2000:]
-    done.append(f"flatchute → LAMMPS data → flatchute kept {len(first)} ids and every value "
-                f"({same} of 4 arrays bit for bit)")
+    done.append(f"flatchute → LAMMPS (write_data, write_dump) → flatchute kept {len(first)} ids and every value "
+                f"({kept[0]} and {kept[1]} of 4 arrays bit for bit)")
 if has_ase:
     frames = ase.io.read(os.path.join(run, "trajectory.xyz"), index=":")
     assert len(frames) == len(ours), (len(frames), len(ours))

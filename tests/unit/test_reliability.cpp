@@ -196,7 +196,7 @@ TEST_CASE("a string value with a newline or a quote is written to config.toml as
   CHECK(back.initial_file == c.initial_file);
 }
 
-TEST_CASE("a LAMMPS data file is a start: ids less 1, its density and atoms checked", "[reliability]") {
+TEST_CASE("a LAMMPS data file or dump is a start: ids less 1, its density, atoms and columns checked", "[reliability]") {
   const Config c = small();
   auto data = [&](const std::string& name, const std::string& atoms, const std::string& velocities) {
     const auto path = test::scratch_dir("lammps_data") / (name + ".data");
@@ -218,4 +218,20 @@ TEST_CASE("a LAMMPS data file is a start: ids less 1, its density and atoms chec
   CHECK_THROWS_WITH(read_grain_file(data("still", "1 1 1 " + rho + " 2 4 3\n", ""), c), Contains("has no line in Velocities"));
   CHECK_THROWS_WITH(read_grain_file(data("base", "1 1 1 " + rho + " 2 4 3\n2 2 1 " + rho + " 2 4 0\n",
                                          "1 0 0 0 0 0 0\n2 0 0 0 0 0 0\n"), c), Contains("geometry.base = flat"));
+  // A dump's last frame, by its columns' names.
+  auto dump = [&](const std::string& name, const std::string& text) {
+    const auto path = test::scratch_dir("lammps_data") / (name + ".dump");
+    std::ofstream(path) << text;
+    return path.string();
+  };
+  const std::string frame = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff ff\n0 6\n0 8\n0 20\n";
+  const Grains d = read_grain_file(dump("two_frames", frame + "ITEM: ATOMS id type x y z radius\n1 1 2 4 3 0.5\n" + frame +
+                                                        "ITEM: ATOMS type id radius x y z vx\n1 3 0.45 2 4 2.5 0.25\n"), c);
+  REQUIRE(d.size() == 1);
+  CHECK(d.id[0] == 2);
+  CHECK(d.diameter[0] == 0.9);
+  CHECK(d.z[0] == 2.5);
+  CHECK(d.vx[0] == 0.25);
+  CHECK_THROWS_WITH(read_grain_file(dump("no_size", frame + "ITEM: ATOMS id type x y z\n1 1 2 4 3\n"), c),
+                    Contains("neither a diameter nor a radius column"));
 }
