@@ -1,12 +1,17 @@
-"""Shared reading and drawing for the paper's figures: one table reader, one figure writer."""
+"""Shared reading and drawing for the paper's figures: the pipeline's table reader (pipeline/results.py),
+one figure writer."""
 import argparse
 import csv
-import gzip
 import math
 import os
 import tomllib
 
+import sys
+
 import matplotlib
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "pipeline"))
+from results import read_summary, read_table  # noqa: E402,F401 (the figures' one table reader)
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -30,23 +35,6 @@ def arguments(description):
     ap.add_argument("--convective", default="", help="run drawn as the convective example")
     ap.add_argument("--out", required=True, help="output path without extension (.png and .pdf are written)")
     return ap.parse_args()
-
-
-def read_table(path):
-    """A flatchute CSV table: '#' lines skipped, then a header; returns name -> numpy array. A table
-    committed gzipped (pipeline/campaign.py, LARGEST_COMMITTED_FILE) is read from PATH.gz."""
-    opened = open(path) if os.path.exists(path) or not os.path.exists(path + ".gz") else gzip.open(path + ".gz", "rt")
-    with opened as f:
-        rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))]
-    header, data = rows[0], rows[1:]
-    return {name: np.array([float(r[k]) for r in data]) for k, name in enumerate(header)}
-
-
-def read_summary(path):
-    """quantity -> (value, error, note)."""
-    with open(path) as f:
-        rows = list(csv.reader(line for line in f if not line.startswith("#")))
-    return {r[0]: (float(r[1]), float(r[2]), r[4]) for r in rows[1:]}
 
 
 def runs(args, group="main"):

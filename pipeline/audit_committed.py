@@ -23,7 +23,6 @@ compiler and ISA) is printed and written to --report. Exits 1 on any MISMATCH.
 """
 import argparse
 import csv
-import gzip
 import math
 import os
 import platform
@@ -33,6 +32,7 @@ import sys
 import tempfile
 
 import committed
+from results import records, rows
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = "/usr/bin/python3"
@@ -40,15 +40,6 @@ PY = "/usr/bin/python3"
 # ⟨v²⟩ − ⟨v⟩² cancels by up to v_x²/T ≈ 200 (21°), so a field made again agrees to 1e-4 of its column's
 # largest value, and a scalar (summary.csv, one quantity a row) to 1e-4 of itself.
 RTOL = 1e-4
-
-
-def rows(path):
-    """A table's rows without its comment lines (they hold the code's commit and provenance); a table
-    committed gzipped (NAME.csv.gz) read through gzip."""
-    if not os.path.exists(path) and os.path.exists(path + ".gz"):
-        path += ".gz"
-    with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
-        return [r for r in csv.reader(l for l in f if not l.startswith("#"))]
 
 
 def number(text):
@@ -185,7 +176,7 @@ def cheapest(results, runs, seconds=600):
     for run in runs:
         path = os.path.join(results, run, "cost.csv")
         if os.path.exists(path):
-            row = next(csv.DictReader(l for l in open(path) if not l.startswith("#")))
+            row = records(path)[0]
             cost.append((int(row["particle_steps"]) / 5e7, run))
     chosen, total = [], 0.0
     for t, run in sorted(cost):

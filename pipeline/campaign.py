@@ -40,6 +40,7 @@ import time
 
 import campaign_estimate
 import committed
+from results import records
 from stop_rule import REST_KINETIC_ENERGY, rest_interval
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -682,7 +683,7 @@ def committed_cost(preset):
     for run in preset.runs:
         path = os.path.join(preset.committed_results, run, "cost.csv")
         if os.path.exists(path):
-            row = next(csv.DictReader(l for l in open(path) if not l.startswith("#")))
+            row = records(path)[0]
             runs, particle_steps = runs + 1, particle_steps + int(row["particle_steps"])
             seconds += float(row["wall_seconds"])
             core_seconds += float(row.get("core_seconds") or row["wall_seconds"])

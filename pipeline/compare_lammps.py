@@ -38,7 +38,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "pipeline"))
 from lammps_model import lammps_variables, write_lammps_data_from_snapshot, write_snapshot_from_lammps_dump  # noqa: E402
-from results import read_summary  # noqa: E402
+from results import read_summary, records  # noqa: E402
 
 SIM = os.path.join(ROOT, "build", "bin", "flatchute-sim")
 WORK = os.path.join(ROOT, "build", "compare-lammps")
@@ -154,7 +154,7 @@ def run_job(r):
 def decimate(source, target, header=""):
     """Our series.csv, one row per time unit (time, kinetic energy, mean v_x), with the units stated."""
     os.makedirs(os.path.dirname(target), exist_ok=True)
-    rows = [r for r in csv.DictReader(l for l in open(source) if not l.startswith("#"))]
+    rows = records(source)
     with open(target + ".part", "w") as f:
         f.write("time,kinetic_energy,mean_vx\n# units: time sqrt(D/g); kinetic_energy: mean translational kinetic energy "
                 "per grain (mgD); mean_vx sqrt(gD)\n# source: flatchute-sim series.csv, every 1 time unit\n")
@@ -381,7 +381,7 @@ def read_series(name):
         path = os.path.join(SERIES, f"{name}.partial.csv")
     if not os.path.exists(path):
         return None
-    rows = list(csv.DictReader(l for l in open(path) if not l.startswith("#")))
+    rows = records(path)
     return [(float(r["time"]), float(r["kinetic_energy"]), float(r["mean_vx"])) for r in rows] or None
 
 

@@ -1,24 +1,37 @@
-"""Reading a preset's results (analysis summaries, tables and fits): shared by summary.py and check_published.py."""
+"""Reading flatchute's CSV tables (analysis summaries and tables, fits, series, cost): one reader for
+every program of the pipeline and the figures."""
 import csv
 import gzip
 import os
 
 
+def opened(path):
+    """A table as text: PATH, or PATH.gz as campaign-commit commits a table over 2 MiB."""
+    return gzip.open(path + ".gz", "rt") if not os.path.exists(path) and os.path.exists(path + ".gz") else open(path)
+
+
+def rows(path):
+    """Its rows as lists of strings, the header first, '#' lines (units, provenance) skipped."""
+    with opened(path) as f:
+        return list(csv.reader(line for line in f if not line.startswith("#")))
+
+
+def records(path):
+    """Its rows as {column: string}."""
+    header, *data = rows(path)
+    return [dict(zip(header, r)) for r in data]
+
+
 def read_summary(path):
     """quantity -> (value, error, note) of a flatchute summary/fits CSV."""
-    with open(path) as f:
-        rows = list(csv.reader(line for line in f if not line.startswith("#")))
-    return {r[0]: (float(r[1]), float(r[2]), r[4]) for r in rows[1:]}
+    return {r[0]: (float(r[1]), float(r[2]), r[4]) for r in rows(path)[1:]}
 
 
 def read_table(path):
-    """A flatchute CSV table (NAME.csv, or NAME.csv.gz as campaign-commit commits one over 2 MiB): '#'
-    lines skipped, then a header; returns name -> numpy array."""
+    """column name -> numpy array of a flatchute CSV table."""
     import numpy as np
-    opened = open(path) if os.path.exists(path) or not os.path.exists(path + ".gz") else gzip.open(path + ".gz", "rt")
-    with opened as f:
-        rows = list(csv.reader(line for line in f if not line.startswith("#")))
-    return {name: np.array([float(r[k]) for r in rows[1:]]) for k, name in enumerate(rows[0])}
+    header, *data = rows(path)
+    return {name: np.array([float(r[k]) for r in data]) for k, name in enumerate(header)}
 
 
 class Results:
