@@ -102,8 +102,8 @@ for e in chosen:
         os.makedirs(os.path.dirname(remap(p)) or ".", exist_ok=True)
     status = run(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     bad = []
-    if status.returncode != 0:
-        bad.append(f"exit status {status.returncode}: {status.stderr.strip()[-200:]}")
+    if status.returncode != e.get("exit_status", 0):  # a verdict such as check_published's 1 is logged as it was
+        bad.append(f"exit status {status.returncode} (logged {e.get('exit_status', 0)}): {status.stderr.strip()[-200:]}")
     for p, digest in e["outputs"].items():
         q = remap(p)
         if not os.path.exists(q):

@@ -135,8 +135,11 @@ figures-so-far: build figure-deps $(COMMITTED_VERIFIED)
 # data/results/PRESET/explanations.toml when it has a line for it.
 EXPLANATIONS := data/results/$(PRESET)/explanations.toml
 ## check-published: every claim of the paper against ours (data/results/PRESET/check-published.md, docs/check.md)
+# Through the event log like every step: its exit status 1 (a row failed) is its verdict, not a failure.
 check-published: $(if $(CAMPAIGN_PART),figure-deps,figures)
-	$(PY) pipeline/check_published.py --results $(CHECK_DIR) --manifest $(RUNS_DIR)/manifest.csv \
+	$(STEP) --name check-published:$(PRESET) --ok-status 1 --in data/published.toml \
+	  $(foreach s,$(wildcard $(CHECK_DIR)/*/summary.csv),--in $(s)) --out $(CHECK_DIR)/check-published.md -- \
+	  $(PY) pipeline/check_published.py --results $(CHECK_DIR) --manifest $(RUNS_DIR)/manifest.csv \
 	  --published data/published.toml --markdown $(CHECK_DIR)/check-published.md $(EDITED_FLAG) \
 	  $(if $(wildcard $(EXPLANATIONS)),--explanations $(EXPLANATIONS))
 

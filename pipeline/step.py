@@ -85,6 +85,9 @@ def parse_args():
     ap.add_argument("--keep-on-failure", action="store_true")
     ap.add_argument("--touch", help="marker file written on success (the Make target of a step with an output directory)")
     ap.add_argument("--done-file", help="a file the command writes when its work is complete (flatchute-sim: finished.txt)")
+    ap.add_argument("--ok-status", type=int, action="append", default=[0],
+                    help="an exit status that is the command's verdict, not a failure (check_published.py: 1, a row "
+                         "failed): logged ok with its outputs, and this script exits with it")
     args = ap.parse_args(sys.argv[1:split])
     return args, sys.argv[split + 1:]
 
@@ -116,7 +119,7 @@ def outcome(args, status):
     in_use (a simulation whose directory another one holds: left alone)."""
     if status == IN_USE and args.done_file:
         return "in_use", None
-    if status != 0:
+    if status not in args.ok_status:
         return "failed", None
     if args.done_file and not os.path.isfile(args.done_file):
         return "interrupted", None
@@ -185,6 +188,7 @@ def finish(args, event):
     if event["status"] != "ok":
         print(f"[{args.name}] FAILED (exit status {event['exit_status']}); logged in {args.log}", file=sys.stderr)
         sys.exit(event["exit_status"] or 1)
+    sys.exit(event["exit_status"])  # 0, or the command's verdict (--ok-status)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """pipeline/step.py's four outcomes, each as its event and what it leaves on disk: ok (outputs hashed,
 marker written), failed (outputs removed, or the output directory kept with --keep-on-failure), a
-declared output missing (failed, exit 1) and interrupted (exit 0 without the done file: exit 75,
+declared output missing (failed, exit 1), a verdict (--ok-status: logged ok, outputs kept, its exit status
+passed on) and interrupted (exit 0 without the done file: exit 75,
 outputs kept); and a stop that arrives once the command has ended is held to step.py's end (as Python
 exits it restores the default handlers: a stop then killed a step already logged ok). Run by CTest."""
 import json
@@ -40,6 +41,11 @@ def main():
         status, event = step(work, "echo x > out.txt; exit 3", "--out", out, "--touch", marker)
         expect(status == 3 and event["status"] == "failed", f"a failing step: exit {status}, {event['status']}")
         expect(not os.path.exists(out) and not os.path.exists(marker), "failed: its output or marker stays")
+        status, event = step(work, "echo x > out.txt; exit 1", "--out", out, "--ok-status", "1", "--touch", marker)
+        expect(status == 1 and event["status"] == "ok" and event["exit_status"] == 1 and os.path.isfile(out) and
+               os.path.isfile(marker), f"a verdict (--ok-status 1): exit {status}, {event['status']}, output kept "
+                                       f"{os.path.isfile(out)}")
+        os.remove(marker), os.remove(out)
         status, event = step(work, "true", "--out", out)
         expect(status == 1 and "declared outputs missing" in event.get("error", ""), "a missing output is not failed")
         for keep, kept in ((["--keep-on-failure"], True), ([], False)):
