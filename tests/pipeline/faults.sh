@@ -27,7 +27,7 @@ echo "a failed write: exit 1, the file named, the last good checkpoint kept, the
 
 # Grain files that are not grain files: refused at their first line, in bounded memory (1 GB of address space).
 truncate -s 2G "$work/sparse.csv"
-head -c 100000 /dev/urandom > "$work/binary.csv"
+head -c 100000 "$sim" > "$work/binary.csv"  # a program given by mistake (ELF: byte 0x7f first)
 for file in sparse binary; do
   status=0
   start=$(date +%s.%N)
