@@ -18,7 +18,7 @@ constexpr std::int64_t lammps_id_offset = 1;
 //! Atoms `id type diameter density x y z`, with id = ours + `id_offset` (LAMMPS numbers atoms from
 //! 1), type 1 the mobile grains and type 2 a bumpy base's fixed grains (ids after the mobile ones'),
 //! density 6/π (a grain of diameter D has mass 1); Velocities `id vx vy vz ωx ωy ωz`; the box is the
-//! channel, 0 ≤ z ≤ the highest grain's top + 1 D. Every number in 17 significant digits: read back,
+//! channel, 0 ≤ z ≤ the highest grain's top + 1 D. Every number in its shortest round-trip digits: read back,
 //! the state is the same to the last bit.
 void write_lammps_data(const Snapshot& s, const Config& c, const std::string& path, std::int64_t id_offset);
 
