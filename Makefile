@@ -32,8 +32,9 @@ test: build figure-deps client-deps
 client-deps:
 	@pipeline/install-deps.sh --clients
 
-## test-clients: the tests that open our files with LAMMPS, ASE and pyld (installing them)
+## test-clients: the tests that open our files with LAMMPS, ASE, pyld and ParaView (installing them all)
 test-clients: build client-deps
+	@pipeline/install-deps.sh --paraview
 	cd $(BUILD) && ctest --output-on-failure -L clients
 
 include pipeline/pipeline.mk

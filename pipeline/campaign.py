@@ -159,9 +159,10 @@ def averaging_state(run_dir):
                     if name == "averages.h5":
                         return a["state"].decode() if isinstance(a["state"], bytes) else str(a["state"]), \
                             float(a["window_start"]), int(a["blocks"]), bool(a["started_steady"])
-                    states = ["waiting", "averaging", "complete", "stopped"]
-                    return states[int(a["state"])], float(a["window_start"]), int(a["closed_blocks"]), \
-                        bool(a["started_steady"])
+                    state = a["state"]  # its name (format version 2), its index before
+                    state = state.decode() if isinstance(state, bytes) else state if isinstance(state, str) else \
+                        ["waiting", "averaging", "complete", "stopped"][int(state)]
+                    return state, float(a["window_start"]), int(a["closed_blocks"]), bool(a["started_steady"])
             except OSError:
                 continue
     return None

@@ -5,6 +5,8 @@
 #              (/usr/bin/python3 with matplotlib, numpy, h5py and pandas);
 #   --clients  the programs our files are tested with (clients_check.py, crate_jsonld_check.py):
 #              LAMMPS, ASE, pyld (a JSON-LD processor);
+#   --paraview ParaView's Python (pvbatch) and a virtual X server, that the XDMF test opens it with
+#              (paraview_check.py; about 180 packages, so make test leaves it to make test-clients);
 #   --bench    what make bench and make compare-lammps time and compare with: LAMMPS, GNU time;
 #   --slurm    a one-node Slurm cluster for the campaign's Slurm test (tests/pipeline/slurm.sh).
 # Needs root (or sudo).
@@ -14,9 +16,10 @@ for option in "$@"; do
   case "$option" in
     --figures) packages+=(python3 python3-matplotlib python3-numpy python3-h5py python3-pandas) ;;
     --clients) packages+=(lammps python3-ase python3-pyld) ;;
+    --paraview) packages+=(python3-paraview xvfb xauth) ;;
     --bench) packages+=(lammps time) ;;
     --slurm) packages+=(slurm-wlm munge) ;;
-    *) echo "install-deps.sh: unknown option '$option' (--figures, --clients, --bench, --slurm)" >&2; exit 2 ;;
+    *) echo "install-deps.sh: unknown option '$option' (--figures, --clients, --paraview, --bench, --slurm)" >&2; exit 2 ;;
   esac
 done
 [ $# -eq 0 ] && packages=(cmake g++ make pkg-config git libeigen3-dev libhdf5-dev libgsl-dev libnlopt-dev

@@ -58,6 +58,9 @@ set_tests_properties(isa_does_not_change_results PROPERTIES TIMEOUT 900)
 # The exported trajectories opened by LAMMPS (read_dump, rerun) and ASE, each when installed.
 add_test(NAME clients_open_exports COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/clients_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(clients_open_exports PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS clients)
+# The XDMF sidecar opened by ParaView (pvbatch under xvfb-run), with its default and its legacy reader.
+add_test(NAME paraview_opens_xdmf COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/paraview_check.py ${CMAKE_BINARY_DIR})
+set_tests_properties(paraview_opens_xdmf PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS clients)
 # The RO-Crate expanded by a JSON-LD processor (pyld) offline: no property dropped.
 add_test(NAME crate_expands_as_json_ld COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/crate_jsonld_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(crate_expands_as_json_ld PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS clients)

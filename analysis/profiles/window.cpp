@@ -90,8 +90,7 @@ void add_snapshot(WindowSums& sums, const Snapshot& s) {
   for (std::size_t i = 0; i < s.grain_count(); ++i)
     sums.add_grain(s.position[3 * i + 1], s.position[3 * i + 2], 0.5 * s.diameter[i], &s.velocity[3 * i]);
   sums.end_sample();
-  const double steps = static_cast<double>(s.wall_steps);
-  sums.add_walls(s.wall_normal, s.wall_tangential, steps, steps, s.wall_bin_width);
+  sums.add_walls(s.wall_normal, s.wall_tangential, s.wall_steps, static_cast<double>(s.wall_steps), s.wall_bin_width);
 }
 
 }  // namespace flatchute::analysis

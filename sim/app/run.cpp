@@ -47,12 +47,13 @@ void write_text_atomically(const fs::path& path, const std::string& text) {
 }
 
 //! The XDMF sidecar lists every snapshot up to `step`: it follows from the schedule alone.
-void update_xdmf(const fs::path& dir, const Config& c, std::int64_t step, std::size_t grains) {
+void update_xdmf(const fs::path& dir, const Config& c, std::int64_t step, const Grains& g) {
   const std::int64_t every = c.steps_per(c.snapshot_every, "output.snapshot_every");
   std::vector<XdmfEntry> entries;
   for (std::int64_t k = 0; k * every <= step; ++k)
-    entries.push_back({snapshot_name(k), static_cast<double>(k * every) * c.dt, grains});
-  write_xdmf((dir / "snapshots.xdmf").string(), entries, {c.length, c.width, c.wall_bin_height, c.side_walls});
+    entries.push_back({snapshot_name(k), static_cast<double>(k * every) * c.dt});
+  write_xdmf((dir / "snapshots.xdmf").string(), entries, {g.mobile_count, g.size() - g.mobile_count},
+             {c.length, c.width, c.wall_bin_height, c.side_walls});
 }
 
 std::string duration_text(double seconds) {
@@ -229,7 +230,7 @@ class RunLoop {
     averages_.observe_energy(first_row.time, first_row.kinetic_energy, first_row.mean_distance_x);
     sim_->release_build_storage();
     write_snapshot((dir_ / snapshot_name(0)).string(), make_snapshot(*sim_, snapshot_walls_), c_);
-    update_xdmf(dir_, c_, 0, sim_->grains().mobile_count);
+    update_xdmf(dir_, c_, 0, sim_->grains());
   }
 
   void resume() {
@@ -299,7 +300,7 @@ class RunLoop {
       if (on_snapshot) {
         write_snapshot((dir_ / snapshot_name(step / snapshot_every_)).string(), make_snapshot(*sim_, snapshot_walls_), c_);
         snapshot_walls_.reset();
-        update_xdmf(dir_, c_, step, sim_->grains().mobile_count);
+        update_xdmf(dir_, c_, step, sim_->grains());
       } else if (stopped_flow) {
         // The pile the flow stopped as, kept with the run's results: snapshots of earlier sittings of a
         // campaign are not kept, and the analysis of a stopped run is of its pile.

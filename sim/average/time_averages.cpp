@@ -1,5 +1,7 @@
 #include "average/time_averages.hpp"
 
+#include <stdexcept>
+
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -28,6 +30,13 @@ const char* TimeAverages::state_name(State s) {
   return "?";
 }
 
+TimeAverages::State TimeAverages::state_named(const std::string& name, const std::string& where) {
+  for (const State s : {State::waiting, State::averaging, State::complete, State::stopped})
+    if (name == state_name(s)) return s;
+  throw std::runtime_error(where + ": unknown averaging state '" + name +
+                           "' (waiting, averaging, complete or stopped)");
+}
+
 std::int64_t TimeAverages::next_sample(std::int64_t step) const {
   if (!enabled() || state_ == State::complete || state_ == State::stopped) return std::numeric_limits<std::int64_t>::max();
   return (step / sample_every_ + 1) * sample_every_;
@@ -35,7 +44,7 @@ std::int64_t TimeAverages::next_sample(std::int64_t step) const {
 
 void TimeAverages::add_walls(const WallForceProfile& stretch) {
   if (state_ != State::averaging || stretch.steps == 0) return;
-  open_.add_walls(stretch.normal, stretch.tangential, static_cast<double>(stretch.steps), 1.0, stretch.bin_width);
+  open_.add_walls(stretch.normal, stretch.tangential, stretch.steps, 1.0, stretch.bin_width);
 }
 
 void TimeAverages::observe_energy(double time, double kinetic_energy, double distance) {

@@ -52,6 +52,8 @@ class TimeAverages {
   const WindowSums& open_block() const { return open_; }
   const GridYZ& grid() const { return grid_; }
   static const char* state_name(State s);
+  //! The state of that name (`where`: the file it was read from, for the error).
+  static State state_named(const std::string& name, const std::string& where);
 
   //! For checkpoints: the state as it is after the last call, and its restoration.
   struct Saved {

@@ -13,7 +13,7 @@ void WindowSums::add_grain(double y, double z, double r, const double v[3]) {
 }
 
 void WindowSums::add_walls(const std::array<std::vector<double>, wall_count>& normal,
-                           const std::array<std::vector<double>, wall_count>& tangential, double steps, double scale,
+                           const std::array<std::vector<double>, wall_count>& tangential, std::int64_t steps, double scale,
                            double bin_width) {
   if (wall_steps == 0 && wall_normal[0].empty()) {
     wall_bin_width = bin_width;
@@ -40,7 +40,7 @@ void WindowSums::merge(const WindowSums& o) {
 }
 
 double WindowSums::wall_mean(bool normal, int w, std::size_t b, int a) const {
-  return (normal ? wall_normal : wall_tangential)[w][3 * b + a] / wall_steps;
+  return (normal ? wall_normal : wall_tangential)[w][3 * b + a] / static_cast<double>(wall_steps);
 }
 
 }  // namespace flatchute

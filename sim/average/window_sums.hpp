@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <array>
 #include <vector>
 
@@ -14,7 +15,7 @@ struct WindowSums {
   MomentSums all, basal;
   double basal_height;
   std::array<std::vector<double>, wall_count> wall_normal, wall_tangential;  //!< Σ force × steps per bin, 3 components (mg)
-  double wall_steps = 0;
+  std::int64_t wall_steps = 0;
   double wall_bin_width = 0;
 
   WindowSums(const GridYZ& grid, double length, double basal_height_);
@@ -25,7 +26,7 @@ struct WindowSums {
   //! Adds wall forces per bin (N_bins × 3 each, mg) that hold `steps` steps: summed over them
   //! (scale 1), or their mean (scale = steps).
   void add_walls(const std::array<std::vector<double>, wall_count>& normal,
-                 const std::array<std::vector<double>, wall_count>& tangential, double steps, double scale,
+                 const std::array<std::vector<double>, wall_count>& tangential, std::int64_t steps, double scale,
                  double bin_width);
   void merge(const WindowSums& o);
   //! Mean force of the grains on wall w, bin b, component a (mg).

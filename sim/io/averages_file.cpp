@@ -41,7 +41,7 @@ void write_window_sums(h5::File& f, const std::string& group, const WindowSums& 
   write_moments(f, group + "/all", s.all);
   write_moments(f, group + "/basal", s.basal);
   f.attribute(group, "wall_steps", s.wall_steps);
-  f.attribute(group, "wall_bin_width", s.wall_bin_width);
+  f.attribute(group, "wall_bin_width", s.wall_bin_width, "D");
   for (int w = 0; w < wall_count; ++w) {
     if (s.wall_normal[w].empty()) continue;
     const std::string g = group + "/" + wall_name(w);
@@ -55,7 +55,7 @@ WindowSums read_window_sums(const h5::File& f, const std::string& group, const C
   WindowSums s(grid_of(c), c.length, c.averaging.basal_height);
   read_moments(f, group + "/all", s.all);
   read_moments(f, group + "/basal", s.basal);
-  s.wall_steps = f.attribute_double(group, "wall_steps");
+  s.wall_steps = f.attribute_int(group, "wall_steps");  // a float in format version 1
   s.wall_bin_width = f.attribute_double(group, "wall_bin_width");
   for (int w = 0; w < wall_count; ++w) {
     const std::string g = group + "/" + wall_name(w);
@@ -71,12 +71,12 @@ void write_averages(const std::string& path, const Config& c, const TimeAverages
   auto f = h5::File::create(path);
   write_provenance(f, "flatchute-averages", c);
   f.attribute("/", "state", std::string(TimeAverages::state_name(averages.state())));
-  f.attribute("/", "window_start", averages.window_start());
+  f.attribute("/", "window_start", averages.window_start(), "sqrt(D/g)");
   f.attribute("/", "started_steady", std::int64_t{averages.started_steady() ? 1 : 0});
   f.attribute("/", "blocks", static_cast<std::int64_t>(blocks.size()));
   const GridYZ& grid = averages.grid();
-  f.attribute("/", "grid_dy", grid.dy);
-  f.attribute("/", "grid_dz", grid.dz);
+  f.attribute("/", "grid_dy", grid.dy, "D");
+  f.attribute("/", "grid_dz", grid.dz, "D");
   f.attribute("/", "contents",
               std::string("per block (start, end]: Σ over samples and grains of the kernel-weighted volume V (D^3), "
                           "V v (D^3 sqrt(gD)) and V |v|^2 (D^3 gD) per (z, y) cell of the grid (rows z, columns y; "
@@ -86,8 +86,8 @@ void write_averages(const std::string& path, const Config& c, const TimeAverages
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     const std::string g = fmt::format("/blocks/{:03d}", b);
     write_window_sums(f, g, blocks[b].sums);
-    f.attribute(g, "start", blocks[b].start);
-    f.attribute(g, "end", blocks[b].end);
+    f.attribute(g, "start", blocks[b].start, "sqrt(D/g)");
+    f.attribute(g, "end", blocks[b].end, "sqrt(D/g)");
   }
   f.commit();
 }
@@ -112,8 +112,8 @@ AveragesFile read_averages(const std::string& path) {
 void write_averaging_state(h5::File& f, const TimeAverages& averages) {
   const TimeAverages::Saved s = averages.saved();
   f.create_group("/averaging");
-  f.attribute("/averaging", "state", static_cast<std::int64_t>(s.state));
-  f.attribute("/averaging", "window_start", s.window_start);
+  f.attribute("/averaging", "state", std::string(TimeAverages::state_name(s.state)));
+  f.attribute("/averaging", "window_start", s.window_start, "sqrt(D/g)");
   f.attribute("/averaging", "started_steady", std::int64_t{s.started_steady ? 1 : 0});
   f.attribute("/averaging", "closed_blocks", static_cast<std::int64_t>(s.closed));
   write_window_sums(f, "/averaging/open_block", averages.open_block());
@@ -122,7 +122,10 @@ void write_averaging_state(h5::File& f, const TimeAverages& averages) {
 std::optional<std::pair<TimeAverages::Saved, WindowSums>> read_averaging_state(const h5::File& f, const Config& c) {
   if (!f.exists("/averaging")) return std::nullopt;
   TimeAverages::Saved s;
-  s.state = static_cast<TimeAverages::State>(f.attribute_int("/averaging", "state"));
+  // The state's name, as in averages.h5; its index in format version 1.
+  s.state = f.attribute_is_string("/averaging", "state")
+                ? TimeAverages::state_named(f.attribute_string("/averaging", "state"), f.path())
+                : static_cast<TimeAverages::State>(f.attribute_int("/averaging", "state"));
   s.window_start = f.attribute_double("/averaging", "window_start");
   s.started_steady = f.attribute_int("/averaging", "started_steady") != 0;
   s.closed = static_cast<int>(f.attribute_int("/averaging", "closed_blocks"));

@@ -216,6 +216,10 @@ void File::attribute(const std::string& object, const std::string& name, double 
 void File::attribute(const std::string& object, const std::string& name, std::int64_t value) {
   write_scalar_attribute(file_, path_, object, name, value);
 }
+void File::attribute(const std::string& object, const std::string& name, double value, const std::string& units) {
+  attribute(object, name, value);
+  attribute(object, name + "_units", units);
+}
 
 std::string File::attribute_string(const std::string& object, const std::string& name) const {
   Handle obj = open_attribute_target(file_, path_, object);
@@ -246,6 +250,13 @@ double File::attribute_double(const std::string& object, const std::string& name
 }
 std::int64_t File::attribute_int(const std::string& object, const std::string& name) const {
   return read_scalar_attribute<std::int64_t>(file_, path_, object, name);
+}
+bool File::attribute_is_string(const std::string& object, const std::string& name) const {
+  Handle obj = open_attribute_target(file_, path_, object);
+  Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (attr.get() < 0) throw Error(fmt::format("{}: attribute '{}' on '{}' is missing", path_, name, object));
+  Handle type(H5Aget_type(attr), H5Tclose);
+  return H5Tget_class(type) == H5T_STRING;
 }
 bool File::has_attribute(const std::string& object, const std::string& name) const {
   return exists(object) || object == "/" ? H5Aexists_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0

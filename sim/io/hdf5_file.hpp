@@ -73,10 +73,15 @@ class File {
   void attribute(const std::string& object, const std::string& name, const std::string& value);
   void attribute(const std::string& object, const std::string& name, double value);
   void attribute(const std::string& object, const std::string& name, std::int64_t value);
+  //! A quantity with units: the value, and beside it the string attribute `NAME_units` (an HDF5
+  //! attribute cannot carry attributes of its own; h5py and ParaView list both).
+  void attribute(const std::string& object, const std::string& name, double value, const std::string& units);
   std::string attribute_string(const std::string& object, const std::string& name) const;
   double attribute_double(const std::string& object, const std::string& name) const;
   std::int64_t attribute_int(const std::string& object, const std::string& name) const;
   bool has_attribute(const std::string& object, const std::string& name) const;
+  //! Whether the attribute holds text (a format that changed an attribute's type reads both).
+  bool attribute_is_string(const std::string& object, const std::string& name) const;
 
  private:
   File() = default;

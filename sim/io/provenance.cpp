@@ -12,7 +12,7 @@ namespace flatchute {
 
 void write_provenance(h5::File& f, const std::string& format, const Config& c) {
   f.attribute("/", "format", format);
-  f.attribute("/", "format_version", std::int64_t{1});
+  f.attribute("/", "format_version", format_version);
   f.attribute("/", "units", std::string(units_text()));
   f.attribute("/", "config", to_toml(c));
   f.attribute("/", "seed", static_cast<std::int64_t>(c.seed));

@@ -13,6 +13,11 @@ inline const char* units_text() {
          "energy m g D; stress m g / D^2";
 }
 
+//! The version of our HDF5 formats (snapshot, checkpoint, averages). Version 2: every attribute with
+//! units has its units beside it (`NAME_units`), counts are integers, and the checkpoint names the
+//! averaging state as averages.h5 does. Readers take versions 1 and 2; the datasets are the same.
+constexpr std::int64_t format_version = 2;
+
 //! Root attributes shared by every HDF5 file: format, units, resolved config, seed, code version.
 //! No wall-clock time, so that identical runs give identical bytes.
 void write_provenance(h5::File& f, const std::string& format, const Config& c);

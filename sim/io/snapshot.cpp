@@ -44,7 +44,7 @@ void write_snapshot(const std::string& path, const Snapshot& s, const Config& c)
   auto f = h5::File::create(path);
   write_provenance(f, "flatchute-snapshot", c);
   f.attribute("/", "step", s.step);
-  f.attribute("/", "time", s.time);
+  f.attribute("/", "time", s.time, "sqrt(D/g)");
   f.create_group("/grains");
   f.write("/grains/id", "1", s.id);
   f.write("/grains/diameter", "D", s.diameter);
@@ -57,7 +57,7 @@ void write_snapshot(const std::string& path, const Snapshot& s, const Config& c)
     f.write("/base_grains/position", "D", s.base_grain_position, 3);
   }
   f.create_group("/walls");
-  f.attribute("/walls", "bin_width", s.wall_bin_width);
+  f.attribute("/walls", "bin_width", s.wall_bin_width, "D");
   f.attribute("/walls", "steps_averaged", s.wall_steps);
   for (int w = 0; w < wall_count; ++w) {
     const std::string g = std::string("/walls/") + wall_name(w);
@@ -73,9 +73,10 @@ Snapshot read_snapshot(const std::string& path) {
   auto f = h5::File::open(path);
   if (!f.has_attribute("/", "format") || f.attribute_string("/", "format") != "flatchute-snapshot")
     throw h5::Error(fmt::format("{}: not a flatchute snapshot (root attribute 'format' is not 'flatchute-snapshot')", path));
-  if (f.attribute_int("/", "format_version") != 1)
-    throw h5::Error(fmt::format("{}: snapshot format version {} is not supported (this reader knows version 1)", path,
-                                f.attribute_int("/", "format_version")));
+  const std::int64_t version = f.attribute_int("/", "format_version");
+  if (version < 1 || version > format_version)
+    throw h5::Error(fmt::format("{}: snapshot format version {} is not supported (this reader knows versions 1 to {})",
+                                path, version, format_version));
   Snapshot s;
   s.step = f.attribute_int("/", "step");
   s.time = f.attribute_double("/", "time");

@@ -26,7 +26,11 @@ run = os.path.join(work, "run")
 subprocess.run([os.path.join(build, "bin", "flatchute-sim"), "--out", run, "--quiet", "--threads", "1",
                 "--set", "geometry.length=6", "--set", "geometry.width=8", "--set", "geometry.base=\"bumpy\"",
                 "--set", "geometry.angle_deg=23", "--set", "run.duration=0.4", "--set", "output.snapshot_every=0.1",
-                "--set", "output.checkpoint_every=0.2", "--set", "initial.drop_height=0.8"], check=True)
+                "--set", "output.checkpoint_every=0.2", "--set", "initial.drop_height=0.8",
+                # online averages from t = 0.1 in blocks of 0.1, so that averages.h5 and the checkpoint's
+                # /averaging are written too
+                "--set", "averaging.sample_every=0.1", "--set", "averaging.block=0.1", "--set", "averaging.start=0.1",
+                "--set", "averaging.window=0.5", "--set", "output.series_every=0.1"], check=True)
 
 
 def read_lammps_dump(path):
@@ -99,22 +103,40 @@ for fmt, ext in (("lammps-dump", "dump"), ("xyz", "xyz")):
         assert np.array_equal(got_r, 0.5 * d[order]), "radius"
     print(f"{fmt}: {len(frames)} frames read back, every grain as in its snapshot")
 
-for name in ["snapshots/" + snaps[-1], "checkpoint.h5"]:
+for name in ["snapshots/" + snaps[-1], "checkpoint.h5"] + (["averages.h5"] if os.path.exists(os.path.join(run, "averages.h5")) else []):
     with h5py.File(os.path.join(run, name)) as f:
         missing = []
         f.visititems(lambda n, o: missing.append(n) if isinstance(o, h5py.Dataset) and "units" not in o.attrs else None)
         assert not missing, f"{name}: datasets without units: {missing}"
-        assert isinstance(f.attrs["format"], str) and isinstance(f["/grains/position"].attrs["units"], str), name
-print("HDF5: every dataset has its units; string attributes are text")
+        # Every real-valued attribute is a quantity with its units beside it; counts are integers.
+        objects = [("/", f)]
+        f.visititems(lambda n, o: objects.append((n, o)))
+        for where, o in objects:
+            for key, value in o.attrs.items():
+                if getattr(value, "dtype", None) is not None and value.dtype.kind == "f":
+                    assert isinstance(o.attrs.get(key + "_units"), str), f"{name}:{where} attribute {key} has no units"
+        if "averaging" in f:
+            assert f["averaging"].attrs["state"] in ("waiting", "averaging", "complete", "stopped"), name
+        assert isinstance(f.attrs["format"], str), name
+        assert "grains" not in f or isinstance(f["/grains/position"].attrs["units"], str), name
+        assert f.attrs["format_version"] == 2, name
+        if "time" in f.attrs:
+            assert f.attrs["time_units"] == "sqrt(D/g)", name
+        if "walls" in f:
+            assert f["walls"].attrs["bin_width_units"] == "D", name
+            assert f["walls"].attrs["steps_averaged"].dtype.kind == "i", name
+print("HDF5: every dataset and attribute has its units; counts are integers; string attributes are text")
 
 import xml.etree.ElementTree as ET  # noqa: E402
 root = ET.parse(os.path.join(run, "snapshots.xdmf")).getroot()
-steps = root.findall("./Domain/Grid[@Name='grains']/Grid")
+steps = root.findall("./Domain/Grid[@Name='run']/Grid")
 assert len(steps) == len(snaps), (len(steps), len(snaps))
 for step in steps:
-    names = [a.get("Name") for a in step.findall("Attribute")]
+    names = [a.get("Name") for a in step.findall("Grid[@Name='grains']/Attribute")]
     assert names == ["id", "diameter", "velocity", "angular_velocity"], names
     for item in step.iter("DataItem"):
+        if item.get("Format") != "HDF":
+            continue
         file, dataset = item.text.split(":")
         with h5py.File(os.path.join(run, file)) as f:
             data = f[dataset]
@@ -122,7 +144,7 @@ for step in steps:
             assert data.shape == dims, (file, dataset, data.shape, dims)
             kind = {"Int": "i", "Float": "f"}[item.get("NumberType")]
             assert data.dtype.kind == kind and data.dtype.itemsize == int(item.get("Precision")), (dataset, data.dtype)
-channel = root.find("./Domain/Grid[@Name='channel']")
+channel = steps[-1].find("Grid[@Name='channel']")
 corners = np.array(channel.find("Geometry/DataItem").text.split(), float).reshape(-1, 3)
 quads = np.array(channel.find("Topology/DataItem").text.split(), int).reshape(-1, 4)
 import tomllib  # noqa: E402
@@ -148,3 +170,17 @@ for path in tables:
     array = np.genfromtxt(path, delimiter=",", names=True, dtype=None, encoding="utf-8")
     assert list(array.dtype.names) == header and array.size == rows, (path, array.dtype.names, array.size)
 print(f"CSV: {len(tables)} tables read by pandas and numpy.genfromtxt with their headers and every row")
+
+# A checkpoint of format version 1 (the averaging state as its index) still resumes, to the same bytes.
+older, newer = os.path.join(work, "run_v1"), os.path.join(work, "run_v2")
+for d in (older, newer):
+    shutil.copytree(run, d)
+with h5py.File(os.path.join(older, "checkpoint.h5"), "r+") as f:
+    state = f["averaging"].attrs["state"]
+    f["averaging"].attrs["state"] = np.int64(["waiting", "averaging", "complete", "stopped"].index(state))
+    f.attrs["format_version"] = np.int64(1)
+for d in (older, newer):
+    subprocess.run([os.path.join(build, "bin", "flatchute-sim"), "--out", d, "--resume", "--quiet", "--threads", "1",
+                    "--config", os.path.join(d, "config.toml"), "--set", "run.duration=0.6"], check=True)
+assert open(os.path.join(older, "series.csv")).read() == open(os.path.join(newer, "series.csv")).read()
+print("a format-1 checkpoint resumes to the bytes of a format-2 one")

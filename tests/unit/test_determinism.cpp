@@ -81,7 +81,7 @@ void check_thread_counts(const Config& c, int threads, const std::string& name) 
     run_simulation(c, many.string(), {.progress = false});
   }
   const auto a = test::tree_bytes(one), b = test::tree_bytes(many);
-  CHECK(a.size() == 37);  // config, series, checkpoint, xdmf, finished.txt, .lock, 31 snapshots
+  CHECK(a.size() == 38);  // config, series, checkpoint, xdmf and its vertices, finished.txt, .lock, 31 snapshots
   CHECK(a == b);
   const auto [pairs, walls] = contacts_seen(one);
   INFO("contacts summed over the series rows: " << pairs << " between grains, " << walls << " with walls");

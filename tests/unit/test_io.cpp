@@ -116,6 +116,7 @@ TEST_CASE("the XDMF sidecar references datasets that exist", "[io]") {
     CHECK(f.exists(dataset));
     ++checked;
   }
-  CHECK(checked == 3 * 5);  // snapshots at t = 0, 0.1, 0.2; position, id, diameter, velocity, angular velocity
+  // Snapshots at t = 0, 0.1, 0.2: the vertex list, position, id, diameter, velocity, angular velocity.
+  CHECK(checked == 3 * 6);
   CHECK_THAT(xml, Contains("<Time Value=\"0.2\"/>"));
 }
