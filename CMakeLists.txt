@@ -75,6 +75,8 @@ add_subdirectory(analysis)
 add_executable(flatchute-integration-probe pipeline/bench/integration_probe.cpp)
 target_link_libraries(flatchute-integration-probe PRIVATE flatchute_sim)
 add_executable(flatchute-host-gaps pipeline/bench/host_gaps.cpp)
+# One thread's memory bandwidth by working-set size (docs/performance.md, "How far from the memory's limit").
+add_executable(flatchute-stream-probe pipeline/bench/stream_probe.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(flatchute-host-gaps PRIVATE Threads::Threads)
 

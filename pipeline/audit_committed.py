@@ -129,10 +129,18 @@ def rederive_check(preset, results, scratch):
         return ("check-published.md", "not re-derived", "none committed")
     mine = os.path.join(scratch, "check-published.md")
     explanations = os.path.join(results, "explanations.toml")
+    # As make check-published makes it (pipeline.mk's SENSITIVITY): the paper's table with the sensitivity
+    # campaign's committed runs.
+    sensitivity = os.path.join(ROOT, "data", "results", "sensitivity")
+    with_sensitivity = preset == "paper" and any(
+        os.path.exists(os.path.join(sensitivity, d, "summary.csv")) for d in os.listdir(sensitivity)) \
+        if os.path.isdir(sensitivity) else False
     subprocess.run([PY, os.path.join(ROOT, "pipeline", "check_published.py"), "--results", results, "--manifest",
                     os.path.join(ROOT, "data", "runs", preset, "manifest.csv"), "--published",
                     os.path.join(ROOT, "data", "published.toml"), "--markdown", mine]
-                   + (["--explanations", explanations] if os.path.exists(explanations) else []),
+                   + (["--explanations", explanations] if os.path.exists(explanations) else [])
+                   + (["--sensitivity", sensitivity, os.path.join(ROOT, "data", "runs", "sensitivity", "manifest.csv"),
+                       os.path.join(ROOT, "data", "sensitivity-questions.toml")] if with_sensitivity else []),
                    capture_output=True, text=True, cwd=ROOT)
     same = os.path.exists(mine) and open(mine, "rb").read() == open(table, "rb").read()
     return ("check-published.md", "match" if same else "MISMATCH", "the same bytes" if same else "its rows differ")

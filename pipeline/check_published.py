@@ -18,6 +18,7 @@ import claims as c
 import committed
 from onset import onset
 from results import Results
+from sensitivity_verdicts import Verdicts
 
 
 class Table:
@@ -510,8 +511,9 @@ def counts_line(table):
             f"{table.count('untested')} not testable by the preset")
 
 
-def write_markdown(path, table, results, explanations, edited=()):
-    """The table for people checking the numbers: each FAIL with the measured sentences that explain it."""
+def write_markdown(path, table, results, explanations, edited=(), verdicts=None):
+    """The table for people checking the numbers: each FAIL with the measured sentences that explain it,
+    and with `verdicts` (sensitivity_verdicts.Verdicts) what the sensitivity campaign measured on each row."""
     why = {}
     if explanations:
         with open(explanations, "rb") as f:
@@ -527,10 +529,21 @@ def write_markdown(path, table, results, explanations, edited=()):
             f.write(f"**Made from {len(edited)} edited committed file(s), whose hashes their logs do not give "
                     f"(`--accept-edited`): {', '.join(repository_path(p) for p in edited)}.**\n\n")
         f.write(f"**{counts_line(table)}.**\n\n")
-        f.write("| quantity | paper | ours (± error) | tolerance | status | why (measured) |\n|---|---|---|---|---|---|\n")
+        if verdicts:
+            f.write(f"The last column: what the sensitivity campaign ({repository_path(verdicts.sens.dir)}: "
+                    f"{sum(1 for r in verdicts.sens.runs if r[3] is not None)} of {len(verdicts.sens.runs)} runs "
+                    "committed) measured on the row, each stand-in checked by this table's own definition in place "
+                    "of the paper campaign's run, and its verdict: **branch** (a realisation reaches the paper's value: "
+                    "k of n), **moved** (a named setup variant does), **robust** (neither), **holds** / **varies** "
+                    "(the row passes; every stand-in too / not), pending (`pipeline/sensitivity_verdicts.py`, "
+                    "`docs/sensitivity.md`).\n\n")
+        f.write("| quantity | paper | ours (± error) | tolerance | status | why (measured) |"
+                + (" sensitivity (measured) |\n|---|---|---|---|---|---|---|\n" if verdicts else "\n|---|---|---|---|---|---|\n"))
         for quantity, paper, ours, tolerance, status in table.rows:
             note = why.get(quantity, "no explanation yet") if status.startswith("FAIL") else ""
             cells = [quantity, paper, ours, tolerance, f"**{status}**" if status.startswith("FAIL") else status, note]
+            if verdicts:
+                cells.append(verdicts.verdict(quantity, ours, status))
             f.write("| " + " | ".join(str(x).replace("|", "\\|") for x in cells) + " |\n")
         if unexplained:
             f.write(f"\n{len(unexplained)} FAIL without an explanation yet: {', '.join(unexplained)}.\n")
@@ -544,6 +557,9 @@ def main():
     ap.add_argument("--published", required=True)
     ap.add_argument("--markdown", help="also write the table as Markdown there, each FAIL with its explanation")
     ap.add_argument("--explanations", help="TOML: [fail] \"quantity\" = \"what was measured that explains the FAIL\"")
+    ap.add_argument("--sensitivity", nargs=3, metavar=("RESULTS", "MANIFEST", "QUESTIONS"),
+                    help="the sensitivity campaign's committed results, its manifest and "
+                         "data/sensitivity-questions.toml: the Markdown table gains what it measured on each row")
     ap.add_argument("--accept-edited", action="store_true",
                     help="committed results whose hashes their logs do not give: warn and mark the table, not refuse")
     args = ap.parse_args()
@@ -558,8 +574,16 @@ def main():
     for r in table.rows:
         print("  ".join(str(x).ljust(w) for x, w in zip(r, widths)))
     print(f"\n{counts_line(table)} (results: {args.results})")
+    verdicts = None
+    if args.markdown and args.sensitivity:
+        results, manifest, questions = args.sensitivity
+        edited += committed.verify(results, args.accept_edited)
+        with np.errstate(all="ignore"):
+            verdicts = Verdicts(check, flowing, pub, Results(args.results, args.manifest), Results(results, manifest),
+                                questions)
+            verdicts.measure()
     if args.markdown:
-        write_markdown(args.markdown, table, args.results, args.explanations, edited)
+        write_markdown(args.markdown, table, args.results, args.explanations, edited, verdicts)
         print(f"written: {args.markdown}")
     sys.exit(1 if table.count("FAIL") else 0)
 

@@ -134,14 +134,20 @@ figures-so-far: build figure-deps $(COMMITTED_VERIFIED)
 # check-published: the table on the screen and in RES_DIR/check-published.md, each FAIL explained by
 # data/results/PRESET/explanations.toml when it has a line for it.
 EXPLANATIONS := data/results/$(PRESET)/explanations.toml
+# The paper's table also gains what the sensitivity campaign measured on each row (its committed runs,
+# data/sensitivity-questions.toml; pipeline/sensitivity_verdicts.py).
+SENSITIVITY := $(if $(filter paper,$(PRESET)),$(wildcard data/results/sensitivity/*/summary.csv))
 ## check-published: every claim of the paper against ours (data/results/PRESET/check-published.md, docs/check.md)
 # Through the event log like every step: its exit status 1 (a row failed) is its verdict, not a failure.
 check-published: $(if $(CAMPAIGN_PART),figure-deps,figures)
 	$(STEP) --name check-published:$(PRESET) --ok-status 1 --in data/published.toml \
-	  $(foreach s,$(wildcard $(CHECK_DIR)/*/summary.csv),--in $(s)) --out $(CHECK_DIR)/check-published.md -- \
+	  $(foreach s,$(wildcard $(CHECK_DIR)/*/summary.csv) $(SENSITIVITY),--in $(s)) \
+	  $(if $(SENSITIVITY),--in data/sensitivity-questions.toml) --out $(CHECK_DIR)/check-published.md -- \
 	  $(PY) pipeline/check_published.py --results $(CHECK_DIR) --manifest $(RUNS_DIR)/manifest.csv \
 	  --published data/published.toml --markdown $(CHECK_DIR)/check-published.md $(EDITED_FLAG) \
-	  $(if $(wildcard $(EXPLANATIONS)),--explanations $(EXPLANATIONS))
+	  $(if $(wildcard $(EXPLANATIONS)),--explanations $(EXPLANATIONS)) \
+	  $(if $(SENSITIVITY),--sensitivity data/results/sensitivity data/runs/sensitivity/manifest.csv \
+	  data/sensitivity-questions.toml)
 
 # audit: a committed campaign (data/results/PRESET) on any clone: its trace, every derived file made
 # again, and REPLAY=NAME,... (default: the cheapest runs, about 10 minutes; none) simulated again from

@@ -90,6 +90,8 @@ set_tests_properties(campaign_schedule PROPERTIES TIMEOUT 120)
 add_test(NAME make_figures_from_committed_results COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/make_messages.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 # θ_min of a sweep, or the bound a one-sided sweep gives, against the paper's range.
 add_test(NAME theta_min_bounds COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/onset_check.py)
+# The sensitivity campaign's verdicts on the paper's rows, and its stand-ins checked in place of the paper's runs.
+add_test(NAME sensitivity_verdicts COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/sensitivity_verdicts_check.py ${CMAKE_SOURCE_DIR})
 # A preset's run, group and preset names: a plain name or refused before anything is written.
 add_test(NAME preset_names_refused COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/preset_names_check.py)
 # make help: every .PHONY target with its one line.

@@ -1,0 +1,166 @@
+"""What the sensitivity campaign measured on each row of the paper's check (issue 38, docs/sensitivity.md).
+
+Each committed run of data/results/sensitivity stands in for a run of the paper campaign
+(data/sensitivity-questions.toml): a seed for the same angle of the side-wall sweep, a setup variant for
+an angle or a whole sweep. The paper's check (check_published.check) is made again with that run in
+place of the paper's, so every row is measured by the one definition the table already uses; the rows
+the run bears on are read off. A row then gets, over the paper's run (seed 1) and the stand-ins:
+the values of the realisations (their mean ± spread when numbers), of each variant, and a verdict:
+- **branch**: some realisation reaches the paper's value (k of n: the odds of the paper's branch);
+- **moved**: no realisation does, a named variant does (by how much, when numbers);
+- **robust**: neither does: the spread of the realisations and the variants stay off the paper's value;
+- **holds**: the paper's row passes and every stand-in too; **varies**: it passes, some stand-in fails;
+- **pending**: no stand-in is committed yet (the runs to come are named).
+A sweep's θ_min is the onset (pipeline/onset.py) of the group's own runs (with the paper's, when the
+group extends its sweep), judged against the paper's range as the table judges θ_min.
+"""
+import math
+import re
+import tomllib
+
+from onset import onset
+from results import Results
+
+NUMBER = re.compile(r"[-+]?\d+(?:\.\d*)?(?:e[-+]?\d+)?")
+
+
+class Substituted(Results):
+    """The paper's results with some runs replaced: `runs` as Results.runs; a run's tables are read from
+    the directory of the results it came from (one cache for every substitution)."""
+
+    def __init__(self, paper, runs, home, cache):
+        self.dir, self.runs, self._home, self._tables = paper.dir, runs, home, cache
+
+    def table(self, run, name):
+        return Results.table(self._home[run], run, name)
+
+    def fits(self, group):
+        return self._home[None].fits(group)
+
+    def fit_table(self, group, name):
+        return self._home[None].fit_table(group, name)
+
+
+def replaced(paper, group, runs, whole=False):
+    """paper's run list with `group`'s runs at the angles of `runs` (name, angle, summary) replaced by them,
+    or with `whole`, all of `group`'s runs."""
+    kept = [r for r in paper.runs if r[1] != group or (not whole and all(round(r[2]) != round(a) for _, a, _ in runs))]
+    return kept + [(name, group, angle, summary) for name, angle, summary in runs]
+
+
+def first_number(text):
+    m = NUMBER.search(text or "")
+    return float(m.group()) if m else None
+
+
+class Verdicts:
+    """`check(pub, results)` → the table (check_published.check), `flowing(summary)` → whether the run flows:
+    the check's own definitions, passed in (this module is the check's helper, not its importer)."""
+
+    def __init__(self, check, flowing, pub, paper, sensitivity, questions_path):
+        with open(questions_path, "rb") as f:
+            q = tomllib.load(f)
+        self.check, self.flowing = check, flowing
+        self.pub, self.paper, self.sens = pub, paper, sensitivity
+        self.groups, self.sweeps = q["group"], q["sweep"]
+        self.home = {r[0]: paper for r in paper.runs} | {r[0]: sensitivity for r in sensitivity.runs} | {None: paper}
+        self.cache = {}
+        self.seen = {}  # quantity -> [(label, kind, ours, status)]
+        self.pending = {}  # quantity -> [run names to come]
+
+    def rows_of(self, runs):
+        """check() with `runs` in place of the paper's: {quantity: (ours, status)}."""
+        table = self.check(self.pub, Substituted(self.paper, runs, self.home, self.cache))
+        return {r[0]: (r[2], r[4]) for r in table.rows}
+
+    def note(self, quantity, label, kind, ours, status):
+        self.seen.setdefault(quantity, []).append((label, kind, ours, status))
+
+    def measure(self):
+        for group, spec in self.groups.items():
+            runs = [(n, a, s) for n, g, a, s in self.sens.runs if g == group and s is not None]
+            waiting = [n for n, g, a, s in self.sens.runs if g == group and s is None]
+            target = spec["stands_for"]
+            angle_rows = (lambda a: [f"regime at {a}°", f"μ̂_W at {a}°", f"kinetic energy at {a}° (mgD)"]) \
+                if target == "main" else (lambda a: [r for r in self.sweeps[target].get("rows", []) if f" at {a}°" in r])
+            for name, angle, summary in runs:
+                got = self.rows_of(replaced(self.paper, target, [(name, angle, summary)]))
+                label = spec["label"] if target == "main" else f"{spec['label']} ({name})"
+                for quantity in angle_rows(round(angle)):
+                    if quantity in got:
+                        self.note(quantity, label, spec["kind"], *got[quantity])
+            for name in waiting:
+                a = round(next(r[2] for r in self.sens.runs if r[0] == name))
+                for quantity in angle_rows(a):
+                    self.pending.setdefault(quantity, []).append(name)
+            if target != "main":
+                self.measure_sweep(group, spec, runs, waiting)
+
+    def measure_sweep(self, group, spec, runs, waiting):
+        sweep = self.sweeps[spec["stands_for"]]
+        whole = [r for r in sweep.get("rows", []) if " at " not in r]
+        for quantity in whole:
+            self.pending.setdefault(quantity, []).extend(waiting) if waiting else None
+        if runs and whole:
+            got = self.rows_of(replaced(self.paper, spec["stands_for"], runs, whole=not spec.get("joins", False)))
+            for quantity in whole:
+                if quantity in got:
+                    self.note(quantity, spec["label"], spec["kind"], *got[quantity])
+        if "theta_min" in sweep:
+            quantity = sweep["theta_min"]
+            if waiting or not runs:
+                self.pending.setdefault(quantity, []).extend(waiting)
+            if runs:
+                swept = [(a, self.flowing(s)) for _, a, s in runs]
+                if spec.get("joins"):
+                    swept += [(a, self.flowing(s)) for _, g, a, s in self.paper.runs
+                              if g == spec["stands_for"] and s is not None and all(round(a) != round(b) for b, _ in swept)]
+                o = onset(swept)
+                low, high, tolerance = self.theta_min_range(spec["stands_for"])
+                ok = o.verdict(low, high, tolerance)
+                status = "pass" if ok else ("FAIL" if ok is False else "untested")
+                span = f"{min(a for a, _ in swept):g}–{max(a for a, _ in swept):g}°"
+                self.note(quantity, spec["label"], spec["kind"], f"θ_min {o.text()} (runs at {span})", status)
+
+    def theta_min_range(self, sweep):
+        if sweep == "periodic_y":
+            p = self.pub["periodic_y"]
+            return p["theta_min_low"], p["theta_min_high"], 0.5
+        b = self.pub[sweep]
+        return b["theta_min"], b["theta_min"], b["tolerance"]
+
+    def verdict(self, quantity, paper_ours, paper_status):
+        """The sensitivity cell of one row of the paper's table ('' when no group bears on it)."""
+        seen, pending = self.seen.get(quantity, []), self.pending.get(quantity, [])
+        if not seen and not pending:
+            return ""
+        to_come = f" ({len(pending)} run{'s' * (len(pending) > 1)} to come: {', '.join(pending)})" if pending else ""
+        if not seen:
+            return f"pending{to_come}"
+        passes = lambda status: status.split()[0] == "pass"
+        real = [x for x in seen if x[1] == "realisation"]
+        if real:
+            real = [("seed 1", "realisation", paper_ours, paper_status)] + real
+        variants = [x for x in seen if x[1] == "variant"]
+        parts = []
+        if real:
+            values = [v for v in (first_number(x[2]) for x in real) if v is not None]
+            spread = ""
+            if len(values) == len(real) and len(values) >= 2:
+                mean = sum(values) / len(values)
+                sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1))
+                spread = f"; mean {mean:.4g}, spread (SD) {sd:.2g} over {len(values)} with seed 1"
+            parts.append("realisations: " + "; ".join(f"{x[0]} {x[2]} ({x[3]})" for x in real) + spread)
+        if variants:
+            parts.append("variants: " + "; ".join(f"{x[0]}: {x[2]} ({x[3]})" for x in variants))
+        reached_real = [x for x in real if passes(x[3])]
+        reached_var = [x for x in variants if passes(x[3])]
+        if paper_status.split()[0] == "pass":
+            word = "**holds**" if all(passes(x[3]) for x in real + variants) else "**varies**"
+        elif reached_real:
+            word = f"**branch** ({len(reached_real)} of {len(real)} realisations reach it)"
+        elif reached_var:
+            word = "**moved** by " + ", ".join(x[0] for x in reached_var)
+        else:
+            word = "**robust**"
+        return f"{word}: " + "; ".join(parts) + to_come

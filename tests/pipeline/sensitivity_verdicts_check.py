@@ -1,0 +1,51 @@
+#!/usr/bin/python3
+"""What the sensitivity campaign measured on the paper's check (pipeline/sensitivity_verdicts.py):
+1. the verdicts as stated: branch (a realisation reaches the paper's value: k of n, seed 1 counted),
+   moved (only a variant does), robust (neither), holds / varies (the row passes; every stand-in too /
+   not), pending (nothing committed yet), the realisations' mean and spread;
+2. on the committed campaigns, a stand-in is checked in place of the paper's run: the 17° row lists
+   seed 2's own μ̂_W (its committed summary), and a periodic cell's θ_min is the onset of its own sweep.
+Run by CTest: sensitivity_verdicts_check.py SOURCE_DIR."""
+import os
+import sys
+import tomllib
+
+root = os.path.abspath(sys.argv[1])
+sys.path.insert(0, os.path.join(root, "pipeline"))
+from check_published import check, flowing  # noqa: E402
+from results import Results, read_summary  # noqa: E402
+from sensitivity_verdicts import Verdicts  # noqa: E402
+
+v = Verdicts.__new__(Verdicts)
+v.seen, v.pending = {}, {}
+v.seen["a"] = [("seed 2", "realisation", "0.30 ± 0.01", "pass"), ("k_n halved", "variant", "0.25", "FAIL")]
+v.seen["b"] = [("seed 2", "realisation", "0.25", "FAIL"), ("low-energy start", "variant", "0.31", "pass")]
+v.seen["c"] = [("seed 2", "realisation", "0.25", "FAIL"), ("seed 3", "realisation", "0.23", "FAIL (not steady)")]
+v.seen["d"] = [("seed 2", "realisation", "layered", "pass")]
+v.pending["e"] = ["seed2_a18"]
+assert v.verdict("a", "0.27", "FAIL").startswith("**branch** (1 of 2 realisations reach it)"), v.verdict("a", "0.27", "FAIL")
+assert v.verdict("b", "0.27", "FAIL").startswith("**moved** by low-energy start")
+robust = v.verdict("c", "0.27 ± 0.001", "FAIL")
+assert robust.startswith("**robust**") and "mean 0.25, spread (SD) 0.02 over 3 with seed 1" in robust, robust
+assert v.verdict("d", "layered", "pass").startswith("**holds**")
+assert v.verdict("a", "0.30", "pass").startswith("**varies**")
+assert v.verdict("e", "x", "FAIL") == "pending (1 run to come: seed2_a18)"
+assert v.verdict("f", "x", "FAIL") == ""
+print("verdicts: branch, moved, robust, holds, varies, pending as stated")
+
+with open(os.path.join(root, "data", "published.toml"), "rb") as f:
+    pub = tomllib.load(f)
+paper = Results(os.path.join(root, "data", "results", "paper"), os.path.join(root, "data", "runs", "paper", "manifest.csv"))
+sens = Results(os.path.join(root, "data", "results", "sensitivity"),
+               os.path.join(root, "data", "runs", "sensitivity", "manifest.csv"))
+v = Verdicts(check, flowing, pub, paper, sens, os.path.join(root, "data", "sensitivity-questions.toml"))
+v.measure()
+seed2 = read_summary(os.path.join(sens.dir, "seed2_a17", "summary.csv"))["wall_friction"]
+listed = dict((label, ours) for label, kind, ours, status in v.seen["μ̂_W at 17°"])
+assert listed["seed 2"].startswith(f"{seed2[0]:.4g}"), (listed, seed2)
+paper17 = read_summary(os.path.join(paper.dir, "a17", "summary.csv"))["wall_friction"]
+assert f"{paper17[0]:.4g}" not in listed["seed 2"], "seed 2's row shows the paper run's value"
+cells = [x for x in v.seen["θ_min, periodic y (°): the paper's small periodic cell"] if x[0] == "periodic cell L = W = 10 D"]
+committed = sorted(round(a) for n, g, a, s in sens.runs if g == "cell10" and s is not None)
+assert cells and cells[0][2].endswith(f"(runs at {committed[0]}–{committed[-1]}°)"), (cells, committed)
+print(f"stand-ins checked in place of the paper's runs: seed 2 at 17° {listed['seed 2']}, the 10 D cell {cells[0][2]}")
