@@ -131,6 +131,17 @@ figure-deps:
 figures-so-far: build figure-deps $(COMMITTED_VERIFIED)
 	$(PY) pipeline/figures_so_far.py --preset $(PRESET) --build $(BUILD) --work $(WORK)
 
+## sensitivity-figures: the sensitivity campaign beside the paper's (seed spread, variants, θ_min by setup)
+SPREAD_FIGURE := data/results/sensitivity/figures/spread
+sensitivity-figures: figure-deps
+	@mkdir -p $(dir $(SPREAD_FIGURE))
+	$(STEP) --name sensitivity-figures --in data/sensitivity-questions.toml \
+	  $(foreach s,$(wildcard data/results/paper/*/summary.csv data/results/sensitivity/*/summary.csv),--in $(s)) \
+	  --out $(SPREAD_FIGURE).png --out $(SPREAD_FIGURE).pdf -- \
+	  $(PY) paper_figures/sensitivity_spread.py --results data/results/paper --manifest data/runs/paper/manifest.csv \
+	  --sensitivity data/results/sensitivity --sensitivity-manifest data/runs/sensitivity/manifest.csv \
+	  --questions data/sensitivity-questions.toml --out $(SPREAD_FIGURE)
+
 # check-published: the table on the screen and in RES_DIR/check-published.md, each FAIL explained by
 # data/results/PRESET/explanations.toml when it has a line for it.
 EXPLANATIONS := data/results/$(PRESET)/explanations.toml
@@ -168,7 +179,7 @@ verify:
 	$(if $(wildcard data/results/$(PRESET)),$(PY) pipeline/committed.py verify data/results/$(PRESET))
 	$(if $(wildcard $(EVENTS)),$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK) --verify-only)
 
-.PHONY: runs simulations figures figure-deps figures-so-far check-published audit verify
+.PHONY: runs simulations figures figure-deps figures-so-far sensitivity-figures check-published audit verify
 
 # bench: flatchute against LAMMPS on the paper's channel (docs/performance.md). BASELINE=DIR: a build
 # of other code (its bin/flatchute-sim) timed beside ours in every round, for a change's before and after.

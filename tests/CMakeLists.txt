@@ -91,6 +91,10 @@ add_test(NAME make_figures_from_committed_results COMMAND ${CMAKE_SOURCE_DIR}/te
 # θ_min of a sweep, or the bound a one-sided sweep gives, against the paper's range.
 add_test(NAME theta_min_bounds COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/onset_check.py)
 # The sensitivity campaign's verdicts on the paper's rows, and its stand-ins checked in place of the paper's runs.
+add_test(NAME sensitivity_spread_figure COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/paper_figures/sensitivity_spread.py
+  --results ${CMAKE_SOURCE_DIR}/data/results/paper --manifest ${CMAKE_SOURCE_DIR}/data/runs/paper/manifest.csv
+  --sensitivity ${CMAKE_SOURCE_DIR}/data/results/sensitivity --sensitivity-manifest ${CMAKE_SOURCE_DIR}/data/runs/sensitivity/manifest.csv
+  --questions ${CMAKE_SOURCE_DIR}/data/sensitivity-questions.toml --out ${CMAKE_BINARY_DIR}/test-scratch/spread)
 add_test(NAME sensitivity_verdicts COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/sensitivity_verdicts_check.py ${CMAKE_SOURCE_DIR})
 # A preset's run, group and preset names: a plain name or refused before anything is written.
 add_test(NAME preset_names_refused COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/preset_names_check.py)
