@@ -13,11 +13,14 @@
    - each group's fits from the committed summaries (flatchute-fit with the preset's options): the
      same bytes but for the provenance lines (the code's commit);
    - check-published.md and the figures (make figures) from the committed results: the same bytes.
-3. Replay: each run of --replay simulated again from t = 0 with its committed config (by default today's
-   engine; --engine COMMIT builds that commit in a git worktree first), its series rows and its averages
-   (in single precision, as committed) compared with the committed ones. "cheapest": the runs whose
-   committed cost.csv says they fit in about 10 minutes together on this machine. A run whose log names a
-   dirty tree or several commits is replayed all the same, and the report says so.
+3. Replay: each run of --replay simulated again from t = 0 with its committed config, its series rows and
+   its averages (in single precision, as committed) compared with the committed ones. The engine: one of
+   the run's own engine version (sim/core/version.hpp; its simulate events log it, version 1 before they
+   did): today's build when that is today's version, else the newest commit of that version, built in a
+   git worktree (--engine COMMIT: that commit for every run). "cheapest": the runs whose committed
+   cost.csv says they fit in about 10 minutes together on this machine. A run whose log names a dirty
+   tree or several commits is replayed all the same (with the engine of its version), and the report
+   says so.
 The report (Markdown: per run and per derived file, match / MISMATCH / not replayed, with the machine,
 compiler and ISA) is printed and written to --report. Exits 1 on any MISMATCH.
 """
@@ -74,6 +77,31 @@ def tables_agree(mine, theirs, exact):
 
 def logged(run_dir, step):
     return [e for e in committed.read_events(os.path.join(run_dir, "events.jsonl")) if e["step"].startswith(step)]
+
+
+def engine_version_of(text):
+    """The engine version a version.hpp (or a --version text) states: 1 where it states none."""
+    import re
+    m = re.search(r"engine_version(?: =|:) (\d+)", text)
+    return int(m.group(1)) if m else 1
+
+
+def run_engine_version(run_dir):
+    """The engine version of a committed run: the one its simulate events log (version 1 before they did).
+    Several versions in one run cannot be replayed by one engine: None."""
+    versions = {int(e["build"].get("engine_version", 1)) for e in logged(run_dir, "simulate:")} or {1}
+    return versions.pop() if len(versions) == 1 else None
+
+
+def engine_commit(version):
+    """The newest commit of the history whose sim/core/version.hpp states `version`."""
+    commits = subprocess.run(["git", "log", "--format=%H"], capture_output=True, text=True, cwd=ROOT).stdout.split()
+    for commit in commits:
+        text = subprocess.run(["git", "show", f"{commit}:sim/core/version.hpp"], capture_output=True, text=True,
+                              cwd=ROOT).stdout
+        if engine_version_of(text) == version:
+            return commit
+    return None
 
 
 def rederive_run(binaries, run_dir, scratch):
@@ -266,14 +294,29 @@ def main():
             ([] if args.no_figures else [rederive_figures(args.preset, results, args.build, scratch)]):
         verdicts.append(verdict), lines.append(f"| {name} | {verdict} | {detail} |")
     chosen = [] if args.replay == "none" else cheapest(results, runs) if args.replay == "cheapest" else args.replay.split(",")
-    engine = engine_binaries(args.build, args.engine)
-    lines += ["", "## 3. Replayed from t = 0", "", f"Engine: {args.engine or 'today’s code'}.", "",
-              "| run | its log's commits | result | detail |", "|---|---|---|---|"]
+    today = engine_version_of(subprocess.run([os.path.join(binaries, "flatchute-sim"), "--version"], capture_output=True,
+                                             text=True).stdout)
+    lines += ["", "## 3. Replayed from t = 0", "",
+              f"Engine: {args.engine or f'each run’s own engine version (today’s code: version {today})'}.", "",
+              "| run | its log's commits | engine | result | detail |", "|---|---|---|---|---|"]
     for run in runs:
         commits = sorted({e["build"].get("code_commit", "?")[:8] + (" (dirty)" if e["build"].get("code_dirty") == "true" else "")
                           for e in logged(os.path.join(results, run), "simulate:")})
-        verdict, detail = replay(engine, os.path.join(results, run), scratch) if run in chosen else ("not replayed", "")
-        verdicts.append(verdict), lines.append(f"| {run} | {', '.join(commits)} | {verdict} | {detail} |")
+        version = run_engine_version(os.path.join(results, run))
+        commit = args.engine or (None if version == today else engine_commit(version) if version else None)
+        engine = "–" if version is None and not args.engine else \
+            f"{commit[:8]}" if commit else f"today’s (version {today})"
+        if run not in chosen:
+            verdict, detail = "not replayed", ""
+        elif version is None and not args.engine:
+            verdict, detail = "not replayed", "its log names several engine versions"
+        elif version != today and not commit:
+            verdict, detail = "not replayed", f"no commit of engine version {version} in this clone's history"
+        else:
+            verdict, detail = replay(engine_binaries(args.build, commit), os.path.join(results, run), scratch)
+            if any("(dirty)" in c for c in commits):
+                detail += "; made from a dirty tree: replayed with a clean build of its engine version"
+        verdicts.append(verdict), lines.append(f"| {run} | {', '.join(commits)} | {engine} | {verdict} | {detail} |")
     summary = {v: verdicts.count(v) for v in ("match", "MISMATCH", "not re-derived", "not replayed") if verdicts.count(v)}
     lines += ["", "**" + ", ".join(f"{n} {v}" for v, n in summary.items()) + ".**"]
     text = "\n".join(lines) + "\n"

@@ -36,3 +36,19 @@ for line in ("MISMATCH `fits-main/fits.csv`", "MISMATCH `a21/summary.csv`", "| f
     assert line in bad.stdout, (line, bad.stdout[-3000:])
 print("audit of a committed campaign: the paper preset traced and made again (tables to single precision; fits, figures and "
       "check the same); an edited fits table and summary value named by the trace and the re-derivation, exit 1")
+
+# The engine a replay takes: the run's own engine version, logged by its simulate events (1 before they did).
+sys.path.insert(0, os.path.join(root, "pipeline"))
+import audit_committed as a  # noqa: E402
+
+assert a.engine_version_of(open(os.path.join(root, "sim", "core", "version.hpp")).read()) >= 1
+assert a.engine_version_of("code_commit: x\nengine_version: 3\n") == 3 and a.engine_version_of("code_commit: x\n") == 1
+runs = tempfile.mkdtemp()
+for name, versions in (("old", [None, None]), ("two", ["1", "2"]), ("new", ["2"])):
+    os.makedirs(os.path.join(runs, name))
+    with open(os.path.join(runs, name, "events.jsonl"), "w") as f:
+        for v in versions:
+            f.write('{"step": "simulate:x", "build": {"code_commit": "abc"%s}}\n' % (f', "engine_version": "{v}"' if v else ""))
+assert [a.run_engine_version(os.path.join(runs, n)) for n in ("old", "two", "new")] == [1, None, 2]
+assert a.engine_commit(1) is not None and a.engine_commit(99) is None
+print("a run is replayed with an engine of its own version: logged (1 before it was), several versions refused")
