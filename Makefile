@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all build test deps clean help client-deps test-clients
+.PHONY: all build programs test deps clean help client-deps test-clients
 
 ## all: the same as build
 all: build
@@ -18,6 +18,10 @@ $(BUILD)/CMakeCache.txt:
 ## build: configure (installing missing Debian packages) and compile into BUILD (default build/)
 build: $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
+
+## programs: only the programs (flatchute-sim, -analyze, -fit, -export): what figures, campaigns and audits run
+programs: $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS) --target flatchute-sim flatchute-analyze flatchute-fit flatchute-export
 
 ## deps: install the Debian packages the build needs
 deps:

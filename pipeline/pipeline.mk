@@ -59,7 +59,7 @@ SIM_PROGRESS ?= --progress-every 30
 SIM := $(BUILD)/bin/flatchute-sim
 ANALYZE := $(BUILD)/bin/flatchute-analyze
 FIT := $(BUILD)/bin/flatchute-fit
-$(SIM) $(ANALYZE) $(FIT): build
+$(SIM) $(ANALYZE) $(FIT): programs
 
 # Run descriptions, regenerated when the preset changes (files are rewritten only if they differ).
 $(RUNS_DIR)/runs.mk: data/presets/$(PRESET).toml pipeline/make_runs.py
@@ -128,7 +128,7 @@ figure-deps:
 # figures-so-far: while a campaign is under way, every figure from the runs committed so far, into
 # data/results/PRESET/figures/ (pipeline/figures_so_far.py).
 ## figures-so-far: while a campaign is under way, every figure from the runs committed so far
-figures-so-far: build figure-deps $(COMMITTED_VERIFIED)
+figures-so-far: programs figure-deps $(COMMITTED_VERIFIED)
 	$(PY) pipeline/figures_so_far.py --preset $(PRESET) --build $(BUILD) --work $(WORK)
 
 ## sensitivity-figures: the sensitivity campaign beside the paper's (seed spread, variants, θ_min by setup)
@@ -168,7 +168,7 @@ check-published: $(if $(CAMPAIGN_PART),figure-deps,figures)
 REPLAY ?= cheapest
 AUDIT_REPORT ?= $(WORK)/audit-$(PRESET).md
 ## audit: a committed campaign's trace, derived files made again, REPLAY=runs simulated again; the local log replayed
-audit: build figure-deps
+audit: programs figure-deps
 	$(if $(wildcard data/results/$(PRESET)/*/events.jsonl),$(PY) pipeline/audit_committed.py --preset $(PRESET) \
 	  --build $(BUILD) --replay $(REPLAY) $(if $(ENGINE),--engine $(ENGINE)) --report $(AUDIT_REPORT))
 	$(if $(wildcard $(EVENTS)),$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK))
@@ -198,7 +198,7 @@ bench: build
 MINUTES ?= 0
 NICE ?= 0
 ## compare-lammps: the two codes from the same states, and each contact reading alone (docs/fidelity.md)
-compare-lammps: build
+compare-lammps: programs
 	@pipeline/install-deps.sh --bench --figures
 	$(PY) pipeline/compare_lammps.py run --deadline-minutes $(MINUTES) --nice $(NICE)
 	$(PY) pipeline/compare_lammps.py report
@@ -221,7 +221,7 @@ CAMPAIGN_RUN := $(if $(filter slurm,$(SCHEDULER)),--time $(SLURM_TIME) --grace $
   $(if $(SLURM_PARTITION),--partition $(SLURM_PARTITION)) $(if $(SLURM_ACCOUNT),--account $(SLURM_ACCOUNT)) $(SLURM_WAIT),--hours $(HOURS)) \
   $(if $(GROUPS),--groups $(GROUPS)) $(if $(ORDER),--order $(ORDER))
 ## campaign: a long preset in resumable chunks: HOURS=h, GROUPS=a,b, ORDER=preset, SCHEDULER=slurm
-campaign: build runs
+campaign: programs runs
 	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures
 	$(call CAMPAIGN,run) $(CAMPAIGN_RUN)
 ## campaign-status: each run of a campaign: state, simulated time, hours left
