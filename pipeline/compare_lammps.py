@@ -36,7 +36,7 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "pipeline"))
+from comparison_runs import NAMES, label, start_name  # noqa: E402
 from lammps_model import lammps_variables, write_lammps_data_from_snapshot, write_snapshot_from_lammps_dump  # noqa: E402
 from results import read_summary, records  # noqa: E402
 
@@ -104,20 +104,6 @@ def run_list():
 
 
 # What each run is, in the words of docs/fidelity.md.
-NAMES = {"flatchute": "flatchute default", "lammps": "flatchute, LAMMPS's readings", "lammps-code": "LAMMPS 20220106",
-         "only-sliding_spring": "LAMMPS's sliding rule alone", "only-damping": "LAMMPS's damping alone",
-         "only-dashpot_velocity": "LAMMPS's dashpot velocity alone", "only-spring_turn": "LAMMPS's spring turn alone"}
-
-
-def label(r):
-    return "lammps-code" if r["code"] == "lammps" else r["model"]
-
-
-def start_name(state):
-    """settled-s1 → pack s1, developed-21 → developed."""
-    return state.replace("settled-", "pack ").replace("developed-21", "developed")
-
-
 def state_file(name):
     return os.path.join(WORK, "states", f"{name}.h5")
 

@@ -6,7 +6,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from compare_lammps import NAMES, label, start_name  # noqa: E402
+from comparison_runs import NAMES, label, start_name  # noqa: E402
 
 # When two runs from one state part: LAMMPS against the variant that is its model (round-off, then
 # chaos), our default against that variant (the readings), and each reading alone against the default

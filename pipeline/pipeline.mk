@@ -188,7 +188,7 @@ REPEATS ?= 5
 ## bench: flatchute against LAMMPS on the paper's channel (docs/performance.md; BASELINE=DIR for a before)
 bench: build
 	@pipeline/install-deps.sh --bench --figures
-	$(PY) pipeline/bench/run_bench.py --build $(BUILD) --repeats $(REPEATS) $(if $(BASELINE),--baseline $(BASELINE))
+	PYTHONPATH=pipeline $(PY) pipeline/bench/run_bench.py --build $(BUILD) --repeats $(REPEATS) $(if $(BASELINE),--baseline $(BASELINE))
 
 .PHONY: bench
 

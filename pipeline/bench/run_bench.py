@@ -31,7 +31,6 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "pipeline"))
 from lammps_model import lammps_variables, write_lammps_data_from_snapshot  # noqa: E402
 THETA = 21.0
 # The performance issue's estimate of the paper's reproduction: 11 angles × 10,400 grains × 1.3e7 steps.
