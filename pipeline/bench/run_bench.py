@@ -132,93 +132,74 @@ def time_lammps(lmp, data, grains, steps, side_walls, width):
     return grains * int(m.group(2)) / float(m.group(1)), cmd
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
-    ap.add_argument("--steps", type=int, default=20000)
-    ap.add_argument("--repeats", type=int, default=5)
-    ap.add_argument("--baseline", help="a build directory of other code, timed beside ours (its bin/flatchute-sim)")
-    args = ap.parse_args()
-    args.build = os.path.abspath(args.build)
-    sim = os.path.join(args.build, "bin", "flatchute-sim")
-    baseline = os.path.join(os.path.abspath(args.baseline), "bin", "flatchute-sim") if args.baseline else None
-    if baseline and not os.access(baseline, os.X_OK):
-        sys.exit(f"error: --baseline {args.baseline}: no executable {baseline} (build that code first)")
-    gaps_probe = os.path.join(args.build, "bin", "flatchute-host-gaps")
-    lmp = shutil.which("lmp") or sys.exit("error: LAMMPS (lmp) not found; `make bench` installs the Debian package lammps")
-    out = os.path.join(args.build, "bench")
-    os.makedirs(out, exist_ok=True)
-    states = {
-        "flowing": make_state(sim, "flowing", [f"geometry.angle_deg={THETA}", "run.duration=50",
-                                                "output.snapshot_every=50", "output.checkpoint_every=50"], out),
-        "dense": make_state(sim, "dense", ["geometry.angle_deg=0", "run.duration=20", "output.snapshot_every=20",
-                                            "output.checkpoint_every=20", "initial.drop_height=0.7"], out),
-    }
-    result = {"date": time.strftime("%Y-%m-%d"), "cpu": platform.processor() or "", "steps": args.steps,
-              "repeats": args.repeats, "theta_deg": THETA, "states": {}}
-    try:
-        result["cpu"] = [l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")][0]
-    except (OSError, IndexError):
-        pass
-    result["lammps"] = run([lmp, "-h"]).splitlines()[1].strip() if run([lmp, "-h"]) else ""
+def stream_bandwidth(build):
+    """One thread's bandwidth (GB/s) at the dense step's working set (4 MB: the grains' arrays, the list and
+    its springs, in the L3 cache) and far beyond the caches (512 MB), by flatchute-stream-probe on the
+    one-core runs' core: the limit the step's bytes are compared with (docs/performance.md)."""
+    text = run(ONE_CORE + [os.path.join(build, "bin", "flatchute-stream-probe"), "4", "512"])
+    return [json.loads(line) for line in text.splitlines() if line.startswith("{")]
+
+
+def time_state(name, state, args, sim, baseline, lmp, gaps_probe, out):
+    """One state's interleaved rounds (ours on 1 and 2 threads, two 1-thread runs, LAMMPS, the baseline),
+    their medians, the ratios round by round, and the peak memory: the row of latest.json."""
+    data = os.path.join(out, name, "state.data")
+    n = write_lammps_data_from_snapshot(state, data, 20.0, 68.0)
+    row = {"grains": n}
+    # Interleaved rounds (ours on 1 thread, on 2, LAMMPS): a slow spell of the machine then hits
+    # every side alike instead of one side's runs.
+    rates = {"flatchute_1_thread": [], "flatchute_2_thread": [], "flatchute_2_runs_1_thread": [],
+             "lammps_1_rank": []}
     if baseline:
-        result["baseline"] = {"binary": baseline, "version": run([baseline, "--version"]).splitlines()[0].strip()}
-    for name, state in states.items():
-        data = os.path.join(out, name, "state.data")
-        n = write_lammps_data_from_snapshot(state, data, 20.0, 68.0)
-        row = {"grains": n}
-        # Interleaved rounds (ours on 1 thread, on 2, LAMMPS): a slow spell of the machine then hits
-        # every side alike instead of one side's runs.
-        rates = {"flatchute_1_thread": [], "flatchute_2_thread": [], "flatchute_2_runs_1_thread": [],
-                 "lammps_1_rank": []}
-        if baseline:
-            rates.update({"baseline_1_thread": [], "baseline_2_thread": []})
-        row["flatchute_2_thread_work_rounds"] = []
-        row["host_gaps_rounds"] = []
-        for _ in range(args.repeats):
-            row["host_gaps_rounds"].append(host_gaps(gaps_probe))
-            for threads in (1, 2):
-                rate, text = time_flatchute(sim, state, args.steps, threads, os.path.join(out, name, f"ours{threads}"))
-                rates[f"flatchute_{threads}_thread"].append(rate)
-                if threads == 2:
-                    row["flatchute_2_thread_work_rounds"].append(thread_work(text))
-                if baseline:
-                    rates[f"baseline_{threads}_thread"].append(
-                        time_flatchute(baseline, state, args.steps, threads, os.path.join(out, name, f"base{threads}"))[0])
-            rates["flatchute_2_runs_1_thread"].append(time_two_runs(sim, state, args.steps, os.path.join(out, name, "pair")))
-            rates["lammps_1_rank"].append(time_lammps(lmp, data, n, args.steps, True, 68.0)[0])
-        for side, all_rates in rates.items():
-            row[side] = statistics.median(all_rates)
-            row[f"{side}_all"] = all_rates
-        row["ratio_per_core"] = row["flatchute_1_thread"] / row["lammps_1_rank"]
-        row["speedup_2_threads"] = row["flatchute_2_thread"] / row["flatchute_1_thread"]
-        # The same ratios round by round: the runs of a round follow each other within a minute, so
-        # a slow spell of minutes, which moves the medians of the sides apart, mostly cancels there.
-        def per_round(a, b):
-            return [x / y for x, y in zip(rates[a], rates[b])]
-        row["ratio_per_core_rounds"] = per_round("flatchute_1_thread", "lammps_1_rank")
-        row["speedup_2_threads_rounds"] = per_round("flatchute_2_thread", "flatchute_1_thread")
-        # What the host gives two runs, against one alone, and how much of it the 2-thread run takes:
-        # a 2-thread speed-up can be no better than the first (docs/performance.md).
-        row["two_runs_over_one_rounds"] = per_round("flatchute_2_runs_1_thread", "flatchute_1_thread")
-        row["two_threads_over_two_runs_rounds"] = per_round("flatchute_2_thread", "flatchute_2_runs_1_thread")
-        if baseline:
-            for threads in (1, 2):
-                row[f"over_baseline_{threads}_thread_rounds"] = per_round(f"flatchute_{threads}_thread",
-                                                                          f"baseline_{threads}_thread")
-        # The paper's reproduction (1.5e12 particle-steps, mostly in the steady flow) on the 2 cores.
-        row["paper_hours_2_threads"] = PAPER_PARTICLE_STEPS / row["flatchute_2_thread"] / 3600
-        row["paper_hours_2_runs"] = PAPER_PARTICLE_STEPS / row["flatchute_2_runs_1_thread"] / 3600
-        rss_dir = os.path.join(out, name, "rss")
-        shutil.rmtree(rss_dir, ignore_errors=True)
-        rss = peak_rss_kib([sim, "--config", os.path.join(ROOT, "data/presets/channel.toml"), "--out", rss_dir, "--quiet",
-                            "--threads", "2", "--set", "initial.kind=\"file\"", "--set", f"initial.file=\"{state}\"",
-                            "--set", "run.duration=0.2", "--set", "output.snapshot_every=0.2",
-                            "--set", "output.checkpoint_every=0.2"])
-        row["peak_rss_bytes_per_grain"] = rss * 1024 / n
-        result["states"][name] = row
-    with open(os.path.join(out, "latest.json"), "w") as f:
-        json.dump(result, f, indent=2)
+        rates.update({"baseline_1_thread": [], "baseline_2_thread": []})
+    row["flatchute_2_thread_work_rounds"] = []
+    row["host_gaps_rounds"] = []
+    for _ in range(args.repeats):
+        row["host_gaps_rounds"].append(host_gaps(gaps_probe))
+        for threads in (1, 2):
+            rate, text = time_flatchute(sim, state, args.steps, threads, os.path.join(out, name, f"ours{threads}"))
+            rates[f"flatchute_{threads}_thread"].append(rate)
+            if threads == 2:
+                row["flatchute_2_thread_work_rounds"].append(thread_work(text))
+            if baseline:
+                rates[f"baseline_{threads}_thread"].append(
+                    time_flatchute(baseline, state, args.steps, threads, os.path.join(out, name, f"base{threads}"))[0])
+        rates["flatchute_2_runs_1_thread"].append(time_two_runs(sim, state, args.steps, os.path.join(out, name, "pair")))
+        rates["lammps_1_rank"].append(time_lammps(lmp, data, n, args.steps, True, 68.0)[0])
+    for side, all_rates in rates.items():
+        row[side] = statistics.median(all_rates)
+        row[f"{side}_all"] = all_rates
+    row["ratio_per_core"] = row["flatchute_1_thread"] / row["lammps_1_rank"]
+    row["speedup_2_threads"] = row["flatchute_2_thread"] / row["flatchute_1_thread"]
+    # The same ratios round by round: the runs of a round follow each other within a minute, so
+    # a slow spell of minutes, which moves the medians of the sides apart, mostly cancels there.
+    def per_round(a, b):
+        return [x / y for x, y in zip(rates[a], rates[b])]
+    row["ratio_per_core_rounds"] = per_round("flatchute_1_thread", "lammps_1_rank")
+    row["speedup_2_threads_rounds"] = per_round("flatchute_2_thread", "flatchute_1_thread")
+    # What the host gives two runs, against one alone, and how much of it the 2-thread run takes:
+    # a 2-thread speed-up can be no better than the first (docs/performance.md).
+    row["two_runs_over_one_rounds"] = per_round("flatchute_2_runs_1_thread", "flatchute_1_thread")
+    row["two_threads_over_two_runs_rounds"] = per_round("flatchute_2_thread", "flatchute_2_runs_1_thread")
+    if baseline:
+        for threads in (1, 2):
+            row[f"over_baseline_{threads}_thread_rounds"] = per_round(f"flatchute_{threads}_thread",
+                                                                      f"baseline_{threads}_thread")
+    # The paper's reproduction (1.5e12 particle-steps, mostly in the steady flow) on the 2 cores.
+    row["paper_hours_2_threads"] = PAPER_PARTICLE_STEPS / row["flatchute_2_thread"] / 3600
+    row["paper_hours_2_runs"] = PAPER_PARTICLE_STEPS / row["flatchute_2_runs_1_thread"] / 3600
+    rss_dir = os.path.join(out, name, "rss")
+    shutil.rmtree(rss_dir, ignore_errors=True)
+    rss = peak_rss_kib([sim, "--config", os.path.join(ROOT, "data/presets/channel.toml"), "--out", rss_dir, "--quiet",
+                        "--threads", "2", "--set", "initial.kind=\"file\"", "--set", f"initial.file=\"{state}\"",
+                        "--set", "run.duration=0.2", "--set", "output.snapshot_every=0.2",
+                        "--set", "output.checkpoint_every=0.2"])
+    row["peak_rss_bytes_per_grain"] = rss * 1024 / n
+    return row
+
+
+def print_report(result, args, out):
+    """The table and the round-by-round ratios on the screen."""
     print(f"\nbenchmark, θ = {THETA}°, {args.steps} steps, median of {args.repeats} ({result['cpu']}, {result['date']})")
     print(f"{'state':8} {'grains':>6} {'ours 1 thr':>12} {'ours 2 thr':>12} {'2 runs×1 thr':>13} {'LAMMPS 1 rank':>14} "
           f"{'ours/LAMMPS':>11} {'2-thr speed-up':>14} {'RSS/grain':>10}")
@@ -263,6 +244,48 @@ def main():
     print(f"the paper's {PAPER_PARTICLE_STEPS:.1e} particle-steps at the flowing state's rate on 2 cores: "
           f"{flowing['paper_hours_2_threads']:.2f} h one run at a time on 2 threads, "
           f"{flowing['paper_hours_2_runs']:.2f} h two runs at a time on 1 thread each")
+    for bw in result.get("stream", []):
+        print(f"one thread's bandwidth, {bw['working_set_mb']:g} MB working set: read {bw['read_gb_s']} GB/s, copy "
+              f"{bw['copy_gb_s']}, triad {bw['triad_gb_s']} (flatchute-stream-probe)")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--steps", type=int, default=20000)
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--baseline", help="a build directory of other code, timed beside ours (its bin/flatchute-sim)")
+    args = ap.parse_args()
+    args.build = os.path.abspath(args.build)
+    sim = os.path.join(args.build, "bin", "flatchute-sim")
+    baseline = os.path.join(os.path.abspath(args.baseline), "bin", "flatchute-sim") if args.baseline else None
+    if baseline and not os.access(baseline, os.X_OK):
+        sys.exit(f"error: --baseline {args.baseline}: no executable {baseline} (build that code first)")
+    gaps_probe = os.path.join(args.build, "bin", "flatchute-host-gaps")
+    lmp = shutil.which("lmp") or sys.exit("error: LAMMPS (lmp) not found; `make bench` installs the Debian package lammps")
+    out = os.path.join(args.build, "bench")
+    os.makedirs(out, exist_ok=True)
+    states = {
+        "flowing": make_state(sim, "flowing", [f"geometry.angle_deg={THETA}", "run.duration=50",
+                                                "output.snapshot_every=50", "output.checkpoint_every=50"], out),
+        "dense": make_state(sim, "dense", ["geometry.angle_deg=0", "run.duration=20", "output.snapshot_every=20",
+                                            "output.checkpoint_every=20", "initial.drop_height=0.7"], out),
+    }
+    result = {"date": time.strftime("%Y-%m-%d"), "cpu": platform.processor() or "", "steps": args.steps,
+              "repeats": args.repeats, "theta_deg": THETA, "states": {}}
+    try:
+        result["cpu"] = [l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")][0]
+    except (OSError, IndexError):
+        pass
+    result["lammps"] = run([lmp, "-h"]).splitlines()[1].strip() if run([lmp, "-h"]) else ""
+    if baseline:
+        result["baseline"] = {"binary": baseline, "version": run([baseline, "--version"]).splitlines()[0].strip()}
+    for name, state in states.items():
+        result["states"][name] = time_state(name, state, args, sim, baseline, lmp, gaps_probe, out)
+    result["stream"] = stream_bandwidth(args.build)
+    with open(os.path.join(out, "latest.json"), "w") as f:
+        json.dump(result, f, indent=2)
+    print_report(result, args, out)
 
 
 if __name__ == "__main__":

@@ -198,12 +198,9 @@ struct PairForces::LawInputs {
   bool periodic_y;
   std::size_t mobile;
   PairLaw law;
-  double proportional_above;
-  LaneRules rules;
   explicit LawInputs(const PairView& v)
       : x(v.x), y(v.y), z(v.z), d(v.d), history(v.springs->data()), half(v.half), dashpot(v.dashpot),
-        length(v.length), width(v.width), dt(v.dt), periodic_y(v.periodic_y), mobile(v.mobile), law(v.law),
-        proportional_above(holds_above(v.law.damping_proportional_to_mass)), rules(lane_rules(v.law.rules)) {
+        length(v.length), width(v.width), dt(v.dt), periodic_y(v.periodic_y), mobile(v.mobile), law(v.law) {
     // The springs as a flat array of doubles (Vec3 holds exactly three): the gathers need plain offsets.
     static_assert(sizeof(Vec3) == 3 * sizeof(double));
   }
@@ -217,6 +214,7 @@ struct PairForces::Contact {
 
 //! The contact law on listed pair k, grains i and j: whether they touch and, if they do, the force on
 //! i, the torque per unit radius and the spring to keep; none of these (zero) if they do not.
+template <LawReadings R>
 [[gnu::always_inline]] inline PairForces::Contact PairForces::contact(const LawInputs& in, std::int64_t i,
                                                                       std::int64_t j, std::int64_t k) {
   const double dx = Channel::nearest(in.x[j] - in.x[i], in.length), dy_raw = in.y[j] - in.y[i], dz = in.z[j] - in.z[i];
@@ -232,9 +230,8 @@ struct PairForces::Contact {
   const Triple step_displacement = in.dt * contact_point_velocity(in.half, i, j, ri, rj, normal);
   Triple spring{in.history[3 * k], in.history[3 * k + 1], in.history[3 * k + 2]};
   const ContactPush f =
-      linear_spring_dashpot(in.rules, coefficients(in.law, damping_scale(m_eff, in.proportional_above)), normal,
-                            reach - dist, contact_point_velocity(in.dashpot, i, j, ri, rj, normal), step_displacement,
-                            spring);
+      linear_spring_dashpot<R>(coefficients(in.law, damping_scale(m_eff, R)), normal, reach - dist,
+                               contact_point_velocity(in.dashpot, i, j, ri, rj, normal), step_displacement, spring);
   // Not touching (any more): no force, and the history goes.
   const Triple none{0, 0, 0};
   return {touch, ri, rj, select(touch, f.force_on_i, none), select(touch, f.torque_per_radius, none),
@@ -242,6 +239,11 @@ struct PairForces::Contact {
 }
 
 void PairForces::evaluate(const PairView& v, Candidates& c, std::size_t count) {
+  with_readings(v.law.readings, [&]<LawReadings R>() { evaluate_as<R>(v, c, count); });
+}
+
+template <LawReadings R>
+void PairForces::evaluate_as(const PairView& v, Candidates& c, std::size_t count) {
   // The screen wrote (i, k) and j of each pair; the contact law's lanes want each index in 64 bits.
   {
     const std::uint64_t* __restrict passed = c.passed.data();
@@ -261,7 +263,7 @@ void PairForces::evaluate(const PairView& v, Candidates& c, std::size_t count) {
   const LawInputs in(v);
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
-    const Contact p = contact(in, ci[q], cj[q], ck[q]);
+    const Contact p = contact<R>(in, ci[q], cj[q], ck[q]);
     touch_out[q] = p.touch;
     force[0][q] = p.force_i.x, force[1][q] = p.force_i.y, force[2][q] = p.force_i.z;
     torque_i[0][q] = p.ri * p.turn.x, torque_i[1][q] = p.ri * p.turn.y, torque_i[2][q] = p.ri * p.turn.z;
@@ -322,7 +324,7 @@ void PairForces::add_forces_serially(Grains& g, const PredictedVelocities& now, 
   // over its row's pairs first.
   auto handle = [&](std::uint32_t i, std::uint32_t k) {
     const std::uint32_t j = list.partner[k];
-    const Contact p = contact(in, i, j, k);
+    const Contact p = with_readings(law.readings, [&]<LawReadings R>() { return contact<R>(in, i, j, k); });
     list.touching[k] = p.touch, list.spring[k] = Vec3(p.spring.x, p.spring.y, p.spring.z);
     if (!p.touch) return;
     const Triple torque_i = p.ri * p.turn, torque_j = p.rj * p.turn;

@@ -181,13 +181,17 @@ class PairForces {
   PairView view(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
                 VerletList& list) const;
   struct Contact;    //!< one pair's contact, what contact() returns (pair_forces.cpp)
+  template <LawReadings R>
   static Contact contact(const LawInputs& in, std::int64_t i, std::int64_t j, std::int64_t k);
   //! Screens `pairs` (the near pairs of a slab's rows), appending those that may touch to `c` after its
   //! first `count`; a full batch goes to `flush` (evaluate and scatter) first.
   template <class Flush>
   void screen(const PairView& v, const NearPairs& pairs, Candidates& c, std::size_t& count, Flush&& flush) const;
-  //! The contact law on the first `count` pairs of `c`, in vector lanes: writes `c` only.
+  //! The contact law on the first `count` pairs of `c`, in vector lanes: writes `c` only. The law is
+  //! compiled for each combination of its readings (evaluate_as), and the run's is picked once a batch.
   static void evaluate(const PairView& v, Candidates& c, std::size_t count);
+  template <LawReadings R>
+  static void evaluate_as(const PairView& v, Candidates& c, std::size_t count);
   //! Their springs written back and their forces added to the grains, in the order they passed.
   static void scatter(const PairView& v, Candidates& c, std::size_t count);
 };

@@ -1,29 +1,34 @@
 #pragma once
 #include <cmath>
-#include <limits>
 #include <numbers>
 
 #include "core/config.hpp"
 
 namespace flatchute {
 
-//! \brief How the tangential spring is kept (ContactModel documents both readings).
-struct TangentialRules {
-  bool spring_excludes_dashpot = false;  //!< sliding: k_t s = F_t − γ_t v_t instead of F_t
-  bool spring_projected = false;         //!< projected after growing, instead of turned keeping its length
+//! \brief The readings of the contact law where the paper leaves a choice (ContactModel documents each),
+//! as one value the law is compiled for: every evaluation takes its branch of each reading, and
+//! computes nothing of the other (with_readings picks the compiled law at run time).
+struct LawReadings {
+  bool spring_excludes_dashpot = false;       //!< sliding: k_t s = F_t − γ_t v_t instead of F_t
+  bool spring_projected = false;              //!< projected after growing, instead of turned keeping its length
+  bool damping_proportional_to_mass = false;  //!< γ ∝ m_eff instead of sqrt(m_eff) (LAMMPS)
 };
 
-//! \brief A reading as a threshold that each lane compares its own overlap (or mass) with: −∞ when the
-//! reading holds (every finite value lies above), +∞ when not. GCC's vectoriser rejects a select on a
-//! loop-invariant bool, but not on a comparison of each lane's own value; either select is exact.
-inline double holds_above(bool reading) {
-  return reading ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
-}
-struct LaneRules {
-  double excludes_dashpot, projected;  //!< holds_above(TangentialRules::...)
-};
-inline LaneRules lane_rules(const TangentialRules& r) {
-  return {holds_above(r.spring_excludes_dashpot), holds_above(r.spring_projected)};
+//! Calls `f.template operator()<R>()` with R = `readings`: one compiled law for each combination.
+template <class F>
+decltype(auto) with_readings(const LawReadings& readings, F&& f) {
+  const int k = readings.spring_excludes_dashpot + 2 * readings.spring_projected + 4 * readings.damping_proportional_to_mass;
+  switch (k) {
+    case 0: return f.template operator()<LawReadings{false, false, false}>();
+    case 1: return f.template operator()<LawReadings{true, false, false}>();
+    case 2: return f.template operator()<LawReadings{false, true, false}>();
+    case 3: return f.template operator()<LawReadings{true, true, false}>();
+    case 4: return f.template operator()<LawReadings{false, false, true}>();
+    case 5: return f.template operator()<LawReadings{true, false, true}>();
+    case 6: return f.template operator()<LawReadings{false, true, true}>();
+    default: return f.template operator()<LawReadings{true, true, true}>();
+  }
 }
 
 //! \brief Run constants of one pair type, derived once from the physical inputs (k_n, e_n, e_t, μ).
@@ -40,10 +45,9 @@ struct PairLaw {
   double k_t;              //!< tangential stiffness (mg/D)
   double mu;               //!< Coulomb friction coefficient
   double gamma_n_factor;   //!< γ_n = gamma_n_factor · sqrt(m_eff)   (m sqrt(g/D))
-  double gamma_t_factor;   //!< γ_t = gamma_t_factor · sqrt(m_eff)
-  bool damping_proportional_to_mass = false;  //!< then γ = factor · m_eff (the factors in sqrt(g/D))
-  bool dashpot_half_step = false;             //!< the dashpots see the half-step velocities
-  TangentialRules rules{};                    //!< how the spring is kept (ContactModel)
+  double gamma_t_factor;   //!< γ_t = gamma_t_factor · sqrt(m_eff), or · m_eff (readings)
+  bool dashpot_half_step = false;  //!< the dashpots see the half-step velocities
+  LawReadings readings{};          //!< how the spring is kept and the dashpots scale (ContactModel)
 };
 
 //! \brief The coefficients of one contact: PairLaw evaluated at the pair's effective mass.
@@ -64,25 +68,23 @@ inline PairLaw derive_pair_law(const ContactInputs& in, const ContactModel& mode
   const double root = std::sqrt(kn / (pi2 + ln_en * ln_en));  // = m/t_c per sqrt(m): sqrt(m) / t_c · sqrt(m)
   law.gamma_n_factor = 2 * (-ln_en) * root;
   law.gamma_t_factor = (4.0 / 7.0) * (-ln_et) * root;
-  law.damping_proportional_to_mass = model.damping_proportional_to_mass;
-  if (law.damping_proportional_to_mass) {
+  law.readings = {model.spring_excludes_dashpot, model.spring_projected, model.damping_proportional_to_mass};
+  if (law.readings.damping_proportional_to_mass) {
     law.gamma_n_factor /= std::sqrt(reference_mass);
     law.gamma_t_factor /= std::sqrt(reference_mass);
   }
   law.dashpot_half_step = model.dashpot_half_step;
-  law.rules = {model.spring_excludes_dashpot, model.spring_projected};
   return law;
 }
 
-//! The coefficients of a contact whose dashpots scale by `damping_scale`: sqrt(m_eff), or m_eff with
-//! damping_proportional_to_mass (damping_scale() picks it).
+//! The coefficients of a contact whose dashpots scale by `damping_scale` (damping_scale() gives it).
 [[gnu::always_inline]] inline ContactCoefficients coefficients(const PairLaw& law, double damping_scale) {
   return {law.k_n, law.k_t, law.gamma_n_factor * damping_scale, law.gamma_t_factor * damping_scale, law.mu};
 }
-//! sqrt(m_eff), or m_eff where `proportional_above` = holds_above(damping_proportional_to_mass) says so.
-[[gnu::always_inline]] inline double damping_scale(double m_eff, double proportional_above) {
-  const double root = std::sqrt(m_eff);
-  return m_eff > proportional_above ? m_eff : root;
+//! sqrt(m_eff), or m_eff with the reading damping_proportional_to_mass (readings known at compile time,
+//! as in the pair loop's law, leave one of the two).
+[[gnu::always_inline]] inline double damping_scale(double m_eff, const LawReadings& readings) {
+  return readings.damping_proportional_to_mass ? m_eff : std::sqrt(m_eff);
 }
 
 }  // namespace flatchute

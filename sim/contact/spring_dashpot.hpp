@@ -60,11 +60,11 @@ struct ContactPush {
 //! Updates only `spring`, which is taken into the current tangent plane (by default turned keeping its
 //! length, then grown by the tangential part of the contact points' relative displacement over the
 //! step; with `spring_projected`, grown, then projected) (docs/model.md). Arguments as in ContactGeometry.
-// Always inlined, and written with selects instead of branches (the readings included), so that a
-// loop over contacts vectorises (every lane does the scalar operations: the bytes are those of a
-// scalar evaluation).
-[[gnu::always_inline]] inline ContactPush linear_spring_dashpot(const LaneRules& rules,
-                                                                const ContactCoefficients& c, const Triple& n,
+// Always inlined, and written with selects instead of branches, so that a loop over contacts
+// vectorises (every lane does the scalar operations: the bytes are those of a scalar evaluation); the
+// readings R are fixed at compile time, so that a lane computes its reading's branch only.
+template <LawReadings R>
+[[gnu::always_inline]] inline ContactPush linear_spring_dashpot(const ContactCoefficients& c, const Triple& n,
                                                                 double overlap, const Triple& contact_velocity,
                                                                 const Triple& step_displacement, Triple& spring) {
   const double v_n = dot(contact_velocity, n);
@@ -73,14 +73,16 @@ struct ContactPush {
 
   // The contact frame turns as the grains roll; a spring left out of the tangent plane would push along n.
   const Triple growth = step_displacement - dot(step_displacement, n) * n;
-  const Triple grown = spring + growth;
-  const Triple projected = grown - dot(grown, n) * n;
-  const double s2 = dot(spring, spring);
-  const Triple in_plane = spring - dot(spring, n) * n;
-  const double p2 = dot(in_plane, in_plane);
-  const double keep = std::sqrt(s2 / p2);
-  const Triple turned = select(s2 > 0, select(p2 > 0, keep * in_plane, Triple{0, 0, 0}), spring) + growth;
-  spring = select(overlap > rules.projected, projected, turned);
+  if constexpr (R.spring_projected) {
+    const Triple grown = spring + growth;
+    spring = grown - dot(grown, n) * n;
+  } else {
+    const double s2 = dot(spring, spring);
+    const Triple in_plane = spring - dot(spring, n) * n;
+    const double p2 = dot(in_plane, in_plane);
+    const double keep = std::sqrt(s2 / p2);
+    spring = select(s2 > 0, select(p2 > 0, keep * in_plane, Triple{0, 0, 0}), spring) + growth;
+  }
 
   const Triple dashpot = c.gamma_t * v_t;
   const Triple trial = c.k_t * spring + dashpot;
@@ -88,17 +90,22 @@ struct ContactPush {
   const double ft2 = dot(trial, trial);
   const bool slides = ft2 > limit * limit;
   const Triple f_t = select(slides, (limit / std::sqrt(ft2)) * trial, trial);
-  spring = select(slides, select(overlap > rules.excludes_dashpot, f_t - dashpot, f_t) / c.k_t, spring);
+  if constexpr (R.spring_excludes_dashpot)
+    spring = select(slides, (f_t - dashpot) / c.k_t, spring);
+  else
+    spring = select(slides, f_t / c.k_t, spring);
   const Triple on_j = f_n * n + f_t;
   return {-on_j, -cross(n, f_t)};
 }
 
-//! The same law on Eigen vectors (walls, tests).
+//! The same law on Eigen vectors, with its readings chosen at run time (walls, tests).
 inline ContactForce linear_spring_dashpot(const ContactCoefficients& c, const ContactGeometry& g, Vec3& spring,
-                                          const TangentialRules& rules = {}) {
+                                          const LawReadings& readings = {}) {
   Triple s = triple(spring);
-  const ContactPush p = linear_spring_dashpot(lane_rules(rules), c, triple(g.normal), g.overlap, triple(g.contact_velocity),
-                                              triple(g.step_displacement), s);
+  const ContactPush p = with_readings(readings, [&]<LawReadings R>() {
+    return linear_spring_dashpot<R>(c, triple(g.normal), g.overlap, triple(g.contact_velocity),
+                                    triple(g.step_displacement), s);
+  });
   spring = vec3(s);
   return {vec3(p.force_on_i), vec3(p.torque_per_radius)};
 }

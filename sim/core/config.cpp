@@ -187,6 +187,53 @@ void add_averaging_keys(std::vector<KeySpec>& k) {
        "grains with centres below this are the basal layer (its own sums)");
 }
 
+//! The integration keys: the time step, the neighbour lists, the reorderings.
+void add_integration_keys(std::vector<KeySpec>& k) {
+  k.push_back(real_key("integration.dt", [](Config& c) -> double& { return c.dt; }, {0, inf, true, true},
+                       "sqrt(D/g)", "time step of the velocity-Verlet scheme (at most 1/20 of the contact duration)"));
+  k.push_back(real_key("integration.skin", [](Config& c) -> double& { return c.skin; }, {0, inf, true, true},
+                       "D", "Verlet-list skin; the list is rebuilt when a grain has moved half of it relative to the mean flow"));
+  k.push_back(real_key("integration.near_skin", [](Config& c) -> double& { return c.near_skin; },
+                       {0, inf, false, true}, "D",
+                       "the screen visits the listed pairs within this of touching, gathered again once pairs may have "
+                       "closed in by as much (speed only: the results are the same bytes for any value)"));
+  KeySpec sort{"integration.sort_every", "integer", "steps", "an integer in [0, 10^9]",
+               "spatial reorderings of the grains in memory: one at the first list build after each multiple of this "
+               "many steps (speed only; 0: never)", {}, {}};
+  sort.read = [](Config& c, const toml::node& n) {
+    if (!n.is_integer() || n.value<std::int64_t>().value() < 0 || n.value<std::int64_t>().value() > 1000000000)
+      reject("integration.sort_every", node_text(n), "an integer in [0, 10^9] is required");
+    c.sort_every = n.value<std::int64_t>().value();
+  };
+  sort.print = [](const Config& c) { return fmt::format("{}", c.sort_every); };
+  k.push_back(sort);
+}
+
+//! The initial state's keys: the drop, the settled start, a grain file.
+void add_initial_keys(std::vector<KeySpec>& k) {
+  k.push_back(choice_key<InitialKind>("initial.kind", [](Config& c) -> InitialKind& { return c.initial; },
+                                      {{"drop", InitialKind::drop}, {"settled", InitialKind::settled}, {"file", InitialKind::file}},
+                                      "drop: a loose agitated assembly dropped near the base; settled: that drop settled "
+                                      "at θ = 0 until at rest, then tilted (the lowest-energy start); file: read initial.file"));
+  KeySpec file{"initial.file", "string", "", "a path (CSV or HDF5), required when initial.kind = \"file\"",
+               "grain file: id?, diameter, position, velocity, angular velocity per grain", {}, {}};
+  file.read = [](Config& c, const toml::node& n) {
+    if (!n.is_string()) reject("initial.file", node_text(n), "a string (path) is required");
+    c.initial_file = n.value<std::string>().value();
+  };
+  file.print = [](const Config& c) { return string_literal(c.initial_file); };
+  k.push_back(file);
+  k.push_back(real_key("initial.drop_height", [](Config& c) -> double& { return c.drop_height; },
+                       {0, inf, false, true}, "D", "height of the lowest grain centres above the base (above the bumps' tops, z = D/2, on a bumpy base)"));
+  k.push_back(real_key("initial.drop_velocity", [](Config& c) -> double& { return c.drop_velocity; },
+                       {0, inf, false, true}, "sqrt(gD)", "amplitude of the uniform random velocity components"));
+  k.push_back(real_key("initial.drop_jitter", [](Config& c) -> double& { return c.drop_jitter; },
+                       {0, inf, false, true}, "D", "amplitude of the uniform random position jitter"));
+  k.push_back(real_key("initial.stream_velocity", [](Config& c) -> double& { return c.stream_velocity; },
+                       {0, inf, false, true}, "sqrt(gD)",
+                       "mean velocity along the flow given to every dropped grain (a plug flow; keep its energy below the steady one's)"));
+}
+
 const std::vector<KeySpec>& schema() {
   static const std::vector<KeySpec> keys = [] {
     std::vector<KeySpec> k;
@@ -227,45 +274,8 @@ const std::vector<KeySpec>& schema() {
     add_contact_keys(k, "contact.grain_grain", &Config::grain_grain, "grain-grain");
     add_contact_keys(k, "contact.grain_wall", &Config::grain_wall, "grain-wall (base and side walls)");
     add_contact_model_keys(k);
-    k.push_back(real_key("integration.dt", [](Config& c) -> double& { return c.dt; }, {0, inf, true, true},
-                         "sqrt(D/g)", "time step of the velocity-Verlet scheme (at most 1/20 of the contact duration)"));
-    k.push_back(real_key("integration.skin", [](Config& c) -> double& { return c.skin; }, {0, inf, true, true},
-                         "D", "Verlet-list skin; the list is rebuilt when a grain has moved half of it relative to the mean flow"));
-    k.push_back(real_key("integration.near_skin", [](Config& c) -> double& { return c.near_skin; },
-                         {0, inf, false, true}, "D",
-                         "the screen visits the listed pairs within this of touching, gathered again once pairs may have "
-                         "closed in by as much (speed only: the results are the same bytes for any value)"));
-    KeySpec sort{"integration.sort_every", "integer", "steps", "an integer in [0, 10^9]",
-                 "spatial reorderings of the grains in memory: one at the first list build after each multiple of this "
-                 "many steps (speed only; 0: never)", {}, {}};
-    sort.read = [](Config& c, const toml::node& n) {
-      if (!n.is_integer() || n.value<std::int64_t>().value() < 0 || n.value<std::int64_t>().value() > 1000000000)
-        reject("integration.sort_every", node_text(n), "an integer in [0, 10^9] is required");
-      c.sort_every = n.value<std::int64_t>().value();
-    };
-    sort.print = [](const Config& c) { return fmt::format("{}", c.sort_every); };
-    k.push_back(sort);
-    k.push_back(choice_key<InitialKind>("initial.kind", [](Config& c) -> InitialKind& { return c.initial; },
-                                        {{"drop", InitialKind::drop}, {"settled", InitialKind::settled}, {"file", InitialKind::file}},
-                                        "drop: a loose agitated assembly dropped near the base; settled: that drop settled "
-                                        "at θ = 0 until at rest, then tilted (the lowest-energy start); file: read initial.file"));
-    KeySpec file{"initial.file", "string", "", "a path (CSV or HDF5), required when initial.kind = \"file\"",
-                 "grain file: id?, diameter, position, velocity, angular velocity per grain", {}, {}};
-    file.read = [](Config& c, const toml::node& n) {
-      if (!n.is_string()) reject("initial.file", node_text(n), "a string (path) is required");
-      c.initial_file = n.value<std::string>().value();
-    };
-    file.print = [](const Config& c) { return string_literal(c.initial_file); };
-    k.push_back(file);
-    k.push_back(real_key("initial.drop_height", [](Config& c) -> double& { return c.drop_height; },
-                         {0, inf, false, true}, "D", "height of the lowest grain centres above the base (above the bumps' tops, z = D/2, on a bumpy base)"));
-    k.push_back(real_key("initial.drop_velocity", [](Config& c) -> double& { return c.drop_velocity; },
-                         {0, inf, false, true}, "sqrt(gD)", "amplitude of the uniform random velocity components"));
-    k.push_back(real_key("initial.drop_jitter", [](Config& c) -> double& { return c.drop_jitter; },
-                         {0, inf, false, true}, "D", "amplitude of the uniform random position jitter"));
-    k.push_back(real_key("initial.stream_velocity", [](Config& c) -> double& { return c.stream_velocity; },
-                         {0, inf, false, true}, "sqrt(gD)",
-                         "mean velocity along the flow given to every dropped grain (a plug flow; keep its energy below the steady one's)"));
+    add_integration_keys(k);
+    add_initial_keys(k);
     k.push_back(real_key("output.snapshot_every", [](Config& c) -> double& { return c.snapshot_every; },
                          {0, inf, true, true}, "sqrt(D/g)", "interval between HDF5 snapshots"));
     k.push_back(real_key("output.series_every", [](Config& c) -> double& { return c.series_every; },

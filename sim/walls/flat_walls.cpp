@@ -100,8 +100,8 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
     const Vec3 v_half = Vec3(g.vx[i], g.vy[i], g.vz[i]) + (r * Vec3(g.wx[i], g.wy[i], g.wz[i])).cross(n_w);
     const ContactGeometry geo{n_w, overlap, law.dashpot_half_step ? v_half : v_now, v_half * step_dt};
     const double m = grain_mass(g.diameter[i]);
-    const ContactCoefficients k = coefficients(law, damping_scale(m, holds_above(law.damping_proportional_to_mass)));
-    const ContactForce f = linear_spring_dashpot(k, geo, spring[w][i], law.rules);
+    const ContactCoefficients k = coefficients(law, damping_scale(m, law.readings));
+    const ContactForce f = linear_spring_dashpot(k, geo, spring[w][i], law.readings);
     g.fx[i] += f.force_on_i.x(), g.fy[i] += f.force_on_i.y(), g.fz[i] += f.force_on_i.z();
     g.tx[i] += r * f.torque_per_radius.x(), g.ty[i] += r * f.torque_per_radius.y(),
         g.tz[i] += r * f.torque_per_radius.z();
