@@ -55,6 +55,9 @@ set_tests_properties(audit_of_committed_campaign PROPERTIES TIMEOUT 600)
 # The engine built for baseline x86-64 gives the default (AVX2/AVX-512) build's bytes.
 add_test(NAME isa_does_not_change_results COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/isa_check.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(isa_does_not_change_results PROPERTIES TIMEOUT 900)
+# A stop while a settled start is settling: prompt, exit 0, nothing written.
+add_test(NAME stop_while_settling COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/settling_stop_check.py ${CMAKE_BINARY_DIR})
+set_tests_properties(stop_while_settling PROPERTIES TIMEOUT 300)
 # The exported trajectories opened by LAMMPS (read_dump, rerun) and ASE, each when installed.
 add_test(NAME clients_open_exports COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/clients_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(clients_open_exports PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS clients)

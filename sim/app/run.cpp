@@ -173,7 +173,8 @@ class RunLoop {
       throw ConfigError(fmt::format("'{}' already holds a run; use --resume to continue it, or choose another --out",
                                     dir_.string()));
     const bool resuming = options_.resume && fs::exists(checkpoint_);
-    if (!resuming) sim_ = std::make_unique<Simulation>(c_, initial_grains(c_), schedule());
+    if (!resuming)
+      sim_ = std::make_unique<Simulation>(c_, initial_grains(c_, [this] { return stop_was_requested(); }), schedule());
     fs::create_directories(dir_);
     lock_ = std::make_unique<RunLock>(dir_ / ".lock");
     if (resuming) {
@@ -203,8 +204,8 @@ class RunLoop {
       const auto now = clock::now();
       output_seconds_ += std::chrono::duration<double>(now - output_start).count();
       if (step == options_.stop_after_step) return step - first_;
-      const bool requested = (options_.stop_requested && *options_.stop_requested) ||
-                             (options_.stop_requested_at_step >= 0 && step >= options_.stop_requested_at_step);
+      const bool requested =
+          stop_was_requested() || (options_.stop_requested_at_step >= 0 && step >= options_.stop_requested_at_step);
       if (requested && !finished()) return stop_on_request(step);
       if (now - last_report_ > std::chrono::duration<double>(options_.progress_every) || finished())
         report(now, step);
@@ -218,6 +219,7 @@ class RunLoop {
   using clock = std::chrono::steady_clock;
 
   Schedule schedule() const { return options_.serial_reference ? Schedule::serial : Schedule::threaded; }
+  bool stop_was_requested() const { return options_.stop_requested && *options_.stop_requested; }
   bool finished() const { return sim_->step_index() >= total_ || (c_.stop_when_averaged && averaging_over(averages_)); }
 
   void start() {
@@ -419,7 +421,13 @@ class RunLoop {
 
 std::int64_t run_simulation(const Config& c, const std::string& out_dir, const RunOptions& options) {
   RunLoop loop(c, out_dir, options);
-  loop.open();
+  try {
+    loop.open();
+  } catch (const StoppedBeforeStart& stopped) {
+    // As a stop between steps: exit 0, and the run goes on (here: from its start) when asked again.
+    if (options.progress) fmt::print(stderr, "{}\n", stopped.what());
+    return 0;
+  }
   return loop.run();
 }
 

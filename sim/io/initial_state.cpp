@@ -36,7 +36,7 @@ Grains restarted(const Grains& g) {
 
 }  // namespace
 
-Grains settled(const Config& c, Grains dropped) {
+Grains settled(const Config& c, Grains dropped, const std::function<bool()>& stop_requested) {
   Config level = c;
   level.angle_deg = 0;
   Simulation sim(level, std::move(dropped));
@@ -53,6 +53,10 @@ Grains settled(const Config& c, Grains dropped) {
       throw ConfigError(fmt::format("initial.kind = \"settled\": the drop is not at rest after {} time units on a level "
                                     "channel (kinetic energy {:.3g} mgD); use initial.kind = \"drop\"",
                                     longest_settle, row.kinetic_energy));
+    if (stop_requested && stop_requested())
+      throw StoppedBeforeStart(fmt::format("stopped while settling the initial pile (t = {} of the settling, kinetic "
+                                           "energy {:.3g} mgD): nothing written; the run starts afresh next time",
+                                           row.time, row.kinetic_energy));
     sim.advance(steps);
   }
   fmt::print(stderr, "settled at t = {} (kinetic energy {:.3g} mgD): tilted to {}°, the clock back at 0\n", t.back(),
@@ -60,10 +64,10 @@ Grains settled(const Config& c, Grains dropped) {
   return restarted(sim.grains());
 }
 
-Grains initial_grains(const Config& c) {
+Grains initial_grains(const Config& c, const std::function<bool()>& stop_requested) {
   Grains g = c.initial == InitialKind::file ? read_grain_file(c.initial_file, c) : drop_assembly(c);
   if (is_bumpy(c.base)) add_bumpy_base(c, g);
-  return c.initial == InitialKind::settled ? settled(c, std::move(g)) : g;
+  return c.initial == InitialKind::settled ? settled(c, std::move(g), stop_requested) : g;
 }
 
 }  // namespace flatchute
