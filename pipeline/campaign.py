@@ -208,10 +208,12 @@ def analyse_finished(preset):
             analyse(preset, run)
 
 
-def segment(preset, run, length=None, threads=1):
-    """Simulate one run until it is finished, signalled, or `length` (sqrt(D/g)) further on; log its speed;
-    return the exit status (0: finished, 75: stopped, to be resumed)."""
+def segment(preset, run, length=None, threads=1, until=None):
+    """Simulate one run until it is finished, signalled, or `length` (sqrt(D/g)) further on (or at `until`,
+    the end of a segment begun before); log its speed; return the exit status (0: finished, 75: stopped,
+    to be resumed)."""
     t0, started = last_time(os.path.join(preset.run_dir(run), "series.csv")), time.time()
+    end = until if until is not None else None if length is None else t0 + length
     stops = {signal.SIGTERM, signal.SIGINT}
     signal.pthread_sigmask(signal.SIG_BLOCK, stops)  # held until step.py is started (it holds them on)
     with open(os.path.join(preset.sim_dir, f"{run}.log"), "a") as log:
@@ -219,8 +221,8 @@ def segment(preset, run, length=None, threads=1):
         for sig in stops:
             signal.signal(sig, lambda number, frame: p.send_signal(signal.SIGTERM))  # step.py passes it on
         signal.pthread_sigmask(signal.SIG_UNBLOCK, stops)
-        while length is not None and p.poll() is None:
-            if last_time(os.path.join(preset.run_dir(run), "series.csv")) >= t0 + length:
+        while end is not None and p.poll() is None:
+            if last_time(os.path.join(preset.run_dir(run), "series.csv")) >= end:
                 p.send_signal(signal.SIGTERM)
                 break
             time.sleep(0.05)
@@ -235,7 +237,7 @@ def cmd_segment(args):
     """One segment of one run (the body of a Slurm job, or of a local job)."""
     preset = Preset(args)
     os.makedirs(preset.sim_dir, exist_ok=True)
-    rc = segment(preset, args.run, args.length, args.threads)
+    rc = segment(preset, args.run, args.length, args.threads, args.until)
     t = last_time(os.path.join(preset.run_dir(args.run), "series.csv"))
     print(f"[{time.strftime('%H:%M:%S')}] {args.run}: {state_word(rc)} at t = {t:g}", flush=True)
     if rc == 75 and args.resubmit:
@@ -260,11 +262,13 @@ def failed(rc):
     return rc not in (0, 75, LEFT_ALONE)
 
 
-def segment_command(args, run, resubmit=None, threads=1):
+def segment_command(args, run, resubmit=None, threads=1, until=None):
     cmd = [PY, os.path.abspath(__file__), "segment", "--preset", args.preset, "--run", run, "--build",
            os.path.abspath(args.build), "--work", os.path.abspath(args.work or args.build), "--data", args.data,
            "--threads", str(threads)]
-    if args.segment_time:
+    if until is not None:
+        cmd += ["--until", repr(until)]
+    elif args.segment_time:
         cmd += ["--length", str(args.segment_time)]
     return cmd + (["--resubmit", resubmit] if resubmit else [])
 
@@ -311,14 +315,21 @@ def start_segment(command):
                             preexec_fn=lambda: signal.pthread_sigmask(signal.SIG_BLOCK, stops))
 
 
-def start_runs(args, preset, pending, running, threads, deadline):
-    """Starts pending runs while a slot is free, before the deadline."""
+def start_runs(args, preset, pending, running, threads, deadline, ends):
+    """Starts pending runs while a slot is free, before the deadline. With --segment-time, `ends` holds
+    each run's segment end from its first start on: a segment stopped to resume on more threads (regrow)
+    goes on to that end, not a whole segment more, and is over if its stop came past it."""
     while pending and len(running) < args.jobs and time.time() < deadline:
         run = pending.pop(0)
+        t = last_time(os.path.join(preset.run_dir(run), "series.csv"))
+        if args.segment_time:
+            ends.setdefault(run, t + args.segment_time)
+            if t >= ends[run]:
+                continue
         # The last runs share the cores: a run that starts with fewer runs left than slots gets the
         # free ones as threads (the bytes do not depend on the thread count, resumed or not).
         threads[run] = max(1, args.jobs // min(args.jobs, len(running) + 1 + len(pending)))
-        running[run] = start_segment(segment_command(args, run, threads=threads[run]))
+        running[run] = start_segment(segment_command(args, run, threads=threads[run], until=ends.get(run)))
         print(f"[{time.strftime('%H:%M:%S')}] start {run} at t = "
               f"{last_time(os.path.join(preset.run_dir(run), 'series.csv')):g}"
               + (f" on {threads[run]} threads" if threads[run] > 1 else ""), flush=True)
@@ -346,12 +357,12 @@ def run_here(args, preset):
     pending = [r for r in selected if not preset.done(r)]
     if args.order == "longest":
         pending = longest_first(preset, pending)
-    running, threads, regrowing, failures = {}, {}, set(), []
+    running, threads, regrowing, failures, ends = {}, {}, set(), [], {}
     progress_due = time.time() + args.progress_every
     print(f"campaign {preset.name}: {len(pending)} of {len(selected)} runs to do, {args.jobs} at a time, "
           f"until {time.strftime('%H:%M', time.localtime(deadline))}", flush=True)
     while pending or running:
-        start_runs(args, preset, pending, running, threads, deadline)
+        start_runs(args, preset, pending, running, threads, deadline, ends)
         time.sleep(1)
         if STOP:
             deadline = min(deadline, time.time())
@@ -777,6 +788,8 @@ def main():
             p.add_argument("--run", required=True)
             p.add_argument("--resubmit", help="Slurm: the batch script to submit again when the run is stopped")
             p.add_argument("--length", type=float, help="stop the simulation (resumably) this much simulated time on")
+            p.add_argument("--until", type=float, help="stop the simulation (resumably) at this simulated time (a "
+                           "segment resumed on more threads)")
             p.add_argument("--threads", type=int, default=1, help="OpenMP threads of the simulation")
     args = ap.parse_args()
     args.func(args)

@@ -18,16 +18,18 @@ import campaign  # noqa: E402
 # 75 stopped to be resumed.
 SEGMENT = """
 import os, signal, sys, time
-need, path = float(sys.argv[1]), sys.argv[2]
+need, path, until = float(sys.argv[1]), sys.argv[2], float(sys.argv[3])
 spent = float(open(path).read()) if os.path.exists(path) else 0.0
 stop = []
 signal.signal(signal.SIGTERM, lambda *a: stop.append(1))
 signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})  # as a segment does, its handler in place
 start = time.time()
-while spent + time.time() - start < need and not stop:
+while spent + time.time() - start < min(need, until) and not stop:
     time.sleep(0.02)
 spent += time.time() - start
 open(path, "w").write(str(spent))
+os.makedirs(path + ".dir", exist_ok=True)  # its series: one row, the time simulated (1 s = 1 time unit)
+open(os.path.join(path + ".dir", "series.csv"), "w").write(f"1,{spent}\\n")
 sys.exit(0 if spent >= need else 75)
 """
 
@@ -37,25 +39,29 @@ class StandInPreset:
         self.name, self.runs, self.work = "schedule", list(runs), work
 
     def run_dir(self, run):
-        return os.path.join(self.work, run)
+        return os.path.join(self.work, run + ".dir")
 
     def done(self, run):
         return False
 
 
-def schedule(seconds, hours):
-    """The segments started, as (run, threads), and the runs analysed, for runs needing `seconds`."""
+def schedule(seconds, hours, segment_time=None, ends=None):
+    """The segments started, as (run, threads), and the runs analysed, for runs needing `seconds`
+    (a second of a stand-in segment is a time unit of its series); `ends`: each start's segment end."""
     work = tempfile.mkdtemp()
     started, analysed = [], []
 
-    def segment_command(args, run, resubmit=None, threads=1):
+    def segment_command(args, run, resubmit=None, threads=1, until=None):
         started.append((run, threads))
-        return ["/usr/bin/python3", "-c", SEGMENT, str(seconds[run]), os.path.join(work, run)]
+        if ends is not None:
+            ends.append((run, until))
+        return ["/usr/bin/python3", "-c", SEGMENT, str(seconds[run]), os.path.join(work, run), repr(until or 1e9)]
 
     campaign.segment_command, campaign.analyse = segment_command, lambda preset, run: analysed.append(run)
-    args = argparse.Namespace(hours=hours, jobs=2, progress_every=3600, groups=None, order="preset")
+    args = argparse.Namespace(hours=hours, jobs=2, progress_every=3600, groups=None, order="preset",
+                              segment_time=segment_time)
     campaign.run_here(args, StandInPreset(work, seconds))
-    return started, analysed
+    return started, analysed, work
 
 
 def expect(condition, what):
@@ -65,15 +71,23 @@ def expect(condition, what):
 
 def main():
     began = time.time()
-    started, analysed = schedule({"short": 1, "long": 5}, hours=1)
+    started, analysed, _ = schedule({"short": 1, "long": 5}, hours=1)
     expect(started == [("short", 1), ("long", 1), ("long", 2)],
            f"the slot `short` freed did not go to `long` on 2 threads: {started}")
     expect(sorted(analysed) == ["long", "short"], f"not every finished run analysed: {analysed}")
     expect(time.time() - began < 30, "the campaign did not end once its runs were done")
     # A deadline 4 s on: `long` stopped there, once, and not started again.
-    started, analysed = schedule({"short": 1, "long": 60}, hours=4 / 3600)
+    started, analysed, _ = schedule({"short": 1, "long": 60}, hours=4 / 3600)
     expect(started == [("short", 1), ("long", 1), ("long", 2)], f"before the deadline: {started}")
     expect(analysed == ["short"], f"a run stopped by the deadline was analysed: {analysed}")
+    # Segments of 3 time units: `long` stopped at 1 to resume on 2 threads goes on to 3, its segment's end,
+    # not 3 more (a regrown segment ran to 4: the smoke campaign's test saw a run finish in its first segment).
+    ends = []
+    started, analysed, work = schedule({"short": 1, "long": 6}, hours=1, segment_time=3, ends=ends)
+    spent = float(open(os.path.join(work, "long")).read())
+    expect(started == [("short", 1), ("long", 1), ("long", 2)], f"with segments: {started}")
+    expect([u for r, u in ends if r == "long"] == [3, 3] and 2.9 < spent < 3.4 and analysed == ["short"],
+           f"a regrown segment did not end at its own end: ends {ends}, long simulated {spent:.2f}")
     # The cost model schedules the same way (make campaign-estimate's makespan): runs of 1, 1 and 4 h on 2
     # cores, longest first, end at 2 h but for the 4-h run's last 2 h, which the freed core speeds up by
     # SECOND_THREAD; in the given order the 4-h run starts at 1 h, alone, on both cores.
