@@ -216,7 +216,7 @@ def print_report(result, args, out):
         print(f"{name:8} the host: two 1-thread runs at once gave {statistics.median(host):.2f}× one alone (rounds "
               f"{min(host):.2f}–{max(host):.2f}); the 2-thread run went at {statistics.median(taken):.2f} of them "
               f"(rounds {min(taken):.2f}–{max(taken):.2f})")
-    if baseline:
+    if "baseline" in result:
         print(f"against the baseline {result['baseline']['binary']} ({result['baseline']['version']}), side by side:")
         for name, r in result["states"].items():
             parts = []
