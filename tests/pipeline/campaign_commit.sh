@@ -45,9 +45,10 @@ for run in $runs; do
     test -s "$committed/$f" || { echo "$committed lacks $f"; exit 1; }
   done
   # Its cost: both segments' wall time (run on two "machines"), and grains × steps.
-  test "$(grep -c '"step": "simulate:' "$committed/events.jsonl")" -eq 2 || { echo "$run: not both segments in its events"; exit 1; }
-  # (Both segments on one thread: as many core-seconds as seconds.)
-  awk -F, 'NR == 3 && !($4 > 0 && $5 >= 0 && $4 == $1 * $2 && $7 == $5) { exit 1 }' "$committed/cost.csv" ||
+  # (At least the two segments; a segment stopped to resume on the core another run freed is two.)
+  test "$(grep -c '"step": "simulate:' "$committed/events.jsonl")" -ge 2 || { echo "$run: not both segments in its events"; exit 1; }
+  # (One or two threads a segment, as the cores came free: core-seconds between 1 and 2 times the seconds.)
+  awk -F, 'NR == 3 && !($4 > 0 && $5 >= 0 && $4 == $1 * $2 && $7 >= $5 && $7 <= 2 * $5) { exit 1 }' "$committed/cost.csv" ||
     { echo "$run: cost.csv is wrong"; cat "$committed/cost.csv"; exit 1; }
 done
 # The committed averages: single precision, readable by the analysis to the same labels.
