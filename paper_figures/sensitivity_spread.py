@@ -9,12 +9,11 @@ setup: each sweep's onset (bracketed, or the bound an all-stopped sweep gives), 
 Runs at rest count for θ_min only.
 """
 import argparse
-import csv
 import math
-import os
 import tomllib
 
-from common import np, plt, published, read_summary, save
+from common import np, plt, published, save
+from results import Results
 
 ap = argparse.ArgumentParser(description=__doc__)
 ap.add_argument("--results", required=True, help="the paper campaign's results (data/results/paper)")
@@ -31,13 +30,7 @@ pub = published()
 
 def committed(results, manifest):
     """[(name, group, angle, summary)] of the runs analysed."""
-    out = []
-    with open(manifest) as f:
-        for row in csv.DictReader(f):
-            path = os.path.join(results, row["name"], "summary.csv")
-            if os.path.exists(path):
-                out.append((row["name"], row["group"], float(row["angle_deg"]), read_summary(path)))
-    return out
+    return [r for r in Results(results, manifest).runs if r[3] is not None]
 
 
 paper = committed(args.results, args.manifest)

@@ -29,6 +29,7 @@ import csv
 import math
 import os
 import platform
+import re
 import shutil
 import subprocess
 import sys
@@ -81,7 +82,6 @@ def logged(run_dir, step):
 
 def engine_version_of(text):
     """The engine version a version.hpp (or a --version text) states: 1 where it states none."""
-    import re
     m = re.search(r"engine_version(?: =|:) (\d+)", text)
     return int(m.group(1)) if m else 1
 
@@ -304,8 +304,7 @@ def main():
                           for e in logged(os.path.join(results, run), "simulate:")})
         version = run_engine_version(os.path.join(results, run))
         commit = args.engine or (None if version == today else engine_commit(version) if version else None)
-        engine = "–" if version is None and not args.engine else \
-            f"{commit[:8]}" if commit else f"today’s (version {today})"
+        engine = commit[:8] if commit else "–" if version is None else f"today’s (version {today})"
         if run not in chosen:
             verdict, detail = "not replayed", ""
         elif version is None and not args.engine:

@@ -99,8 +99,8 @@ class Verdicts:
     def measure_sweep(self, group, spec, runs, waiting):
         sweep = self.sweeps[spec["stands_for"]]
         whole = [r for r in sweep.get("rows", []) if " at " not in r]
-        for quantity in whole:
-            self.pending.setdefault(quantity, []).extend(waiting) if waiting else None
+        for quantity in whole if waiting else []:
+            self.pending.setdefault(quantity, []).extend(waiting)
         if runs and whole:
             got = self.rows_of(replaced(self.paper, spec["stands_for"], runs, whole=not spec.get("joins", False)))
             for quantity in whole:
