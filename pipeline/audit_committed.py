@@ -223,15 +223,16 @@ def cheapest(results, runs, seconds=600):
     return chosen
 
 
-def replay(binaries, run_dir, scratch):
-    """(verdict, detail) of one run simulated again from t = 0 and compared with its committed files."""
+def replay(binaries, run_dir, scratch, threads):
+    """(verdict, detail) of one run simulated again from t = 0 on `threads` threads (the bytes do not
+    depend on them) and compared with its committed files."""
     from single_precision import write_single_precision
     import h5py
     import numpy as np
     out = os.path.join(scratch, "replay", os.path.basename(run_dir))
     shutil.rmtree(out, ignore_errors=True)
     done = subprocess.run([os.path.join(binaries, "flatchute-sim"), "--config", os.path.join(run_dir, "config.toml"),
-                           "--out", out, "--quiet", "--threads", str(os.cpu_count() or 2)], capture_output=True, text=True)
+                           "--out", out, "--quiet", "--threads", str(threads)], capture_output=True, text=True)
     if done.returncode != 0:
         return "MISMATCH", f"the replay failed: {done.stderr.strip()[-200:]}"
     series = [[l for l in open(os.path.join(d, "series.csv")) if l[:1].isdigit()] for d in (out, run_dir)]
@@ -267,6 +268,8 @@ def main():
     ap.add_argument("--replay", default="cheapest", help="NAME,NAME,... or cheapest or none")
     ap.add_argument("--engine", help="replay with this commit's engine (built in a git worktree)")
     ap.add_argument("--report", help="also write the report (Markdown) here")
+    ap.add_argument("--threads", type=int, default=os.cpu_count() or 2,
+                    help="threads of each replayed run (default: every core; fewer beside other work)")
     ap.add_argument("--results", help="the committed results (default data/results/PRESET)")
     ap.add_argument("--no-figures", action="store_true", help="do not draw the figures again")
     args = ap.parse_args()
@@ -312,7 +315,7 @@ def main():
         elif version != today and not commit:
             verdict, detail = "not replayed", f"no commit of engine version {version} in this clone's history"
         else:
-            verdict, detail = replay(engine_binaries(args.build, commit), os.path.join(results, run), scratch)
+            verdict, detail = replay(engine_binaries(args.build, commit), os.path.join(results, run), scratch, args.threads)
             if any("(dirty)" in c for c in commits):
                 detail += "; made from a dirty tree: replayed with a clean build of its engine version"
         verdicts.append(verdict), lines.append(f"| {run} | {', '.join(commits)} | {engine} | {verdict} | {detail} |")

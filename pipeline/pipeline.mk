@@ -162,15 +162,15 @@ check-published: $(if $(CAMPAIGN_PART),figure-deps,figures)
 
 # audit: a committed campaign (data/results/PRESET) on any clone: its trace, every derived file made
 # again, and REPLAY=NAME,... (default: the cheapest runs, about 10 minutes; none) simulated again from
-# t = 0, ENGINE=COMMIT with that commit's engine; the report in WORK/audit-PRESET.md (AUDIT_REPORT=FILE
-# elsewhere, e.g. data/results/PRESET/audit.md to commit). Then, when this machine has an event log of
+# t = 0 (AUDIT_THREADS threads each, default every core), ENGINE=COMMIT with that commit's engine; the
+# report in WORK/audit-PRESET.md (AUDIT_REPORT=FILE elsewhere, e.g. data/results/PRESET/audit.md to commit). Then, when this machine has an event log of
 # the preset, its steps replayed with a fresh build.
 REPLAY ?= cheapest
 AUDIT_REPORT ?= $(WORK)/audit-$(PRESET).md
 ## audit: a committed campaign's trace, derived files made again, REPLAY=runs simulated again; the local log replayed
 audit: programs figure-deps
 	$(if $(wildcard data/results/$(PRESET)/*/events.jsonl),$(PY) pipeline/audit_committed.py --preset $(PRESET) \
-	  --build $(BUILD) --replay $(REPLAY) $(if $(ENGINE),--engine $(ENGINE)) --report $(AUDIT_REPORT))
+	  --build $(BUILD) --replay $(REPLAY) $(if $(ENGINE),--engine $(ENGINE)) $(if $(AUDIT_THREADS),--threads $(AUDIT_THREADS)) --report $(AUDIT_REPORT))
 	$(if $(wildcard $(EVENTS)),$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK))
 
 # verify: only the files on disk against the event log's SHA-256 (fast).
