@@ -6,12 +6,11 @@ import math
 import os
 import tomllib
 
-import sys
-
 import matplotlib
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "pipeline"))
-from results import read_summary, read_table  # noqa: E402,F401 (the figures' one table reader)
+# The figures' one table reader; the pipeline package is found from the repository's root (PYTHONPATH,
+# which Make sets).
+from pipeline.results import read_summary, read_table  # noqa: F401
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

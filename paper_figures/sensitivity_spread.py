@@ -13,7 +13,7 @@ import math
 import tomllib
 
 from common import np, plt, published, save
-from results import Results
+from pipeline.results import Results
 
 ap = argparse.ArgumentParser(description=__doc__)
 ap.add_argument("--results", required=True, help="the paper campaign's results (data/results/paper)")

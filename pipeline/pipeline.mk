@@ -1,9 +1,12 @@
 # The pipeline: simulate -> analyse -> fit -> plot, one Make target per file, every recipe through
-# the event log (pipeline/step.py). Included by the top-level Makefile; PRESET selects the runs.
+# the event log (pipeline/provenance/step.py). Included by the top-level Makefile; PRESET selects the runs.
 PRESET ?= paper
 # Taken as text: a command-line PRESET='$(shell …)' is a name to refuse, not a function to call.
 override PRESET := $(value PRESET)
 PY := /usr/bin/python3
+# The pipeline is a Python package (pipeline/__init__.py): its programs run as `$(PY) -m pipeline.…`
+# and the figure scripts import it, from the repository's root.
+export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
 RUNS_DIR := data/runs/$(PRESET)
 # Where runs, results, figures and the event log go (the binaries stay in BUILD): on a cluster, a
 # scratch file system that every node sees.
@@ -41,16 +44,16 @@ $(error the $(PRESET) preset's campaign is under way ($(words $(wildcard data/re
 endif
 endif
 # Committed results are checked against the hashes their logs give before anything reads them
-# (pipeline/committed.py, docs/reliability.md); EDITED=1 reads an edited copy on purpose: the files are
+# (pipeline/provenance/committed.py, docs/reliability.md); EDITED=1 reads an edited copy on purpose: the files are
 # named as warnings, and the check table says it was made from them.
 EDITED_FLAG := $(if $(EDITED),--accept-edited)
 COMMITTED_DIR := $(if $(COMMITTED),$(RES_DIR),data/results/$(PRESET))
 COMMITTED_VERIFIED := $(if $(wildcard $(COMMITTED_DIR)/*/events.jsonl),$(WORK)/committed-$(PRESET)$(if $(EDITED),-edited).verified)
 $(WORK)/committed-$(PRESET).verified $(WORK)/committed-$(PRESET)-edited.verified: $(shell find $(COMMITTED_DIR) -type f 2>/dev/null)
 	@mkdir -p $(WORK)
-	@$(PY) pipeline/committed.py verify $(COMMITTED_DIR) $(EDITED_FLAG)
+	@$(PY) -m pipeline.provenance.committed verify $(COMMITTED_DIR) $(EDITED_FLAG)
 	@touch $@
-STEP = $(PY) pipeline/step.py --log $(EVENTS) --binaries $(BUILD)/bin
+STEP = $(PY) -m pipeline.provenance.step --log $(EVENTS) --binaries $(BUILD)/bin
 # OpenMP threads per simulation (results do not depend on it); with `make -j2`, SIM_THREADS=1.
 SIM_THREADS ?= $(JOBS)
 # A progress line per simulation every 30 s, labelled with the run's name (SIM_PROGRESS=--quiet: none).
@@ -63,7 +66,7 @@ $(SIM) $(ANALYZE) $(FIT): programs
 
 # Run descriptions, regenerated when the preset changes (files are rewritten only if they differ).
 $(RUNS_DIR)/runs.mk: data/presets/$(PRESET).toml pipeline/make_runs.py
-	$(PY) pipeline/make_runs.py $(PRESET)
+	$(PY) -m pipeline.make_runs $(PRESET)
 
 ## runs: the preset's run descriptions (data/runs/PRESET/) from data/presets/PRESET.toml
 runs: $(RUNS_DIR)/runs.mk
@@ -119,17 +122,17 @@ $(FIG_DIR)/%.png: paper_figures/%.py paper_figures/common.py $(MAIN_SUMMARIES) $
 
 ## figures: every figure of the paper for PRESET (from the committed results when complete; SIMULATE=1 simulates)
 figures: $(FIGURE_FILES) $(FITS)
-	@$(PY) pipeline/summary.py --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv --figures $(FIG_DIR)
+	@$(PY) -m pipeline.report.summary --results $(RES_DIR) --manifest $(RUNS_DIR)/manifest.csv --figures $(FIG_DIR)
 
 ## figure-deps: install Debian's Python with matplotlib, numpy, h5py, pandas when missing
 figure-deps:
 	@$(PY) -c "import matplotlib, numpy, h5py, pandas" 2>/dev/null || pipeline/install-deps.sh --figures
 
 # figures-so-far: while a campaign is under way, every figure from the runs committed so far, into
-# data/results/PRESET/figures/ (pipeline/figures_so_far.py).
+# data/results/PRESET/figures/ (pipeline/report/figures_so_far.py).
 ## figures-so-far: while a campaign is under way, every figure from the runs committed so far
 figures-so-far: programs figure-deps $(COMMITTED_VERIFIED)
-	$(PY) pipeline/figures_so_far.py --preset $(PRESET) --build $(BUILD) --work $(WORK)
+	$(PY) -m pipeline.report.figures_so_far --preset $(PRESET) --build $(BUILD) --work $(WORK)
 
 ## sensitivity-figures: the sensitivity campaign beside the paper's (seed spread, variants, θ_min by setup)
 SPREAD_FIGURE := data/results/sensitivity/figures/spread
@@ -146,7 +149,7 @@ sensitivity-figures: figure-deps
 # data/results/PRESET/explanations.toml when it has a line for it.
 EXPLANATIONS := data/results/$(PRESET)/explanations.toml
 # The paper's table also gains what the sensitivity campaign measured on each row (its committed runs,
-# data/sensitivity-questions.toml; pipeline/sensitivity_verdicts.py).
+# data/sensitivity-questions.toml; pipeline/report/sensitivity_verdicts.py).
 SENSITIVITY := $(if $(filter paper,$(PRESET)),$(wildcard data/results/sensitivity/*/summary.csv))
 ## check-published: every claim of the paper against ours (data/results/PRESET/check-published.md, docs/check.md)
 # Through the event log like every step: its exit status 1 (a row failed) is its verdict, not a failure.
@@ -154,7 +157,7 @@ check-published: $(if $(CAMPAIGN_PART),figure-deps,figures)
 	$(STEP) --name check-published:$(PRESET) --ok-status 1 --in data/published.toml \
 	  $(foreach s,$(wildcard $(CHECK_DIR)/*/summary.csv) $(SENSITIVITY),--in $(s)) \
 	  $(if $(SENSITIVITY),--in data/sensitivity-questions.toml) --out $(CHECK_DIR)/check-published.md -- \
-	  $(PY) pipeline/check_published.py --results $(CHECK_DIR) --manifest $(RUNS_DIR)/manifest.csv \
+	  $(PY) -m pipeline.report.check_published --results $(CHECK_DIR) --manifest $(RUNS_DIR)/manifest.csv \
 	  --published data/published.toml --markdown $(CHECK_DIR)/check-published.md $(EDITED_FLAG) \
 	  $(if $(wildcard $(EXPLANATIONS)),--explanations $(EXPLANATIONS)) \
 	  $(if $(SENSITIVITY),--sensitivity data/results/sensitivity data/runs/sensitivity/manifest.csv \
@@ -169,15 +172,15 @@ REPLAY ?= cheapest
 AUDIT_REPORT ?= $(WORK)/audit-$(PRESET).md
 ## audit: a committed campaign's trace, derived files made again, REPLAY=runs simulated again; the local log replayed
 audit: programs figure-deps
-	$(if $(wildcard data/results/$(PRESET)/*/events.jsonl),$(PY) pipeline/audit_committed.py --preset $(PRESET) \
+	$(if $(wildcard data/results/$(PRESET)/*/events.jsonl),$(PY) -m pipeline.provenance.audit_committed --preset $(PRESET) \
 	  --build $(BUILD) --replay $(REPLAY) $(if $(ENGINE),--engine $(ENGINE)) $(if $(AUDIT_THREADS),--threads $(AUDIT_THREADS)) --report $(AUDIT_REPORT))
-	$(if $(wildcard $(EVENTS)),$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK))
+	$(if $(wildcard $(EVENTS)),$(PY) -m pipeline.provenance.audit --log $(EVENTS) --build $(BUILD) --work $(WORK))
 
 # verify: only the files on disk against the event log's SHA-256 (fast).
 ## verify: committed results and the files the event log names, against their logged SHA-256
 verify:
-	$(if $(wildcard data/results/$(PRESET)),$(PY) pipeline/committed.py verify data/results/$(PRESET))
-	$(if $(wildcard $(EVENTS)),$(PY) pipeline/audit.py --log $(EVENTS) --build $(BUILD) --work $(WORK) --verify-only)
+	$(if $(wildcard data/results/$(PRESET)),$(PY) -m pipeline.provenance.committed verify data/results/$(PRESET))
+	$(if $(wildcard $(EVENTS)),$(PY) -m pipeline.provenance.audit --log $(EVENTS) --build $(BUILD) --work $(WORK) --verify-only)
 
 .PHONY: runs simulations figures figure-deps figures-so-far sensitivity-figures check-published audit verify
 
@@ -188,7 +191,7 @@ REPEATS ?= 5
 ## bench: flatchute against LAMMPS on the paper's channel (docs/performance.md; BASELINE=DIR for a before)
 bench: build
 	@pipeline/install-deps.sh --bench --figures
-	PYTHONPATH=pipeline $(PY) pipeline/bench/run_bench.py --build $(BUILD) --repeats $(REPEATS) $(if $(BASELINE),--baseline $(BASELINE))
+	$(PY) -m pipeline.bench.run_bench --build $(BUILD) --repeats $(REPEATS) $(if $(BASELINE),--baseline $(BASELINE))
 
 .PHONY: bench
 
@@ -200,9 +203,9 @@ NICE ?= 0
 ## compare-lammps: the two codes from the same states, and each contact reading alone (docs/fidelity.md)
 compare-lammps: programs
 	@pipeline/install-deps.sh --bench --figures
-	$(PY) pipeline/compare_lammps.py run --deadline-minutes $(MINUTES) --nice $(NICE)
-	$(PY) pipeline/compare_lammps.py report
-	$(PY) pipeline/compare_lammps.py maps
+	$(PY) -m pipeline.comparison.runner run --deadline-minutes $(MINUTES) --nice $(NICE)
+	$(PY) -m pipeline.comparison.runner report
+	$(PY) -m pipeline.comparison.runner maps
 
 .PHONY: compare-lammps
 
@@ -216,7 +219,7 @@ HOURS ?= 1
 SCHEDULER ?= local
 SLURM_TIME ?= 04:00:00
 SLURM_GRACE ?= 300
-CAMPAIGN = $(PY) pipeline/campaign.py $(1) --preset $(PRESET) --build $(BUILD) --work $(WORK) --scheduler $(SCHEDULER)
+CAMPAIGN = $(PY) -m pipeline.campaign $(1) --preset $(PRESET) --build $(BUILD) --work $(WORK) --scheduler $(SCHEDULER)
 CAMPAIGN_RUN := $(if $(filter slurm,$(SCHEDULER)),--time $(SLURM_TIME) --grace $(SLURM_GRACE) \
   $(if $(SLURM_PARTITION),--partition $(SLURM_PARTITION)) $(if $(SLURM_ACCOUNT),--account $(SLURM_ACCOUNT)) $(SLURM_WAIT),--hours $(HOURS)) \
   $(if $(GROUPS),--groups $(GROUPS)) $(if $(ORDER),--order $(ORDER))
@@ -228,12 +231,12 @@ campaign: programs runs
 campaign-status:
 	@$(call CAMPAIGN,status)
 # campaign-estimate: each run's particle-steps and hours and the makespan on CORES cores, predicted from
-# the paper campaign's measured runs (pipeline/campaign_estimate.py; CHECK=1 also predicts each of those
+# the paper campaign's measured runs (pipeline/campaign/cost.py; CHECK=1 also predicts each of those
 # from the others, against its cost.csv).
 CORES ?= 2
 ## campaign-estimate: each run's cost and the makespan on CORES cores, from the paper campaign's measured runs
 campaign-estimate: runs
-	@$(PY) pipeline/campaign_estimate.py --preset $(PRESET) --cores $(CORES) $(if $(CHECK),--check)
+	@$(PY) -m pipeline.campaign.cost --preset $(PRESET) --cores $(CORES) $(if $(CHECK),--check)
 ## campaign-commit: copy a campaign's finished runs and progress into data/ to be committed
 campaign-commit:
 	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures
@@ -244,7 +247,7 @@ campaign-commit:
 # crate: the event log's provenance as an RO-Crate 1.1 (ro-crate-metadata.json at the repository root).
 ## crate: the event log as an RO-Crate 1.1 (ro-crate-metadata.json), validated
 crate:
-	$(PY) pipeline/crate.py --log $(EVENTS)
-	$(PY) pipeline/crate.py --log $(EVENTS) --check
+	$(PY) -m pipeline.provenance.crate --log $(EVENTS)
+	$(PY) -m pipeline.provenance.crate --log $(EVENTS) --check
 
 .PHONY: crate

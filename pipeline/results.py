@@ -1,5 +1,5 @@
-"""Reading flatchute's CSV tables (analysis summaries and tables, fits, series, cost): one reader for
-every program of the pipeline and the figures."""
+"""Reading flatchute's CSV tables (analysis summaries and tables, fits, series, cost, a preset's
+manifest.csv): one reader for every program of the pipeline and the figures."""
 import csv
 import gzip
 import os
@@ -38,11 +38,10 @@ class Results:
     def __init__(self, results_dir, manifest):
         self.dir = results_dir
         self.runs = []  # (name, group, angle, summary or None)
-        with open(manifest) as f:
-            for row in csv.DictReader(f):
-                path = os.path.join(results_dir, row["name"], "summary.csv")
-                s = read_summary(path) if os.path.exists(path) else None
-                self.runs.append((row["name"], row["group"], float(row["angle_deg"]), s))
+        for row in records(manifest):
+            path = os.path.join(results_dir, row["name"], "summary.csv")
+            s = read_summary(path) if os.path.exists(path) else None
+            self.runs.append((row["name"], row["group"], float(row["angle_deg"]), s))
         self._tables = {}
 
     def group(self, name):

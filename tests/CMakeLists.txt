@@ -39,7 +39,7 @@ set_tests_properties(pipeline_smoke_end_to_end PROPERTIES TIMEOUT 1200 RUN_SERIA
 
 # The committed LAMMPS dumps of the two-body test are LAMMPS's own: regenerated and compared when lmp is
 # installed (`make compare-lammps` and `make bench` install it), skipped otherwise.
-add_test(NAME lammps_reference_dumps COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/lammps/make_reference.py --check)
+add_test(NAME lammps_reference_dumps COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/lammps/make_reference.py --check --build ${CMAKE_BINARY_DIR})
 set_tests_properties(lammps_reference_dumps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # LAMMPS's grains as flatchute snapshots, through a restart and back (compare_lammps.py maps).
 add_test(NAME lammps_restart_as_snapshot COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/lammps/restart_snapshot_check.py ${CMAKE_BINARY_DIR})
@@ -118,5 +118,10 @@ add_test(NAME referee_check_rows COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/te
 add_test(NAME step_outcomes COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/step_check.py)
 # The fidelity report's table, parting and figure from series whose numbers are known by hand.
 add_test(NAME fidelity_report COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/fidelity_report_check.py)
-# Every include points down the layers (docs/architecture.md).
+# Every include and pipeline import points down the layers, no Python file edits sys.path (docs/architecture.md).
 add_test(NAME includes_point_down_the_layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/architecture/check_layers.py)
+
+# The pipeline is a Python package run from the repository's root (`python3 -m pipeline.…`, Make sets
+# PYTHONPATH so): every test finds it there, whatever directory CTest starts it in.
+get_property(every_test DIRECTORY PROPERTY TESTS)
+set_property(TEST ${every_test} APPEND PROPERTY ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}")

@@ -41,7 +41,7 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 //! The whole text of PATH, or of PATH.gz when only that exists (a committed table over 2 MiB is
-//! committed gzipped: pipeline/campaign.py).
+//! committed gzipped: pipeline/campaign/commit.py).
 std::string read_text(const std::string& path) {
   if (!std::filesystem::exists(path) && std::filesystem::exists(path + ".gz")) {
     gzFile in = gzopen((path + ".gz").c_str(), "rb");

@@ -30,8 +30,8 @@ import subprocess
 import sys
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from lammps_model import lammps_variables, write_lammps_data_from_snapshot  # noqa: E402
+from pipeline import ROOT
+from pipeline.comparison.lammps_model import channel_command, resolved_config, write_lammps_data_from_snapshot
 THETA = 21.0
 # The performance issue's estimate of the paper's reproduction: 11 angles × 10,400 grains × 1.3e7 steps.
 PAPER_PARTICLE_STEPS = 1.5e12
@@ -115,14 +115,12 @@ def host_gaps(gaps_probe):
     return json.loads(run([gaps_probe, "1"]))
 
 
-def time_lammps(lmp, data, grains, steps, side_walls, width):
-    cmd = ONE_CORE + ["mpirun", "--allow-run-as-root", "--bind-to", "none", "-np", "1", lmp,
-                      "-in", os.path.join(ROOT, "pipeline/lammps/channel.lmp"), "-log", "none", "-screen", "log.screen",
-                      "-var", "data", data, "-var", "model", os.path.join(ROOT, "pipeline/lammps/model.lmp"),
-                      "-var", "ybound", "f" if side_walls else "p", "-var", "width", repr(width), "-var", "skin", "0.3",
-                      "-var", "dt", "1e-4", "-var", "steps", str(steps), "-var", "series_every", str(steps),
-                      "-var", "series", os.path.join(os.path.dirname(data), "lammps-series.csv")]
-    cmd += lammps_variables(THETA)
+def time_lammps(sim, data, grains, steps):
+    """LAMMPS's particle-steps per second on one core, on the channel of the flatchute state's own
+    settings (the resolved config of the bench's flatchute runs), and its command."""
+    config = resolved_config(sim, os.path.join(ROOT, "data/presets/channel.toml"), [f"geometry.angle_deg={THETA}"])
+    cmd = ONE_CORE + channel_command(config, data, steps, os.path.join(os.path.dirname(data), "lammps-series.csv"),
+                                     steps, screen="log.screen")
     env = dict(os.environ, OMP_NUM_THREADS="1")
     run(cmd, env=env, cwd=os.path.dirname(data))
     text = open(os.path.join(os.path.dirname(data), "log.screen")).read()
@@ -140,7 +138,7 @@ def stream_bandwidth(build):
     return [json.loads(line) for line in text.splitlines() if line.startswith("{")]
 
 
-def time_state(name, state, args, sim, baseline, lmp, gaps_probe, out):
+def time_state(name, state, args, sim, baseline, gaps_probe, out):
     """One state's interleaved rounds (ours on 1 and 2 threads, two 1-thread runs, LAMMPS, the baseline),
     their medians, the ratios round by round, and the peak memory: the row of latest.json."""
     data = os.path.join(out, name, "state.data")
@@ -165,7 +163,7 @@ def time_state(name, state, args, sim, baseline, lmp, gaps_probe, out):
                 rates[f"baseline_{threads}_thread"].append(
                     time_flatchute(baseline, state, args.steps, threads, os.path.join(out, name, f"base{threads}"))[0])
         rates["flatchute_2_runs_1_thread"].append(time_two_runs(sim, state, args.steps, os.path.join(out, name, "pair")))
-        rates["lammps_1_rank"].append(time_lammps(lmp, data, n, args.steps, True, 68.0)[0])
+        rates["lammps_1_rank"].append(time_lammps(sim, data, n, args.steps)[0])
     for side, all_rates in rates.items():
         row[side] = statistics.median(all_rates)
         row[f"{side}_all"] = all_rates
@@ -281,7 +279,7 @@ def main():
     if baseline:
         result["baseline"] = {"binary": baseline, "version": run([baseline, "--version"]).splitlines()[0].strip()}
     for name, state in states.items():
-        result["states"][name] = time_state(name, state, args, sim, baseline, lmp, gaps_probe, out)
+        result["states"][name] = time_state(name, state, args, sim, baseline, gaps_probe, out)
     result["stream"] = stream_bandwidth(args.build)
     with open(os.path.join(out, "latest.json"), "w") as f:
         json.dump(result, f, indent=2)

@@ -20,7 +20,7 @@ volatile std::sig_atomic_t stop_signal = 0;
 extern "C" void request_stop(int signal) { stop_signal = signal; }
 
 // A stop asked at any moment, even before the run starts, is a checkpointed stop, never a kill: the
-// handlers go in first, then the signals are unblocked (pipeline/step.py starts us with them blocked,
+// handlers go in first, then the signals are unblocked (pipeline/provenance/step.py starts us with them blocked,
 // so that one sent while we load is held until here).
 // SIGHUP (a closed terminal or ssh session) stops the run the same way: a checkpoint, not a loss.
 void catch_stop_signals() {

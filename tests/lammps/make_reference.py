@@ -7,7 +7,7 @@ to LAMMPS (Debian's `lmp`, gran/hooke/history + wall/gran hooke/history, pipelin
 and writes its dump, every 10 steps: id, position, velocity, angular velocity, in reduced units
 (D, sqrt(gD), sqrt(g/D)). tests/unit/test_lammps_variant.cpp compares flatchute with these dumps.
 
-    tests/lammps/make_reference.py [--out DIR]      # default: tests/data/lammps (the committed dumps)
+    tests/lammps/make_reference.py [--out DIR] [--build BUILD]   # default: tests/data/lammps (the committed dumps)
     tests/lammps/make_reference.py --check          # regenerate in a scratch folder, compare with the
                                                     # committed dumps to 1e-12; exit 77 without lmp
 """
@@ -18,26 +18,23 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 DATA = os.path.join(ROOT, "tests", "data", "lammps")
-sys.path.insert(0, os.path.join(ROOT, "pipeline"))
-from lammps_model import lammps_variables, write_lammps_data  # noqa: E402
+from pipeline.comparison.lammps_model import LAMMPS_INPUTS, lammps_variables, mpirun_lmp, resolved_config, write_lammps_data  # noqa: E402,E501
 
 SCENARIOS = ["normal", "oblique", "walls", "rolling", "perched"]
 DUMP_EVERY = 10
 SKIPPED = 77  # CTest's SKIP_RETURN_CODE for the --check test
 
 
-def run_scenario(lmp, name, out):
-    with open(os.path.join(DATA, f"{name}.toml"), "rb") as f:
-        cfg = tomllib.load(f)
+def run_scenario(sim, name, out):
+    # The scenario as flatchute resolves it (its defaults filled in): geometry, dt, contact tables, gravity.
+    cfg = resolved_config(sim, os.path.join(DATA, f"{name}.toml"), [f'initial.file="{os.path.join(DATA, name)}.csv"'])
     with open(os.path.join(DATA, f"{name}.csv")) as f:
         rows = list(csv.DictReader(f))
-    geometry, integration = cfg["geometry"], cfg["integration"]
-    dt = integration["dt"]
+    geometry, dt = cfg["geometry"], cfg["integration"]["dt"]
     steps = round(cfg["run"]["duration"] / dt)
     work = tempfile.mkdtemp(prefix=f"lammps-{name}-")
     data = os.path.join(work, "grains.data")
@@ -47,13 +44,11 @@ def run_scenario(lmp, name, out):
                       list(zip(column("wx"), column("wy"), column("wz"))),
                       geometry["length"], geometry["width"], 20.0, f"two-body scenario {name}")
     dump = os.path.join(out, f"{name}.dump")
-    cmd = ["mpirun", "--allow-run-as-root", "-np", "1", lmp, "-in", os.path.join(HERE, "two_body.lmp"),
-           "-log", "none", "-screen", "none",
-           "-var", "data", data, "-var", "model", os.path.join(ROOT, "pipeline", "lammps", "model.lmp"),
-           "-var", "dump", dump, "-var", "every", str(DUMP_EVERY), "-var", "steps", str(steps),
-           "-var", "dt", repr(dt), "-var", "width", repr(geometry["width"]),
-           "-var", "ybound", "f" if geometry.get("side_walls", True) else "p"]
-    cmd += lammps_variables(geometry.get("angle_deg", 0.0), geometry.get("gravity", 1.0))
+    cmd = mpirun_lmp() + ["-in", os.path.join(HERE, "two_body.lmp"), "-log", "none", "-screen", "none",
+                          "-var", "data", data, "-var", "model", os.path.join(LAMMPS_INPUTS, "model.lmp"),
+                          "-var", "dump", dump, "-var", "every", str(DUMP_EVERY), "-var", "steps", str(steps),
+                          "-var", "dt", repr(dt), "-var", "width", repr(geometry["width"]),
+                          "-var", "ybound", "f" if geometry["side_walls"] else "p"] + lammps_variables(cfg)
     subprocess.run(cmd, check=True, cwd=work, env=dict(os.environ, OMP_NUM_THREADS="1"))
     shutil.rmtree(work)
     return dump
@@ -77,6 +72,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default=DATA)
     ap.add_argument("--check", action="store_true")
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="the build whose flatchute-sim resolves the scenarios")
     args = ap.parse_args()
     lmp = shutil.which("lmp")
     if not lmp:
@@ -85,7 +81,7 @@ def main():
     out = tempfile.mkdtemp(prefix="lammps-reference-") if args.check else args.out
     worst = 0.0
     for name in SCENARIOS:
-        dump = run_scenario(lmp, name, out)
+        dump = run_scenario(os.path.join(args.build, "bin", "flatchute-sim"), name, out)
         if args.check:
             ours, committed = read_dump(dump), read_dump(os.path.join(DATA, f"{name}.dump"))
             if ours.keys() != committed.keys():

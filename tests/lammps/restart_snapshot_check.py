@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""LAMMPS's grains as flatchute snapshots (pipeline/lammps_model.py, used by `compare_lammps.py maps`):
+"""LAMMPS's grains as flatchute snapshots (pipeline/comparison/lammps_model.py, used by the comparison's maps):
 a snapshot of ours given to LAMMPS as a data file, written by LAMMPS as a restart, dumped by
 pipeline/lammps/restart_dump.lmp and converted back must hold the same grains to the last bit, and
 flatchute-analyze must measure it as it measures the original. Exit 77 (skipped) without lmp.
@@ -14,11 +14,9 @@ import sys
 import h5py
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.join(ROOT, "pipeline"))
-from lammps_model import write_lammps_data_from_snapshot, write_snapshot_from_lammps_dump  # noqa: E402
-from results import read_summary  # noqa: E402
+from pipeline.comparison.lammps_model import (LAMMPS_INPUTS, mpirun_lmp, write_lammps_data_from_snapshot,
+                                              write_snapshot_from_lammps_dump)
+from pipeline.results import read_summary
 
 lmp = shutil.which("lmp")
 if lmp is None:
@@ -36,7 +34,7 @@ theirs = os.path.join(work, "theirs")
 os.makedirs(os.path.join(theirs, "snapshots"))
 shutil.copy(os.path.join(ours, "config.toml"), theirs)
 shutil.copy(os.path.join(ours, "series.csv"), theirs)
-lammps = ["mpirun", "--allow-run-as-root", "-np", "1", lmp, "-log", "none", "-screen", "none"]
+lammps = mpirun_lmp() + ["-log", "none", "-screen", "none"]
 data, restart, dump = (os.path.join(work, n) for n in ("state.data", "state.restart", "dump.txt"))
 for index in (2, 3):  # the analysis window t = 2 … 3
     original = os.path.join(ours, "snapshots", f"snap_{index:06d}.h5")
@@ -48,7 +46,7 @@ for index in (2, 3):  # the analysis window t = 2 … 3
         f.write(f"units lj\natom_style sphere\nboundary p f f\nread_data {data}\n"
                 f"reset_timestep {index * 10000}\nwrite_restart {restart}\n")
     subprocess.run(lammps + ["-in", os.path.join(work, "write_restart.lmp")], check=True)
-    subprocess.run(lammps + ["-in", os.path.join(ROOT, "pipeline", "lammps", "restart_dump.lmp"),
+    subprocess.run(lammps + ["-in", os.path.join(LAMMPS_INPUTS, "restart_dump.lmp"),
                              "-var", "restart", restart, "-var", "dump", dump], check=True)
     converted = os.path.join(theirs, "snapshots", f"snap_{index:06d}.h5")
     assert write_snapshot_from_lammps_dump(dump, converted, config, float(index)) == index * 10000

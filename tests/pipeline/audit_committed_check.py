@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""make audit on a committed campaign (pipeline/audit_committed.py, issue 40), on the paper preset's
+"""make audit on a committed campaign (pipeline/provenance/audit_committed.py, issue 40), on the paper preset's
 committed results without replays: every file traced, each run's tables made again from its committed
 averages to single precision, the fits, check-published.md and the figures the same; then on a copy whose fits table
 and one summary value were edited: the trace names both, the re-derived fits and tables differ, exit 1.
@@ -12,7 +12,7 @@ import tempfile
 
 build = os.path.abspath(sys.argv[1])
 root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-audit = [sys.executable, os.path.join(root, "pipeline", "audit_committed.py"), "--preset", "paper", "--build", build,
+audit = [sys.executable, "-m", "pipeline.provenance.audit_committed", "--preset", "paper", "--build", build,
          "--replay", "none"]
 report = os.path.join(tempfile.mkdtemp(), "audit.md")
 ok = subprocess.run(audit + ["--report", report], capture_output=True, text=True, cwd=root)
@@ -38,8 +38,7 @@ print("audit of a committed campaign: the paper preset traced and made again (ta
       "check the same); an edited fits table and summary value named by the trace and the re-derivation, exit 1")
 
 # The engine a replay takes: the run's own engine version, logged by its simulate events (1 before they did).
-sys.path.insert(0, os.path.join(root, "pipeline"))
-import audit_committed as a  # noqa: E402
+import pipeline.provenance.audit_committed as a  # noqa: E402
 
 assert a.engine_version_of(open(os.path.join(root, "sim", "core", "version.hpp")).read()) >= 1
 assert a.engine_version_of("code_commit: x\nengine_version: 3\n") == 3 and a.engine_version_of("code_commit: x\n") == 1

@@ -9,7 +9,7 @@ root=$1 build=$2
 cd "$root"
 work="$build/test-scratch/campaign-commit"
 rm -rf "$work" && mkdir -p "$work"
-campaign() { /usr/bin/python3 pipeline/campaign.py "$1" --preset smoke --build "$build" "${@:2}"; }
+campaign() { /usr/bin/python3 -m pipeline.campaign "$1" --preset smoke --build "$build" "${@:2}"; }
 runs=$(sed 1d data/runs/smoke/manifest.csv | cut -d, -f1)
 
 # The reference: the whole preset in one go.
@@ -68,7 +68,7 @@ grep '^regime,' "$work/reanalysed/summary.csv" | cut -d, -f5 > "$work/label.agai
 grep '^regime,' "$work/data/results/smoke/$run/summary.csv" | cut -d, -f5 | cmp - "$work/label.again" ||
   { echo "the committed single-precision averages give another label"; exit 1; }
 # The figures from the runs committed so far, into the data folder, naming the runs drawn.
-/usr/bin/python3 pipeline/figures_so_far.py --preset smoke --build "$build" --work "$work/so-far" --data "$work/data" > "$work/so-far.log"
+/usr/bin/python3 -m pipeline.report.figures_so_far --preset smoke --build "$build" --work "$work/so-far" --data "$work/data" > "$work/so-far.log"
 test "$(ls "$work"/data/results/smoke/figures/*.png | wc -l)" -ge 16 || { echo "figures-so-far drew too few"; cat "$work/so-far.log"; exit 1; }
 grep -q "6 of 6 runs (a8, a15" "$work/data/results/smoke/figures/README.md" || { echo "figures/README.md does not name the runs"; exit 1; }
 # Once every run is done: fits, figures and the check, drawn from the committed results.
@@ -78,7 +78,7 @@ test "$figures" -ge 16 || { echo "only $figures figures committed"; exit 1; }
 grep -q '^| θ_min, side walls' "$work/data/results/smoke/check-published.md" || { echo "no check-published.md"; exit 1; }
 # Every committed file a reader takes is logged (commits.jsonl: the commit's own transformations), and so
 # are the figures and the check table the commit made.
-/usr/bin/python3 "$root/pipeline/committed.py" verify "$work/data/results/smoke" ||
+/usr/bin/python3 -m pipeline.provenance.committed verify "$work/data/results/smoke" ||
   { echo "committed files the logs do not explain"; exit 1; }
 for step in commit:figures commit:check-published commit:fits-main; do
   grep -q "\"step\": \"$step\"" "$work/data/results/smoke/commits.jsonl" || { echo "commits.jsonl has no $step"; exit 1; }

@@ -16,7 +16,7 @@ import types
 
 build = os.path.abspath(sys.argv[1])
 root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-campaign = [sys.executable, os.path.join(root, "pipeline", "campaign.py")]
+campaign = [sys.executable, "-m", "pipeline.campaign"]
 
 
 def run_campaign(binaries, work):
@@ -51,13 +51,13 @@ failing = run_campaign(fake, tempfile.mkdtemp())
 assert failing.returncode == 1, (failing.returncode, failing.stdout, failing.stderr)
 assert "segment(s) failed: pbc_a6" in failing.stderr, failing.stderr
 # A SIGTERM at once, or soon, after a segment starts: stopped (exit 75) or done (0), never killed.
-sys.path.insert(0, os.path.join(root, "pipeline"))
-import campaign  # noqa: E402
+from pipeline.campaign.local import start_segment  # noqa: E402
+from pipeline.campaign.segment import segment_command  # noqa: E402
 work = tempfile.mkdtemp()
 os.makedirs(os.path.join(work, "runs", "smoke"))
 args = types.SimpleNamespace(preset="smoke", build=build, work=work, data=work, segment_time=None)
 for delay in (0, 0.02, 0.2, 1):
-    p = campaign.start_segment(campaign.segment_command(args, "pbc_a6"))
+    p = start_segment(segment_command(args, "pbc_a6"))
     time.sleep(delay)
     p.send_signal(signal.SIGTERM)
     assert p.wait(timeout=300) in (0, 75), (delay, p.returncode)

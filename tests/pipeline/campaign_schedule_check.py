@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The local campaign's schedule (pipeline/campaign.py, `run` on this machine) with stand-in segments
+"""The local campaign's schedule (pipeline/campaign, `run` on this machine) with stand-in segments
 that only wait out their run's seconds: runs start on one thread each while others wait; once none
 waits, the slot a finished run frees goes to the run still going, stopped (exit 75) and started again
 on two threads from where it stopped; at the deadline every segment is stopped and none started again.
@@ -10,8 +10,7 @@ import sys
 import tempfile
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-import campaign  # noqa: E402
+from pipeline.campaign import cost, local
 
 # A run's stand-in: it works until its seconds are spent (over all its segments, kept in a file) or until
 # SIGTERM (started with it blocked, as every segment is), and exits as a simulation does: 0 finished,
@@ -57,10 +56,10 @@ def schedule(seconds, hours, segment_time=None, ends=None):
             ends.append((run, until))
         return ["/usr/bin/python3", "-c", SEGMENT, str(seconds[run]), os.path.join(work, run), repr(until or 1e9)]
 
-    campaign.segment_command, campaign.analyse = segment_command, lambda preset, run: analysed.append(run)
+    local.segment_command, local.analyse = segment_command, lambda preset, run: analysed.append(run)
     args = argparse.Namespace(hours=hours, jobs=2, progress_every=3600, groups=None, order="preset",
                               segment_time=segment_time)
-    campaign.run_here(args, StandInPreset(work, seconds))
+    local.run_here(args, StandInPreset(work, seconds))
     return started, analysed, work
 
 
@@ -91,9 +90,9 @@ def main():
     # The cost model schedules the same way (make campaign-estimate's makespan): runs of 1, 1 and 4 h on 2
     # cores, longest first, end at 2 h but for the 4-h run's last 2 h, which the freed core speeds up by
     # SECOND_THREAD; in the given order the 4-h run starts at 1 h, alone, on both cores.
-    longest, in_order = campaign.campaign_estimate.makespan([1, 1, 4], 2)
-    expect(abs(longest - (2 + 2 / campaign.campaign_estimate.SECOND_THREAD)) < 1e-9, f"estimated makespan {longest}")
-    expect(abs(in_order - (1 + 4 / campaign.campaign_estimate.SECOND_THREAD)) < 1e-9, f"in preset order {in_order}")
+    longest, in_order = cost.makespan([1, 1, 4], 2)
+    expect(abs(longest - (2 + 2 / cost.SECOND_THREAD)) < 1e-9, f"estimated makespan {longest}")
+    expect(abs(in_order - (1 + 4 / cost.SECOND_THREAD)) < 1e-9, f"in preset order {in_order}")
     print("campaign schedule: a freed slot goes to the run still going (2 threads), the deadline stops all; the cost "
           "model's makespan schedules the same way")
 

@@ -11,9 +11,9 @@ import subprocess
 import sys
 import types
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-from campaign import at_rest_since, current_speed  # noqa: E402
-from stop_rule import rest_interval  # noqa: E402
+from pipeline.campaign.preset import at_rest_since
+from pipeline.campaign.status import current_speed
+from pipeline.campaign.stop_rule import rest_interval
 
 build = sys.argv[1]
 work = os.path.join(build, "test-scratch", "campaign_status")

@@ -1,15 +1,12 @@
 #!/usr/bin/python3
-"""The referee's check (pipeline/claims.py, pipeline/check_published.py) on synthetic tables with known
+"""The referee's check (pipeline/report/claims.py, pipeline/report/check_published.py) on synthetic tables with known
 answers: each kind of row passes on what the paper describes and FAILs on its opposite. Run by CTest."""
 import math
-import os
-import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-import check_published as cp  # noqa: E402
-import claims as c  # noqa: E402
+import pipeline.report.check_published as cp
+import pipeline.report.claims as c
 
 W = 68.0
 ys = np.arange(0.125, W, 0.25)

@@ -4,12 +4,10 @@
 replaces it whole. Run by CTest."""
 import os
 import signal
-import sys
 import tempfile
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-import campaign  # noqa: E402
+from pipeline.campaign.commit import staged
 
 root = tempfile.mkdtemp()
 target = os.path.join(root, "a21")
@@ -18,7 +16,7 @@ with open(os.path.join(target, "summary.csv"), "w") as f:
     f.write("old\n")
 pid = os.fork()
 if pid == 0:  # a commit that is killed half-way: summary written, the rest not yet
-    with campaign.staged(target) as partial:
+    with staged(target) as partial:
         with open(os.path.join(partial, "summary.csv"), "w") as f:
             f.write("new\n")
         time.sleep(60)
@@ -30,7 +28,7 @@ while not os.path.exists(os.path.join(target + ".partial", "summary.csv")):
 os.kill(pid, signal.SIGKILL)
 os.waitpid(pid, 0)
 assert sorted(os.listdir(target)) == ["summary.csv"] and open(os.path.join(target, "summary.csv")).read() == "old\n"
-with campaign.staged(target) as partial:  # the next commit, whole
+with staged(target) as partial:  # the next commit, whole
     for name in ("summary.csv", "events.jsonl"):
         with open(os.path.join(partial, name), "w") as f:
             f.write("new\n")

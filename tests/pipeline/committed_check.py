@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Edited committed results are refused by every reader (issue 41): on a copy of the quick preset's
-committed results, pipeline/committed.py explains every file by a logged SHA-256; one value changed in a
+committed results, pipeline/provenance/committed.py explains every file by a logged SHA-256; one value changed in a
 run's summary.csv, or a fits table, is named and refused by committed.py and by check_published.py (no
 table written); with --accept-edited they read it and the table says it was made from edited files; a
 file no event names is refused too. Run by CTest."""
@@ -11,8 +11,7 @@ import sys
 import tempfile
 
 root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-sys.path.insert(0, os.path.join(root, "pipeline"))
-import committed  # noqa: E402
+from pipeline.provenance import committed  # noqa: E402
 
 results = os.path.join(tempfile.mkdtemp(), "quick")
 shutil.copytree(os.path.join(root, "data", "results", "quick"), results)
@@ -23,7 +22,7 @@ def check_published(*extra):
     table = os.path.join(os.path.dirname(results), "check.md")
     if os.path.exists(table):
         os.remove(table)
-    r = subprocess.run([sys.executable, os.path.join(root, "pipeline", "check_published.py"), "--results", results,
+    r = subprocess.run([sys.executable, "-m", "pipeline.report.check_published", "--results", results,
                         "--manifest", os.path.join(root, "data", "runs", "quick", "manifest.csv"),
                         "--published", os.path.join(root, "data", "published.toml"), "--markdown", table, *extra],
                        capture_output=True, text=True)
@@ -50,7 +49,7 @@ with open(os.path.join(results, "a15", "extra.csv"), "w") as f:
 named = {os.path.relpath(p, results): why for p, why in committed.unexplained(results)}
 assert named == {"fits-main/fits.csv": "its SHA-256 differs from the one its log gives (edited or damaged?)",
                  "a15/extra.csv": "no logged event names it"}, named
-verify = subprocess.run([sys.executable, os.path.join(root, "pipeline", "committed.py"), "verify", results],
+verify = subprocess.run([sys.executable, "-m", "pipeline.provenance.committed", "verify", results],
                         capture_output=True, text=True)
 assert verify.returncode == 1 and "fits-main/fits.csv" in verify.stderr and "a15/extra.csv" in verify.stderr, verify.stderr
 print("committed results: a changed summary value, a changed fits table and an unlogged file are named and refused "

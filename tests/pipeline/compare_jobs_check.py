@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""make compare-lammps's jobs (pipeline/compare_lammps.py): while a job runs a comparison run, another
+"""make compare-lammps's jobs (pipeline/comparison/runner.py): while a job runs a comparison run, another
 job's start leaves it alone (no process, named as left to the other); the lock lives with the
 simulation it was passed to, so a killed job's LAMMPS still holds it; once that ends the run can be
 taken again. And `--nice` puts a simulation's session (its autogroup, or the process without them) at
@@ -9,8 +9,7 @@ import subprocess
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-import compare_lammps  # noqa: E402
+from pipeline.comparison import runner as compare_lammps
 
 
 def expect(condition, what):

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""`make crate`'s --check (pipeline/crate.py): a small valid RO-Crate passes, and each way of breaking
+"""`make crate`'s --check (pipeline/provenance/crate.py): a small valid RO-Crate passes, and each way of breaking
 it (the context, the root's license, a file's bytes or its entity, a step's result or time, a
 repeated @id) is named as its problem. Run by CTest."""
 import copy
@@ -9,8 +9,7 @@ import os
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-from crate import CONTEXT, SPEC, check  # noqa: E402
+from pipeline.provenance.crate import CONTEXT, SPEC, check
 
 
 def valid_crate(folder):

@@ -37,11 +37,11 @@ if not os.path.exists(log):
     work = tempfile.mkdtemp()
     log = os.path.join(work, "events.jsonl")
     out = os.path.join(work, "out.txt")
-    subprocess.run([sys.executable, os.path.join(root, "pipeline", "step.py"), "--log", log, "--name", "t",
+    subprocess.run([sys.executable, "-m", "pipeline.provenance.step", "--log", log, "--name", "t",
                     "--binaries", os.path.join(build, "bin"), "--out", out, "--", "sh", "-c", f"echo x > {out}"],
                    check=True, capture_output=True)
 crate_path = os.path.join(tempfile.mkdtemp(), "ro-crate-metadata.json")
-subprocess.run([sys.executable, os.path.join(root, "pipeline", "crate.py"), "--log", log, "--out", crate_path],
+subprocess.run([sys.executable, "-m", "pipeline.provenance.crate", "--log", log, "--out", crate_path],
                check=True, capture_output=True)
 crate = json.load(open(crate_path))
 expanded = jsonld.expand(crate, {"documentLoader": offline_loader, "base": "file:///crate/"})

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The fidelity report (pipeline/fidelity_report.py, `compare_lammps.py report`) from series made up
+"""The fidelity report (pipeline/comparison/report.py, `compare_lammps.py report`) from series made up
 for the test, whose window means and partings are known by hand: the table's cells, the signed
 parting, a run still going, and the figure. Run by CTest."""
 import os
@@ -7,9 +7,8 @@ import shutil
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-from compare_lammps import window_mean  # noqa: E402
-from fidelity_report import write_report  # noqa: E402
+from pipeline.comparison.runner import window_mean
+from pipeline.comparison.report import write_report
 
 
 def run(name, model, code="flatchute", duration=500):

@@ -1,21 +1,18 @@
 #!/usr/bin/python3
-"""No committed file over LARGEST_COMMITTED_FILE (pipeline/campaign.py). A run's table over it is
+"""No committed file over LARGEST_COMMITTED_FILE (pipeline/campaign). A run's table over it is
 committed gzipped (copy_files): the same bytes on a second commit, the plain copy of an earlier commit
 removed, and read back by paper_figures/common.py read_table as the table itself; a small table is
 copied as it is. Averages whose single-precision copy is over it are left out with a note saying why
 (commit_averages); small ones are committed, and an earlier note removed. Run by CTest."""
 import filecmp
 import os
-import sys
 import tempfile
 
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
-sys.path.insert(0, os.path.join(root, "pipeline"))
-sys.path.insert(0, os.path.join(root, "paper_figures"))
 import h5py  # noqa: E402
 import numpy as np  # noqa: E402
-from campaign import LARGEST_COMMITTED_FILE, commit_averages, copy_files  # noqa: E402
-from common import read_table  # noqa: E402
+from pipeline.campaign.commit import LARGEST_COMMITTED_FILE, commit_averages, copy_files  # noqa: E402
+from paper_figures.common import read_table  # noqa: E402
 
 with tempfile.TemporaryDirectory() as scratch:
     run, first, second = (os.path.join(scratch, d) for d in ("run", "commit1", "commit2"))

@@ -1,12 +1,9 @@
 #!/usr/bin/python3
-"""θ_min from a sweep (pipeline/onset.py): bracketed, or the bound a one-sided sweep gives, and the
+"""θ_min from a sweep (pipeline/report/onset.py): bracketed, or the bound a one-sided sweep gives, and the
 verdict against a paper range: a bound outside the range ± tolerance contradicts it, one overlapping
 it decides nothing. Run by CTest."""
-import os
-import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline"))
-from onset import Onset, onset  # noqa: E402
+from pipeline.report.onset import Onset, onset
 
 # The paper's side-wall sweep shape: stopped at 13°, flowing from 14°.
 assert onset([(13, False), (14, True), (15, True)]) == Onset("at", 14)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""What the sensitivity campaign measured on the paper's check (pipeline/sensitivity_verdicts.py):
+"""What the sensitivity campaign measured on the paper's check (pipeline/report/sensitivity_verdicts.py):
 1. the verdicts as stated: branch (a realisation reaches the paper's value: k of n, seed 1 counted),
    moved (only a variant does), robust (neither), holds / varies (the row passes; every stand-in too /
    not), pending (nothing committed yet), the realisations' mean and spread;
@@ -11,10 +11,9 @@ import sys
 import tomllib
 
 root = os.path.abspath(sys.argv[1])
-sys.path.insert(0, os.path.join(root, "pipeline"))
-from check_published import check, flowing  # noqa: E402
-from results import Results, read_summary  # noqa: E402
-from sensitivity_verdicts import Verdicts  # noqa: E402
+from pipeline.report.check_published import check, flowing  # noqa: E402
+from pipeline.results import Results, read_summary  # noqa: E402
+from pipeline.report.sensitivity_verdicts import Verdicts  # noqa: E402
 
 v = Verdicts.__new__(Verdicts)
 v.seen, v.pending = {}, {}

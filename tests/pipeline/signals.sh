@@ -39,10 +39,10 @@ test ! -e "$work/hung_up/finished.txt" || { echo "the run finished before SIGHUP
 "$sim" "${args[@]}" --out "$work/hung_up" --resume --quiet
 diff -r "$work/straight" "$work/hung_up" > /dev/null || { echo "the run resumed after SIGHUP differs from the straight one"; exit 1; }
 echo "SIGHUP: checkpoint, exit 0, and the resumed run is the same bytes"
-# A stop asked while the step is still starting (pipeline/step.py launching the simulation, which loads)
+# A stop asked while the step is still starting (pipeline/provenance/step.py launching the simulation, which loads)
 # is held until the simulation can checkpoint: never a kill.
 rm -rf "$work/early"
-/usr/bin/python3 "$(dirname "$0")/../../pipeline/step.py" --log "$work/events.jsonl" --binaries "$build/bin" --name simulate:early \
+/usr/bin/python3 -m pipeline.provenance.step --log "$work/events.jsonl" --binaries "$build/bin" --name simulate:early \
   --out-dir "$work/early" --keep-on-failure --done-file "$work/early/finished.txt" -- \
   "$sim" "${args[@]}" --out "$work/early" --quiet > "$work/early.out" &
 # Once step.py has begun (it prints the command before starting it): before its first line the
@@ -58,7 +58,7 @@ echo "SIGTERM while starting: held until the checkpoint, and the resumed run is 
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 rm -rf "$work/audit" && mkdir -p "$work/audit"
 echo '{"id": 1, "step": "noop", "status": "ok", "command": ["true"], "outputs": {}}' > "$work/audit/events.jsonl"
-(cd "$root" && exec /usr/bin/python3 pipeline/audit.py --log "$work/audit/events.jsonl" --build "$work/audit" \
+(cd "$root" && exec /usr/bin/python3 -m pipeline.provenance.audit --log "$work/audit/events.jsonl" --build "$work/audit" \
   > "$work/audit/out" 2>&1) &
 audit=$!
 for _ in $(seq 50); do pgrep -f "$work/audit/audit-build" > /dev/null && break; sleep 0.1; done

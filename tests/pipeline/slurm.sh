@@ -60,12 +60,12 @@ slurmd
 for _ in $(seq 60); do sinfo --noheader --states=idle 2>/dev/null | grep -q test && break; sleep 0.5; done
 sinfo --noheader --states=idle | grep -q test || { echo "the test cluster did not come up"; cat "$cluster"/*.log; exit 1; }
 
-campaign=(/usr/bin/python3 pipeline/campaign.py run --preset smoke --build "$build")
+campaign=(/usr/bin/python3 -m pipeline.campaign run --preset smoke --build "$build")
 "${campaign[@]}" --work "$work/here" --hours 1 > "$work/here.log"
 # Segments of 1.5 of the runs' 3.5 time units: every job but each run's last stops and resubmits itself.
 timeout 900 "${campaign[@]}" --work "$work/slurm" --scheduler slurm --time 10 --grace 60 --segment-time 1.5 --wait \
   > "$work/slurm.log"
-/usr/bin/python3 pipeline/campaign.py status --preset smoke --build "$build" --work "$work/slurm" --scheduler slurm
+/usr/bin/python3 -m pipeline.campaign status --preset smoke --build "$build" --work "$work/slurm" --scheduler slurm
 
 resubmitted=$(cat "$work"/slurm/runs/smoke/*.slurm.log | grep -c "next segment is job" || true)
 test "$resubmitted" -gt 0 || { echo "no job was stopped and resubmitted "; exit 1; }

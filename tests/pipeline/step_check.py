@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""pipeline/step.py's four outcomes, each as its event and what it leaves on disk: ok (outputs hashed,
+"""pipeline/provenance/step.py's four outcomes, each as its event and what it leaves on disk: ok (outputs hashed,
 marker written), failed (outputs removed, or the output directory kept with --keep-on-failure), a
 declared output missing (failed, exit 1), a verdict (--ok-status: logged ok, outputs kept, its exit status
 passed on) and interrupted (exit 0 without the done file: exit 75,
@@ -13,13 +13,13 @@ import subprocess
 import sys
 import tempfile
 
-STEP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipeline", "step.py")
+STEP = ["/usr/bin/python3", "-m", "pipeline.provenance.step"]
 
 
 def step(work, shell, *options):
     """The exit status and the logged event of one step whose command is `sh -c SHELL` run in WORK."""
     log = os.path.join(work, "events.jsonl")
-    status = subprocess.run(["/usr/bin/python3", STEP, "--log", log, "--name", "t", "--binaries", work, *options,
+    status = subprocess.run([*STEP, "--log", log, "--name", "t", "--binaries", work, *options,
                              "--", "sh", "-c", shell], cwd=work, capture_output=True).returncode
     with open(log) as f:
         return status, json.loads(f.readlines()[-1])
@@ -62,7 +62,7 @@ def main():
         os.makedirs(folder)
         os.mkfifo(os.path.join(folder, "fifo"))
         log = os.path.join(work, "events.jsonl")
-        p = subprocess.Popen(["/usr/bin/python3", STEP, "--log", log, "--name", "t", "--binaries", work, "--out-dir",
+        p = subprocess.Popen([*STEP, "--log", log, "--name", "t", "--binaries", work, "--out-dir",
                               folder, "--done-file", done, "--", "sh", "-c", "echo d > dir/finished.txt"], cwd=work)
         with open(os.path.join(folder, "fifo"), "w") as fifo:  # opens once step.py reads it: the command has ended
             p.send_signal(signal.SIGTERM)

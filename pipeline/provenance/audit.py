@@ -18,7 +18,7 @@ import signal
 import subprocess
 import sys
 
-from event_log import latest_successful, sha256  # noqa: E402
+from pipeline.provenance.event_log import latest_successful, sha256
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("--log", required=True)

@@ -23,10 +23,10 @@ import os
 import sys
 import tomllib
 
-from stop_rule import REST_KINETIC_ENERGY, rest_interval
-from results import read_summary, read_table
+from pipeline import ROOT
+from pipeline.campaign.stop_rule import REST_KINETIC_ENERGY, rest_interval
+from pipeline.results import read_summary, read_table, records
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REFERENCE = os.path.join(ROOT, "data", "results", "paper")
 # initial.kind = "settled": the drop settles on a level channel first, at rest after ≈ 35 time units
 # (a 6 × 8 D channel: 35.5; docs/model.md), taken as 40 at the run's speed.
@@ -198,6 +198,20 @@ def check(references):
         print(f"| {r.name} | {m:.2f} | {h:.2f} | {ref} |")
     print(f"\nall {len(references)}: measured {measured:.1f} run-hours, predicted {predicted:.1f} "
           f"({100 * (predicted / measured - 1):+.0f} %)")
+
+
+def committed_cost(preset):
+    """(runs, particle-steps, wall seconds, core seconds) over the committed runs' cost.csv (a file
+    written before core_seconds was: one thread)."""
+    runs, particle_steps, seconds, core_seconds = 0, 0, 0.0, 0.0
+    for run in preset.runs:
+        path = os.path.join(preset.committed_results, run, "cost.csv")
+        if os.path.exists(path):
+            row = records(path)[0]
+            runs, particle_steps = runs + 1, particle_steps + int(row["particle_steps"])
+            seconds += float(row["wall_seconds"])
+            core_seconds += float(row.get("core_seconds") or row["wall_seconds"])
+    return runs, particle_steps, seconds, core_seconds
 
 
 def main():

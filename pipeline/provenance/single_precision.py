@@ -16,6 +16,8 @@ import sys
 import h5py
 import numpy as np
 
+# Part of every committed averages.h5 (its bytes, which `committed.py adopt` compares): the path is
+# the one the module had when the first copies were committed.
 NOTE = ("grids in single precision (pipeline/single_precision.py); the analysis tables beside it were "
         "computed from the run's full-precision file")
 

@@ -1,5 +1,5 @@
 """The names of the LAMMPS comparison's runs (make compare-lammps, docs/fidelity.md): how its runner
-(compare_lammps.py) and its report (fidelity_report.py) both label them."""
+(runner.py) and its report (report.py) both label them."""
 
 NAMES = {"flatchute": "flatchute default", "lammps": "flatchute, LAMMPS's readings", "lammps-code": "LAMMPS 20220106",
          "only-sliding_spring": "LAMMPS's sliding rule alone", "only-damping": "LAMMPS's damping alone",

@@ -11,15 +11,15 @@ the values of the realisations (their mean ± spread when numbers), of each vari
 - **robust**: neither does: the spread of the realisations and the variants stay off the paper's value;
 - **holds**: the paper's row passes and every stand-in too; **varies**: it passes, some stand-in fails;
 - **pending**: no stand-in is committed yet (the runs to come are named).
-A sweep's θ_min is the onset (pipeline/onset.py) of the group's own runs (with the paper's, when the
+A sweep's θ_min is the onset (pipeline/report/onset.py) of the group's own runs (with the paper's, when the
 group extends its sweep), judged against the paper's range as the table judges θ_min.
 """
 import math
 import re
 import tomllib
 
-from onset import onset
-from results import Results
+from pipeline.report.onset import onset
+from pipeline.results import Results
 
 NUMBER = re.compile(r"[-+]?\d+(?:\.\d*)?(?:e[-+]?\d+)?")
 

@@ -19,7 +19,9 @@ import subprocess
 import sys
 import tomllib
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from pipeline import ROOT
+from pipeline.results import records
+
 PY = "/usr/bin/python3"
 
 
@@ -100,8 +102,7 @@ def main():
     ap.add_argument("--data", default=os.path.join(ROOT, "data"), help="where the results are committed")
     args = ap.parse_args()
     committed = os.path.join(args.data, "results", args.preset)
-    with open(os.path.join(ROOT, "data", "runs", args.preset, "manifest.csv")) as f:
-        manifest = list(csv.DictReader(f))
+    manifest = records(os.path.join(ROOT, "data", "runs", args.preset, "manifest.csv"))
     done = [r for r in manifest if os.path.exists(os.path.join(committed, r["name"], "summary.csv"))]
     if not done:
         sys.exit(f"error: no run of the {args.preset} preset is committed in {committed} yet")

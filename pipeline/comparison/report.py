@@ -1,4 +1,4 @@
-"""The table and the figure of docs/fidelity.md from the comparison runs' series (pipeline/compare_lammps.py)."""
+"""The table and the figure of docs/fidelity.md from the comparison runs' series (pipeline/comparison/runner.py)."""
 import os
 
 import matplotlib
@@ -6,7 +6,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from comparison_runs import NAMES, label, start_name  # noqa: E402
+from pipeline.comparison.names import NAMES, label, start_name  # noqa: E402
 
 # When two runs from one state part: LAMMPS against the variant that is its model (round-off, then
 # chaos), our default against that variant (the readings), and each reading alone against the default
@@ -53,7 +53,7 @@ def write_report(runs, read_series, window_mean, out_dir):
         rows.append(f"| {r['angle']}°, {start_name(r['state'])} | {who} | {end} | " + " | ".join(cells) + " |")
     with open(os.path.join(out_dir, "table.md"), "w") as f:
         f.write("Mean translational kinetic energy per grain (mgD) and mean v_x (sqrt(gD)) over time windows "
-                "(sqrt(D/g)), from docs/fidelity/series/ (pipeline/compare_lammps.py report).\n\n")
+                "(sqrt(D/g)), from docs/fidelity/series/ (`python3 -m pipeline.comparison.runner report`).\n\n")
         f.write("\n".join(rows) + "\n")
     write_parting(runs, read_series, out_dir)
     angles = sorted({r["angle"] for r in runs})
@@ -99,5 +99,5 @@ def write_parting(runs, read_series, out_dir):
                 rows.append(f"| {angle}°, {start_name(state)} | {NAMES[a]} against {NAMES[b]} | " + " | ".join(cells) + " |")
     with open(os.path.join(out_dir, "parting.md"), "w") as f:
         f.write("Relative difference (KE_a − KE_b) / KE_b of the mean translational kinetic energy per grain of two runs "
-                "from one state, at times t (sqrt(D/g)), from docs/fidelity/series/ (pipeline/compare_lammps.py report).\n\n")
+                "from one state, at times t (sqrt(D/g)), from docs/fidelity/series/ (`python3 -m pipeline.comparison.runner report`).\n\n")
         f.write("\n".join(rows) + "\n")

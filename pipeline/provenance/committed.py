@@ -127,7 +127,7 @@ def record_event(results, step, outputs, inputs=None, note=None):
 
 def adopt(results, sources=None):
     """Logs the commit-made files (averages.h5, averages.txt, cost.csv, the fits) that no event explains."""
-    from single_precision import write_single_precision
+    from pipeline.provenance.single_precision import write_single_precision
     logged = {e["step"] for e in read_events(os.path.join(results, COMMITS))}
     bad = [p for p, _ in unexplained(results)]
     for name, path in result_dirs(results):

@@ -5,7 +5,7 @@
                        [--report FILE]
 
 1. Trace: every committed file a reader takes from data/results/PRESET/ is explained by a logged event
-   naming its SHA-256 (pipeline/committed.py); one that is not is named.
+   naming its SHA-256 (pipeline/provenance/committed.py); one that is not is named.
 2. Re-derive, with the current code, from the committed files alone:
    - each run's analysis tables from its committed averages and series (flatchute-analyze with the
      options its analyse event logged): the averages are committed in single precision, so the tables
@@ -25,7 +25,6 @@ The report (Markdown: per run and per derived file, match / MISMATCH / not repla
 compiler and ISA) is printed and written to --report. Exits 1 on any MISMATCH.
 """
 import argparse
-import csv
 import math
 import os
 import platform
@@ -35,10 +34,10 @@ import subprocess
 import sys
 import tempfile
 
-import committed
-from results import records, rows
+from pipeline import ROOT
+from pipeline.provenance import committed
+from pipeline.results import records, rows
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = "/usr/bin/python3"
 # The averages are committed in single precision (relative rounding 6e-8); the granular temperature
 # ⟨v²⟩ − ⟨v⟩² cancels by up to v_x²/T ≈ 200 (21°), so a field made again agrees to 1e-4 of its column's
@@ -133,7 +132,7 @@ def preset_fit_options(preset):
 
 def rederive_fits(binaries, preset, results, scratch):
     """[(fits-GROUP, verdict, detail)]."""
-    manifest = list(csv.DictReader(open(os.path.join(ROOT, "data", "runs", preset, "manifest.csv"))))
+    manifest = records(os.path.join(ROOT, "data", "runs", preset, "manifest.csv"))
     options, found = preset_fit_options(preset), []
     for fits in sorted(d for d in os.listdir(results) if d.startswith("fits-")):
         group = fits[len("fits-"):]
@@ -163,7 +162,7 @@ def rederive_check(preset, results, scratch):
     with_sensitivity = preset == "paper" and any(
         os.path.exists(os.path.join(sensitivity, d, "summary.csv")) for d in os.listdir(sensitivity)) \
         if os.path.isdir(sensitivity) else False
-    subprocess.run([PY, os.path.join(ROOT, "pipeline", "check_published.py"), "--results", results, "--manifest",
+    subprocess.run([PY, "-m", "pipeline.report.check_published", "--results", results, "--manifest",
                     os.path.join(ROOT, "data", "runs", preset, "manifest.csv"), "--published",
                     os.path.join(ROOT, "data", "published.toml"), "--markdown", mine]
                    + (["--explanations", explanations] if os.path.exists(explanations) else [])
@@ -226,7 +225,7 @@ def cheapest(results, runs, seconds=600):
 def replay(binaries, run_dir, scratch, threads):
     """(verdict, detail) of one run simulated again from t = 0 on `threads` threads (the bytes do not
     depend on them) and compared with its committed files."""
-    from single_precision import write_single_precision
+    from pipeline.provenance.single_precision import write_single_precision
     import h5py
     import numpy as np
     out = os.path.join(scratch, "replay", os.path.basename(run_dir))
@@ -279,7 +278,7 @@ def main():
     binaries, scratch = os.path.join(args.build, "bin"), tempfile.mkdtemp(prefix="audit-")
     runs = [r for r in sorted(os.listdir(results)) if os.path.exists(os.path.join(results, r, "events.jsonl"))]
     lines = [f"# Audit of the committed {args.preset} campaign", "",
-             f"Made by `make audit PRESET={args.preset}` (`pipeline/audit_committed.py`) with code "
+             f"Made by `make audit PRESET={args.preset}` (`pipeline/provenance/audit_committed.py`) with code "
              f"{subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, cwd=ROOT).stdout.strip()}"
              f" on {machine()}.", ""]
     bad = committed.unexplained(results)

@@ -17,9 +17,9 @@ import json
 import os
 import sys
 
-from event_log import latest_successful, sha256  # noqa: E402
+from pipeline import ROOT
+from pipeline.provenance.event_log import latest_successful, sha256
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SPEC = "https://w3id.org/ro/crate/1.1"
 # RO-Crate 1.1's context, and the one term we use that it lacks: each file's SHA-256, mapped as RO-Crate
 # 1.2's context maps it (a JSON-LD processor drops a term no context defines).

@@ -27,9 +27,9 @@ import subprocess
 import sys
 import tomllib
 
-from event_log import append_event, sha256  # noqa: E402
+from pipeline import ROOT  # noqa: E402
+from pipeline.provenance.event_log import append_event, sha256  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def hashes(paths, dirs=()):

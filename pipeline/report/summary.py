@@ -4,7 +4,7 @@ import argparse
 import math
 import os
 
-from results import Results
+from pipeline.results import Results
 
 ap = argparse.ArgumentParser(description=__doc__)
 ap.add_argument("--results", required=True)

@@ -1,51 +1,82 @@
-"""The paper's contact model as LAMMPS's gran/hooke/history and wall/gran hooke/history take it,
-flatchute states as LAMMPS data files, and LAMMPS's grains as flatchute snapshots: one place for the
-benchmark, the two-body reference of the LAMMPS variant (tests/lammps/) and the side-by-side
-comparison (pipeline/compare_lammps.py).
+"""The paper's contact model as LAMMPS's gran/hooke/history and wall/gran hooke/history take it, read
+from a resolved flatchute configuration (its contact tables, angle, gravity, dt); flatchute states as
+LAMMPS data files, and LAMMPS's grains as flatchute snapshots: one place for the benchmark, the
+two-body reference of the LAMMPS variant (tests/lammps/) and the side-by-side comparison
+(pipeline/comparison/runner.py).
 
 Units are flatchute's reduced units (D, m, g): LAMMPS runs with `units lj` and these numbers.
 """
 import math
 import os
+import shutil
+import subprocess
+import tomllib
 
-# The paper's Table I, and the table of flatchute's defaults (data/presets/channel.toml).
-GRAIN_GRAIN = {"kn": 2e5, "en": 0.972, "et": 0.25, "mu": 0.33}
-GRAIN_WALL = {"kn": 2e5, "en": 0.8, "et": 0.35, "mu": 0.596}
+from pipeline import ROOT
+
 # LAMMPS's damping is γ·m_eff with a constant γ (1/time); flatchute's is c·sqrt(m_eff), so that every pair
 # restitutes e exactly. They agree at the reference pair: two grains of diameter D (m_eff = 1/2), or one on
 # a wall (m_eff = 1); flatchute's `contact.model.damping = "mean_pair"` makes the same choice.
-REFERENCE_MASS = {"gg": 0.5, "gw": 1.0}
+REFERENCE_MASS = {"grain_grain": 0.5, "grain_wall": 1.0}
 # A grain of diameter D has mass 1: LAMMPS's mass is density · π d³/6.
 DENSITY = 6 / math.pi
+# LAMMPS's own neighbour skin (D) in every input of the project: a LAMMPS setting, not the model's.
+NEIGHBOUR_SKIN = 0.3
+LAMMPS_INPUTS = os.path.join(ROOT, "pipeline", "lammps")
 
 
-def law(p, m_eff):
-    """(kt, gamma_n, gamma_t) in LAMMPS's units for the inputs p, matched at the effective mass m_eff."""
-    ln_en, ln_et = math.log(p["en"]), math.log(p["et"])
-    kt = 2 * p["kn"] * (math.pi ** 2 + ln_et ** 2) / (7 * (math.pi ** 2 + ln_en ** 2))
-    root = math.sqrt(p["kn"] / (math.pi ** 2 + ln_en ** 2))
+def resolved_config(sim, config, sets=()):
+    """The configuration flatchute-sim resolves from the file `config` and its `--set KEY=VALUE`
+    overrides (its --print-config), as a dict: what a flatchute run of those settings simulates."""
+    command = [sim, "--config", config, *[a for s in sets for a in ("--set", s)], "--print-config"]
+    return tomllib.loads(subprocess.run(command, capture_output=True, text=True, check=True).stdout)
+
+
+def law(contact, m_eff):
+    """(kt, gamma_n, gamma_t) in LAMMPS's units for one contact table of a resolved config (k_n, e_n,
+    e_t: the paper's Table I by default), matched at the effective mass m_eff."""
+    kn, ln_en, ln_et = contact["stiffness_normal"], math.log(contact["restitution_normal"]), math.log(contact["restitution_tangential"])
+    kt = 2 * kn * (math.pi ** 2 + ln_et ** 2) / (7 * (math.pi ** 2 + ln_en ** 2))
+    root = math.sqrt(kn / (math.pi ** 2 + ln_en ** 2))
     gn = 2 * (-ln_en) * root / math.sqrt(m_eff)
     gt = (4 / 7) * (-ln_et) * root / math.sqrt(m_eff)
     return kt, gn, gt
 
 
-def contact_parameters():
-    return {"gg": law(GRAIN_GRAIN, REFERENCE_MASS["gg"]), "gw": law(GRAIN_WALL, REFERENCE_MASS["gw"])}
-
-
-def lammps_variables(theta_deg, gravity=1.0):
-    """The -var arguments every LAMMPS input of the project reads: contacts, walls' laws and gravity."""
-    p = contact_parameters()
-    kt, gn, gt = p["gg"]
-    ktw, gnw, gtw = p["gw"]
-    th = math.radians(theta_deg)
-    values = {"kn": GRAIN_GRAIN["kn"], "kt": kt, "gn": gn, "gt": gt, "mu": GRAIN_GRAIN["mu"],
-              "knw": GRAIN_WALL["kn"], "ktw": ktw, "gnw": gnw, "gtw": gtw, "muw": GRAIN_WALL["mu"],
-              "g": gravity, "gx": math.sin(th), "gz": -math.cos(th)}
+def lammps_variables(config):
+    """The -var arguments every LAMMPS input of the project reads (contacts, walls' laws, gravity),
+    from a resolved flatchute config (resolved_config, or a run's config.toml)."""
+    values = {}
+    for table, suffix in (("grain_grain", ""), ("grain_wall", "w")):
+        contact = config["contact"][table]
+        kt, gn, gt = law(contact, REFERENCE_MASS[table])
+        values.update({f"kn{suffix}": contact["stiffness_normal"], f"kt{suffix}": kt, f"gn{suffix}": gn,
+                       f"gt{suffix}": gt, f"mu{suffix}": contact["friction"]})
+    geometry = config["geometry"]
+    th = math.radians(geometry["angle_deg"])
+    values.update({"g": geometry["gravity"], "gx": math.sin(th), "gz": -math.cos(th)})
     args = []
     for k, v in values.items():
         args += ["-var", k, repr(float(v))]
     return args
+
+
+def mpirun_lmp():
+    """LAMMPS on one MPI rank (Debian's lmp is an MPI build; as root, mpirun needs --allow-run-as-root)."""
+    return ["mpirun", "--allow-run-as-root", "--bind-to", "none", "-np", "1", shutil.which("lmp") or "lmp"]
+
+
+def channel_command(config, data, steps, series, series_every, screen="none"):
+    """LAMMPS running the channel of a resolved config (pipeline/lammps/channel.lmp) from the data file
+    `data` for `steps` steps of its dt, its series every `series_every` steps into `series`."""
+    geometry = config["geometry"]
+    return mpirun_lmp() + [
+        "-in", os.path.join(LAMMPS_INPUTS, "channel.lmp"), "-log", "none", "-screen", screen,
+        "-var", "data", data, "-var", "model", os.path.join(LAMMPS_INPUTS, "model.lmp"),
+        "-var", "ybound", "f" if geometry["side_walls"] else "p", "-var", "width", repr(float(geometry["width"])),
+        "-var", "skin", repr(NEIGHBOUR_SKIN), "-var", "dt", repr(float(config["integration"]["dt"])),
+        "-var", "steps", str(steps), "-var", "series_every", str(series_every), "-var", "series", series,
+    ] + lammps_variables(config)
 
 
 def write_lammps_data(path, diameter, position, velocity, angular_velocity, length, width, top, title):
@@ -81,7 +112,6 @@ def write_snapshot_from_lammps_dump(dump, path, config_text, time):
     flatchute snapshot (docs/snapshot-format.md), so that flatchute-analyze measures LAMMPS's grains as
     it measures ours. A dump holds no wall forces: the snapshot says they were averaged over 0 steps,
     and the analysis then leaves the wall quantities out."""
-    import tomllib
     import h5py
     import numpy as np
     with open(dump) as f:

@@ -14,11 +14,12 @@ import tomllib
 
 import numpy as np
 
-import claims as c
-import committed
-from onset import onset
-from results import Results
-from sensitivity_verdicts import Verdicts
+from pipeline import ROOT
+from pipeline.provenance import committed
+from pipeline.report import claims as c
+from pipeline.report.onset import onset
+from pipeline.report.sensitivity_verdicts import Verdicts
+from pipeline.results import Results
 
 
 class Table:
@@ -99,7 +100,7 @@ def branches_compared(table, quantity, pub, main, measure, figure):
 # ---- the side-wall sweep: flow, structure, walls ----
 
 def theta_min_row(table, quantity, runs, paper, low, high, tolerance):
-    """θ_min of a sweep, or the bound it gives (pipeline/onset.py): a bound outside the paper's range
+    """θ_min of a sweep, or the bound it gives (pipeline/report/onset.py): a bound outside the paper's range
     FAILs; one that overlaps it is not testable by the preset, and the row names the run that would be."""
     o = onset([(a, flowing(s)) for _, _, a, s in runs])
     ok = None if o is None else o.verdict(low, high, tolerance)
@@ -499,8 +500,7 @@ def steady_interval_of(res, main):
 def repository_path(path):
     """PATH as seen from the repository's root when it lies inside it: the committed table must not
     depend on where the checkout is (make campaign-commit passes absolute paths)."""
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    relative = os.path.relpath(os.path.abspath(path), root)
+    relative = os.path.relpath(os.path.abspath(path), ROOT)
     return path if relative.startswith("..") else relative
 
 
@@ -521,7 +521,7 @@ def write_markdown(path, table, results, explanations, edited=(), verdicts=None)
     unexplained = [r[0] for r in table.rows if r[4].startswith("FAIL") and r[0] not in why]
     with open(path + ".tmp", "w") as f:
         f.write(f"# The paper's numbers against ours ({repository_path(results)})\n\n")
-        f.write("Written by `make check-published` (`pipeline/check_published.py`; the paper's claims, their sentences and "
+        f.write("Written by `make check-published` (`pipeline/report/check_published.py`; the paper's claims, their sentences and "
                 "the tolerances with their reasons in `data/published.toml`; the definitions in `docs/check.md`). Units: "
                 "degrees, mgD, D, sqrt(gD); the errors are the spread of the averaging window's blocks (standard error). "
                 "`(not steady)`: measured on a window its run flagged as not steady.\n\n")
@@ -535,7 +535,7 @@ def write_markdown(path, table, results, explanations, edited=(), verdicts=None)
                     "committed) measured on the row, each stand-in checked by this table's own definition in place "
                     "of the paper campaign's run, and its verdict: **branch** (a realisation reaches the paper's value: "
                     "k of n), **moved** (a named setup variant does), **robust** (neither), **holds** / **varies** "
-                    "(the row passes; every stand-in too / not), pending (`pipeline/sensitivity_verdicts.py`, "
+                    "(the row passes; every stand-in too / not), pending (`pipeline/report/sensitivity_verdicts.py`, "
                     "`docs/sensitivity.md`).\n\n")
         f.write("| quantity | paper | ours (± error) | tolerance | status | why (measured) |"
                 + (" sensitivity (measured) |\n|---|---|---|---|---|---|---|\n" if verdicts else "\n|---|---|---|---|---|---|\n"))

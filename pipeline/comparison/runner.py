@@ -11,10 +11,10 @@ figure of docs/fidelity.md, from the series committed under docs/fidelity/series
 finished runs' roll pair, layering and ν̄ with flatchute-analyze (LAMMPS's from its restart files made
 into snapshots) into docs/fidelity/maps.md.
 
-    pipeline/compare_lammps.py run [--only NAME ...] [--deadline-minutes M] [--jobs 2] [--nice N]
-    pipeline/compare_lammps.py report
-    pipeline/compare_lammps.py maps
-    pipeline/compare_lammps.py list
+    python3 -m pipeline.comparison.runner run [--only NAME ...] [--deadline-minutes M] [--jobs 2] [--nice N]
+    python3 -m pipeline.comparison.runner report
+    python3 -m pipeline.comparison.runner maps
+    python3 -m pipeline.comparison.runner list
 
 `run` runs what is missing, two simulations at a time on one thread each, resuming unfinished ones
 from their checkpoints, LAMMPS's from its restart files (a run stopped by the deadline loses at most
@@ -35,10 +35,11 @@ import subprocess
 import sys
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-from comparison_runs import NAMES, label, start_name  # noqa: E402
-from lammps_model import lammps_variables, write_lammps_data_from_snapshot, write_snapshot_from_lammps_dump  # noqa: E402
-from results import read_summary, records  # noqa: E402
+from pipeline import ROOT
+from pipeline.comparison.lammps_model import (LAMMPS_INPUTS, channel_command, mpirun_lmp, resolved_config,
+                                              write_lammps_data_from_snapshot, write_snapshot_from_lammps_dump)
+from pipeline.comparison.names import NAMES, label, start_name
+from pipeline.results import read_summary, records
 
 SIM = os.path.join(ROOT, "build", "bin", "flatchute-sim")
 WORK = os.path.join(ROOT, "build", "compare-lammps")
@@ -199,14 +200,12 @@ def lammps_series_rows(path):
 
 
 def lammps_command(r, out):
+    """LAMMPS's run r: the channel of the flatchute run of the same settings (its resolved config), from
+    the state's data file or from its latest restart."""
+    config = resolved_config(SIM, CHANNEL, [f"geometry.angle_deg={r['angle']}", f"integration.dt={LAMMPS_DT!r}"])
     data, series = os.path.join(out, "state.data"), os.path.join(out, "series.csv")
-    steps = round(r["duration"] / LAMMPS_DT)
-    cmd = ["mpirun", "--allow-run-as-root", "--bind-to", "none", "-np", "1", shutil.which("lmp") or "lmp",
-           "-in", os.path.join(ROOT, "pipeline", "lammps", "channel.lmp"), "-log", "none", "-screen", "none",
-           "-var", "data", data, "-var", "model", os.path.join(ROOT, "pipeline", "lammps", "model.lmp"),
-           "-var", "ybound", "f", "-var", "width", "68.0", "-var", "skin", "0.3", "-var", "dt", repr(LAMMPS_DT),
-           "-var", "steps", str(steps), "-var", "series_every", "10000", "-var", "series", series,
-           "-var", "restart_every", str(LAMMPS_RESTART_EVERY), "-var", "restart_stem", os.path.join(out, "restart")]
+    cmd = channel_command(config, data, round(r["duration"] / LAMMPS_DT), series, 10000)
+    cmd += ["-var", "restart_every", str(LAMMPS_RESTART_EVERY), "-var", "restart_stem", os.path.join(out, "restart")]
     restart = lammps_restart(out, map_start(r)) if os.path.exists(series) else None
     if restart:
         step, path = restart
@@ -214,8 +213,9 @@ def lammps_command(r, out):
               flush=True)
         cmd += ["-var", "resume", "1", "-var", "restart_from", path, "-var", "series_mode", "append"]
     else:
-        write_lammps_data_from_snapshot(state_file(r["state"]), data, 20.0, 68.0)
-    return cmd + lammps_variables(r["angle"])
+        geometry = config["geometry"]
+        write_lammps_data_from_snapshot(state_file(r["state"]), data, geometry["length"], geometry["width"])
+    return cmd
 
 
 def lammps_finish(out, target):
@@ -377,7 +377,7 @@ def window_mean(series, t0, t1, column):
 
 
 def cmd_report(args):
-    from fidelity_report import write_report  # noqa: E402  (matplotlib only where a report is drawn)
+    from pipeline.comparison.report import write_report  # matplotlib only where a report is drawn
     # The runs still going (or stopped at a deadline) are reported as far as they got.
     for r in run_list():
         done = os.path.join(SERIES, f"{r['name']}.csv")
@@ -418,9 +418,8 @@ def lammps_snapshots(r, out, start):
         snapshot = os.path.join(out, "snapshots", f"snap_{step // LAMMPS_RESTART_EVERY:06d}.h5")
         if os.path.exists(snapshot):  # converted by an earlier call
             continue
-        subprocess.run(["mpirun", "--allow-run-as-root", "-np", "1", shutil.which("lmp") or "lmp", "-in",
-                        os.path.join(ROOT, "pipeline", "lammps", "restart_dump.lmp"), "-log", "none", "-screen", "none",
-                        "-var", "restart", restart, "-var", "dump", dump], check=True)
+        subprocess.run(mpirun_lmp() + ["-in", os.path.join(LAMMPS_INPUTS, "restart_dump.lmp"), "-log", "none", "-screen",
+                                       "none", "-var", "restart", restart, "-var", "dump", dump], check=True)
         write_snapshot_from_lammps_dump(dump, snapshot, config, step * LAMMPS_DT)
         os.remove(dump)
     return len(restarts)
@@ -459,7 +458,7 @@ def cmd_maps(args):
         print(f"{r['name']}: {count} instants analysed")
     path = os.path.join(ROOT, "docs", "fidelity", "maps.md")
     with open(path + ".part", "w") as f:
-        f.write("The runs' x-averaged maps and profiles by flatchute-analyze (`pipeline/compare_lammps.py maps`) over "
+        f.write("The runs' x-averaged maps and profiles by flatchute-analyze (`python3 -m pipeline.comparison.runner maps`) over "
                 f"their last {MAP_WINDOW:g} time units (all of a shorter run), in {MAP_BLOCKS} blocks, the errors the "
                 "blocks' standard error: ours from their snapshots, LAMMPS's from its restart files (one every 10 time "
                 "units) as snapshots. Units: sqrt(gD), mgD.\n\n| θ, start | code, contact.model | instants (t, sqrt(D/g)) | regime | "
