@@ -4,7 +4,7 @@ add_library(flatchute_sim STATIC
   neighbor/verlet_list.cpp
   neighbor/spatial_sort.cpp
   contact/pair_forces.cpp
-  contact/slab_schedule.cpp
+  schedule/slab_schedule.cpp
   walls/flat_walls.cpp
   walls/wall_force_profile.cpp
   average/sphere_weights.cpp

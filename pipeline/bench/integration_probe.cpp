@@ -48,7 +48,7 @@ double pass_seconds_per_grain(std::size_t n, std::size_t touch) {
       // One read per cache line of the other data, outside the timed pass.
       for (std::size_t q = 0; q < other.size(); q += 8) sink += other[q];
       const auto start = std::chrono::steady_clock::now();
-      const DisplacementRange moved = pass.advance(g, box, true, predicted, reference, Team{0, 1, nullptr});
+      const DisplacementRange moved = pass.advance(g, box, true, predicted, reference, GrainShare{{0, n}, {n, n}});
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       sink += moved.across2;
     }

@@ -4,17 +4,13 @@
 #include <cmath>
 #include <limits>
 
-#include <omp.h>
 
 #include "contact/spring_dashpot.hpp"
 
 namespace flatchute {
 
 namespace {
-//! Raw pointers to one set of grain velocities and angular velocities.
-struct Velocities {
-  const double *vx, *vy, *vz, *wx, *wy, *wz;
-};
+using Velocities = GrainVelocities;
 //! Velocity of i's contact point relative to j's: v_i − v_j + (r_i ω_i + r_j ω_j) × n.
 [[gnu::always_inline]] inline Triple contact_point_velocity(const Velocities& v, std::size_t i, std::size_t j,
                                                             double ri, double rj, const Triple& n) {
@@ -39,18 +35,18 @@ float PairForces::screen_margin(const Channel& box, const std::vector<double>& r
 
 void PairForces::bin_slabs(const Grains& g, const VerletList& list, const Channel& box) {
   margin_ = screen_margin(box, list.reference_z(), list.skin());
-  slabs_.bin(g, list, box);
+  slabs_.bin(g, list.reference_y(), list.skin(), box);
   near_pairs_.resize(static_cast<std::size_t>(slabs_.slabs()));
 }
 
-void PairForces::reserve(std::size_t grains, int threads) {
+void PairForces::reserve(std::size_t grains, int slots) {
   packed_.resize(grains);
-  const auto t = static_cast<std::size_t>(threads);
+  const auto t = static_cast<std::size_t>(slots);
   if (candidates_.size() < t) candidates_.resize(t);
   if (gather_room_.size() < t) gather_room_.resize(t);
 }
 
-DisplacementRange PairForces::pack_positions(const Grains& g, double step_dt, const Team& team) {
+DisplacementRange PairForces::pack_positions(const Grains& g, double step_dt, const GrainShare& share) {
   const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *d = g.diameter.data();
   const double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
   PackedGrain* packed = packed_.data();
@@ -58,8 +54,7 @@ DisplacementRange PairForces::pack_positions(const Grains& g, double step_dt, co
   double slowest = std::numeric_limits<double>::infinity(), fastest = -slowest, across2 = 0;
   // The blocks of the integration pass (VelocityVerlet::advance): each thread packs the positions it
   // has just written.
-  const Team::Block mobile = team.block(g.mobile_count), fixed = team.block(g.size() - g.mobile_count);
-  for (const Team::Block b : {mobile, Team::Block{g.mobile_count + fixed.begin, g.mobile_count + fixed.end}}) {
+  for (const IndexRange b : {share.mobile, share.fixed}) {
     const long begin = static_cast<long>(b.begin), end = static_cast<long>(b.end);
 #pragma omp simd reduction(min : slowest) reduction(max : fastest, across2)
     for (long i = begin; i < end; ++i) {
@@ -81,7 +76,8 @@ PairForces::Plan PairForces::plan(const DisplacementRange& drift, const VerletLi
   return {bin, near.gather, near.closing};
 }
 
-void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, const Team& team) {
+void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, int slot,
+                                   const SlabSchedule::Bands& bands) {
   // Twice the margin: the packed positions' rounding, once now and once at the screen.
   const float extra = static_cast<float>(near_.skin) + 2 * margin_;
   const float length = static_cast<float>(box.length), width = static_cast<float>(box.width);
@@ -91,7 +87,7 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
   const std::uint8_t* touching = list.touching.data();
   const std::uint32_t* slab_of = slabs_.slab_of_data();
   const std::uint32_t* slab_grains = slabs_.grains().data();
-  SlabNearPairs& room = gather_room_[static_cast<std::size_t>(team.thread)];
+  SlabNearPairs& room = gather_room_[static_cast<std::size_t>(slot)];
   auto gather_slab = [&](int s) {
     std::size_t listed = 0;
     for (std::uint32_t q = slabs_.first(s); q < slabs_.first(s + 1); ++q)
@@ -113,18 +109,17 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
                                           (touching[k] != 0));
       }
     }
-    // The near pairs whose partner is in the slab below go to that slab's handling: the others stay
-    // in place, those go to a room of their own (written to both, kept in one: no branch). No grain
-    // is binned in slab −1 (as an unsigned slab, none is that large).
+    // The near pairs the slab hands down (SlabSchedule::hands_down) go to the slab below's handling:
+    // the others stay in place, those go to a room of their own (written to both, kept in one: no
+    // branch).
     if (room.down.word.size() < count) room.down.word.resize(count), room.down.j.resize(count);
     std::uint64_t* __restrict down_word = room.down.word.data();
     std::uint32_t* __restrict down_j = room.down.j.data();
-    const auto below = static_cast<std::uint32_t>(slabs_.below(s));
     std::size_t own = 0, down = 0;
     for (std::size_t q = 0; q < count; ++q) {
       const std::uint64_t w = word[q];
       const std::uint32_t j = near_j[q];
-      const bool handed_down = slab_of[j] == below;
+      const bool handed_down = slabs_.hands_down(static_cast<std::uint32_t>(s), slab_of[j]);
       word[own] = w, near_j[own] = j, down_word[down] = w, down_j[down] = j;  // own ≤ q: read already
       own += static_cast<std::size_t>(!handed_down), down += static_cast<std::size_t>(handed_down);
     }
@@ -136,26 +131,10 @@ void PairForces::gather_near_pairs(const VerletList& list, const Channel& box, c
   // with the slab below it, the last of another thread's band, among the odd slabs: once this thread
   // has announced its first even slab done, after its gathering.
   for (int colour = 0; colour < 2; ++colour) {
-    const SlabSchedule::Steps mine = slabs_.band(team, colour);
+    const SlabSchedule::Steps mine = bands[static_cast<std::size_t>(colour)];
     for (int s = mine.begin; s < mine.end; s += 2) gather_slab(s);
   }
 }
-
-//! Every function below copies what it reads of this into locals: the byte stores to `touching` may
-//! alias anything reached through a pointer, and a value reloaded at every pair costs the loop.
-struct PairForces::PairView {
-  const double *x, *y, *z, *d;
-  double *fx, *fy, *fz, *tx, *ty, *tz;
-  Velocities half, dashpot;  //!< the springs grow with the half-step velocities; the dashpots see `dashpot`
-  const PackedGrain* packed;
-  std::uint8_t* touching;
-  Vec3* springs;
-  double length, width, dt;
-  bool periodic_y;
-  float margin;
-  std::size_t mobile;  //!< grains from here on are fixed (infinite mass)
-  PairLaw law;
-};
 
 template <class Flush>
 void PairForces::screen(const PairView& v, const NearPairs& pairs, Candidates& c, std::size_t& count, Flush&& flush) const {
@@ -339,42 +318,39 @@ void PairForces::add_forces_serially(Grains& g, const PredictedVelocities& now, 
       for (std::uint32_t i = slabs_.grains()[q], k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
         if (keep(slabs_.slab_of(list.partner[k]))) handle(i, k);
   };
-  // Every slab handles its rows' pairs but those with a partner in the slab below, then the pairs of
-  // the slab above's rows with a partner in it; the even slabs first, then the odd ones (the class
-  // comment, SlabSchedule): each grain receives its terms in the threaded path's order.
+  // Every slab handles its rows' pairs but those it hands down, then those the slab above hands down
+  // to it (SlabSchedule::hands_down, the gathering's rule); the even slabs first, then the odd ones
+  // (the class comment, SlabSchedule): each grain receives its terms in the threaded path's order.
   for (int colour = 0; colour < 2; ++colour) {
     for (int s = colour; s < slabs_.slabs(); s += 2) {
-      const auto below = static_cast<std::uint32_t>(slabs_.below(s)), self = static_cast<std::uint32_t>(s);
-      rows_of_slab(s, [below](std::uint32_t slab_j) { return slab_j != below; });
-      if (slabs_.above(s) >= 0) rows_of_slab(slabs_.above(s), [self](std::uint32_t slab_j) { return slab_j == self; });
+      const int above = slabs_.above(s);
+      const auto self = static_cast<std::uint32_t>(s), up = static_cast<std::uint32_t>(above);
+      rows_of_slab(s, [&](std::uint32_t slab_j) { return !slabs_.hands_down(self, slab_j); });
+      if (above >= 0) rows_of_slab(above, [&](std::uint32_t slab_j) { return slabs_.hands_down(up, slab_j); });
     }
     row.add_to(v.fx, v.fy, v.fz, v.tx, v.ty, v.tz), row.grain = -1;
   }
 }
 
-void PairForces::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
-                            double step_dt, VerletList& list, const Plan& plan, const Team& team) {
-  if (plan.bin) {
-#pragma omp single
-    bin_slabs(g, list, box);
-  }
-  WorkTimer work(team);
-  // No wait after a gathering: the even slabs' screen reads the lists of the thread's own band only
-  // (an even slab's and the odd one above it).
-  if (plan.gather) gather_near_pairs(list, box, team);
-  const PairView v = view(g, now, box, law, step_dt, list);
-  Candidates& c = candidates_[static_cast<std::size_t>(team.thread)];
-  std::size_t count = 0;
-  auto flush = [&] { evaluate(v, c, count), scatter(v, c, count); };
+PairForces::SlabPass PairForces::start_pass(Grains& g, const PredictedVelocities& now, const Channel& box,
+                                            const PairLaw& law, double step_dt, VerletList& list, const Plan& plan,
+                                            int slot, const SlabSchedule::Bands& bands) {
+  if (plan.gather) gather_near_pairs(list, box, slot, bands);
+  return SlabPass(*this, candidates_[static_cast<std::size_t>(slot)], view(g, now, box, law, step_dt, list));
+}
+
+void PairForces::SlabPass::flush() { evaluate(v_, c_, count_), scatter(v_, c_, count_); }
+
+void PairForces::SlabPass::visit(int slab, int above) {
+  auto flush_batch = [this] { flush(); };
+  pairs_.screen(v_, pairs_.near_pairs_[static_cast<std::size_t>(slab)].own, c_, count_, flush_batch);
+  if (above >= 0) pairs_.screen(v_, pairs_.near_pairs_[static_cast<std::size_t>(above)].down, c_, count_, flush_batch);
+}
+
+void PairForces::SlabPass::complete() {
   // The pending terms added, the row's sum too: the next slab's rows are other grains'.
-  auto add_pending = [&] {
-    flush(), count = 0;
-    c.row.add_to(v.fx, v.fy, v.fz, v.tx, v.ty, v.tz), c.row.grain = -1;
-  };
-  slabs_.for_each_slab(team, work, [&](int s, int above) {
-    screen(v, near_pairs_[static_cast<std::size_t>(s)].own, c, count, flush);
-    if (above >= 0) screen(v, near_pairs_[static_cast<std::size_t>(above)].down, c, count, flush);
-  }, add_pending);
+  flush(), count_ = 0;
+  c_.row.add_to(v_.fx, v_.fy, v_.fz, v_.tx, v_.ty, v_.tz), c_.row.grain = -1;
 }
 
 std::size_t PairForces::near_pair_count() const {

@@ -3,15 +3,20 @@
 #include <vector>
 
 #include "contact/pair_law.hpp"
-#include "contact/slab_schedule.hpp"
 #include "core/channel.hpp"
 #include "core/grains.hpp"
+#include "core/index_range.hpp"
 #include "core/predicted_velocities.hpp"
-#include "core/team.hpp"
 #include "neighbor/near_set.hpp"
 #include "neighbor/verlet_list.hpp"
+#include "schedule/slab_schedule.hpp"
 
 namespace flatchute {
+
+//! Raw pointers to one set of grain velocities and angular velocities (the pair forces' loops).
+struct GrainVelocities {
+  const double *vx, *vy, *vz, *wx, *wy, *wz;
+};
 
 //! \brief Adds every touching pair's force and torque to both grains, in parallel, in an order that
 //! depends on the state alone.
@@ -34,16 +39,17 @@ class PairForces {
  public:
   //! `near_skin` (D, ≥ 0): how much closer than touching a pair may be and still be left out.
   explicit PairForces(double near_skin) : near_{near_skin} {}
-  //! Room for `grains` grains and `threads` threads (outside a parallel region, before one).
-  void reserve(std::size_t grains, int threads);
+  //! Room for `grains` grains and `slots` threads (outside a parallel region, before one).
+  void reserve(std::size_t grains, int slots);
 
-  // A force evaluation, called by every thread of `team`: pack_positions, then (after the threads'
-  // drifts are combined) plan, then add_forces.
+  // A force evaluation, by each thread of a schedule (integrate/simulation.cpp): pack_positions, then
+  // (after the threads' drifts are combined) plan; bin_slabs by one thread if the plan says so; then
+  // each thread's SlabPass (start_pass), visited slab by slab in the SlabSchedule's order.
 
-  //! Packs the positions of this thread's grains (the blocks of VelocityVerlet::advance). The grains
-  //! have drifted with their (half-step) velocities over `step_dt` since the last evaluation:
-  //! returns the range of that drift over this thread's grains.
-  DisplacementRange pack_positions(const Grains& g, double step_dt, const Team& team);
+  //! Packs the positions of the grains of `share` (a thread's: the blocks of VelocityVerlet::advance).
+  //! The grains have drifted with their (half-step) velocities over `step_dt` since the last
+  //! evaluation: returns the range of that drift over these grains.
+  DisplacementRange pack_positions(const Grains& g, double step_dt, const GrainShare& share);
   //! What the evaluation will do, from the drift of all grains: the same on every thread, since
   //! no thread writes the bookkeeping it reads until add_forces has passed its first barrier.
   struct Plan {
@@ -52,12 +58,19 @@ class PairForces {
     double closing;       //!< the near set's closing after this evaluation (D)
   };
   Plan plan(const DisplacementRange& drift, const VerletList& list) const;
-  //! Evaluates the contact law on every pair that may touch and adds the forces; the springs grow with the
-  //! grains' (half-step) velocities over `step_dt`, the dashpots use `now`. Returns once this thread's
-  //! forces are added: the caller waits for the other threads' before it reads or writes any force,
-  //! and calls end_evaluation in that wait.
-  void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
-                  VerletList& list, const Plan& plan, const Team& team);
+  //! Bins the grains into the slabs by the positions the list was built at, and sizes what follows
+  //! them (one thread, while the others wait, when the plan says `bin`).
+  void bin_slabs(const Grains& g, const VerletList& list, const Channel& box);
+
+  class SlabPass;
+  //! One thread's part of an evaluation, as slot `slot` with the slabs of `bands`: the near pairs of
+  //! its band gathered again first when the plan says so (no wait after: its even slabs' screen reads
+  //! the lists of its own band only). The pass evaluates the contact law on every pair of a slab
+  //! that may touch and adds the forces; the springs grow with the grains' (half-step) velocities
+  //! over `step_dt`, the dashpots use `now`. Once its slabs are visited, the caller waits for the
+  //! other threads' before it reads or writes any force, and calls end_evaluation in that wait.
+  SlabPass start_pass(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
+                      double step_dt, VerletList& list, const Plan& plan, int slot, const SlabSchedule::Bands& bands);
   //! The same forces, bytes included, by the plain serial path: one thread, every listed pair through
   //! the contact law in double precision (no screen, no near pairs, no batches), each slab's pairs
   //! in the order the threads' schedule gives them. For checking the threaded path (a test, and
@@ -109,11 +122,8 @@ class PairForces {
   //! on the paper's flowing channel, at 0.08 contacts a grain) through the contact law alone, and
   //! the vectorised loop's ends cost at every batch; with two, a batch holds many slabs' pairs.
   static constexpr std::size_t candidate_room = 2 * screen_chunk;
-  //! Bins the grains into the slabs by the positions the list was built at, and sizes what follows them.
-  void bin_slabs(const Grains& g, const VerletList& list, const Channel& box);
-  //! The near pairs of the slabs of this thread's band, from the packed positions (every thread of
-  //! the team).
-  void gather_near_pairs(const VerletList& list, const Channel& box, const Team& team);
+  //! The near pairs of the slabs of `bands`, from the packed positions, with slot `slot`'s room.
+  void gather_near_pairs(const VerletList& list, const Channel& box, int slot, const SlabSchedule::Bands& bands);
   SlabSchedule slabs_;
   std::uint64_t binned_generation_ = 0;  //!< the list build the slabs belong to
   float margin_ = 0;  //!< screen_margin of the last build's positions (D)
@@ -176,7 +186,22 @@ class PairForces {
   std::vector<Candidates> candidates_;
 
   // An evaluation, step by step: screen -> evaluate -> scatter.
-  struct PairView;  //!< the grains' arrays and the evaluation's scalars as one thread's own (pair_forces.cpp)
+  //! The grains' arrays and the evaluation's scalars, as one thread's own. Every function that reads
+  //! it copies what it reads into locals: the byte stores to `touching` may alias anything reached
+  //! through a pointer, and a value reloaded at every pair costs the loop.
+  struct PairView {
+    const double *x, *y, *z, *d;
+    double *fx, *fy, *fz, *tx, *ty, *tz;
+    GrainVelocities half, dashpot;  //!< the springs grow with the half-step velocities; the dashpots see `dashpot`
+    const PackedGrain* packed;
+    std::uint8_t* touching;
+    Vec3* springs;
+    double length, width, dt;
+    bool periodic_y;
+    float margin;
+    std::size_t mobile;  //!< grains from here on are fixed (infinite mass)
+    PairLaw law;
+  };
   struct LawInputs;  //!< what the contact law reads of a PairView (pair_forces.cpp)
   PairView view(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
                 VerletList& list) const;
@@ -194,6 +219,25 @@ class PairForces {
   static void evaluate_as(const PairView& v, Candidates& c, std::size_t count);
   //! Their springs written back and their forces added to the grains, in the order they passed.
   static void scatter(const PairView& v, Candidates& c, std::size_t count);
+};
+
+//! \brief One thread's part of a pair-force evaluation (PairForces::start_pass), as the schedule sees
+//! it: `visit(s, above)` screens, evaluates and scatters slab s's pairs (its own rows' and those of
+//! the slab above handed down to it); `complete()` adds the terms still pending, where the schedule
+//! must have them added (SlabSchedule::for_each_slab).
+class PairForces::SlabPass {
+ public:
+  void visit(int slab, int above);
+  void complete();
+
+ private:
+  friend class PairForces;
+  SlabPass(const PairForces& pairs, Candidates& c, const PairView& v) : pairs_(pairs), c_(c), v_(v) {}
+  void flush();  //!< the batch so far through the contact law and onto the grains
+  const PairForces& pairs_;
+  Candidates& c_;
+  PairView v_;
+  std::size_t count_ = 0;  //!< candidates in the batch
 };
 
 }  // namespace flatchute

@@ -37,7 +37,6 @@ Simulation::Simulation(const Config& config, Grains grains, std::int64_t step, c
   walls_.side_walls = config.side_walls;
   walls_.near_set.skin = config.near_skin;
   walls_.resize(grains_.size());
-  if (schedule_ == Schedule::serial) pairs_.reserve(grains_.size(), 1), walls_.reserve(1);
   if (restored.list_x.empty()) {
     list_.build(grains_, box_, config_.skin);
   } else {
@@ -51,46 +50,33 @@ Simulation::Simulation(const Config& config, Grains grains, Schedule schedule)
     : Simulation(config, reordered_for_start(config, std::move(grains)), 0,
                  Restored{{}, {}, {}, config.sort_every > 0 ? 0 : -1}, schedule) {
   integrator_.start_first_evaluation(grains_, predicted_);
-  if (schedule_ == Schedule::serial) {
-    add_contact_forces_serially(0.0);
-    return;
-  }
-  start_region();
-#pragma omp parallel
-  {
-    const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_, &barrier_};
-    const Drifts none{{}, pairs_.pack_positions(grains_, 0.0, team)};
+  on_schedule([this](const Team& team) {
+    const Drifts none{{}, pairs_.pack_positions(grains_, 0.0, team.grains(grains_))};
     add_contact_forces(0.0, drifts_.combine(team, none, Drifts::joined).drift, team, nullptr);
-  }
+  });
 }
 
-void Simulation::start_region() {
-  const int threads = omp_get_max_threads();
-  shares_.start(threads);
+template <class Stages>
+void Simulation::on_schedule(Stages&& stages) {
+  const int threads = schedule_ == Schedule::serial ? 1 : omp_get_max_threads();
+  threads_.start(threads);
   follow_slabs();
-  barrier_.start(threads);
   pairs_.reserve(grains_.size(), threads);
   walls_.reserve(threads);
   drifts_.start(threads);
+  if (schedule_ == Schedule::serial) {
+    stages(threads_.team());  // outside any region: the calling thread alone, with everything
+    return;
+  }
+#pragma omp parallel
+  stages(threads_.team());
 }
 
 void Simulation::advance(std::int64_t steps, WallForceProfile* profile, const StepObserver& after_each) {
   if (steps <= 0) return;
   const std::int64_t first = step_;
   const bool open = step_open_;
-  if (schedule_ == Schedule::serial) {
-    for (std::int64_t s = 0; s < steps; ++s) {
-      step_serially(first + s, s > 0 || open);
-      step_ = first + s + 1, step_open_ = true;
-      if (profile) profile->record(walls_);
-      if (after_each) after_each(*this);
-    }
-    return;
-  }
-  start_region();
-#pragma omp parallel
-  {
-    const Team team{omp_get_thread_num(), omp_get_num_threads(), &shares_, &barrier_};
+  on_schedule([&](const Team& team) {
     bool kick_left = open;
     for (std::int64_t s = 0; s < steps; ++s) {
       // No wait between two steps: a thread's next pass reads and writes its own grains only, whose
@@ -108,14 +94,14 @@ void Simulation::advance(std::int64_t steps, WallForceProfile* profile, const St
     }
     team.wait();  // every thread's walls done
     if (profile && team.leader()) profile->record(walls_);
-  }
+  });
   step_ = first + steps;
   if (!after_each) step_open_ = true;
 }
 
 // The time step, stage by stage (velocity Verlet; the dashpots see the predicted end-of-step velocity):
-// every thread goes through every stage, and they wait for each other only where one stage reads
-// what another thread wrote in the one before.
+// every thread goes through every stage, each stage given the part of the work the thread takes,
+// and they wait for each other only where one stage reads what another thread wrote in the one before.
 // Its closing half kick is left to the next step's pass over the grains, or to grains().
 void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallForceProfile* profile) {
   // The leader's stopwatch only: the other threads' clocks would be read for nothing.
@@ -123,11 +109,12 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
   if (team.leader()) lap.emplace();
   Lap* stopwatch = lap ? &*lap : nullptr;
   const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
+  const GrainShare mine = team.grains(grains_);
   DisplacementRange moved, drift;
   {
     const WorkTimer work(team);
-    moved = integrator_.advance(grains_, box_, open, predicted_, built_at, team);
-    drift = pairs_.pack_positions(grains_, config_.dt, team);
+    moved = integrator_.advance(grains_, box_, open, predicted_, built_at, mine);
+    drift = pairs_.pack_positions(grains_, config_.dt, mine);
   }
   // One wait: every thread then holds the same ranges, over all grains.
   const Drifts all = drifts_.combine(team, {moved, drift}, Drifts::joined);
@@ -143,38 +130,20 @@ void Simulation::take_step(const Team& team, std::int64_t step, bool open, WallF
     if (reordering_due(step + 1))
       reorder_grains(team, step + 1);
     else
-      list_.rebuild(grains_, box_, team);
+      rebuild_list(team, nullptr);
     if (team.leader()) ++rebuilds_;  // read between steps only
   }
   if (stopwatch) (*stopwatch)(times_.neighbours);
   add_contact_forces(config_.dt, all.drift, team, stopwatch);
 }
 
-void Simulation::step_serially(std::int64_t step, bool open) {
-  const Team alone;  // called outside a parallel region: the calling thread, with every grain
-  const ReferencePositions built_at{list_.reference_x().data(), list_.reference_y().data(), list_.reference_z().data()};
-  const DisplacementRange moved = integrator_.advance(grains_, box_, open, predicted_, built_at, alone);
-  if (list_.needs_rebuild(moved)) {
-    if (reordering_due(step + 1))
-      reorder_grains(alone, step + 1);
-    else
-      list_.rebuild(grains_, box_, alone);
-    ++rebuilds_;
-  }
-  add_contact_forces_serially(config_.dt);
-}
-
-void Simulation::add_contact_forces_serially(double step_dt) {
-  pairs_.add_forces_serially(grains_, predicted_, box_, grain_grain_, step_dt, list_);
-  walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, FlatWalls::Plan{true, 0}, Team{});
-}
-
 void Simulation::follow_slabs() {
   const SlabSchedule& slabs = pairs_.slabs();
   if (!slabs.binned()) return;  // the grains' blocks go by the shares until then
   // A thread's slabs of both colours start at its first even slab.
-  shares_.follow_slabs(grains_.mobile_count, [this, &slabs](int t) {
-    return slabs.mobile_grains_before_slab(2 * shares_.slabs(t, slabs.slabs_of_colour(0)).begin);
+  WorkShares& shares = threads_.shares();
+  shares.follow_slabs(grains_.mobile_count, [&shares, &slabs](int t) {
+    return slabs.mobile_grains_before_slab(2 * shares.slabs(t, slabs.slabs_of_colour(0)).begin);
   });
 }
 
@@ -196,28 +165,50 @@ void Simulation::reorder_grains(const Team& team, std::int64_t now) {
   team.wait();
   // After the wait: every thread has asked reordering_due by now.
   if (team.leader()) last_reordering_ = now;
-  list_.rebuild(grains_, box_, team, &order_);
+  rebuild_list(team, &order_);
+}
+
+void Simulation::rebuild_list(const Team& team, const std::vector<std::uint32_t>* previous_index) {
+  const VerletList::BuildShare share{team.thread, team.size, team.block(grains_.size()),
+                                     team.block(list_.row_count())};
+  list_.rebuild(grains_, box_, share, previous_index, [&team] { team.wait(); },
+                [&team](auto&& work) { team.single(work); });
 }
 
 void Simulation::add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap) {
-  // Both plans before add_forces: the walls' bookkeeping is written in there, the pairs' in the wait after.
+  // Both plans before any force: their bookkeeping is written in the wait after the pair forces. The
+  // plain serial path gathers the walls' near grains at every evaluation.
   const PairForces::Plan pair_plan = pairs_.plan(drift, list_);
-  const FlatWalls::Plan wall_plan = walls_.plan(drift);
-  pairs_.add_forces(grains_, predicted_, box_, grain_grain_, step_dt, list_, pair_plan, team);
+  const FlatWalls::Plan wall_plan = schedule_ == Schedule::serial ? FlatWalls::Plan{true, 0} : walls_.plan(drift);
+  add_pair_forces(step_dt, pair_plan, team);
   // Every thread's pair forces in before any wall force; the shares adapt inside this wait, where no
   // thread reads them, and the blocks of grains follow the slabs from the walls on (the next pass
   // takes the same blocks: its grains' wall forces are then its own).
   team.wait([&] {
     pairs_.end_evaluation(pair_plan, list_);
-    shares_.end_step(pairs_.slabs().slabs_of_colour(0));
+    walls_.follow(wall_plan, team.size);
+    threads_.shares().end_step(pairs_.slabs().slabs_of_colour(0));
     follow_slabs();
   });
   if (lap) (*lap)(times_.pairs);
   {
     const WorkTimer work(team);
-    walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team);
+    walls_.add_forces(grains_, predicted_, box_, grain_wall_, step_dt, wall_plan, team.thread, team.grains(grains_));
   }
   if (lap) (*lap)(times_.walls);
+}
+
+void Simulation::add_pair_forces(double step_dt, const PairForces::Plan& plan, const Team& team) {
+  if (schedule_ == Schedule::serial) {
+    pairs_.add_forces_serially(grains_, predicted_, box_, grain_grain_, step_dt, list_);
+    return;
+  }
+  if (plan.bin) team.single([&] { pairs_.bin_slabs(grains_, list_, box_); });
+  WorkTimer work(team);
+  PairForces::SlabPass pass = pairs_.start_pass(grains_, predicted_, box_, grain_grain_, step_dt, list_, plan,
+                                                team.thread, pairs_.slabs().bands(team));
+  pairs_.slabs().for_each_slab(team, work, [&pass](int s, int above) { pass.visit(s, above); },
+                               [&pass] { pass.complete(); });
 }
 
 }  // namespace flatchute

@@ -10,6 +10,7 @@
 #include "core/grains.hpp"
 #include "integrate/velocity_verlet.hpp"
 #include "neighbor/verlet_list.hpp"
+#include "schedule/team.hpp"
 #include "walls/flat_walls.hpp"
 
 namespace flatchute {
@@ -32,8 +33,10 @@ struct Lap {
 };
 
 //! How the time step is carried out: by the threads of one parallel region each (the run's), or by
-//! the plain serial path (one thread, no screen or near sets, the statement of the step the threaded
-//! one is checked against). Both give the same bytes.
+//! the calling thread alone through the plain serial pair forces (every listed pair through the
+//! contact law, no screen or near sets; the walls' near grains gathered at every evaluation), the
+//! statement the threaded one is checked against. The stages and their order are the same; so are
+//! the bytes.
 enum class Schedule { threaded, serial };
 
 //! \brief The state of a run and its time step. Observers read it through the const accessors.
@@ -89,9 +92,9 @@ class Simulation {
   std::size_t near_pair_count() const { return pairs_.near_pair_count(); }
   const StageTimes& stage_times() const { return times_; }
   //! How the threads share the work now (for --profile), and shares to start from (tests).
-  const WorkShares& work_shares() const { return shares_; }
+  const WorkShares& work_shares() const { return threads_.shares(); }
   void set_work_shares(const std::vector<double>& shares) {
-    shares_.set(shares);
+    threads_.shares().set(shares);
     follow_slabs();
   }
 
@@ -105,8 +108,13 @@ class Simulation {
   //! evaluation, over which the tangential springs grow (0 for the very first evaluation), and
   //! `drift` the range of the grains' displacements over it. Called by every thread of `team`.
   void add_contact_forces(double step_dt, const DisplacementRange& drift, const Team& team, Lap* lap);
-  //! Sizes the per-thread room of the stages for the next parallel region.
-  void start_region();
+  //! Their pair forces (threaded, or the plain serial path), by every thread of `team` with `plan`.
+  void add_pair_forces(double step_dt, const PairForces::Plan& plan, const Team& team);
+  //! Runs `stages(team)` on the run's schedule, the per-thread room of the stages sized first: by every
+  //! thread of one parallel region, each with its Team, or by the calling thread alone
+  //! (Schedule::serial).
+  template <class Stages>
+  void on_schedule(Stages&& stages);
   //! The threads' blocks of mobile grains from their bands of slabs (WorkShares::follow_slabs), from
   //! the walls of this step on: at the start of a region, and inside the wait after the pair forces,
   //! where no thread reads them.
@@ -115,11 +123,6 @@ class Simulation {
   //! before left its closing half kick to this one. The leader adds the walls' last evaluation (the
   //! step before's) to `profile` (if any) on the way. No thread waits for the others at its end.
   void take_step(const Team& team, std::int64_t step, bool open, WallForceProfile* profile);
-  //! The plain serial path (Schedule::serial): step number `step` (from 0) by the calling thread
-  //! alone, stage after stage, every pair and grain through the contact law; `open` as take_step's.
-  void step_serially(std::int64_t step, bool open);
-  //! Its contact forces, at the current positions (the walls' near grains gathered at every step).
-  void add_contact_forces_serially(double step_dt);
   //! Whether the list build at the end of step `now` − 1 reorders the grains: the first build the
   //! list needs once a multiple of `integration.sort_every` steps is reached (a build of its own
   //! would be an extra build of the list for nothing).
@@ -127,6 +130,8 @@ class Simulation {
   //! Reorders the grains in space (neighbours close in memory) between the pass and the pair forces
   //! of step `now` − 1, and builds the list, carrying every contact's history (every thread of `team`).
   void reorder_grains(const Team& team, std::int64_t now);
+  //! The list built again by every thread of `team` (after a reordering, from `previous_index`).
+  void rebuild_list(const Team& team, const std::vector<std::uint32_t>* previous_index);
 
   Config config_;
   Schedule schedule_;
@@ -150,9 +155,7 @@ class Simulation {
     static Drifts joined(const Drifts& a, const Drifts& b) { return {a.moved.joined(b.moved), a.drift.joined(b.drift)}; }
   };
   TeamValues<Drifts> drifts_;
-  //! The threads' shares of the work, following their speeds (the results do not depend on them).
-  WorkShares shares_;
-  SpinBarrier barrier_;
+  Threads threads_;  //!< the threads the steps are scheduled on: their barrier and work shares
   //! The order of the last reordering (new index → old), kept for its list build.
   std::vector<std::uint32_t> order_;
 };

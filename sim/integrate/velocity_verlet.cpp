@@ -42,7 +42,7 @@ namespace {
 // the loop would keep it from vectorising).
 template <bool close_last>
 DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const Vec3& gravity, PredictedVelocities& p,
-                                 const ReferencePositions& reference, Team::Block mobile) {
+                                 const ReferencePositions& reference, IndexRange mobile) {
   const double h = 0.5 * dt, step = dt, length = box.length, width = box.width;
   const double gx = gravity.x(), gy = gravity.y(), gz = gravity.z();
   const bool periodic_y = box.periodic_y;
@@ -97,11 +97,10 @@ DisplacementRange advance_grains(Grains& g, const Channel& box, double dt, const
 }  // namespace
 
 DisplacementRange VelocityVerlet::advance(Grains& g, const Channel& box, bool close_last, PredictedVelocities& p,
-                                          const ReferencePositions& reference, const Team& team) const {
-  const Team::Block mobile = team.block(g.mobile_count), fixed = team.block(g.size() - g.mobile_count);
-  const DisplacementRange moved = close_last ? advance_grains<true>(g, box, dt, gravity, p, reference, mobile)
-                                             : advance_grains<false>(g, box, dt, gravity, p, reference, mobile);
-  start_fixed_grains(g, p, g.mobile_count + fixed.begin, g.mobile_count + fixed.end);
+                                          const ReferencePositions& reference, const GrainShare& share) const {
+  const DisplacementRange moved = close_last ? advance_grains<true>(g, box, dt, gravity, p, reference, share.mobile)
+                                             : advance_grains<false>(g, box, dt, gravity, p, reference, share.mobile);
+  start_fixed_grains(g, p, share.fixed.begin, share.fixed.end);
   return moved;
 }
 

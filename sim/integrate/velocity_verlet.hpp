@@ -4,7 +4,7 @@
 #include "core/channel.hpp"
 #include "core/grains.hpp"
 #include "core/predicted_velocities.hpp"
-#include "core/team.hpp"
+#include "core/index_range.hpp"
 #include "core/vec3.hpp"
 #include "neighbor/displacement_range.hpp"
 
@@ -34,10 +34,11 @@ struct VelocityVerlet {
   //! trajectory alone, so a restart, which rebuilds its list at another moment, stays bit-identical.
   //! Returns the range of the new positions' displacements from `reference`, which the neighbour
   //! list's rebuild test needs: found here, the positions are not read a second time.
-  //! Called by every thread of `team`: each advances its block of the grains and returns the range
-  //! over these (fixed grains included); the caller combines them. `predicted` has a place per grain.
+  //! Advances the grains of `share` (a thread's, or all of them) and returns the range over these
+  //! (fixed grains included); a schedule of several threads combines theirs. `predicted` has a place
+  //! per grain.
   DisplacementRange advance(Grains& g, const Channel& box, bool close_last, PredictedVelocities& predicted,
-                            const ReferencePositions& reference, const Team& team) const;
+                            const ReferencePositions& reference, const GrainShare& share) const;
 
   //! The start of the very first force evaluation: predicted velocities are the current ones, the
   //! forces gravity alone.

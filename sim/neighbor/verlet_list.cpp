@@ -5,7 +5,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include <omp.h>
 
 namespace flatchute {
 namespace {
@@ -66,30 +65,7 @@ std::int64_t listed_at(const std::vector<std::uint32_t>& row_start, const std::v
 void VerletList::build(const Grains& g, const Channel& box, double skin,
                        const std::vector<std::uint32_t>* previous_index) {
   skin_ = skin;
-#pragma omp parallel
-  rebuild(g, box, Team{}, previous_index);
-}
-
-void VerletList::rebuild(const Grains& g, const Channel& box, const Team& team,
-                         const std::vector<std::uint32_t>* previous_index) {
-  // Read before the first barrier: the last single below replaces the list.
-  const bool carry_over = row_start.size() == g.size() + 1;
-#pragma omp single
-  sort_into_cells(g, box, team.size);
-  list_rows(g, box, team);
-  team.wait();
-  place_rows(team, carry_over, previous_index);
-  team.wait();
-  if (carry_over) carry_history(team, previous_index != nullptr);
-  team.wait();
-#pragma omp single
-  {
-    row_start.swap(new_row_start_);
-    partner.swap(new_partner_);
-    spring.swap(new_spring_);
-    touching.swap(new_touching_);
-    x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;
-  }
+  rebuild(g, box, whole(g), previous_index, [] {}, [](auto&& work) { work(); });
 }
 
 void VerletList::sort_into_cells(const Grains& g, const Channel& box, int threads) {
@@ -193,13 +169,12 @@ std::size_t VerletList::list_row(std::uint32_t i, const CellRuns& runs, const Gr
   return count;
 }
 
-void VerletList::list_rows(const Grains& g, const Channel& box, const Team& team) {
-  // Each thread takes its block of grains (the team's, which follows the threads' speeds and holds
+void VerletList::list_rows(const Grains& g, const Channel& box, int slot, IndexRange block) {
+  // Each thread takes its block of grains (the schedule's, which follows the threads' speeds and holds
   // the grains the thread integrates) and keeps its rows in its own buffer; the buffers, joined in
-  // thread order, are the rows in grain order. The count in a local, written to the thread's record
+  // slot order, are the rows in grain order. The count in a local, written to the slot's record
   // once: the rows' stores could alias the record's fields, which would then go to memory at every row.
-  ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
-  const Team::Block block = team.block(g.size());
+  ThreadRows& mine = thread_rows_[static_cast<std::size_t>(slot)];
   std::vector<std::uint32_t>& buffer = mine.partner;
   std::size_t row_end = 0;
   // Grains in the spatial order often share a cell with the one before, and then its runs.
@@ -216,17 +191,17 @@ void VerletList::list_rows(const Grains& g, const Channel& box, const Team& team
   mine.count = row_end, mine.first = static_cast<std::uint32_t>(block.begin), mine.end = static_cast<std::uint32_t>(block.end);
 }
 
-void VerletList::place_rows(const Team& team, bool carry_over, const std::vector<std::uint32_t>* previous_index) {
+void VerletList::join_rows(bool reindex) {
   const auto n = static_cast<std::uint32_t>(new_row_start_.size() - 1);
-#pragma omp single
-  {
-    for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
-    // Sized only: every thread writes all of its rows' entries below.
-    new_partner_.resize(new_row_start_[n]), new_spring_.resize(new_row_start_[n]), new_touching_.resize(new_row_start_[n]);
-    if (carry_over && previous_index) new_index_.resize(n);
-  }
+  for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
+  // Sized only: every thread writes all of its rows' entries (place_rows).
+  new_partner_.resize(new_row_start_[n]), new_spring_.resize(new_row_start_[n]), new_touching_.resize(new_row_start_[n]);
+  if (reindex) new_index_.resize(n);
+}
+
+void VerletList::place_rows(int slot, bool carry_over, const std::vector<std::uint32_t>* previous_index) {
   // Each thread moves its rows into place with no history, and notes where its grains have gone.
-  const ThreadRows& mine = thread_rows_[static_cast<std::size_t>(team.thread)];
+  const ThreadRows& mine = thread_rows_[static_cast<std::size_t>(slot)];
   if (mine.first < mine.end) {
     const std::uint32_t begin = new_row_start_[mine.first], end = new_row_start_[mine.end];
     std::copy(mine.partner.begin(), mine.partner.begin() + static_cast<std::ptrdiff_t>(mine.count),
@@ -238,12 +213,11 @@ void VerletList::place_rows(const Team& team, bool carry_over, const std::vector
   }
 }
 
-void VerletList::carry_history(const Team& team, bool reordered) {
+void VerletList::carry_history(IndexRange old_rows, bool reordered) {
   // Each thread carries the history of the old pairs of its block of old rows (any split would do)
   // that have one: the pairs that touched at the last evaluation (a pair that does not touch has no
   // spring, tests aside), far fewer than the listed ones. Two old pairs are never the same new pair:
   // no thread writes another's.
-  const Team::Block old_rows = team.block(row_start.size() - 1);
   for (auto a = static_cast<std::uint32_t>(old_rows.begin); a < old_rows.end; ++a)
     for (std::uint32_t k = row_start[a]; k < row_start[a + 1]; ++k) {
       if (touching[k] == 0 && spring[k] == Vec3::Zero()) continue;
@@ -255,6 +229,14 @@ void VerletList::carry_history(const Team& team, bool reordered) {
       if (const std::int64_t now = listed_at(new_row_start_, new_partner_, i, j); now >= 0)
         new_spring_[now] = flipped ? Vec3(-spring[k]) : spring[k], new_touching_[now] = touching[k];
     }
+}
+
+void VerletList::adopt_rows(const Grains& g) {
+  row_start.swap(new_row_start_);
+  partner.swap(new_partner_);
+  spring.swap(new_spring_);
+  touching.swap(new_touching_);
+  x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;
 }
 
 void VerletList::release_build_storage() {

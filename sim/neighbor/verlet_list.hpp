@@ -5,7 +5,7 @@
 
 #include "core/channel.hpp"
 #include "core/grains.hpp"
-#include "core/team.hpp"
+#include "core/index_range.hpp"
 #include "core/vec3.hpp"
 #include "neighbor/displacement_range.hpp"
 
@@ -22,14 +22,39 @@ class VerletList {
   std::vector<Vec3> spring;             //!< tangential spring s of each pair (D)
   std::vector<std::uint8_t> touching;   //!< 1 if the pair was in contact at the last evaluation
 
-  //! Rebuilds the pairs, keeping the history of every pair that stays listed. After the grains have
-  //! been reordered, `previous_index[i]` is the index grain i had when the list was last built.
+  //! Rebuilds the pairs, keeping the history of every pair that stays listed, by the calling thread.
+  //! After the grains have been reordered, `previous_index[i]` is the index grain i had when the list
+  //! was last built.
   void build(const Grains& g, const Channel& box, double skin,
              const std::vector<std::uint32_t>* previous_index = nullptr);
-  //! The same with the skin of the last build, called by every thread of `team` (inside a parallel
-  //! region); returns when the new list is complete.
-  void rebuild(const Grains& g, const Channel& box, const Team& team,
-               const std::vector<std::uint32_t>* previous_index = nullptr);
+  //! What one of the threads sharing a build takes of it: its slot (its own buffer) among `threads`,
+  //! its block of the grains and of the old list's rows.
+  struct BuildShare {
+    int slot, threads;
+    IndexRange grains, old_rows;
+  };
+  //! The whole of a build, for one thread.
+  BuildShare whole(const Grains& g) const { return {0, 1, {0, g.size()}, {0, row_count()}}; }
+  //! The rows of the list now (one a grain; none before the first build).
+  std::size_t row_count() const { return row_start.empty() ? 0 : row_start.size() - 1; }
+  //! The same with the skin of the last build, by each thread of a schedule with its `share`
+  //! (integrate/simulation.cpp): `meet()` returns once every one of them has called it, `once(work)`
+  //! has one of them call work() while the others wait. Returns when the new list is complete.
+  template <class Meet, class Once>
+  void rebuild(const Grains& g, const Channel& box, const BuildShare& share,
+               const std::vector<std::uint32_t>* previous_index, Meet&& meet, Once&& once) {
+    // Read before the first meeting: the last `once` replaces the list.
+    const bool carry_over = row_start.size() == g.size() + 1, reordered = previous_index != nullptr;
+    once([&] { sort_into_cells(g, box, share.threads); });
+    list_rows(g, box, share.slot, share.grains);
+    meet();
+    once([&] { join_rows(carry_over && reordered); });
+    place_rows(share.slot, carry_over, previous_index);
+    meet();
+    if (carry_over) carry_history(share.old_rows, reordered);
+    meet();
+    once([&] { adopt_rows(g); });
+  }
   //! True once two grains may have come closer by more than the skin since the last build: some grain
   //! has moved more than half the skin relative to the flow's mean displacement along x.
   bool needs_rebuild(const Grains& g, const Channel& box) const;
@@ -98,13 +123,18 @@ class VerletList {
   //! Grain i's row, from the candidates of `runs`, written from `row[row_begin]` on: returns its end.
   std::size_t list_row(std::uint32_t i, const CellRuns& runs, const Grains& g, const Channel& box, std::uint32_t* row,
                        std::size_t row_begin) const;
-  //! This thread's rows (its block of grains) into its own buffer.
-  void list_rows(const Grains& g, const Channel& box, const Team& team);
-  //! The threads' rows joined in grain order, with no history yet; after a reordering, where each
-  //! grain has gone.
-  void place_rows(const Team& team, bool carry_over, const std::vector<std::uint32_t>* previous_index);
-  //! The springs and contact flags of the old pairs that are listed again.
-  void carry_history(const Team& team, bool reordered);
+  //! The rows of the grains `block` into slot `slot`'s own buffer.
+  void list_rows(const Grains& g, const Channel& box, int slot, IndexRange block);
+  //! Where the slots' rows go in the new list (one thread), and room for where each grain has gone
+  //! when `reindex` (a reordering with history to carry).
+  void join_rows(bool reindex);
+  //! Slot `slot`'s rows moved into place, in grain order, with no history yet; after a reordering,
+  //! where each of its grains has gone.
+  void place_rows(int slot, bool carry_over, const std::vector<std::uint32_t>* previous_index);
+  //! The springs and contact flags of the old pairs of rows `old_rows` that are listed again.
+  void carry_history(IndexRange old_rows, bool reordered);
+  //! The new list in place of the old one, built at the grains' positions now (one thread).
+  void adopt_rows(const Grains& g);
 };
 
 //! Every pair within r_i + r_j + skin by an O(N²) search: the reference the cell-list build is tested against.

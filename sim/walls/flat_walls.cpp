@@ -19,18 +19,17 @@ namespace {
 constexpr double rounding_margin = 1e-9;
 }  // namespace
 
-void FlatWalls::reserve(int threads) {
-  if (near_.size() < static_cast<std::size_t>(threads)) near_.resize(static_cast<std::size_t>(threads));
-  if (contacts_.size() < static_cast<std::size_t>(threads)) contacts_.resize(static_cast<std::size_t>(threads));
+void FlatWalls::reserve(int slots) {
+  if (near_.size() < static_cast<std::size_t>(slots)) near_.resize(static_cast<std::size_t>(slots));
+  if (contacts_.size() < static_cast<std::size_t>(slots)) contacts_.resize(static_cast<std::size_t>(slots));
 }
 
-void FlatWalls::gather_near_grains(const Grains& g, const Channel& box, const Team& team) {
-  NearGrains& mine = near_[static_cast<std::size_t>(team.thread)];
+void FlatWalls::gather_near_grains(const Grains& g, const Channel& box, int slot, IndexRange own) {
+  NearGrains& mine = near_[static_cast<std::size_t>(slot)];
   std::vector<std::uint32_t>& near = mine.grains;
   near.clear();
   const std::uint8_t *on_base = touching[base_wall].data(), *on_left = touching[left_wall].data(),
                      *on_right = touching[right_wall].data();
-  const Team::Block own = team.block(g.mobile_count);
   mine.begin = own.begin, mine.end = own.end;
   for (std::size_t i = own.begin; i < own.end; ++i) {
     const double reach = 0.5 * g.diameter[i] + near_set.skin + rounding_margin;
@@ -46,20 +45,21 @@ FlatWalls::Plan FlatWalls::plan(const DisplacementRange& drift) const {
   return near_set.plan(std::sqrt(drift.across2), !near_valid_);
 }
 
+void FlatWalls::follow(const Plan& plan, int slots) {
+  near_valid_ = true, gathered_for_ = slots;
+  near_set.follow(plan);
+  near_gatherings_ += plan.gather;
+}
+
 void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
-                           double step_dt, const Plan& plan, const Team& team) {
+                           double step_dt, const Plan& plan, int slot, const GrainShare& share) {
   // Each thread looks after the grains of its block (those its next integration pass takes): no
   // thread reads what another wrote here, and none waits for another.
   // A thread whose block has changed since it gathered (the shares follow the threads' speeds)
   // gathers its near grains again, whatever the plan.
-  const NearGrains& gathered = near_[static_cast<std::size_t>(team.thread)];
-  const Team::Block own = team.block(g.mobile_count);
-  if (plan.gather || gathered.begin != own.begin || gathered.end != own.end) gather_near_grains(g, box, team);
-  if (team.leader()) {
-    near_valid_ = true, gathered_for_ = team.size;
-    near_set.follow(plan);
-    near_gatherings_ += plan.gather;
-  }
+  const NearGrains& gathered = near_[static_cast<std::size_t>(slot)];
+  const IndexRange own = share.mobile;
+  if (plan.gather || gathered.begin != own.begin || gathered.end != own.end) gather_near_grains(g, box, slot, own);
   const int walls = side_walls ? wall_count : 1;
   // The unit normal pointing into the wall.
   static const Vec3 into_wall[wall_count] = {Vec3(0, 0, -1), Vec3(0, -1, 0), Vec3(0, 1, 0)};
@@ -71,7 +71,7 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
   // First the (grain, wall) pairs that touch or touched at the last evaluation, from a screen of the
   // near grains without a branch (most of them touch no wall), as i << 2 | wall, in grain then wall order.
   const std::vector<std::uint32_t>& near = gathered.grains;
-  Contacts& mine = contacts_[static_cast<std::size_t>(team.thread)];
+  Contacts& mine = contacts_[static_cast<std::size_t>(slot)];
   std::vector<std::uint32_t>& contacts = mine.pairs;
   if (contacts.size() < wall_count * near.size()) contacts.resize(wall_count * near.size());
   std::size_t count = 0;
@@ -109,9 +109,8 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
   }
   // A bumpy base's grains, with the forces the mobile grains exerted on them: every pair force is in
   // by now, and the next step's pass sets them to zero.
-  const Team::Block fixed = team.block(g.size() - g.mobile_count);
   mine.fixed_grains.clear();
-  for (std::size_t i = g.mobile_count + fixed.begin; i < g.mobile_count + fixed.end; ++i)
+  for (std::size_t i = share.fixed.begin; i < share.fixed.end; ++i)
     mine.fixed_grains.push_back({static_cast<std::uint32_t>(i), base_wall, Vec3(g.x[i], g.y[i], g.z[i]),
                                  Vec3(g.fx[i], g.fy[i], g.fz[i])});
 }

@@ -5,8 +5,8 @@
 #include "contact/pair_law.hpp"
 #include "core/channel.hpp"
 #include "core/grains.hpp"
+#include "core/index_range.hpp"
 #include "core/predicted_velocities.hpp"
-#include "core/team.hpp"
 #include "core/vec3.hpp"
 #include "core/walls.hpp"
 #include "neighbor/displacement_range.hpp"
@@ -46,14 +46,18 @@ struct FlatWalls {
   //! bookkeeping it reads before add_forces).
   using Plan = NearSet::Plan;
   Plan plan(const DisplacementRange& drift) const;
-  //! Room for `threads` threads (outside a parallel region, before one).
-  void reserve(int threads);
-  //! Adds the wall forces and torques to the mobile grains' force arrays, and keeps the WallContacts.
-  //! Springs grow with the half-step velocities over `step_dt`; the dashpots use `now`. Called by
-  //! every thread of `team` once every thread's pair forces are added (every thread has made its
-  //! plan); no thread waits for another here (the next step's first wait, or the region's end, does).
+  //! Room for `slots` threads (outside a parallel region, before one).
+  void reserve(int slots);
+  //! The bookkeeping of an evaluation by `slots` threads with `plan` (by one of them, before or while
+  //! they add their forces: add_forces reads none of it).
+  void follow(const Plan& plan, int slots);
+  //! Adds the wall forces and torques to the grains of `share` (a thread's, its slot of room `slot`),
+  //! and keeps their WallContacts. Springs grow with the half-step velocities over `step_dt`; the
+  //! dashpots use `now`. For several threads, once every thread's pair forces are added (every
+  //! thread has made its plan); it reads and writes only its own grains, so no thread waits for
+  //! another here.
   void add_forces(Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law, double step_dt,
-                  const Plan& plan, const Team& team);
+                  const Plan& plan, int slot, const GrainShare& share);
   std::size_t contact_count(const Grains& g) const;
   //! Follows a reordering of the grains (Grains::permute).
   void permute(const std::vector<std::uint32_t>& new_to_old);
@@ -72,16 +76,16 @@ struct FlatWalls {
   }
 
  private:
-  //! The near grains of this thread's block of the team, into its list.
-  void gather_near_grains(const Grains& g, const Channel& box, const Team& team);
-  //! The near grains, one ascending list per thread of the team that gathered them (their blocks of
-  //! the grains, in thread order).
+  //! The near grains of the mobile grains `own`, into slot `slot`'s list.
+  void gather_near_grains(const Grains& g, const Channel& box, int slot, IndexRange own);
+  //! The near grains, one ascending list per thread that gathered them (their blocks of the grains,
+  //! in thread order).
   struct alignas(64) NearGrains {
     std::vector<std::uint32_t> grains;  //!< ascending
     std::size_t begin = 0, end = 0;     //!< the block they were gathered from
   };
   std::vector<NearGrains> near_;
-  int gathered_for_ = 0;  //!< the size of that team
+  int gathered_for_ = 0;  //!< how many threads they were
   //! Per thread: room for the (grain, wall) pairs that touch or touched before, as i << 2 | wall
   //! (the screen's), and the last evaluation's WallContacts: those pairs that touched, in the same
   //! order, and the fixed grains of the thread's block. They carry their own copy of what the profile

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Every include points down the layers (docs/architecture.md):
 
-    sim:      core <- neighbor <- contact <- walls <- integrate <- average <- io <- app
+    sim:      core <- schedule <- neighbor <- contact <- walls <- integrate <- average <- io <- app
     analysis: its own folders, and sim's core, average and io only
     pipeline: (package root) <- provenance <- report <- campaign; comparison <- bench, on the root
 
@@ -14,7 +14,7 @@ import re
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-SIM = ["core", "neighbor", "contact", "walls", "integrate", "average", "io", "app"]
+SIM = ["core", "schedule", "neighbor", "contact", "walls", "integrate", "average", "io", "app"]
 ANALYSIS_MAY_USE = {"core", "average", "io"}
 INCLUDE = re.compile(r'^\s*#include "(([a-z_]+)/[^"]+)"', re.M)
 

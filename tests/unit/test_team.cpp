@@ -6,7 +6,7 @@
 
 #include <omp.h>
 
-#include "core/team.hpp"
+#include "schedule/team.hpp"
 
 using namespace flatchute;
 

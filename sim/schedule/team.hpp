@@ -6,7 +6,9 @@
 
 #include <omp.h>
 
-#include "core/work_shares.hpp"
+#include "core/grains.hpp"
+#include "core/index_range.hpp"
+#include "schedule/work_shares.hpp"
 
 namespace flatchute {
 
@@ -72,13 +74,16 @@ class SpinBarrier {
   alignas(64) std::atomic<unsigned> generation_{0};
 };
 
-//! \brief The threads of one OpenMP parallel region, seen from one of them.
+//! \brief The threads of one OpenMP parallel region, seen from one of them: the schedule of a step.
 //!
 //! The time steps of a run share one parallel region (opening and closing one per step would cost
-//! more than a barrier, Simulation::advance): a step's stages are called by every thread
-//! of the team, wait for each other with `wait()`, and split their work by `block()` (grains, the same
-//! blocks in every loop of a step) and `slab_block()` (the slabs of one colour), by the team's WorkShares.
-//! Called outside any region, the team is the calling thread alone, with everything.
+//! more than a barrier, Simulation::advance): the step (integrate/simulation.cpp) gives each stage
+//! the part of the work this thread takes, `block()` (grains, the same blocks in every loop of a
+//! step: `grains()`) and `slab_block()` (the slabs of one colour), by the team's WorkShares, and waits
+//! for the other threads between the stages that need it (`wait()`, `single()`). The stages
+//! themselves (sim/neighbor, contact, walls, integrate) see only their ranges and their slot.
+//! Called outside any region, the team is the calling thread alone, with everything: the serial
+//! schedule of the same step.
 struct Team {
   int thread = omp_get_thread_num();
   int size = omp_get_num_threads();
@@ -90,6 +95,11 @@ struct Team {
   Block block(std::size_t n) const { return shared() ? shares->grains(thread, n) : equal(n); }
   //! This thread's part of [0, n) slabs of one colour.
   Block slab_block(std::size_t n) const { return shared() ? shares->slabs(thread, n) : equal(n); }
+  //! This thread's grains of `g`: its block of the mobile ones and of the fixed ones (a bumpy base's).
+  GrainShare grains(const Grains& g) const {
+    const Block fixed = block(g.size() - g.mobile_count);
+    return {block(g.mobile_count), {g.mobile_count + fixed.begin, g.mobile_count + fixed.end}};
+  }
   //! Counts seconds of this thread's work, for the shares to follow.
   void worked(double seconds) const {
     if (shared()) shares->worked(thread, seconds);
@@ -109,6 +119,12 @@ struct Team {
   //! does; what that thread wrote before is then visible to this one.
   void wait_until(const std::atomic<std::uint64_t>& stamp, std::uint64_t value) const {
     spin_then_sleep(stamp, barrier ? barrier->spins() : 0, [value](std::uint64_t now) { return now >= value; });
+  }
+  //! Has one thread of the team run `work()` while the others wait; returns on every thread once it is done.
+  template <class Work>
+  void single(Work&& work) const {
+#pragma omp single
+    work();
   }
   //! The same, with `last_arrived()` called by one thread while all of them are in the barrier.
   template <class Completion>
@@ -132,6 +148,21 @@ struct Team {
     const std::size_t threads = static_cast<std::size_t>(size), t = static_cast<std::size_t>(thread);
     return {n * t / threads, n * (t + 1) / threads};
   }
+};
+
+//! \brief The threads a run's steps are scheduled on, between two parallel regions: their barrier and
+//! their work shares. Inside a region, `team()` is the calling thread's view of them.
+class Threads {
+ public:
+  //! For a region of `threads` threads (outside it): the shares kept if they are for as many.
+  void start(int threads) { shares_.start(threads), barrier_.start(threads); }
+  Team team() { return Team{omp_get_thread_num(), omp_get_num_threads(), &shares_, &barrier_}; }
+  WorkShares& shares() { return shares_; }
+  const WorkShares& shares() const { return shares_; }
+
+ private:
+  WorkShares shares_;  //!< the threads' shares of the work, following their speeds (the bytes do not depend on them)
+  SpinBarrier barrier_;
 };
 
 //! \brief This thread's work from construction to destruction, counted for the work shares to follow

@@ -1,13 +1,13 @@
 #pragma once
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <vector>
 
 #include "core/channel.hpp"
 #include "core/grains.hpp"
-#include "core/team.hpp"
-#include "neighbor/verlet_list.hpp"
+#include "schedule/team.hpp"
 
 namespace flatchute {
 
@@ -28,9 +28,10 @@ namespace flatchute {
 //! (no barrier between the colours).
 class SlabSchedule {
  public:
-  //! Bins the grains by the positions of the list's last build (the slabs' number and width are set
-  //! at the first binning, from the run's grains).
-  void bin(const Grains& g, const VerletList& list, const Channel& box);
+  //! Bins the grains by `reference_y`, their positions across the flow at the neighbour list's last
+  //! build, whose skin is `skin` (the slabs' number and width are set at the first binning, from the
+  //! run's grains).
+  void bin(const Grains& g, const std::vector<double>& reference_y, double skin, const Channel& box);
   //! Whether the grains have been binned yet.
   bool binned() const { return !mobile_before_.empty(); }
 
@@ -42,6 +43,11 @@ class SlabSchedule {
   int above(int s) const { return s + 1 < slabs_ ? s + 1 : (periodic_ ? 0 : -1); }
   //! The slab next to slab s on the side of smaller y (−1: none).
   int below(int s) const { return s > 0 ? s - 1 : (periodic_ ? slabs_ - 1 : -1); }
+  //! Whether a pair of a grain binned in slab `slab_i` and one in `slab_j` is handled by the slab below
+  //! (its j is there) rather than by slab_i: the rule that sums every pair in one slab only.
+  bool hands_down(std::uint32_t slab_i, std::uint32_t slab_j) const {
+    return slab_j == static_cast<std::uint32_t>(below(static_cast<int>(slab_i)));  // no slab −1: never
+  }
   //! The slab grain i was binned in.
   std::uint32_t slab_of(std::uint32_t i) const { return slab_of_[i]; }
   const std::uint32_t* slab_of_data() const { return slab_of_.data(); }
@@ -61,12 +67,15 @@ class SlabSchedule {
     const Team::Block evens = team.slab_block(slabs_of_colour(0));
     return {colour + 2 * static_cast<int>(evens.begin), std::min(colour + 2 * static_cast<int>(evens.end), slabs_)};
   }
+  //! This thread's slabs of both colours (the even ones, then the odd ones).
+  using Bands = std::array<Steps, 2>;
+  Bands bands(const Team& team) const { return {band(team, 0), band(team, 1)}; }
   //! One evaluation on this thread: `visit(s, above)` for each slab s of its band, the even ones,
   //! then the odd ones, each after the slab above it if that is another thread's (the work timer
   //! paused for the wait); after the band's first even slab and after each colour, `complete()` (its
   //! terms must be added then), and the first even slab announced done to the thread below.
   template <class Visit, class Complete>
-  void for_each_slab(const Team& team, WorkTimer& work, Visit&& visit, Complete&& complete);
+  void for_each_slab(const Team& team, WorkTimer& work, Visit&& visit, Complete&& complete) const;
   //! Closes an evaluation (by one thread, while the others wait after it).
   void end_evaluation() { ++evaluation_; }
 
@@ -81,12 +90,12 @@ class SlabSchedule {
   struct alignas(64) EvenSlabDone {
     std::atomic<std::uint64_t> evaluation{0};
   };
-  std::vector<EvenSlabDone> even_done_;
+  mutable std::vector<EvenSlabDone> even_done_;  //!< raised by the threads of a const evaluation
   std::uint64_t evaluation_ = 1;  //!< the current evaluation (from 1)
 };
 
 template <class Visit, class Complete>
-void SlabSchedule::for_each_slab(const Team& team, WorkTimer& work, Visit&& visit, Complete&& complete) {
+void SlabSchedule::for_each_slab(const Team& team, WorkTimer& work, Visit&& visit, Complete&& complete) const {
   const Steps evens = band(team, 0);
   for (int colour = 0; colour < 2; ++colour) {
     // A band of slabs per thread, in the order of the grains (the sort is y-major), close to the

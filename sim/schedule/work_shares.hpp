@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "core/index_range.hpp"
+
 namespace flatchute {
 
 //! \brief How a time step's work is split between the threads, adapted to how fast each one is.
@@ -44,9 +46,7 @@ class WorkShares {
   }
 
   //! Thread t's part of [0, n) slabs of a colour, or of n grains: contiguous, in thread order.
-  struct Range {
-    std::size_t begin, end;
-  };
+  using Range = IndexRange;
   Range slabs(int t, std::size_t n) const { return part(shares_, t, n); }
   //! For the n grains of the last follow_slabs, thread t's grains there; for other counts (the
   //! fixed grains of a bumpy base), by the shares.

@@ -1,16 +1,15 @@
-#include "contact/slab_schedule.hpp"
+#include "schedule/slab_schedule.hpp"
 
 #include <cmath>
 
 namespace flatchute {
 
-void SlabSchedule::bin(const Grains& g, const VerletList& list, const Channel& box) {
+void SlabSchedule::bin(const Grains& g, const std::vector<double>& y, double skin, const Channel& box) {
   const std::size_t n = g.size();
-  const std::vector<double>& y = list.reference_y();
   if (slab_of_.size() != n) {  // the grains (and so their largest diameter) are those of the run: once
     double d_max = 0;
     for (double d : g.diameter) d_max = std::max(d_max, d);
-    slabs_ = std::max(1, static_cast<int>(box.width / (d_max + list.skin())));
+    slabs_ = std::max(1, static_cast<int>(box.width / (d_max + skin)));
     if (box.periodic_y && slabs_ % 2 == 1) slabs_ = slabs_ > 1 ? slabs_ - 1 : 1;  // the colours must alternate around
     periodic_ = box.periodic_y && slabs_ > 1;
     slab_of_.resize(n);
