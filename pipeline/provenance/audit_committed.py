@@ -103,20 +103,25 @@ def engine_commit(version):
     return None
 
 
-def rederive_run(binaries, run_dir, scratch):
-    """(verdict, detail) of one run's analysis made again from its committed files."""
+def rederive_run(binaries, run_dir, scratch, source=None):
+    """(verdict, detail) of one run's analysis made again, as its log's last analyse step made it, from
+    its committed files, or from `source` (a replay of it: full precision), and compared with the
+    committed tables."""
     events = logged(run_dir, "analyse:")
     if not events:
         return "not re-derived", "no analyse event in its log"
     command = events[-1]["command"]
     options = command[command.index("--window"):command.index("--window") + 2] if "--window" in command else []
     out = os.path.join(scratch, "analysis", os.path.basename(run_dir))
-    done = subprocess.run([os.path.join(binaries, "flatchute-analyze"), run_dir, "--out", out, *options],
+    done = subprocess.run([os.path.join(binaries, "flatchute-analyze"), source or run_dir, "--out", out, *options],
                           capture_output=True, text=True)
     if done.returncode != 0:
         return "not re-derived", done.stderr.strip().splitlines()[-1] if done.stderr.strip() else f"exit {done.returncode}"
     tables = sorted({os.path.basename(p) for p in events[-1]["outputs"]})
-    differ = [f for f in tables if not tables_agree(os.path.join(out, f), os.path.join(run_dir, f), False)]
+    pairs = [(os.path.join(out, f), os.path.join(run_dir, f)) for f in tables]
+    if source and all(tables_agree(a, b, True) for a, b in pairs):
+        return "match", f"{len(tables)} tables the same rows"
+    differ = [os.path.basename(b) for a, b in pairs if not tables_agree(a, b, False)]
     return ("MISMATCH", "differ: " + ", ".join(differ)) if differ else ("match", "to single precision")
 
 
@@ -222,9 +227,10 @@ def cheapest(results, runs, seconds=600):
     return chosen
 
 
-def replay(binaries, run_dir, scratch, threads):
-    """(verdict, detail) of one run simulated again from t = 0 on `threads` threads (the bytes do not
-    depend on them) and compared with its committed files."""
+def replay(binaries, run_dir, scratch, threads, analysis):
+    """(verdict, detail) of one run simulated again from t = 0 by the engine in `binaries` on `threads`
+    threads (the bytes do not depend on them) and compared with its committed files, its tables made
+    again from the replay by the analysis in `analysis` (today's)."""
     from pipeline.provenance.single_precision import write_single_precision
     import h5py
     import numpy as np
@@ -249,7 +255,13 @@ def replay(binaries, run_dir, scratch, threads):
         if differ:
             return "MISMATCH", f"{detail}; averages differ in {', '.join(differ[:3])}"
         detail += f", {len(names)} averages datasets the same bytes"
-    return "match", detail
+    # The committed tables from the replay's own snapshots and averages (a run whose snapshots are not
+    # committed, a pile at rest or a quick run, is checked this way only).
+    verdict, tables = rederive_run(analysis, run_dir, scratch, source=out)
+    if verdict != "match":
+        return ("MISMATCH" if verdict == "MISMATCH" else "match"), f"{detail}; tables from the replay: {tables}"
+    return "match", f"{detail}, {tables}"
+
 
 
 def machine():
@@ -314,7 +326,8 @@ def main():
         elif version != today and not commit:
             verdict, detail = "not replayed", f"no commit of engine version {version} in this clone's history"
         else:
-            verdict, detail = replay(engine_binaries(args.build, commit), os.path.join(results, run), scratch, args.threads)
+            verdict, detail = replay(engine_binaries(args.build, commit), os.path.join(results, run), scratch, args.threads,
+                                     binaries)
             if any("(dirty)" in c for c in commits):
                 detail += "; made from a dirty tree: replayed with a clean build of its engine version"
         verdicts.append(verdict), lines.append(f"| {run} | {', '.join(commits)} | {engine} | {verdict} | {detail} |")
