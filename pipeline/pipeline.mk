@@ -232,11 +232,12 @@ campaign-status:
 	@$(call CAMPAIGN,status)
 # campaign-estimate: each run's particle-steps and hours and the makespan on CORES cores, predicted from
 # the paper campaign's measured runs (pipeline/campaign/cost.py; CHECK=1 also predicts each of those
-# from the others, against its cost.csv).
+# from the others, against its cost.csv; MEASURED=1 each committed run of PRESET against its own).
 CORES ?= 2
 ## campaign-estimate: each run's cost and the makespan on CORES cores, from the paper campaign's measured runs
 campaign-estimate: runs
-	@$(PY) -m pipeline.campaign.cost --preset $(PRESET) --cores $(CORES) $(if $(CHECK),--check)
+	@$(PY) -m pipeline.campaign.cost --preset $(PRESET) --cores $(CORES) $(if $(CHECK),--check) \
+	  $(if $(MEASURED),--measured data/results/$(PRESET))
 ## campaign-commit: copy a campaign's finished runs and progress into data/ to be committed
 campaign-commit:
 	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures

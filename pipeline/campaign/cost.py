@@ -169,8 +169,7 @@ def references_of(directory):
 def predictions(preset, references, rule=None):
     """(run, grains, simulated time, particle-steps, run-hours, analog) of every run of the preset."""
     runs_dir = os.path.join(ROOT, "data", "runs", preset)
-    with open(os.path.join(runs_dir, "manifest.csv")) as f:
-        names = [line.split(",")[0] for line in f.read().splitlines()[1:]]
+    names = [r["name"] for r in records(os.path.join(runs_dir, "manifest.csv"))]
     base = references[0].config
     return [(name, *predict(resolved(os.path.join(runs_dir, f"{name}.toml"), base), references, rule)) for name in names]
 
@@ -200,6 +199,28 @@ def check(references):
           f"({100 * (predicted / measured - 1):+.0f} %)")
 
 
+def against_measured(preset, references, measured_dir):
+    """The preset's predictions against what its own committed runs measured (cost.csv, one thread:
+    a run that had a second thread for a while is left out, its wall time not one thread's)."""
+    print("| run | measured h | predicted h | predicted / measured | analog |\n|---|---|---|---|---|")
+    measured = predicted = 0.0
+    left_out = []
+    for name, _, _, _, hours, ref in predictions(preset, references):
+        path = os.path.join(measured_dir, name, "cost.csv")
+        if not os.path.exists(path):
+            continue
+        row = records(path)[0]
+        wall = float(row["wall_seconds"])
+        if float(row.get("core_seconds") or wall) > wall * 1.01:
+            left_out.append(name)
+            continue
+        measured, predicted = measured + wall / 3600, predicted + hours
+        print(f"| {name} | {wall / 3600:.2f} | {hours:.2f} | {hours / max(wall / 3600, 1e-9):.2f} | {ref} |")
+    print(f"\n{preset}: the committed runs measured {measured:.1f} run-hours, predicted {predicted:.1f} "
+          f"({100 * (predicted / max(measured, 1e-9) - 1):+.0f} %)"
+          + (f"; left out (a second thread for a while): {', '.join(left_out)}" if left_out else ""))
+
+
 def committed_cost(preset):
     """(runs, particle-steps, wall seconds, core seconds) over the committed runs' cost.csv (a file
     written before core_seconds was: one thread)."""
@@ -222,6 +243,8 @@ def main():
     ap.add_argument("--cores", type=int, default=2, help="cores for the makespan (one run per core)")
     ap.add_argument("--former-stop-rule", action="store_true", help="the stop rule the paper campaign ran with")
     ap.add_argument("--check", action="store_true", help="predict each reference run from the others")
+    ap.add_argument("--measured", help="a committed campaign of --preset (data/results/PRESET): each of its runs' "
+                    "prediction against its cost.csv")
     args = ap.parse_args()
     references = references_of(args.reference)
     if not references:
@@ -230,6 +253,8 @@ def main():
         check(references)
     if args.preset:
         estimate(args.preset, references, args.cores, FORMER_REST if args.former_stop_rule else None)
+    if args.preset and args.measured:
+        against_measured(args.preset, references, args.measured)
 
 
 if __name__ == "__main__":
