@@ -6,6 +6,7 @@ add_executable(flatchute_tests
   unit/test_incline.cpp
   unit/test_energy.cpp
   unit/test_neighbors.cpp
+  unit/test_contact_history.cpp
   unit/test_config.cpp
   unit/test_io.cpp
   unit/test_determinism.cpp

@@ -178,11 +178,8 @@ struct PairForces::LawInputs {
   std::size_t mobile;
   PairLaw law;
   explicit LawInputs(const PairView& v)
-      : x(v.x), y(v.y), z(v.z), d(v.d), history(v.springs->data()), half(v.half), dashpot(v.dashpot),
-        length(v.length), width(v.width), dt(v.dt), periodic_y(v.periodic_y), mobile(v.mobile), law(v.law) {
-    // The springs as a flat array of doubles (Vec3 holds exactly three): the gathers need plain offsets.
-    static_assert(sizeof(Vec3) == 3 * sizeof(double));
-  }
+      : x(v.x), y(v.y), z(v.z), d(v.d), history(v.history->spring.data()), half(v.half), dashpot(v.dashpot),
+        length(v.length), width(v.width), dt(v.dt), periodic_y(v.periodic_y), mobile(v.mobile), law(v.law) {}
 };
 
 struct PairForces::Contact {
@@ -261,7 +258,7 @@ void PairForces::scatter(const PairView& v, Candidates& c, std::size_t count) {
   const double *__restrict torque_j[3] = {c.torque_j[0].data(), c.torque_j[1].data(), c.torque_j[2].data()};
   const double *__restrict spring_out[3] = {c.spring[0].data(), c.spring[1].data(), c.spring[2].data()};
   std::uint8_t* __restrict touched = v.touching;
-  double* __restrict history_out = v.springs->data();
+  double* __restrict history_out = v.history->spring.data();  // flat: ContactHistory holds its values alone
   for (std::size_t q = 0; q < count; ++q) {
     const std::int64_t k = ck[q];
     touched[k] = static_cast<std::uint8_t>(touch_out[q]);
@@ -289,7 +286,7 @@ PairForces::PairView PairForces::view(Grains& g, const PredictedVelocities& now,
   const Velocities half{g.vx.data(), g.vy.data(), g.vz.data(), g.wx.data(), g.wy.data(), g.wz.data()};
   return {g.x.data(), g.y.data(), g.z.data(), g.diameter.data(), g.fx.data(), g.fy.data(), g.fz.data(),
           g.tx.data(), g.ty.data(), g.tz.data(), half, law.dashpot_half_step ? half : full, packed_.data(),
-          list.touching.data(), list.spring.data(), box.length, box.width, step_dt, box.periodic_y, margin_,
+          list.touching.data(), list.history.data(), box.length, box.width, step_dt, box.periodic_y, margin_,
           g.mobile_count, law};
 }
 
@@ -304,7 +301,7 @@ void PairForces::add_forces_serially(Grains& g, const PredictedVelocities& now, 
   auto handle = [&](std::uint32_t i, std::uint32_t k) {
     const std::uint32_t j = list.partner[k];
     const Contact p = with_readings(law.readings, [&]<LawReadings R>() { return contact<R>(in, i, j, k); });
-    list.touching[k] = p.touch, list.spring[k] = Vec3(p.spring.x, p.spring.y, p.spring.z);
+    list.touching[k] = p.touch, list.history[k] = {Vec3(p.spring.x, p.spring.y, p.spring.z)};
     if (!p.touch) return;
     const Triple torque_i = p.ri * p.turn, torque_j = p.rj * p.turn;
     row.add(i, p.force_i.x, p.force_i.y, p.force_i.z, torque_i.x, torque_i.y, torque_i.z, v.fx, v.fy, v.fz, v.tx, v.ty,

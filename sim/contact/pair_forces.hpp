@@ -195,7 +195,7 @@ class PairForces {
     GrainVelocities half, dashpot;  //!< the springs grow with the half-step velocities; the dashpots see `dashpot`
     const PackedGrain* packed;
     std::uint8_t* touching;
-    Vec3* springs;
+    ContactHistory* history;  //!< the list's: the paper's law keeps a spring (D)
     double length, width, dt;
     bool periodic_y;
     float margin;

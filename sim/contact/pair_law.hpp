@@ -2,7 +2,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/config.hpp"
+#include "core/contact_inputs.hpp"
 
 namespace flatchute {
 

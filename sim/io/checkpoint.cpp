@@ -4,6 +4,7 @@
 
 #include "integrate/simulation.hpp"
 #include "io/averages_file.hpp"
+#include "io/contact_histories.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/provenance.hpp"
 #include "io/snapshot.hpp"
@@ -63,28 +64,22 @@ void write_contacts(h5::File& f, const Simulation& sim) {
   f.write("/neighbours/reference_position", "D", interleave(list.reference_x(), list.reference_y(), list.reference_z()), 3);
   f.attribute("/neighbours", "last_reordering_step", sim.last_reordering());
   std::vector<std::int64_t> pairs;
-  std::vector<double> springs;
+  std::vector<ContactHistory> histories;
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
-      if (list.touching[k]) {
-        pairs.insert(pairs.end(), {i, list.partner[k]});
-        springs.insert(springs.end(), {list.spring[k].x(), list.spring[k].y(), list.spring[k].z()});
-      }
+      if (list.touching[k]) pairs.insert(pairs.end(), {i, list.partner[k]}), histories.push_back(list.history[k]);
   f.create_group("/contacts");
   f.write("/contacts/pairs", "1 (grain indices)", pairs, 2);
-  f.write("/contacts/spring", "D", springs, 3);
+  write_histories(f, "/contacts", histories);
   for (int w = 0; w < wall_count; ++w) {
     std::vector<std::int64_t> grains;
-    std::vector<double> s;
+    std::vector<ContactHistory> on_wall;
     for (std::size_t i = 0; i < sim.grains().mobile_count; ++i)
-      if (sim.walls().touching[w][i]) {
-        grains.push_back(static_cast<std::int64_t>(i));
-        s.insert(s.end(), {sim.walls().spring[w][i].x(), sim.walls().spring[w][i].y(), sim.walls().spring[w][i].z()});
-      }
+      if (sim.walls().touching[w][i]) grains.push_back(static_cast<std::int64_t>(i)), on_wall.push_back(sim.walls().history[w][i]);
     const std::string group = std::string("/contacts/") + wall_name(w);
     f.create_group(group);
     f.write(group + "/grain", "1 (grain index)", grains);
-    f.write(group + "/spring", "D", s, 3);
+    write_histories(f, group, on_wall);
   }
 }
 
@@ -105,22 +100,22 @@ Simulation::Restored read_neighbour_reference(h5::File& f, std::size_t n, const 
 void read_contacts(h5::File& f, Simulation& sim, const std::string& path) {
   VerletList& list = sim.neighbours_for_restore();
   auto pairs = f.read_ints("/contacts/pairs", 2);
-  auto springs = f.read_doubles("/contacts/spring", 3);
+  const auto histories = read_histories<ContactHistory>(f, "/contacts", pairs.size() / 2, path);
   for (std::size_t p = 0; p < pairs.size() / 2; ++p) {
     auto k = list.find(static_cast<std::uint32_t>(pairs[2 * p]), static_cast<std::uint32_t>(pairs[2 * p + 1]));
     if (k < 0)
       throw h5::Error(fmt::format("{}: contact ({}, {}) is touching but the grains are not neighbours", path,
                                   pairs[2 * p], pairs[2 * p + 1]));
-    list.spring[k] = Vec3(springs[3 * p], springs[3 * p + 1], springs[3 * p + 2]);
+    list.history[k] = histories[p];
     list.touching[k] = 1;
   }
   FlatWalls& walls = sim.walls_for_restore();
   for (int w = 0; w < wall_count; ++w) {
     const std::string group = std::string("/contacts/") + wall_name(w);
     auto grains = f.read_ints(group + "/grain");
-    auto s = f.read_doubles(group + "/spring", 3);
+    const auto on_wall = read_histories<ContactHistory>(f, group, grains.size(), path);
     for (std::size_t q = 0; q < grains.size(); ++q) {
-      walls.spring[w][grains[q]] = Vec3(s[3 * q], s[3 * q + 1], s[3 * q + 2]);
+      walls.history[w][grains[q]] = on_wall[q];
       walls.touching[w][grains[q]] = 1;
     }
   }

@@ -51,24 +51,17 @@ Adjacent adjacent(int i, int n, bool periodic) {
   return a;
 }
 
-//! Index of pair (i, j), i < j, in the rows `row_start`, `partner`, or -1 when it is not listed.
-std::int64_t listed_at(const std::vector<std::uint32_t>& row_start, const std::vector<std::uint32_t>& partner,
-                       std::uint32_t i, std::uint32_t j) {
+}  // namespace
+
+std::int64_t PairList::pair_index(const std::vector<std::uint32_t>& row_start,
+                                  const std::vector<std::uint32_t>& partner, std::uint32_t i, std::uint32_t j) {
   if (i + 1 >= row_start.size()) return -1;
   auto begin = partner.begin() + row_start[i], end = partner.begin() + row_start[i + 1];
   auto it = std::lower_bound(begin, end, j);
   return it != end && *it == j ? it - partner.begin() : -1;
 }
 
-}  // namespace
-
-void VerletList::build(const Grains& g, const Channel& box, double skin,
-                       const std::vector<std::uint32_t>* previous_index) {
-  skin_ = skin;
-  rebuild(g, box, whole(g), previous_index, [] {}, [](auto&& work) { work(); });
-}
-
-void VerletList::sort_into_cells(const Grains& g, const Channel& box, int threads) {
+void PairList::sort_into_cells(const Grains& g, const Channel& box, int threads) {
   const std::uint32_t n = static_cast<std::uint32_t>(g.size());
   ++generation_;
   double d_max = 0, z_max = 0;
@@ -106,7 +99,7 @@ void VerletList::sort_into_cells(const Grains& g, const Channel& box, int thread
   thread_rows_.resize(static_cast<std::size_t>(threads));
 }
 
-VerletList::CellRuns VerletList::neighbour_runs(std::uint32_t cell, bool periodic_y) const {
+PairList::CellRuns PairList::neighbour_runs(std::uint32_t cell, bool periodic_y) const {
   const Grid& c = grid_;
   const int ix = static_cast<int>(cell) % c.nx, iy = (static_cast<int>(cell) / c.nx) % c.ny,
             iz = static_cast<int>(cell) / (c.nx * c.ny);
@@ -128,7 +121,7 @@ VerletList::CellRuns VerletList::neighbour_runs(std::uint32_t cell, bool periodi
   return r;
 }
 
-std::size_t VerletList::list_row(std::uint32_t i, const CellRuns& runs, const Grains& g, const Channel& box,
+std::size_t PairList::list_row(std::uint32_t i, const CellRuns& runs, const Grains& g, const Channel& box,
                                  std::uint32_t* row, std::size_t row_begin) const {
   // Every candidate written, the listed ones kept: no branch on the distance.
   std::size_t count = row_begin;
@@ -169,7 +162,7 @@ std::size_t VerletList::list_row(std::uint32_t i, const CellRuns& runs, const Gr
   return count;
 }
 
-void VerletList::list_rows(const Grains& g, const Channel& box, int slot, IndexRange block) {
+void PairList::list_rows(const Grains& g, const Channel& box, int slot, IndexRange block) {
   // Each thread takes its block of grains (the schedule's, which follows the threads' speeds and holds
   // the grains the thread integrates) and keeps its rows in its own buffer; the buffers, joined in
   // slot order, are the rows in grain order. The count in a local, written to the slot's record
@@ -191,61 +184,39 @@ void VerletList::list_rows(const Grains& g, const Channel& box, int slot, IndexR
   mine.count = row_end, mine.first = static_cast<std::uint32_t>(block.begin), mine.end = static_cast<std::uint32_t>(block.end);
 }
 
-void VerletList::join_rows(bool reindex) {
+void PairList::join_rows(bool reindex) {
   const auto n = static_cast<std::uint32_t>(new_row_start_.size() - 1);
   for (std::uint32_t i = 0; i < n; ++i) new_row_start_[i + 1] += new_row_start_[i];
   // Sized only: every thread writes all of its rows' entries (place_rows).
-  new_partner_.resize(new_row_start_[n]), new_spring_.resize(new_row_start_[n]), new_touching_.resize(new_row_start_[n]);
+  new_partner_.resize(new_row_start_[n]);
   if (reindex) new_index_.resize(n);
 }
 
-void VerletList::place_rows(int slot, bool carry_over, const std::vector<std::uint32_t>* previous_index) {
-  // Each thread moves its rows into place with no history, and notes where its grains have gone.
+IndexRange PairList::place_rows(int slot, bool reindex, const std::vector<std::uint32_t>* previous_index) {
+  // Each thread moves its rows into place, and notes where its grains have gone.
   const ThreadRows& mine = thread_rows_[static_cast<std::size_t>(slot)];
-  if (mine.first < mine.end) {
-    const std::uint32_t begin = new_row_start_[mine.first], end = new_row_start_[mine.end];
-    std::copy(mine.partner.begin(), mine.partner.begin() + static_cast<std::ptrdiff_t>(mine.count),
-              new_partner_.begin() + begin);
-    std::fill(new_spring_.begin() + begin, new_spring_.begin() + end, Vec3::Zero());
-    std::fill(new_touching_.begin() + begin, new_touching_.begin() + end, std::uint8_t{0});
-    if (carry_over && previous_index)
-      for (std::uint32_t i = mine.first; i < mine.end; ++i) new_index_[(*previous_index)[i]] = i;
-  }
+  if (mine.first >= mine.end) return {0, 0};
+  const std::uint32_t begin = new_row_start_[mine.first], end = new_row_start_[mine.end];
+  std::copy(mine.partner.begin(), mine.partner.begin() + static_cast<std::ptrdiff_t>(mine.count),
+            new_partner_.begin() + begin);
+  if (reindex)
+    for (std::uint32_t i = mine.first; i < mine.end; ++i) new_index_[(*previous_index)[i]] = i;
+  return {begin, end};
 }
 
-void VerletList::carry_history(IndexRange old_rows, bool reordered) {
-  // Each thread carries the history of the old pairs of its block of old rows (any split would do)
-  // that have one: the pairs that touched at the last evaluation (a pair that does not touch has no
-  // spring, tests aside), far fewer than the listed ones. Two old pairs are never the same new pair:
-  // no thread writes another's.
-  for (auto a = static_cast<std::uint32_t>(old_rows.begin); a < old_rows.end; ++a)
-    for (std::uint32_t k = row_start[a]; k < row_start[a + 1]; ++k) {
-      if (touching[k] == 0 && spring[k] == Vec3::Zero()) continue;
-      std::uint32_t i = reordered ? new_index_[a] : a, j = reordered ? new_index_[partner[k]] : partner[k];
-      // The spring is the motion of the first grain's contact point relative to the second's, so it
-      // changes sign with the order.
-      const bool flipped = i > j;
-      if (flipped) std::swap(i, j);
-      if (const std::int64_t now = listed_at(new_row_start_, new_partner_, i, j); now >= 0)
-        new_spring_[now] = flipped ? Vec3(-spring[k]) : spring[k], new_touching_[now] = touching[k];
-    }
-}
-
-void VerletList::adopt_rows(const Grains& g) {
+void PairList::adopt_rows(const Grains& g) {
   row_start.swap(new_row_start_);
   partner.swap(new_partner_);
-  spring.swap(new_spring_);
-  touching.swap(new_touching_);
   x_ref_ = g.x, y_ref_ = g.y, z_ref_ = g.z;
 }
 
-void VerletList::release_build_storage() {
+void PairList::release_row_storage() {
   auto release = [](auto& v) { std::remove_reference_t<decltype(v)>().swap(v); };
-  release(new_row_start_), release(new_partner_), release(new_spring_), release(new_touching_);
+  release(new_row_start_), release(new_partner_);
   release(cell_x_), release(cell_y_), release(cell_z_), release(cell_d_), release(new_index_);
 }
 
-bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {
+bool PairList::needs_rebuild(const Grains& g, const Channel& box) const {
   if (x_ref_.size() != g.size()) return true;
   const long n = static_cast<long>(g.size());
   const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
@@ -260,12 +231,11 @@ bool VerletList::needs_rebuild(const Grains& g, const Channel& box) const {
   return needs_rebuild(DisplacementRange{lowest, highest, across2});
 }
 
-bool VerletList::needs_rebuild(const DisplacementRange& moved) const {
+bool PairList::needs_rebuild(const DisplacementRange& moved) const {
   // Fixed grains (d = 0) are in the range too: the bound covers pairs with a base grain.
   return moved.drift2() > 0.25 * skin_ * skin_;
 }
 
-std::int64_t VerletList::find(std::uint32_t i, std::uint32_t j) const { return listed_at(row_start, partner, i, j); }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Grains& g, const Channel& box,
                                                                        double skin) {

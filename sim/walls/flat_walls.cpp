@@ -9,7 +9,7 @@ namespace flatchute {
 
 void FlatWalls::resize(std::size_t grains) {
   for (int w = 0; w < wall_count; ++w) {
-    spring[w].resize(grains, Vec3::Zero());
+    history[w].resize(grains);
     touching[w].resize(grains, 0);
   }
 }
@@ -89,7 +89,7 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
     const int w = static_cast<int>(contacts[q] & 3);
     const double r = 0.5 * g.diameter[i], overlap = r - distance(i, w);
     if (overlap <= 0) {  // it touched at the last evaluation and does no more: the history goes
-      spring[w][i].setZero();
+      history[w][i] = {};
       touching[w][i] = 0;
       continue;
     }
@@ -101,7 +101,7 @@ void FlatWalls::add_forces(Grains& g, const PredictedVelocities& now, const Chan
     const ContactGeometry geo{n_w, overlap, law.dashpot_half_step ? v_half : v_now, v_half * step_dt};
     const double m = grain_mass(g.diameter[i]);
     const ContactCoefficients k = coefficients(law, damping_scale(m, law.readings));
-    const ContactForce f = linear_spring_dashpot(k, geo, spring[w][i], law.readings);
+    const ContactForce f = linear_spring_dashpot(k, geo, history[w][i].spring, law.readings);
     g.fx[i] += f.force_on_i.x(), g.fy[i] += f.force_on_i.y(), g.fz[i] += f.force_on_i.z();
     g.tx[i] += r * f.torque_per_radius.x(), g.ty[i] += r * f.torque_per_radius.y(),
         g.tz[i] += r * f.torque_per_radius.z();
@@ -124,7 +124,7 @@ std::size_t FlatWalls::contact_count(const Grains& g) const {
 }
 
 void FlatWalls::permute(const std::vector<std::uint32_t>& new_to_old) {
-  for (int w = 0; w < wall_count; ++w) reorder(spring[w], new_to_old), reorder(touching[w], new_to_old);
+  for (int w = 0; w < wall_count; ++w) reorder(history[w], new_to_old), reorder(touching[w], new_to_old);
   near_valid_ = false;
 }
 

@@ -4,6 +4,7 @@
 
 #include "contact/pair_law.hpp"
 #include "core/channel.hpp"
+#include "core/contact_history.hpp"
 #include "core/grains.hpp"
 #include "core/index_range.hpp"
 #include "core/predicted_velocities.hpp"
@@ -37,7 +38,7 @@ struct WallContact {
 struct FlatWalls {
   bool side_walls = true;
   NearSet near_set;  //!< when to gather the near grains again (its skin: how close to a wall is near, D)
-  std::array<std::vector<Vec3>, wall_count> spring;         //!< tangential spring per grain (D)
+  std::array<std::vector<ContactHistory>, wall_count> history;  //!< each grain's contact history with the wall
   std::array<std::vector<std::uint8_t>, wall_count> touching;  //!< 1 if grain i touched the wall then
 
   void resize(std::size_t grains);

@@ -10,6 +10,8 @@
 
 #include "core/config.hpp"
 #include "core/grains.hpp"
+#include "neighbor/verlet_list.hpp"
+#include "schedule/team.hpp"
 
 namespace flatchute::test {
 
@@ -70,5 +72,20 @@ struct ThreadCount {  // sets the OpenMP thread count for one scope
   explicit ThreadCount(int n) : saved(omp_get_max_threads()) { omp_set_num_threads(n); }
   ~ThreadCount() { omp_set_num_threads(saved); }
 };
+
+//! The rebuild by every thread of a team of `threads`, as the time step runs it.
+template <class History>
+void rebuild_on_threads(ContactList<History>& list, const Grains& g, const Channel& box,
+                        const std::vector<std::uint32_t>* previous_index, int threads) {
+  ThreadCount count(threads);
+  const std::size_t old_rows = list.row_count();
+#pragma omp parallel
+  {
+    const Team team;
+    const typename ContactList<History>::BuildShare share{team.thread, team.size, team.block(g.size()),
+                                                          team.block(old_rows)};
+    list.rebuild(g, box, share, previous_index, [&team] { team.wait(); }, [&team](auto&& work) { team.single(work); });
+  }
+}
 
 }  // namespace flatchute::test

@@ -75,7 +75,7 @@ TEST_CASE("contact history survives a rebuild, and pairs of fixed grains are nev
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
     for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
       CHECK((i < 100 || list.partner[k] < 100));
-      list.spring[k].x() = i + 0.001 * list.partner[k];
+      list.history[k].spring.x() = i + 0.001 * list.partner[k];
       list.touching[k] = static_cast<std::uint8_t>(k % 2);
     }
   g.x[0] += 0.01;  // a small move: the same pairs
@@ -83,7 +83,7 @@ TEST_CASE("contact history survives a rebuild, and pairs of fixed grains are nev
   bool all_kept = true;
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
     for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
-      all_kept = all_kept && list.spring[k].x() == i + 0.001 * list.partner[k] && list.touching[k] == k % 2;
+      all_kept = all_kept && list.history[k].spring.x() == i + 0.001 * list.partner[k] && list.touching[k] == k % 2;
   CHECK(all_kept);
   CHECK(!list.needs_rebuild(g, box));
   g.y[5] += 0.16;  // more than skin/2 across the flow
@@ -99,7 +99,7 @@ TEST_CASE("contact history follows the grains through a reordering, on any numbe
   for (std::uint32_t i = 0; i + 1 < before.row_start.size(); ++i)
     for (auto k = before.row_start[i]; k < before.row_start[i + 1]; ++k) {
       if (k % 5 == 0) continue;
-      before.spring[k] = Vec3(i + 0.001 * before.partner[k], -1.0 - i, 0.5 * k);
+      before.history[k].spring = Vec3(i + 0.001 * before.partner[k], -1.0 - i, 0.5 * k);
       before.touching[k] = static_cast<std::uint8_t>(k % 2);
     }
   // New index i holds old grain order[i]; 7919 is prime to 300, so this is a permutation.
@@ -108,9 +108,8 @@ TEST_CASE("contact history follows the grains through a reordering, on any numbe
   Grains reordered = g;
   reordered.permute(order);
   for (int threads : {1, 3}) {
-    test::ThreadCount t(threads);
     VerletList after = before;
-    after.build(reordered, box, 0.3, &order);
+    test::rebuild_on_threads(after, reordered, box, &order, threads);
     INFO(threads << " threads");
     REQUIRE(after.pair_count() == before.pair_count());
     std::size_t carried = 0, mismatched = 0;
@@ -121,8 +120,8 @@ TEST_CASE("contact history follows the grains through a reordering, on any numbe
         if (flipped) std::swap(a, b);
         const std::int64_t old = before.find(a, b);
         REQUIRE(old >= 0);
-        const Vec3 expected = flipped ? Vec3(-before.spring[old]) : before.spring[old];
-        mismatched += static_cast<std::size_t>(after.spring[k] != expected || after.touching[k] != before.touching[old]);
+        const Vec3 expected = flipped ? Vec3(-before.history[old].spring) : before.history[old].spring;
+        mismatched += static_cast<std::size_t>(after.history[k].spring != expected || after.touching[k] != before.touching[old]);
         carried += static_cast<std::size_t>(expected != Vec3::Zero());
       }
     CHECK(mismatched == 0);
