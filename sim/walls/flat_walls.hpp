@@ -95,7 +95,18 @@ struct FlatWalls {
   struct alignas(64) Contacts {
     std::vector<std::uint32_t> pairs;
     std::vector<WallContact> touched, fixed_grains;
+    std::vector<Vec3> torque_per_radius;  //!< of each touched contact, for the scatter (mg)
   };
+  // An evaluation, as the pairs': screen -> evaluate -> scatter.
+  //! The (grain, wall) pairs of the near grains `near` that touch or touched at the last evaluation,
+  //! into `mine.pairs`; returns how many.
+  std::size_t screen(const Grains& g, const Channel& box, const std::vector<std::uint32_t>& near, Contacts& mine) const;
+  //! The contact law on the first `count` of them: their histories and flags written, the touching
+  //! ones' forces kept in `mine` (touched, torque_per_radius).
+  void evaluate(const Grains& g, const PredictedVelocities& now, const Channel& box, const PairLaw& law,
+                double step_dt, Contacts& mine, std::size_t count);
+  //! Their forces and torques added to their grains, in the order they were evaluated.
+  static void scatter(Grains& g, const Contacts& mine);
   std::vector<Contacts> contacts_;
   bool near_valid_ = false;  //!< false after a reordering: gather whatever the plan
   std::int64_t near_gatherings_ = 0;
