@@ -10,6 +10,7 @@
 
 #include "core/config.hpp"
 #include "core/grains.hpp"
+#include "core/random.hpp"
 #include "neighbor/verlet_list.hpp"
 #include "schedule/team.hpp"
 
@@ -72,6 +73,18 @@ struct ThreadCount {  // sets the OpenMP thread count for one scope
   explicit ThreadCount(int n) : saved(omp_get_max_threads()) { omp_set_num_threads(n); }
   ~ThreadCount() { omp_set_num_threads(saved); }
 };
+
+//! `n` grains of diameters 0.8–1.2 D at random in the box up to `height` (D), all mobile.
+inline Grains random_grains(std::size_t n, const Channel& box, double height, std::uint64_t seed) {
+  Grains g;
+  for (std::size_t i = 0; i < n; ++i) {
+    double u[4];
+    uniform4(seed, RandomPurpose::position, i, 0, u);
+    g.add(static_cast<std::int64_t>(i), 0.8 + 0.4 * u[3], u[0] * box.length, u[1] * box.width, u[2] * height);
+  }
+  g.mobile_count = n;
+  return g;
+}
 
 //! The rebuild by every thread of a team of `threads`, as the time step runs it.
 template <class History>

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/random.hpp"
 #include "helpers.hpp"
 #include "io/contact_histories.hpp"
 #include "neighbor/verlet_list.hpp"
@@ -48,17 +47,6 @@ Vec3 rolling_resistance(double k_r, double mu_r, double normal_force, const Vec3
   return capped;
 }
 
-Grains random_grains(std::size_t n, const Channel& box, double height, std::uint64_t seed) {
-  Grains g;
-  for (std::size_t i = 0; i < n; ++i) {
-    double u[4];
-    uniform4(seed, RandomPurpose::position, i, 0, u);
-    g.add(static_cast<std::int64_t>(i), 0.8 + 0.4 * u[3], u[0] * box.length, u[1] * box.width, u[2] * height);
-  }
-  g.mobile_count = n;
-  return g;
-}
-
 }  // namespace
 
 TEST_CASE("a rolling resistance's spring is capped at mu_r |F_n| and keeps to the tangent plane", "[history]") {
@@ -79,7 +67,7 @@ TEST_CASE("a rolling resistance's spring is capped at mu_r |F_n| and keeps to th
 TEST_CASE("a second law's history follows the grains through a reordering, on any number of threads",
           "[history]") {
   const Channel box{6.0, 6.0, true};
-  const Grains g = random_grains(300, box, 3.0, 21);
+  const Grains g = test::random_grains(300, box, 3.0, 21);
   ContactList<RollingHistory> before;
   before.build(g, box, 0.3);
   for (std::uint32_t i = 0; i < before.row_count(); ++i)

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/random.hpp"
 #include "helpers.hpp"
 #include "neighbor/spatial_sort.hpp"
 #include "neighbor/verlet_list.hpp"
@@ -12,17 +11,6 @@
 using namespace flatchute;
 
 namespace {
-
-Grains random_grains(std::size_t n, const Channel& box, double height, std::uint64_t seed) {
-  Grains g;
-  for (std::size_t i = 0; i < n; ++i) {
-    double u[4];
-    uniform4(seed, RandomPurpose::position, i, 0, u);
-    g.add(static_cast<std::int64_t>(i), 0.8 + 0.4 * u[3], u[0] * box.length, u[1] * box.width, u[2] * height);
-  }
-  g.mobile_count = n;
-  return g;
-}
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> listed_pairs(const VerletList& list) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
@@ -38,7 +26,7 @@ TEST_CASE("Verlet list equals brute force on random configurations", "[neighbor]
   for (bool periodic_y : {false, true})
     for (std::uint64_t seed : {1u, 2u, 3u}) {
       const Channel box{7.5, 9.0, periodic_y};
-      Grains g = random_grains(600, box, 6.0, seed);
+      Grains g = test::random_grains(600, box, 6.0, seed);
       VerletList list;
       list.build(g, box, 0.3);
       INFO("periodic_y " << periodic_y << " seed " << seed);
@@ -55,7 +43,7 @@ TEST_CASE("Verlet list equals brute force on random configurations", "[neighbor]
 
 TEST_CASE("grains far above the flow keep the search exact and the grid small", "[neighbor]") {
   const Channel box{6.0, 6.0, false};
-  Grains g = random_grains(200, box, 4.0, 7);
+  Grains g = test::random_grains(200, box, 4.0, 7);
   g.add(1000, 1.0, 3.0, 3.0, 5000.0);  // a ballistic grain, far above
   g.add(1001, 1.0, 3.3, 3.2, 5000.5);  // and its close neighbour up there
   g.add(1002, 1.0, 1.0, 1.0, 250.0);
@@ -68,7 +56,7 @@ TEST_CASE("grains far above the flow keep the search exact and the grid small", 
 
 TEST_CASE("contact history survives a rebuild, and pairs of fixed grains are never listed", "[neighbor]") {
   const Channel box{6.0, 6.0, true};
-  Grains g = random_grains(150, box, 3.0, 11);
+  Grains g = test::random_grains(150, box, 3.0, 11);
   g.mobile_count = 100;  // the last 50 play the fixed grains of a bumpy base
   VerletList list;
   list.build(g, box, 0.3);
@@ -92,7 +80,7 @@ TEST_CASE("contact history survives a rebuild, and pairs of fixed grains are nev
 
 TEST_CASE("contact history follows the grains through a reordering, on any number of threads", "[neighbor]") {
   const Channel box{6.0, 6.0, true};
-  const Grains g = random_grains(300, box, 3.0, 12);
+  const Grains g = test::random_grains(300, box, 3.0, 12);
   VerletList before;
   before.build(g, box, 0.3);
   // A history on every pair but some (those have none to carry), touching or not.
@@ -132,7 +120,7 @@ TEST_CASE("contact history follows the grains through a reordering, on any numbe
 TEST_CASE("the rebuild test follows displacements relative to the flow, and no touching pair is ever missed",
           "[neighbor]") {
   const Channel box{7.5, 9.0, false};
-  Grains g = random_grains(600, box, 6.0, 5);
+  Grains g = test::random_grains(600, box, 6.0, 5);
   VerletList list;
   list.build(g, box, 0.3);
   // A plug flow along x moves every grain by more than the skin: no pair comes closer.
