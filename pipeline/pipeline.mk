@@ -49,11 +49,11 @@ endif
 EDITED_FLAG := $(if $(EDITED),--accept-edited)
 COMMITTED_DIR := $(if $(COMMITTED),$(RES_DIR),data/results/$(PRESET))
 COMMITTED_VERIFIED := $(if $(wildcard $(COMMITTED_DIR)/*/events.jsonl),$(WORK)/committed-$(PRESET)$(if $(EDITED),-edited).verified)
+STEP = $(PY) -m pipeline.provenance.step --log $(EVENTS) --binaries $(BUILD)/bin
 $(WORK)/committed-$(PRESET).verified $(WORK)/committed-$(PRESET)-edited.verified: $(shell find $(COMMITTED_DIR) -type f 2>/dev/null)
 	@mkdir -p $(WORK)
-	@$(PY) -m pipeline.provenance.committed verify $(COMMITTED_DIR) $(EDITED_FLAG)
-	@touch $@
-STEP = $(PY) -m pipeline.provenance.step --log $(EVENTS) --binaries $(BUILD)/bin
+	@$(STEP) --name verify-committed:$(PRESET) --no-replay "a check of the committed files, made again by every make that reads them" \
+	  --touch $@ -- $(PY) -m pipeline.provenance.committed verify $(COMMITTED_DIR) $(EDITED_FLAG)
 # OpenMP threads per simulation (results do not depend on it); with `make -j2`, SIM_THREADS=1.
 SIM_THREADS ?= $(JOBS)
 # A progress line per simulation every 30 s, labelled with the run's name (SIM_PROGRESS=--quiet: none).
@@ -64,9 +64,11 @@ ANALYZE := $(BUILD)/bin/flatchute-analyze
 FIT := $(BUILD)/bin/flatchute-fit
 $(SIM) $(ANALYZE) $(FIT): programs
 
-# Run descriptions, regenerated when the preset changes (files are rewritten only if they differ).
+# Run descriptions, regenerated when the preset changes (files are rewritten only if they differ, so that
+# a run whose description is the same is not redone; runs.mk is touched, so that it is newer than the preset).
 $(RUNS_DIR)/runs.mk: data/presets/$(PRESET).toml pipeline/make_runs.py
-	$(PY) -m pipeline.make_runs $(PRESET)
+	$(STEP) --name runs:$(PRESET) --in data/presets/$(PRESET).toml --out-dir $(RUNS_DIR) -- $(PY) -m pipeline.make_runs $(PRESET)
+	@touch $@
 
 ## runs: the preset's run descriptions (data/runs/PRESET/) from data/presets/PRESET.toml
 runs: $(RUNS_DIR)/runs.mk
@@ -132,7 +134,9 @@ figure-deps:
 # data/results/PRESET/figures/ (pipeline/report/figures_so_far.py).
 ## figures-so-far: while a campaign is under way, every figure from the runs committed so far
 figures-so-far: programs figure-deps $(COMMITTED_VERIFIED)
-	$(PY) -m pipeline.report.figures_so_far --preset $(PRESET) --build $(BUILD) --work $(WORK)
+	$(STEP) --name figures-so-far:$(PRESET) $(foreach s,$(wildcard data/results/$(PRESET)/*/summary.csv),--in $(s)) \
+	  --out-dir data/results/$(PRESET)/figures -- \
+	  $(PY) -m pipeline.report.figures_so_far --preset $(PRESET) --build $(BUILD) --work $(WORK)
 
 ## sensitivity-figures: the sensitivity campaign beside the paper's (seed spread, variants, θ_min by setup)
 SPREAD_FIGURE := data/results/sensitivity/figures/spread
@@ -172,7 +176,9 @@ REPLAY ?= cheapest
 AUDIT_REPORT ?= $(WORK)/audit-$(PRESET).md
 ## audit: a committed campaign's trace, derived files made again, REPLAY=runs simulated again; the local log replayed
 audit: programs figure-deps
-	$(if $(wildcard data/results/$(PRESET)/*/events.jsonl),$(PY) -m pipeline.provenance.audit_committed --preset $(PRESET) \
+	$(if $(wildcard data/results/$(PRESET)/*/events.jsonl),$(STEP) --name audit:$(PRESET) --ok-status 1 \
+	  --no-replay "an audit's verdict on the other steps" $(foreach e,$(wildcard data/results/$(PRESET)/*/events.jsonl),--in $(e)) \
+	  --out $(AUDIT_REPORT) -- $(PY) -m pipeline.provenance.audit_committed --preset $(PRESET) \
 	  --build $(BUILD) --replay $(REPLAY) $(if $(ENGINE),--engine $(ENGINE)) $(if $(AUDIT_THREADS),--threads $(AUDIT_THREADS)) --report $(AUDIT_REPORT))
 	$(if $(wildcard $(EVENTS)),$(PY) -m pipeline.provenance.audit --log $(EVENTS) --build $(BUILD) --work $(WORK))
 
@@ -191,7 +197,8 @@ REPEATS ?= 5
 ## bench: flatchute against LAMMPS on the paper's channel (docs/performance.md; BASELINE=DIR for a before)
 bench: build
 	@pipeline/install-deps.sh --bench --figures
-	$(PY) -m pipeline.bench.run_bench --build $(BUILD) --repeats $(REPEATS) $(if $(BASELINE),--baseline $(BASELINE))
+	$(STEP) --name bench --no-replay "timings: a measurement of this machine, not a derivation" --out $(BUILD)/bench/latest.json -- \
+	  $(PY) -m pipeline.bench.run_bench --build $(BUILD) --repeats $(REPEATS) $(if $(BASELINE),--baseline $(BASELINE))
 
 .PHONY: bench
 
@@ -200,12 +207,15 @@ bench: build
 # priority beside a campaign), then the report and the finished runs' maps.
 MINUTES ?= 0
 NICE ?= 0
+FIDELITY := docs/fidelity
 ## compare-lammps: the two codes from the same states, and each contact reading alone (docs/fidelity.md)
 compare-lammps: programs
 	@pipeline/install-deps.sh --bench --figures
-	$(PY) -m pipeline.comparison.runner run --deadline-minutes $(MINUTES) --nice $(NICE)
-	$(PY) -m pipeline.comparison.runner report
-	$(PY) -m pipeline.comparison.runner maps
+	$(STEP) --name compare-lammps:run --no-replay "simulations of both codes, hours; their series are the report's inputs" \
+	  --out-dir $(FIDELITY)/series --keep-on-failure -- $(PY) -m pipeline.comparison.runner run --deadline-minutes $(MINUTES) --nice $(NICE)
+	$(STEP) --name compare-lammps:report $(foreach s,$(wildcard $(FIDELITY)/series/*.csv),--in $(s)) \
+	  $(foreach f,table.md parting.md vx_t.png,--out $(FIDELITY)/$(f)) -- $(PY) -m pipeline.comparison.runner report
+	$(STEP) --name compare-lammps:maps --out $(FIDELITY)/maps.md -- $(PY) -m pipeline.comparison.runner maps
 
 .PHONY: compare-lammps
 
@@ -239,16 +249,19 @@ campaign-estimate: runs
 	@$(PY) -m pipeline.campaign.cost --preset $(PRESET) --cores $(CORES) $(if $(CHECK),--check) \
 	  $(if $(MEASURED),--measured data/results/$(PRESET))
 ## campaign-commit: copy a campaign's finished runs and progress into data/ to be committed
+# Logged, not replayed: what it copies are the runs, whose own events.jsonl `make audit` traces and replays.
 campaign-commit:
 	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures
-	$(call CAMPAIGN,commit)
+	$(STEP) --name campaign-commit:$(PRESET) --no-replay "copies a campaign's runs into data/ (make audit traces each run's own log)" \
+	  --out-dir data/results/$(PRESET) --out-dir data/campaign/$(PRESET) --keep-on-failure -- $(call CAMPAIGN,commit)
 
 .PHONY: campaign campaign-status campaign-commit campaign-estimate
 
 # crate: the event log's provenance as an RO-Crate 1.1 (ro-crate-metadata.json at the repository root).
 ## crate: the event log as an RO-Crate 1.1 (ro-crate-metadata.json), validated
 crate:
-	$(PY) -m pipeline.provenance.crate --log $(EVENTS)
+	@test -e $(EVENTS) || { echo "error: no event log $(EVENTS): run \`make figures PRESET=$(PRESET)\` first" >&2; exit 2; }
+	$(STEP) --name crate:$(PRESET) --in $(EVENTS) --out ro-crate-metadata.json -- $(PY) -m pipeline.provenance.crate --log $(EVENTS)
 	$(PY) -m pipeline.provenance.crate --log $(EVENTS) --check
 
 .PHONY: crate

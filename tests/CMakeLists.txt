@@ -117,6 +117,8 @@ add_test(NAME campaign_groups COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests
 add_test(NAME referee_check_rows COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/claims_check.py)
 # Each outcome of a pipeline step (ok, failed, a declared output missing, interrupted) as logged and left.
 add_test(NAME step_outcomes COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/step_check.py)
+# make audit's local replay: an output in the repository put back as found, the log read as it was, --no-replay.
+add_test(NAME audit_local_replay COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/audit_local_check.py)
 # The fidelity report's table, parting and figure from series whose numbers are known by hand.
 add_test(NAME fidelity_report COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/fidelity_report_check.py)
 # Every include and pipeline import points down the layers, no Python file edits sys.path (docs/architecture.md).

@@ -176,7 +176,7 @@ def predictions(preset, references, rule=None):
 
 def estimate(preset, references, cores, rule):
     rows = predictions(preset, references, rule)
-    print(f"| run | grains | t_end (sqrt(D/g)) | particle-steps | run-hours | analog |\n|---|---|---|---|---|---|")
+    print("| run | grains | t_end (sqrt(D/g)) | particle-steps | run-hours | analog |\n|---|---|---|---|---|---|")
     for name, n, t, ps, h, ref in rows:
         print(f"| {name} | {n} | {t:g} | {ps:.3g} | {h:.2f} | {ref} |")
     hours = [r[4] for r in rows]

@@ -34,7 +34,10 @@ def relative(path):
 
 
 def build_crate(log):
-    chosen = latest_successful(log)
+    # A step that read this log (an earlier `make crate`) describes it: it is not one of its products.
+    # Known by the log's file name, which `make audit` keeps when it replays the step on a copy.
+    chosen = [e for e in latest_successful(log)
+              if os.path.basename(log) not in {os.path.basename(p) for p in e["inputs"]}]
     if not chosen:
         sys.exit(f"error: {log} holds no successful event")
     builds = {e["build"].get("code_commit", "unknown"): e["build"] for e in chosen}

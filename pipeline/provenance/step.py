@@ -2,17 +2,19 @@
 """Run one pipeline step and append one event to the append-only JSON Lines log.
 
   step.py --log LOG --name NAME [--in PATH]... [--out PATH]... [--out-dir DIR]... [--config FILE]
-          [--keep-on-failure] [--touch MARKER] [--done-file PATH] -- COMMAND ARGS...
+          [--keep-on-failure] [--touch MARKER] [--done-file PATH] [--no-replay WHY] -- COMMAND ARGS...
 
 The event records: id, step name, the exact command (argv), the resolved config and seed (--config),
 the code version (git commit + dirty flag), build flags, compiler and library versions, the SHA-256 of
 every input and output file, start and end time (UTC) and the exit status. A failed step is logged as
-failed and its outputs are removed (--keep-on-failure keeps a simulation's checkpoint for --resume).
+failed and the outputs it wrote are removed (one it left as it was, such as a committed table a check
+failed before rewriting, stays; --keep-on-failure keeps a simulation's checkpoint for --resume).
 A SIGTERM or SIGINT is passed on to the command (a simulation checkpoints and exits 0); a command
 that exits 0 without writing its --done-file (a simulation stopped before its end) is logged as
 interrupted, keeps its outputs for --resume and makes this script exit 75 (EX_TEMPFAIL): no marker; one
 whose directory another simulation holds (flatchute-sim's exit 3) is logged as in_use, left alone, exit 3.
-Steps run with SOURCE_DATE_EPOCH=0 so that figures carry no creation date.
+Steps run with SOURCE_DATE_EPOCH=0 so that figures carry no creation date. --no-replay WHY marks a step
+that `make audit` logs but does not run again (a benchmark's timings, an audit's own report), with why.
 """
 import signal
 
@@ -22,7 +24,6 @@ signal.pthread_sigmask(signal.SIG_BLOCK, STOPS)  # first: a stop asked from here
 import argparse  # noqa: E402
 import datetime
 import os
-import shutil
 import subprocess
 import sys
 import tomllib
@@ -84,6 +85,8 @@ def parse_args():
     ap.add_argument("--keep-on-failure", action="store_true")
     ap.add_argument("--touch", help="marker file written on success (the Make target of a step with an output directory)")
     ap.add_argument("--done-file", help="a file the command writes when its work is complete (flatchute-sim: finished.txt)")
+    ap.add_argument("--no-replay", metavar="WHY", help="make audit does not run this step again, for this reason "
+                                                         "(a measurement such as a benchmark, an audit's own verdict)")
     ap.add_argument("--ok-status", type=int, action="append", default=[0],
                     help="an exit status that is the command's verdict, not a failure (check_published.py: 1, a row "
                          "failed): logged ok with its outputs, and this script exits with it")
@@ -135,15 +138,29 @@ def prefixed_outputs(prefixes):
     return found
 
 
-def remove_outputs(args):
-    """A failed step leaves no output; with --keep-on-failure its output directories (a simulation's
-    checkpoint, for --resume) stay, its completion markers go."""
-    for p in args.outputs:
-        if os.path.isfile(p):
-            os.remove(p)
+def stamps(paths, dirs=()):
+    """Each file's (modification time, size): what tells a file the step wrote from one it left alone."""
+    files = [p for p in paths if os.path.isfile(p)]
+    files += [os.path.join(base, n) for d in dirs for base, _, names in os.walk(d) for n in names]
+    return {p: (os.stat(p).st_mtime_ns, os.path.getsize(p)) for p in files}
+
+
+def written(args, before):
+    """The declared outputs the step wrote: new files and files it rewrote (BEFORE: their stamps before it ran)."""
+    after = stamps(args.outputs, [] if args.keep_on_failure else args.out_dirs)
+    return [p for p, stamp in after.items() if before.get(p) != stamp]
+
+
+def remove_outputs(args, before):
+    """A failed step leaves nothing it wrote; what it did not touch stays, and so, with --keep-on-failure,
+    do its output directories (a simulation's checkpoint)."""
+    for p in written(args, before):
+        os.remove(p)
     if not args.keep_on_failure:
         for d in args.out_dirs:
-            shutil.rmtree(d, ignore_errors=True)
+            for base, _, _ in sorted(os.walk(d), reverse=True):
+                if not os.listdir(base):
+                    os.rmdir(base)
 
 
 def main():
@@ -153,12 +170,15 @@ def main():
     print(f"[{args.name}] {' '.join(command)}", flush=True)
     if args.done_file and os.path.exists(args.done_file):
         os.remove(args.done_file)
+    before = stamps(args.outputs + prefixed_outputs(args.out_prefixes), [] if args.keep_on_failure else args.out_dirs)
     status = run(command, holds_stops=bool(args.done_file))
     event["end"] = now()
     event["status"], error = outcome(args, status)
     event["exit_status"] = 1 if error else status
     if error:
         event["error"] = error
+    if args.no_replay:
+        event["not_replayed"] = args.no_replay
     if args.config and os.path.isfile(args.config):
         event["config"] = open(args.config).read()
         event["seed"] = tomllib.loads(event["config"]).get("run", {}).get("seed")
@@ -168,7 +188,7 @@ def main():
         event["outputs"] = hashes(args.outputs, args.out_dirs)
         event["output_dirs"] = args.out_dirs
     elif event["status"] == "failed":
-        remove_outputs(args)
+        remove_outputs(args, before)
     append_event(args.log, event)
     finish(args, event)
 

@@ -12,7 +12,6 @@ from all of them (same place).
 """
 import argparse
 import csv
-import datetime
 import os
 import shutil
 import subprocess
@@ -84,8 +83,8 @@ def publish(preset_name, drawn, target, done, manifest, failed):
         shutil.copy(os.path.join(drawn, png), os.path.join(target, png))
     with open(os.path.join(target, "README.md"), "w") as f:
         f.write(f"# The {preset_name} preset's figures, drawn from the runs done so far\n\n"
-                f"{len(done)} of {len(manifest)} runs ({', '.join(r['name'] for r in done)}), drawn on "
-                f"{datetime.date.today().isoformat()} by `make figures-so-far PRESET={preset_name}`; each group's fits "
+                f"{len(done)} of {len(manifest)} runs ({', '.join(r['name'] for r in done)}), drawn "
+                f"by `make figures-so-far PRESET={preset_name}`; each group's fits "
                 "from its runs so far. `make campaign-commit` draws them again from every run once all are done.\n")
         if failed:
             f.write("\nNot drawn yet (the runs they need are not done):\n\n")

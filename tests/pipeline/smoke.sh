@@ -28,7 +28,10 @@ if out=$(make --no-print-directory verify PRESET=smoke BUILD="$build" 2>&1); the
 grep -q "a15/summary.csv differs" <<<"$out" || { echo "make verify did not name the edited table: $out"; exit 1; }
 mv "$build/summary.saved" "$summary"
 # The provenance as an RO-Crate 1.1, validated against the specification's requirements and the files.
+# A second crate leaves the first out (it describes the log, it is not one of its products) and validates.
 make --no-print-directory crate PRESET=smoke BUILD="$build"
+make --no-print-directory crate PRESET=smoke BUILD="$build"
+test "$(grep -c '"step": "crate:smoke"' "$build/events-smoke.jsonl")" -eq 2 || { echo "make crate is not a logged step"; exit 1; }
 # The checker must report every published quantity; the smoke numbers are not expected to agree.
 out=$(make --no-print-directory check-published PRESET=smoke BUILD="$build" 2>&1 || true)
 echo "$out"

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """pipeline/provenance/step.py's four outcomes, each as its event and what it leaves on disk: ok (outputs hashed,
-marker written), failed (outputs removed, or the output directory kept with --keep-on-failure), a
+marker written), failed (what it wrote removed, what it left untouched kept, the output directory kept
+with --keep-on-failure), --no-replay logged, a
 declared output missing (failed, exit 1), a verdict (--ok-status: logged ok, outputs kept, its exit status
 passed on) and interrupted (exit 0 without the done file: exit 75,
 outputs kept); and a stop that arrives once the command has ended is held to step.py's end (as Python
@@ -41,6 +42,18 @@ def main():
         status, event = step(work, "echo x > out.txt; exit 3", "--out", out, "--touch", marker)
         expect(status == 3 and event["status"] == "failed", f"a failing step: exit {status}, {event['status']}")
         expect(not os.path.exists(out) and not os.path.exists(marker), "failed: its output or marker stays")
+        # A declared output the failing step did not touch (a committed table a check failed before
+        # rewriting) stays; one it rewrote goes.
+        for shell, stays in (("exit 2", True), ("echo y > out.txt; exit 2", False)):
+            with open(out, "w") as f:
+                f.write("committed\n")
+            step(work, shell, "--out", out)
+            expect(os.path.exists(out) == stays, f"failed `{shell}`: an output it {'left' if stays else 'wrote'} "
+                                                 f"{'went' if stays else 'stays'}")
+        if os.path.exists(out):
+            os.remove(out)
+        status, event = step(work, "echo x > out.txt", "--out", out, "--no-replay", "a measurement")
+        expect(event.get("not_replayed") == "a measurement", f"--no-replay not logged: {event.get('not_replayed')}")
         status, event = step(work, "echo x > out.txt; exit 1", "--out", out, "--ok-status", "1", "--touch", marker)
         expect(status == 1 and event["status"] == "ok" and event["exit_status"] == 1 and os.path.isfile(out) and
                os.path.isfile(marker), f"a verdict (--ok-status 1): exit {status}, {event['status']}, output kept "
