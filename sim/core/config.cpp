@@ -261,10 +261,12 @@ const std::vector<KeySpec>& schema() {
                          "flat frictional side walls at y = 0 and y = W; false makes y periodic"));
     k.push_back(choice_key<BaseKind>("geometry.base", [](Config& c) -> BaseKind& { return c.base; },
                                      {{"flat", BaseKind::flat}, {"bumpy", BaseKind::bumpy},
-                                      {"bumpy_sparse", BaseKind::bumpy_sparse}, {"bumpy_small", BaseKind::bumpy_small}},
+                                      {"bumpy_sparse", BaseKind::bumpy_sparse}, {"bumpy_small", BaseKind::bumpy_small},
+                                      {"bumpy_random", BaseKind::bumpy_random}},
                                      "flat frictional base, or fixed grains glued on the plane, centres on it, on a "
                                      "triangular lattice: bumpy (D grains, spacing D), bumpy_sparse (D grains, spacing "
-                                     "1.5 D), bumpy_small (D/2 grains, spacing D/2)"));
+                                     "1.5 D), bumpy_small (D/2 grains, spacing D/2); or bumpy_random: the bottom layer "
+                                     "of a random pack (H̃ = 2, the run's diameters) settled on the plane"));
     k.push_back(real_key("geometry.gravity", [](Config& c) -> double& { return c.gravity; }, {0, inf, false, true},
                          "g", "magnitude of gravity (1 in reduced units; 0 only for collision tests)"));
     k.push_back(real_key("grains.mass_holdup", [](Config& c) -> double& { return c.mass_holdup; },

@@ -27,7 +27,7 @@ struct AveragingInputs {
   double basal_height = 1.0;    //!< grains with centres below are the basal layer (D)
 };
 
-enum class BaseKind { flat, bumpy, bumpy_sparse, bumpy_small };
+enum class BaseKind { flat, bumpy, bumpy_sparse, bumpy_small, bumpy_random };
 //! Fixed grains on the base (core/initial.hpp, add_bumpy_base): any base but the flat plane.
 inline bool is_bumpy(BaseKind b) { return b != BaseKind::flat; }
 enum class InitialKind { drop, settled, file };

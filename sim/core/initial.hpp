@@ -32,10 +32,14 @@ struct BumpyLattice {
 BumpyLattice bumpy_lattice(BaseKind base);
 
 //! The top of a bumpy base's grains (z), where the drop's lowest layer is measured from; 0 when flat.
+//! A random base's grains have the run's diameters: its top is the largest one's.
 inline double base_surface(const Config& c) {
+  if (c.base == BaseKind::bumpy_random) return 0.5 * (1 + c.polydispersity);
   return is_bumpy(c.base) ? 0.5 * bumpy_lattice(c.base).diameter : 0.0;
 }
 
+//! The lattice bases (bumpy, bumpy_sparse, bumpy_small); the random one is made by settling a pack
+//! (io/initial_state.hpp, add_random_base).
 void add_bumpy_base(const Config& c, Grains& g);
 
 }  // namespace flatchute

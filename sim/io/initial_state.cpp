@@ -36,13 +36,13 @@ Grains restarted(const Grains& g) {
 
 }  // namespace
 
-Grains settled(const Config& c, Grains dropped, const std::function<bool()>& stop_requested) {
+Grains settled(const Config& c, Grains dropped, const std::function<bool()>& stop_requested, const std::string& what) {
   Config level = c;
   level.angle_deg = 0;
   Simulation sim(level, std::move(dropped));
   const std::int64_t steps = std::llround(settle_row / c.dt);
   std::vector<double> t, ke, x;
-  fmt::print(stderr, "settling the drop at θ = 0 until at rest (initial.kind = \"settled\")\n");
+  fmt::print(stderr, "settling the drop at θ = 0 until at rest ({})\n", what);
   for (;;) {
     const SeriesRow row = measure_series(sim);
     t.push_back(row.time), ke.push_back(row.kinetic_energy), x.push_back(row.mean_distance_x);
@@ -50,24 +50,45 @@ Grains settled(const Config& c, Grains dropped, const std::function<bool()>& sto
     if (t.size() % 20 == 1 && t.size() > 1)  // a progress line every 10 time units
       fmt::print(stderr, "settling: t = {}, kinetic energy {:.3g} mgD\n", row.time, row.kinetic_energy);
     if (row.time >= longest_settle)
-      throw ConfigError(fmt::format("initial.kind = \"settled\": the drop is not at rest after {} time units on a level "
-                                    "channel (kinetic energy {:.3g} mgD); use initial.kind = \"drop\"",
-                                    longest_settle, row.kinetic_energy));
+      throw ConfigError(fmt::format("{}: the drop is not at rest after {} time units on a level channel (kinetic "
+                                    "energy {:.3g} mgD); it needs a drop that settles (initial.kind = \"drop\" and a "
+                                    "lattice base do not)", what, longest_settle, row.kinetic_energy));
     if (stop_requested && stop_requested())
       throw StoppedBeforeStart(fmt::format("stopped while settling the initial pile (t = {} of the settling, kinetic "
                                            "energy {:.3g} mgD): nothing written; the run starts afresh next time",
                                            row.time, row.kinetic_energy));
     sim.advance(steps);
   }
-  fmt::print(stderr, "settled at t = {} (kinetic energy {:.3g} mgD): tilted to {}°, the clock back at 0\n", t.back(),
-             ke.back(), c.angle_deg);
+  fmt::print(stderr, "settled at t = {} (kinetic energy {:.3g} mgD)\n", t.back(), ke.back());
   return restarted(sim.grains());
+}
+
+void add_random_base(const Config& c, Grains& g, const std::function<bool()>& stop_requested) {
+  Config pack = c;
+  pack.base = BaseKind::flat, pack.initial = InitialKind::drop, pack.mass_holdup = random_base_pack_holdup;
+  pack.seed = c.seed ^ random_base_salt, pack.stream_velocity = 0;
+  const Grains settled_pack = settled(pack, drop_assembly(pack), stop_requested, "geometry.base = \"bumpy_random\"");
+  std::int64_t next_id = 0;
+  for (auto id : g.id) next_id = std::max(next_id, id + 1);
+  auto wrapped = [](double v, double period) { return v - period * std::floor(v / period); };
+  for (std::size_t i = 0; i < settled_pack.mobile_count; ++i) {
+    const double r = 0.5 * settled_pack.diameter[i];
+    if (settled_pack.z[i] - r >= random_base_touch) continue;
+    const double y = c.side_walls ? settled_pack.y[i] : wrapped(settled_pack.y[i], c.width);
+    g.add(next_id++, settled_pack.diameter[i], wrapped(settled_pack.x[i], c.length), y, 0.0);
+  }
 }
 
 Grains initial_grains(const Config& c, const std::function<bool()>& stop_requested) {
   Grains g = c.initial == InitialKind::file ? read_grain_file(c.initial_file, c) : drop_assembly(c);
-  if (is_bumpy(c.base)) add_bumpy_base(c, g);
-  return c.initial == InitialKind::settled ? settled(c, std::move(g), stop_requested) : g;
+  if (c.base == BaseKind::bumpy_random)
+    add_random_base(c, g, stop_requested);
+  else if (is_bumpy(c.base))
+    add_bumpy_base(c, g);
+  if (c.initial != InitialKind::settled) return g;
+  Grains at_rest = settled(c, std::move(g), stop_requested);
+  fmt::print(stderr, "tilted to {}°, the clock back at 0\n", c.angle_deg);
+  return at_rest;
 }
 
 }  // namespace flatchute

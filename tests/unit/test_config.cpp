@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
+#include <vector>
 
 #include "app/run.hpp"
 #include "core/initial.hpp"
@@ -98,6 +100,7 @@ TEST_CASE("docs/config.md documents every key with its default", "[config]") {
 
 TEST_CASE("the dropped assembly starts without overlaps, on flat and bumpy bases", "[config][initial]") {
   for (const char* base : {"geometry.base=flat", "geometry.base=bumpy", "geometry.base=bumpy_sparse", "geometry.base=bumpy_small"})
+    // (bumpy_random's grains overlap one another slightly: its own test below)
     for (const char* walls : {"geometry.side_walls=true", "geometry.side_walls=false"}) {
       INFO(base << ", " << walls);
       const Config c = test::config_with({"geometry.length=8", "geometry.width=9", base, walls, "initial.drop_height=0.65",
@@ -112,6 +115,40 @@ TEST_CASE("the dropped assembly starts without overlaps, on flat and bumpy bases
       if (c.base == BaseKind::bumpy) CHECK(g.size() > g.mobile_count + 60);
     }
   CHECK_THROWS_WITH(test::config_with({"initial.drop_height=0.6"}), Contains("initial.drop_height"));
+}
+
+TEST_CASE("the random base: the bottom layer of a settled pack, fixed on the plane, the same for a seed", "[config][initial]") {
+  const Config c = test::config_with({"geometry.length=6", "geometry.width=6", "geometry.base=bumpy_random",
+                                      "grains.polydispersity=0.1", "initial.drop_height=0.65"});
+  const Grains g = initial_grains(c);
+  const std::size_t fixed = g.size() - g.mobile_count;
+  CHECK(g.mobile_count == grain_count_for_holdup(c));
+  CHECK(base_surface(c) == 0.55);
+  double covered = 0;
+  for (std::size_t i = g.mobile_count; i < g.size(); ++i) {
+    CHECK(g.z[i] == 0.0);
+    CHECK((g.diameter[i] >= 0.9 && g.diameter[i] <= 1.1));
+    CHECK((g.y[i] >= 0.5 * g.diameter[i] - 1e-3 && g.y[i] <= c.width - 0.5 * g.diameter[i] + 1e-3));
+    covered += std::numbers::pi / 4 * g.diameter[i] * g.diameter[i];
+    for (std::size_t j = i + 1; j < g.size(); ++j) {
+      // Touching in the pack, centres at heights r_i and r_j: on the plane they overlap by at most
+      // r_i + r_j − sqrt(d² − (r_i − r_j)²) < 0.006 D (fixed grains exert nothing on one another).
+      const double dx = std::remainder(g.x[i] - g.x[j], c.length), dy = g.y[i] - g.y[j];
+      CHECK(std::hypot(dx, dy) > 0.5 * (g.diameter[i] + g.diameter[j]) - 0.006);
+    }
+  }
+  // A random monolayer on a plane: between random sequential adsorption's 0.55 and a dense 0.8.
+  const double coverage = covered / (c.length * c.width);
+  INFO("coverage " << coverage << ", " << fixed << " base grains");
+  CHECK((coverage > 0.45 && coverage < 0.85));
+  for (std::size_t i = 0; i < g.mobile_count; ++i) CHECK(g.z[i] - 0.5 * g.diameter[i] > base_surface(c));
+  // The pack is drawn with its own seed: the same base for the same seed, another for another.
+  const Grains again = initial_grains(c);
+  CHECK(again.x == g.x);
+  const Grains other = initial_grains(test::config_with({"geometry.length=6", "geometry.width=6", "geometry.base=bumpy_random",
+                                                         "grains.polydispersity=0.1", "initial.drop_height=0.65", "run.seed=2"}));
+  CHECK(std::vector<double>(other.x.begin() + other.mobile_count, other.x.end()) !=
+        std::vector<double>(g.x.begin() + g.mobile_count, g.x.end()));
 }
 
 TEST_CASE("the bumpy bases: their lattices' grains, spacing and tops, the drop above them", "[config][initial]") {
