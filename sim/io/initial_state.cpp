@@ -36,7 +36,8 @@ Grains restarted(const Grains& g) {
 
 }  // namespace
 
-Grains settled(const Config& c, Grains dropped, const std::function<bool()>& stop_requested, const std::string& what) {
+Grains settled(const Config& c, Grains dropped, const std::function<bool()>& stop_requested, const std::string& what,
+               const std::string& instead) {
   Config level = c;
   level.angle_deg = 0;
   Simulation sim(level, std::move(dropped));
@@ -51,8 +52,7 @@ Grains settled(const Config& c, Grains dropped, const std::function<bool()>& sto
       fmt::print(stderr, "settling: t = {}, kinetic energy {:.3g} mgD\n", row.time, row.kinetic_energy);
     if (row.time >= longest_settle)
       throw ConfigError(fmt::format("{}: the drop is not at rest after {} time units on a level channel (kinetic "
-                                    "energy {:.3g} mgD); it needs a drop that settles (initial.kind = \"drop\" and a "
-                                    "lattice base do not)", what, longest_settle, row.kinetic_energy));
+                                    "energy {:.3g} mgD); {}", what, longest_settle, row.kinetic_energy, instead));
     if (stop_requested && stop_requested())
       throw StoppedBeforeStart(fmt::format("stopped while settling the initial pile (t = {} of the settling, kinetic "
                                            "energy {:.3g} mgD): nothing written; the run starts afresh next time",
@@ -67,7 +67,8 @@ void add_random_base(const Config& c, Grains& g, const std::function<bool()>& st
   Config pack = c;
   pack.base = BaseKind::flat, pack.initial = InitialKind::drop, pack.mass_holdup = random_base_pack_holdup;
   pack.seed = c.seed ^ random_base_salt, pack.stream_velocity = 0;
-  const Grains settled_pack = settled(pack, drop_assembly(pack), stop_requested, "geometry.base = \"bumpy_random\"");
+  const Grains settled_pack = settled(pack, drop_assembly(pack), stop_requested, "geometry.base = \"bumpy_random\"",
+                                      "use a lattice base (\"bumpy\", \"bumpy_sparse\", \"bumpy_small\")");
   std::int64_t next_id = 0;
   for (auto id : g.id) next_id = std::max(next_id, id + 1);
   auto wrapped = [](double v, double period) { return v - period * std::floor(v / period); };

@@ -25,9 +25,11 @@ Grains initial_grains(const Config& c, const std::function<bool()>& stop_request
 //! (θ = 0) until at rest by the run's own rule (average/steady_state.hpp), read every 0.5 time units;
 //! at most 500 time units. Ids, diameters, positions and velocities are kept, the distance travelled
 //! starts at 0, the contact history is not kept (a settled pack's springs hold next to nothing).
-//! `what` names the setting that asked for it in the progress lines and errors.
+//! `what` names the setting that asked for it in the progress lines and errors, `instead` what to use
+//! when the pile does not come to rest.
 Grains settled(const Config& c, Grains dropped, const std::function<bool()>& stop_requested = {},
-               const std::string& what = "initial.kind = \"settled\"");
+               const std::string& what = "initial.kind = \"settled\"",
+               const std::string& instead = "use initial.kind = \"drop\"");
 
 //! \brief geometry.base = "bumpy_random": fixed grains taken from the bottom of a settled random pack.
 //!
