@@ -204,7 +204,8 @@ bench: build
 
 # compare-lammps: the two codes from the same states, and each contact-model reading alone
 # (docs/fidelity.md). Runs what is missing (resumable; MINUTES sets a deadline, NICE the runs' CPU
-# priority beside a campaign), then the report and the finished runs' maps.
+# priority beside a campaign), then the report and the finished runs' maps. (The report's inputs are
+# listed by the shell as its line runs, after the runs' line: Make would list them before it.)
 MINUTES ?= 0
 NICE ?= 0
 FIDELITY := docs/fidelity
@@ -213,7 +214,7 @@ compare-lammps: programs
 	@pipeline/install-deps.sh --bench --figures
 	$(STEP) --name compare-lammps:run --no-replay "simulations of both codes, hours; their series are the report's inputs" \
 	  --out-dir $(FIDELITY)/series --keep-on-failure -- $(PY) -m pipeline.comparison.runner run --deadline-minutes $(MINUTES) --nice $(NICE)
-	$(STEP) --name compare-lammps:report $(foreach s,$(wildcard $(FIDELITY)/series/*.csv),--in $(s)) \
+	$(STEP) --name compare-lammps:report $$(for s in $(FIDELITY)/series/*.csv; do printf -- '--in %s ' "$$s"; done) \
 	  $(foreach f,table.md parting.md vx_t.png,--out $(FIDELITY)/$(f)) -- $(PY) -m pipeline.comparison.runner report
 	$(STEP) --name compare-lammps:maps --out $(FIDELITY)/maps.md -- $(PY) -m pipeline.comparison.runner maps
 
