@@ -119,7 +119,8 @@ def replay_event(e):
     """The problems of one event run again (none: it reproduced every output bit for bit)."""
     if not log_as_read(e):
         return [f"no first lines of {args.log} have the SHA-256 this step read: the log was rewritten"]
-    in_place = [p for p in [*e["outputs"], *e.get("output_dirs", [])] if remap(p) == p]
+    dirs = [d for d in e.get("output_dirs", []) if remap(d) == d]
+    in_place = dirs + [p for p in e["outputs"] if remap(p) == p and not any(p.startswith(d + "/") for d in dirs)]
     with kept_as_found(in_place):
         for d in e.get("output_dirs", []):
             shutil.rmtree(remap(d), ignore_errors=True)

@@ -107,8 +107,7 @@ void add_bumpy_base(const Config& c, Grains& g) {
   const double row = std::sqrt(3.0) / 2 * a;
   const double y_lo = c.side_walls ? r : 0.0, y_hi = c.side_walls ? c.width - r : c.width;
   const int rows = std::max(1, static_cast<int>((y_hi - y_lo) / row) + (c.side_walls ? 1 : 0));
-  std::int64_t next_id = 0;
-  for (auto id : g.id) next_id = std::max(next_id, id + 1);
+  std::int64_t next_id = next_free_id(g);
   std::uint64_t k = 0;
   for (int rw = 0; rw < rows; ++rw)
     for (int i = 0; i < nx; ++i, ++k) {

@@ -1,4 +1,7 @@
 #pragma once
+#include <algorithm>
+#include <cstdint>
+
 #include "core/config.hpp"
 #include "core/grains.hpp"
 
@@ -41,5 +44,12 @@ inline double base_surface(const Config& c) {
 //! The lattice bases (bumpy, bumpy_sparse, bumpy_small); the random one is made by settling a pack
 //! (io/initial_state.hpp, add_random_base).
 void add_bumpy_base(const Config& c, Grains& g);
+
+//! The first id no grain of `g` has: a base's grains are numbered from there.
+inline std::int64_t next_free_id(const Grains& g) {
+  std::int64_t next = 0;
+  for (auto id : g.id) next = std::max(next, id + 1);
+  return next;
+}
 
 }  // namespace flatchute

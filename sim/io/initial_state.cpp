@@ -69,8 +69,7 @@ void add_random_base(const Config& c, Grains& g, const std::function<bool()>& st
   pack.seed = c.seed ^ random_base_salt, pack.stream_velocity = 0;
   const Grains settled_pack = settled(pack, drop_assembly(pack), stop_requested, "geometry.base = \"bumpy_random\"",
                                       "use a lattice base (\"bumpy\", \"bumpy_sparse\", \"bumpy_small\")");
-  std::int64_t next_id = 0;
-  for (auto id : g.id) next_id = std::max(next_id, id + 1);
+  std::int64_t next_id = next_free_id(g);
   auto wrapped = [](double v, double period) { return v - period * std::floor(v / period); };
   for (std::size_t i = 0; i < settled_pack.mobile_count; ++i) {
     const double r = 0.5 * settled_pack.diameter[i];
