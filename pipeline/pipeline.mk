@@ -171,7 +171,8 @@ check-published: $(if $(CAMPAIGN_PART),figure-deps,figures)
 # again, and REPLAY=NAME,... (default: the cheapest runs, about 10 minutes; none) simulated again from
 # t = 0 (AUDIT_THREADS threads each, default every core), ENGINE=COMMIT with that commit's engine; the
 # report in WORK/audit-PRESET.md (AUDIT_REPORT=FILE elsewhere, e.g. data/results/PRESET/audit.md to commit). Then, when this machine has an event log of
-# the preset, its steps replayed with a fresh build.
+# the preset, its steps replayed with a fresh build. AUDIT_KEEP=DIR keeps the replays there: one stopped
+# (SIGTERM, Ctrl-C) is resumed from its checkpoint by the next make audit with the same AUDIT_KEEP.
 REPLAY ?= cheapest
 AUDIT_REPORT ?= $(WORK)/audit-$(PRESET).md
 ## audit: a committed campaign's trace, derived files made again, REPLAY=runs simulated again; the local log replayed
@@ -179,8 +180,19 @@ audit: programs figure-deps
 	$(if $(wildcard data/results/$(PRESET)/*/events.jsonl),$(STEP) --name audit:$(PRESET) --ok-status 1 \
 	  --no-replay "an audit's verdict on the other steps" $(foreach e,$(wildcard data/results/$(PRESET)/*/events.jsonl),--in $(e)) \
 	  --out $(AUDIT_REPORT) -- $(PY) -m pipeline.provenance.audit_committed --preset $(PRESET) \
-	  --build $(BUILD) --replay $(REPLAY) $(if $(ENGINE),--engine $(ENGINE)) $(if $(AUDIT_THREADS),--threads $(AUDIT_THREADS)) --report $(AUDIT_REPORT))
+	  --build $(BUILD) --replay $(REPLAY) $(if $(ENGINE),--engine $(ENGINE)) $(if $(AUDIT_THREADS),--threads $(AUDIT_THREADS)) \
+	  $(if $(AUDIT_KEEP),--keep $(AUDIT_KEEP)) --report $(AUDIT_REPORT))
 	$(if $(wildcard $(EVENTS)),$(PY) -m pipeline.provenance.audit --log $(EVENTS) --build $(BUILD) --work $(WORK))
+
+# record-replays: the runs that committed audit reports (REPORTS=data/results/PRESET/audit-RUN.md ...)
+# replayed from t = 0 to a match, logged as replay:RUN in data/results/PRESET/commits.jsonl with the
+# SHA-256 of the files they matched: a later make audit, which does not replay them, says so.
+## record-replays: log in commits.jsonl the runs that committed audit reports (REPORTS=...) replayed to a match
+record-replays:
+	$(if $(REPORTS),,$(error REPORTS=data/results/$(PRESET)/audit-RUN.md ... is needed: the committed audit reports to record))
+	$(STEP) --name record-replays:$(PRESET) --no-replay "records what committed reports found; its time is the record's" \
+	  $(foreach r,$(REPORTS),--in $(r)) --out data/results/$(PRESET)/commits.jsonl -- \
+	  $(PY) -m pipeline.provenance.committed record-replays data/results/$(PRESET) $(REPORTS)
 
 # verify: only the files on disk against the event log's SHA-256 (fast).
 ## verify: committed results and the files the event log names, against their logged SHA-256
@@ -188,7 +200,7 @@ verify:
 	$(if $(wildcard data/results/$(PRESET)),$(PY) -m pipeline.provenance.committed verify data/results/$(PRESET))
 	$(if $(wildcard $(EVENTS)),$(PY) -m pipeline.provenance.audit --log $(EVENTS) --build $(BUILD) --work $(WORK) --verify-only)
 
-.PHONY: runs simulations figures figure-deps figures-so-far sensitivity-figures check-published audit verify
+.PHONY: runs simulations figures figure-deps figures-so-far sensitivity-figures check-published audit record-replays verify
 
 # bench: flatchute against LAMMPS on the paper's channel (docs/performance.md). BASELINE=DIR: a build
 # of other code (its bin/flatchute-sim) timed beside ours in every round, for a change's before and after.

@@ -53,6 +53,8 @@ set_tests_properties(simulator_stops_on_sigterm PROPERTIES TIMEOUT 300)
 # make audit on a committed campaign: traced, its derived files made again, an edited copy caught.
 add_test(NAME audit_of_committed_campaign COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/audit_committed_check.py ${CMAKE_BINARY_DIR})
 set_tests_properties(audit_of_committed_campaign PROPERTIES TIMEOUT 600)
+# Its replays: one stopped by SIGTERM resumed from its checkpoint (--keep); one recorded settles a dirty-tree run.
+add_test(NAME audit_replay_kept_and_recorded COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/audit_replay_check.py ${CMAKE_BINARY_DIR})
 # The engine built for baseline x86-64 gives the default (AVX2/AVX-512) build's bytes.
 add_test(NAME isa_does_not_change_results COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/isa_check.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(isa_does_not_change_results PROPERTIES TIMEOUT 900)

@@ -30,6 +30,7 @@ import os
 import platform
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -43,6 +44,29 @@ PY = "/usr/bin/python3"
 # ⟨v²⟩ − ⟨v⟩² cancels by up to v_x²/T ≈ 200 (21°), so a field made again agrees to 1e-4 of its column's
 # largest value, and a scalar (summary.csv, one quantity a row) to 1e-4 of itself.
 RTOL = 1e-4
+
+
+# Set when the audit is sent SIGTERM or SIGINT during a replay: the simulation is passed the signal,
+# checkpoints and exits, and no further run is replayed.
+STOPPED = False
+
+
+def run_stoppable(command):
+    """subprocess.run(command, capture_output=True, text=True) that passes SIGTERM and SIGINT on to the
+    child (flatchute-sim then checkpoints and exits 0) and sets STOPPED."""
+    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+    def stop(number, _frame):
+        global STOPPED
+        STOPPED = True
+        child.send_signal(number)
+    previous = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        out, err = child.communicate()
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    return subprocess.CompletedProcess(command, child.returncode, out, err)
 
 
 def number(text):
@@ -227,17 +251,24 @@ def cheapest(results, runs, seconds=600):
     return chosen
 
 
-def replay(binaries, run_dir, scratch, threads, analysis):
+def replay(binaries, run_dir, scratch, threads, analysis, kept=None):
     """(verdict, detail) of one run simulated again from t = 0 by the engine in `binaries` on `threads`
     threads (the bytes do not depend on them) and compared with its committed files, its tables made
-    again from the replay by the analysis in `analysis` (today's)."""
+    again from the replay by the analysis in `analysis` (today's). With `kept` (a directory), the replay
+    is made there and kept: one stopped there (SIGTERM, the end of a sitting) is resumed from its
+    checkpoint, to the same bytes as one that never stopped."""
     from pipeline.provenance.single_precision import write_single_precision
     import h5py
     import numpy as np
-    out = os.path.join(scratch, "replay", os.path.basename(run_dir))
-    shutil.rmtree(out, ignore_errors=True)
-    done = subprocess.run([os.path.join(binaries, "flatchute-sim"), "--config", os.path.join(run_dir, "config.toml"),
-                           "--out", out, "--quiet", "--threads", str(threads)], capture_output=True, text=True)
+    out = os.path.join(kept or os.path.join(scratch, "replay"), os.path.basename(run_dir))
+    resume = kept is not None and os.path.exists(os.path.join(out, "checkpoint.h5"))
+    if not resume:
+        shutil.rmtree(out, ignore_errors=True)
+    done = run_stoppable([os.path.join(binaries, "flatchute-sim"), "--config", os.path.join(run_dir, "config.toml"),
+                          "--out", out, "--quiet", "--threads", str(threads)] + (["--resume"] if resume else []))
+    if done.returncode == 0 and STOPPED:
+        return "not replayed", f"stopped by a signal: resumed by the next make audit with the same AUDIT_KEEP={kept}" \
+            if kept else "stopped by a signal"
     if done.returncode != 0:
         return "MISMATCH", f"the replay failed: {done.stderr.strip()[-200:]}"
     series = [[l for l in open(os.path.join(d, "series.csv")) if l[:1].isdigit()] for d in (out, run_dir)]
@@ -264,6 +295,78 @@ def replay(binaries, run_dir, scratch, threads, analysis):
 
 
 
+def earlier_replay(results, run):
+    """(matched, detail) of the committed record of an earlier replay of `run` (commits.jsonl's replay:RUN,
+    committed.py record-replays): matched when it matched the files committed now."""
+    event = next((e for e in committed.read_events(os.path.join(results, committed.COMMITS))
+                  if e["step"] == f"replay:{run}"), None)
+    if not event:
+        return False, ""
+    r = event["replay"]
+    changed = [p for p, digest in event["inputs"].items()
+               if not os.path.exists(os.path.join(results, p)) or committed.sha256(os.path.join(results, p)) != digest]
+    changed += [p for p in committed.run_files(results, run) if p not in event["inputs"]]
+    said = f"replayed before to a match ({r['report']}: code {r['code']}, engine {r['engine']}, {event['start'][:10]})"
+    return (not changed), said + (f", but {', '.join(changed[:3])} changed since" if changed else
+                                  ", on the files committed now")
+
+
+def dirty_tree_runs(results, runs, rederived, replayed):
+    """(section 4's lines, its summary line) on the runs whose log names a dirty tree. A simulation from a
+    dirty tree is settled by a replay that matches (this audit's, or a committed record of an earlier one
+    on the same files); an analysis from a dirty tree, by its tables made again here (or by such a replay)."""
+    lines, unsettled = ["", "## 4. Runs made from a dirty tree", "",
+                        "| run | dirty steps | settled | by |", "|---|---|---|---|"], []
+    for run in runs:
+        steps = sorted({e["step"].split(":")[0] for e in logged(os.path.join(results, run), "")
+                        if e.get("build", {}).get("code_dirty") == "true"})
+        if not steps:
+            continue
+        earlier, said = earlier_replay(results, run)
+        by = "this audit's replay" if replayed.get(run) == "match" else said if earlier else \
+            "its tables made again here" if steps == ["analyse"] and rederived[run][0] == "match" else ""
+        unsettled += [] if by else [run]
+        lines.append(f"| {run} | {', '.join(steps)} | {'yes' if by else 'no'} | "
+                     f"{by or 'not yet: a replay from t = 0 that matches (make audit REPLAY=' + run + ')'} |")
+    dirty = len(lines) - 5
+    if not dirty:
+        return [], []
+    return lines, [f"**Made from a dirty tree: {dirty} runs, {dirty - len(unsettled)} settled"
+                   + (f"; not settled: {', '.join(unsettled)}" if unsettled else "") + ".**"]
+
+
+def replay_runs(args, results, runs, binaries, scratch):
+    """(report lines, {run: verdict}) of section 3: the runs of --replay simulated again from t = 0."""
+    chosen = [] if args.replay == "none" else cheapest(results, runs) if args.replay == "cheapest" else args.replay.split(",")
+    today = engine_version_of(subprocess.run([os.path.join(binaries, "flatchute-sim"), "--version"], capture_output=True,
+                                             text=True).stdout)
+    lines, replayed = ["", "## 3. Replayed from t = 0", "",
+                       f"Engine: {args.engine or f'each run’s own engine version (today’s code: version {today})'}.", "",
+                       "| run | its log's commits | engine | result | detail |", "|---|---|---|---|---|"], {}
+    for run in runs:
+        commits = sorted({e["build"].get("code_commit", "?")[:8] + (" (dirty)" if e["build"].get("code_dirty") == "true" else "")
+                          for e in logged(os.path.join(results, run), "simulate:")})
+        version = run_engine_version(os.path.join(results, run))
+        commit = args.engine or (None if version == today else engine_commit(version) if version else None)
+        engine = commit[:8] if commit else "–" if version is None else f"today’s (version {today})"
+        if run not in chosen:
+            verdict, detail = "not replayed", earlier_replay(results, run)[1]
+        elif STOPPED:
+            verdict, detail = "not replayed", "the audit was stopped before it"
+        elif version is None and not args.engine:
+            verdict, detail = "not replayed", "its log names several engine versions"
+        elif version != today and not commit:
+            verdict, detail = "not replayed", f"no commit of engine version {version} in this clone's history"
+        else:
+            verdict, detail = replay(engine_binaries(args.build, commit), os.path.join(results, run), scratch, args.threads,
+                                     binaries, args.keep and os.path.abspath(args.keep))
+            if any("(dirty)" in c for c in commits):
+                detail += "; made from a dirty tree: replayed with a clean build of its engine version"
+        replayed[run] = verdict
+        lines.append(f"| {run} | {', '.join(commits)} | {engine} | {verdict} | {detail} |")
+    return lines, replayed
+
+
 def machine():
     compiler = subprocess.run(["c++", "--version"], capture_output=True, text=True).stdout.splitlines()[0]
     flags = open("/proc/cpuinfo").read()
@@ -283,6 +386,8 @@ def main():
                     help="threads of each replayed run (default: every core; fewer beside other work)")
     ap.add_argument("--results", help="the committed results (default data/results/PRESET)")
     ap.add_argument("--no-figures", action="store_true", help="do not draw the figures again")
+    ap.add_argument("--keep", help="make the replays in this directory and keep them: a replay stopped there (SIGTERM) "
+                                   "is resumed from its checkpoint by the next audit with the same --keep")
     args = ap.parse_args()
     results = os.path.abspath(args.results or os.path.join(ROOT, "data", "results", args.preset))
     if not os.path.isdir(results):
@@ -299,40 +404,20 @@ def main():
                  "one a logged event names by its SHA-256."), ""] + [f"- MISMATCH `{os.path.relpath(p, results)}`: {why}"
                                                                        for p, why in bad] + [""]
     lines += ["## 2. Re-derived from the committed files", "", "| file | result | detail |", "|---|---|---|"]
-    verdicts = ["MISMATCH"] * len(bad)
+    verdicts, rederived = ["MISMATCH"] * len(bad), {}
     for run in runs:
-        verdict, detail = rederive_run(binaries, os.path.join(results, run), scratch)
+        verdict, detail = rederived[run] = rederive_run(binaries, os.path.join(results, run), scratch)
         verdicts.append(verdict), lines.append(f"| {run}/ tables | {verdict} | {detail} |")
     for name, verdict, detail in rederive_fits(binaries, args.preset, results, scratch) + \
             [rederive_check(args.preset, results, scratch)] + \
             ([] if args.no_figures else [rederive_figures(args.preset, results, args.build, scratch)]):
         verdicts.append(verdict), lines.append(f"| {name} | {verdict} | {detail} |")
-    chosen = [] if args.replay == "none" else cheapest(results, runs) if args.replay == "cheapest" else args.replay.split(",")
-    today = engine_version_of(subprocess.run([os.path.join(binaries, "flatchute-sim"), "--version"], capture_output=True,
-                                             text=True).stdout)
-    lines += ["", "## 3. Replayed from t = 0", "",
-              f"Engine: {args.engine or f'each run’s own engine version (today’s code: version {today})'}.", "",
-              "| run | its log's commits | engine | result | detail |", "|---|---|---|---|---|"]
-    for run in runs:
-        commits = sorted({e["build"].get("code_commit", "?")[:8] + (" (dirty)" if e["build"].get("code_dirty") == "true" else "")
-                          for e in logged(os.path.join(results, run), "simulate:")})
-        version = run_engine_version(os.path.join(results, run))
-        commit = args.engine or (None if version == today else engine_commit(version) if version else None)
-        engine = commit[:8] if commit else "–" if version is None else f"today’s (version {today})"
-        if run not in chosen:
-            verdict, detail = "not replayed", ""
-        elif version is None and not args.engine:
-            verdict, detail = "not replayed", "its log names several engine versions"
-        elif version != today and not commit:
-            verdict, detail = "not replayed", f"no commit of engine version {version} in this clone's history"
-        else:
-            verdict, detail = replay(engine_binaries(args.build, commit), os.path.join(results, run), scratch, args.threads,
-                                     binaries)
-            if any("(dirty)" in c for c in commits):
-                detail += "; made from a dirty tree: replayed with a clean build of its engine version"
-        verdicts.append(verdict), lines.append(f"| {run} | {', '.join(commits)} | {engine} | {verdict} | {detail} |")
+    replay_lines, replayed = replay_runs(args, results, runs, binaries, scratch)
+    lines += replay_lines
+    verdicts += list(replayed.values())
     summary = {v: verdicts.count(v) for v in ("match", "MISMATCH", "not re-derived", "not replayed") if verdicts.count(v)}
-    lines += ["", "**" + ", ".join(f"{n} {v}" for v, n in summary.items()) + ".**"]
+    dirty_lines, dirty_summary = dirty_tree_runs(results, runs, rederived, replayed)
+    lines += dirty_lines + ["", "**" + ", ".join(f"{n} {v}" for v, n in summary.items()) + ".**"] + dirty_summary
     text = "\n".join(lines) + "\n"
     print(text)
     if args.report:

@@ -4,6 +4,7 @@
     committed.py verify data/results/PRESET [--accept-edited]
     committed.py record data/results/PRESET --step NAME --note TEXT FILE...
     committed.py adopt  data/results/PRESET [--sources RUNS_DIR]
+    committed.py record-replays data/results/PRESET REPORT...
 
 Every file a reader takes from data/results/PRESET/ (a run's tables, series and averages, a group's
 fits) must be explained by a logged event that names its SHA-256:
@@ -20,6 +21,10 @@ commit made (campaign.py calls record_event). `adopt` logs the commit-made files
 committed by a campaign.py that logged none (before commits.jsonl): a run's averages.h5 is made again
 from its full-precision source where RUNS_DIR/RUN/averages.h5 is still there and must give the same
 bytes; where the source is gone, the event says it was adopted as committed, not made again.
+`record-replays` logs, as an event replay:RUN of commits.jsonl, each run that a committed audit report
+(make audit REPLAY=RUN, AUDIT_REPORT=data/results/PRESET/audit-RUN.md) replayed from t = 0 to a match:
+its inputs are the report and the run's committed files by their SHA-256, so that a later audit, which
+does not replay the run, can say that a replay matched these very files (docs/reproducibility.md).
 """
 import argparse
 import datetime
@@ -27,6 +32,7 @@ import gzip
 import hashlib
 import json
 import os
+import re
 import sys
 
 COMMITS = "commits.jsonl"
@@ -111,12 +117,12 @@ def now():
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="milliseconds")
 
 
-def record_event(results, step, outputs, inputs=None, note=None):
+def record_event(results, step, outputs, inputs=None, note=None, fields=None):
     """Logs in RESULTS/commits.jsonl the event of a commit step, in place of that step's earlier one: its
-    outputs by their path below `results` with their SHA-256, and its inputs' (path: SHA-256)."""
+    outputs by their path below `results` with their SHA-256, its inputs' (path: SHA-256), and `fields`."""
     log = os.path.join(results, COMMITS)
     event = {"step": step, "start": now(), "status": "ok", "inputs": inputs or {},
-             "outputs": {os.path.relpath(p, results): sha256(p) for p in outputs}}
+             "outputs": {os.path.relpath(p, results): sha256(p) for p in outputs}, **(fields or {})}
     if note:
         event["note"] = note
     events = [e for e in read_events(log) if e["step"] != step] + [event]
@@ -153,6 +159,49 @@ def adopt(results, sources=None):
         print(f"{step}: {len(made)} file(s) logged ({note})")
 
 
+def replay_rows(report):
+    """(code, machine, [(run, its log's commits, engine, detail)]) of an audit report (audit_committed.py's
+    Markdown): the code and machine it ran with, and the rows of its replays that matched."""
+    text = open(report).read()
+    header = re.search(r"with code (\S+)\s+on (.+?)\.\n", text)
+    if not header or "## 3. Replayed from t = 0" not in text:
+        sys.exit(f"error: {report} is not a report of make audit (no 'Made by ... with code' line or no replays section)")
+    section = text.split("## 3. Replayed from t = 0", 1)[1].split("\n## ", 1)[0]
+    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in section.splitlines()
+            if line.startswith("| ") and not line.startswith("| run |")]
+    return header.group(1), header.group(2), [(r[0], r[1], r[2], r[4]) for r in rows if len(r) == 5 and r[3] == "match"]
+
+
+def run_files(results, run):
+    """{RUN/FILE: SHA-256} of a committed run's files (its log aside)."""
+    path = os.path.join(results, run)
+    return {f"{run}/{f}": sha256(os.path.join(path, f)) for f in sorted(os.listdir(path))
+            if f not in NOT_RESULTS and os.path.isfile(os.path.join(path, f))}
+
+
+def record_replays(results, reports):
+    """Logs replay:RUN for each run a committed report replayed to a match (the report below `results`).
+    Every report is read and checked before anything is written."""
+    found = []
+    for report in reports:
+        where = os.path.relpath(os.path.abspath(report), os.path.abspath(results))
+        if where.startswith(".."):
+            sys.exit(f"error: {report} is not below {results}: commit the report beside the results it speaks of")
+        code, machine, rows = replay_rows(report)
+        if not rows:
+            sys.exit(f"error: {report} replayed no run to a match: nothing to record")
+        missing = [run for run, *_ in rows if not os.path.isdir(os.path.join(results, run))]
+        if missing:
+            sys.exit(f"error: {report} names {', '.join(missing)}, which {results} does not hold")
+        found += [(where, sha256(report), code, machine, row) for row in rows]
+    for where, digest, code, machine, (run, commits, engine, detail) in found:
+        record_event(results, f"replay:{run}", [], inputs={where: digest, **run_files(results, run)},
+                     fields={"replay": {"report": where, "code": code, "engine": engine, "machine": machine,
+                                        "logged_commits": commits, "result": "match", "detail": detail}},
+                     note=f"replayed from t = 0 by make audit (code {code}, engine {engine}): match")
+        print(f"replay:{run}: match by {where} (code {code}, engine {engine}) recorded")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -167,8 +216,13 @@ def main():
     a = sub.add_parser("adopt", help="log the commit-made files of results committed before commits.jsonl")
     a.add_argument("results")
     a.add_argument("--sources", help="the campaign's runs directory (WORK/runs/PRESET), where full-precision averages are")
+    p = sub.add_parser("record-replays", help="log the runs a committed audit report replayed to a match")
+    p.add_argument("results")
+    p.add_argument("reports", nargs="+", help="audit reports below RESULTS (make audit REPLAY=... AUDIT_REPORT=...)")
     args = ap.parse_args()
-    if args.command == "adopt":
+    if args.command == "record-replays":
+        record_replays(args.results, args.reports)
+    elif args.command == "adopt":
         adopt(args.results, args.sources)
     elif args.command == "verify":
         edited = verify(args.results, args.accept_edited)

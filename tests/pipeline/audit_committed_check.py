@@ -20,7 +20,12 @@ text = open(report).read()
 assert ok.returncode == 0 and "MISMATCH" not in text, ok.stdout[-3000:] + ok.stderr[-2000:]
 for row in ("| a21/ tables | match | to single precision |", "| fits-main | match |", "| check-published.md | match |",
             "| figures/ | match | 26 PNGs the same bytes |",
-            "every committed file a reader takes is one a logged event names"):
+            "every committed file a reader takes is one a logged event names",
+            # The runs made from a dirty tree: an analysis settled by its tables made again, a simulation by a
+            # committed record of its replay (make record-replays) on the files committed now.
+            "| a14 | analyse | yes | its tables made again here |",
+            "| a18 | simulate | yes | replayed before to a match (audit-a18.md: code c4c4e7f",
+            "| holdup20_a21 | analyse | no |"):
     assert row in text, (row, text)
 copy = os.path.join(tempfile.mkdtemp(), "paper")
 shutil.copytree(os.path.join(root, "data", "results", "paper"), copy)
@@ -29,10 +34,13 @@ with open(os.path.join(copy, "fits-main", "fits.csv"), "a") as f:
 summary = os.path.join(copy, "a21", "summary.csv")
 text = open(summary).read().replace("\nwall_friction,", "\nwall_friction,1", 1)
 open(summary, "w").write(text)
+with open(os.path.join(copy, "a18", "summary.csv"), "a") as f:
+    f.write("# an edit\n")
 bad = subprocess.run(audit + ["--results", copy, "--no-figures"], capture_output=True, text=True, cwd=root)
 assert bad.returncode == 1, bad.stdout[-2000:]
 for line in ("MISMATCH `fits-main/fits.csv`", "MISMATCH `a21/summary.csv`", "| fits-main | MISMATCH | differ: fits.csv |",
-             "| a21/ tables | MISMATCH | differ: summary.csv |"):
+             "| a21/ tables | MISMATCH | differ: summary.csv |", "but a18/summary.csv changed since",
+             "| a18 | simulate | no |"):
     assert line in bad.stdout, (line, bad.stdout[-3000:])
 print("audit of a committed campaign: the paper preset traced and made again (tables to single precision; fits, figures and "
       "check the same); an edited fits table and summary value named by the trace and the re-derivation, exit 1")
