@@ -174,6 +174,23 @@ def predictions(preset, references, rule=None):
     return [(name, *predict(resolved(os.path.join(runs_dir, f"{name}.toml"), base), references, rule)) for name in names]
 
 
+def model_hours_left(preset, runs):
+    """{run: run-hours left by the model} for `runs` of a campaign (a Preset), what each has simulated
+    already (its series) taken off; {} when there is no committed campaign to go by."""
+    from pipeline.campaign.preset import last_time
+    references = references_of(REFERENCE) if os.path.isdir(REFERENCE) else []
+    if not references:
+        return {}
+    predicted = {r[0]: (r[4], r[2]) for r in predictions(preset.name, references)}
+    left = {}
+    for run in runs:
+        hours, t_end = predicted.get(run, (0.0, 1.0))
+        done = last_time(os.path.join(preset.run_dir(run), "series.csv")) or \
+            last_time(os.path.join(preset.committed_progress, run, "series.csv"))
+        left[run] = hours * max(0.0, 1 - done / t_end) if t_end > 0 else hours
+    return left
+
+
 def estimate(preset, references, cores, rule):
     rows = predictions(preset, references, rule)
     print("| run | grains | t_end (sqrt(D/g)) | particle-steps | run-hours | analog |\n|---|---|---|---|---|---|")

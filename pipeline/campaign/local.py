@@ -19,18 +19,8 @@ def longest_first(preset, runs):
     """The runs by their hours left, longest first (the cost model, pipeline/campaign/cost.py, from
     the paper campaign's measured runs; what a run has simulated already comes off): the schedule with
     the shortest makespan a greedy one gets. Preset order when there is no committed campaign to go by."""
-    if not os.path.isdir(cost.REFERENCE):
-        return list(runs)
-    references = cost.references_of(cost.REFERENCE)
-    if not references:
-        return list(runs)
-    predicted = {r[0]: (r[4], r[2]) for r in cost.predictions(preset.name, references)}
-
-    def left(run):
-        hours, t_end = predicted.get(run, (0.0, 1.0))
-        done = last_time(os.path.join(preset.run_dir(run), "series.csv"))
-        return hours * max(0.0, 1 - done / t_end) if t_end > 0 else hours
-    return sorted(runs, key=lambda r: -left(r))
+    left = cost.model_hours_left(preset, runs)
+    return sorted(runs, key=lambda r: -left[r]) if left else list(runs)
 
 
 def stop_campaign(number, frame):

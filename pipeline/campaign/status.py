@@ -1,10 +1,11 @@
-"""make campaign-status: each run's state, simulated time and hours left at its measured speed."""
+"""make campaign-status: each run's state, simulated time and hours left at its measured speed (the cost
+model's for a run not measured on this machine)."""
 import json
 import os
 import re
 import time
 
-from pipeline.campaign.cost import committed_cost
+from pipeline.campaign import cost
 from pipeline.campaign.preset import Preset, at_rest_since, averaging_state, last_progress, last_time, toml_value
 from pipeline.campaign.slurm import slurm_queue
 from pipeline.campaign.stop_rule import rest_interval
@@ -84,22 +85,25 @@ def cmd_status(args):
               for run in preset.runs}
     per_grain = sorted(v * holdup[r] for r, v in measured.items())
     typical = per_grain[len(per_grain) // 2] if per_grain else None
+    # A run with no speed measured on this machine: the cost model's hours left (make campaign-estimate).
+    model = cost.model_hours_left(preset, preset.runs)
     print(f"{'run':16} {'t sqrt(D/g)':>11} {'hours left':>10}  state")
-    total_hours, unknown = 0.0, 0
+    total_hours, modelled = 0.0, 0
     for run in preset.runs:
         speed = current_speed(preset, run) or measured.get(run, typical / holdup[run] if typical else None)
         state, t, hours = run_status(preset, run, speed)
-        if hours is None and not state.startswith("done") and state != "stopped":
-            unknown += 1
+        if hours is None and not state.startswith("done") and state != "stopped" and run in model:
+            hours, modelled = model[run], modelled + 1
+            state += " (hours left: the cost model's)"
         total_hours += hours or 0.0
         if run in queue:
             state += f"; {queue[run]}"
         print(f"{run:16} {'' if t is None else f'{t:11.1f}'} {'' if hours is None else f'{hours:10.1f}'}  {state}")
     done = sum(1 for r in preset.runs if preset.done(r))
     print(f"\n{done} of {len(preset.runs)} runs done; about {total_hours:.1f} run-hours left at the measured speeds"
-          + (f" ({unknown} runs without a measured speed yet)" if unknown else "")
+          + (f" ({modelled} runs not measured on this machine: the cost model's hours)" if modelled else "")
           + f", {total_hours / max(1, args.jobs):.1f} h with {args.jobs} at a time")
-    runs, particle_steps, seconds, core_seconds = committed_cost(preset)
+    runs, particle_steps, seconds, core_seconds = cost.committed_cost(preset)
     if runs:
         print(f"the {runs} committed runs cost {particle_steps:.3g} particle-steps in {seconds / 3600:.1f} run-hours, "
               f"{core_seconds / 3600:.1f} core-hours ({particle_steps / seconds:.3g} particle-steps/s a run; "
