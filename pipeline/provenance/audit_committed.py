@@ -358,8 +358,10 @@ def replay_runs(args, results, runs, binaries, scratch):
         elif version != today and not commit:
             verdict, detail = "not replayed", f"no commit of engine version {version} in this clone's history"
         else:
+            # Kept replays by engine: one is resumed only by the engine that made it.
+            kept = args.keep and os.path.join(os.path.abspath(args.keep), commit[:12] if commit else f"engine-version-{today}")
             verdict, detail = replay(engine_binaries(args.build, commit), os.path.join(results, run), scratch, args.threads,
-                                     binaries, args.keep and os.path.abspath(args.keep))
+                                     binaries, kept)
             if any("(dirty)" in c for c in commits):
                 detail += "; made from a dirty tree: replayed with a clean build of its engine version"
         replayed[run] = verdict

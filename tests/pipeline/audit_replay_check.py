@@ -48,16 +48,17 @@ def audit(*options, report=None):
 
 # Stopped part-way: SIGTERM once the replay has written some series rows.
 stopped = audit("--replay", "long", "--keep", kept)
-series = os.path.join(kept, "long", "series.csv")
+kept_run = os.path.join(kept, "engine-version-1", "long")  # kept by engine
+series = os.path.join(kept_run, "series.csv")
 deadline = time.time() + 120
 while time.time() < deadline and not (os.path.exists(series) and sum(1 for line in open(series) if line[:1].isdigit()) > 20):
     time.sleep(0.01)
 stopped.send_signal(signal.SIGTERM)
 out, err = stopped.communicate()
 assert "| long | abcdef01 (dirty) | today’s (version 1) | not replayed | stopped by a signal" in out, out[-3000:] + err[-2000:]
-assert os.path.exists(os.path.join(kept, "long", "checkpoint.h5")), os.listdir(os.path.join(kept, "long"))
+assert os.path.exists(os.path.join(kept_run, "checkpoint.h5")), os.listdir(kept_run)
 assert "| long | simulate | no |" in out and "not settled: long" in out, out[-2000:]
-snapshot_made = os.stat(os.path.join(kept, "long", "snapshots", "snap_000000.h5")).st_mtime_ns
+snapshot_made = os.stat(os.path.join(kept_run, "snapshots", "snap_000000.h5")).st_mtime_ns
 rows_when_stopped = sum(1 for line in open(series) if line[:1].isdigit())
 assert 20 < rows_when_stopped < rows, (rows_when_stopped, rows)  # it was stopped part-way
 
@@ -68,7 +69,7 @@ out, err = resumed.communicate()
 assert resumed.returncode == 0, out[-3000:] + err[-2000:]
 assert f"| long | abcdef01 (dirty) | today’s (version 1) | match | {rows} series rows the same" in out, out[-3000:]
 assert "| long | simulate | yes | this audit's replay |" in out, out[-2000:]
-first_snapshot = os.path.join(kept, "long", "snapshots", "snap_000000.h5")
+first_snapshot = os.path.join(kept_run, "snapshots", "snap_000000.h5")
 assert os.stat(first_snapshot).st_mtime_ns == snapshot_made, "the replay was made again from t = 0, not resumed"
 print(f"a replay stopped by SIGTERM at row {rows_when_stopped} of {rows} resumed from its checkpoint to a match")
 
