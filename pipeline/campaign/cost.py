@@ -216,11 +216,23 @@ def check(references):
           f"({100 * (predicted / measured - 1):+.0f} %)")
 
 
+def same_branch(run_summary, analog):
+    """Whether a run ended in its analog's regime and branch: the same regime label and, flowing, a
+    kinetic energy within a factor 2 of the analog's (a slow and a fast layered flow are two branches)."""
+    label = run_summary["regime"][2]
+    if label != analog.summary["regime"][2]:
+        return False
+    return label == "stopped" or 0.5 < run_summary["kinetic_energy"][0] / analog.summary["kinetic_energy"][0] < 2
+
+
 def against_measured(preset, references, measured_dir):
     """The preset's predictions against what its own committed runs measured (cost.csv, one thread:
-    a run that had a second thread for a while is left out, its wall time not one thread's)."""
-    print("| run | measured h | predicted h | predicted / measured | analog |\n|---|---|---|---|---|")
-    measured = predicted = 0.0
+    a run that had a second thread for a while is left out, its wall time not one thread's), all of
+    them and those that ended in their analog's regime and branch (what the model can know)."""
+    print("| run | measured h | predicted h | predicted / measured | analog | analog's regime and branch |\n"
+          "|---|---|---|---|---|---|")
+    by_name = {r.name: r for r in references}
+    totals = {"all": [0.0, 0.0, 0], "same": [0.0, 0.0, 0]}
     left_out = []
     for name, _, _, _, hours, ref in predictions(preset, references):
         path = os.path.join(measured_dir, name, "cost.csv")
@@ -231,11 +243,17 @@ def against_measured(preset, references, measured_dir):
         if float(row.get("core_seconds") or wall) > wall * 1.01:
             left_out.append(name)
             continue
-        measured, predicted = measured + wall / 3600, predicted + hours
-        print(f"| {name} | {wall / 3600:.2f} | {hours:.2f} | {hours / max(wall / 3600, 1e-9):.2f} | {ref} |")
-    print(f"\n{preset}: the committed runs measured {measured:.1f} run-hours, predicted {predicted:.1f} "
-          f"({100 * (predicted / max(measured, 1e-9) - 1):+.0f} %)"
-          + (f"; left out (a second thread for a while): {', '.join(left_out)}" if left_out else ""))
+        same = same_branch(read_summary(os.path.join(measured_dir, name, "summary.csv")), by_name[ref])
+        for key in ("all", "same") if same else ("all",):
+            totals[key] = [totals[key][0] + wall / 3600, totals[key][1] + hours, totals[key][2] + 1]
+        print(f"| {name} | {wall / 3600:.2f} | {hours:.2f} | {hours / max(wall / 3600, 1e-9):.2f} | {ref} | "
+              f"{'yes' if same else 'no'} |")
+    for key, what in (("all", "the committed runs"), ("same", "those in their analog's regime and branch")):
+        measured, predicted, n = totals[key]
+        print(f"{'' if key == 'same' else chr(10)}{preset}: {what} ({n}) measured {measured:.1f} run-hours, predicted "
+              f"{predicted:.1f} ({100 * (predicted / max(measured, 1e-9) - 1):+.0f} %)")
+    if left_out:
+        print(f"left out (a second thread for a while): {', '.join(left_out)}")
 
 
 def committed_cost(preset):

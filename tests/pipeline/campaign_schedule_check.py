@@ -10,6 +10,7 @@ import sys
 import tempfile
 import time
 
+from pipeline import ROOT
 from pipeline.campaign import cost, local
 
 # A run's stand-in: it works until its seconds are spent (over all its segments, kept in a file) or until
@@ -93,8 +94,16 @@ def main():
     longest, in_order = cost.makespan([1, 1, 4], 2)
     expect(abs(longest - (2 + 2 / cost.SECOND_THREAD)) < 1e-9, f"estimated makespan {longest}")
     expect(abs(in_order - (1 + 4 / cost.SECOND_THREAD)) < 1e-9, f"in preset order {in_order}")
+    # What the model can know, when its estimate is checked against a campaign (MEASURED=1): a run in its
+    # analog's regime and branch; a slow layered flow beside a fast one, or a pile at rest beside a flow, is not.
+    analog = cost.Reference(os.path.join(ROOT, "data", "results", "paper", "a16"))
+    flowing = dict(analog.summary)
+    expect(cost.same_branch(flowing, analog), "a run is not in its own regime and branch")
+    slow = dict(flowing, kinetic_energy=(0.1 * flowing["kinetic_energy"][0], 0.0, ""))
+    rest = dict(flowing, regime=(0.0, 0.0, "stopped"))
+    expect(not cost.same_branch(slow, analog) and not cost.same_branch(rest, analog), "another branch taken as the same")
     print("campaign schedule: a freed slot goes to the run still going (2 threads), the deadline stops all; the cost "
-          "model's makespan schedules the same way")
+          "model's makespan schedules the same way; a run in another regime or branch than its analog's is told apart")
 
 
 if __name__ == "__main__":
