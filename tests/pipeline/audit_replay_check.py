@@ -15,10 +15,11 @@ import sys
 import tempfile
 import time
 
+from pipeline.provenance import committed
+from pipeline.provenance.single_precision import write_single_precision
+
 build = os.path.abspath(sys.argv[1])
 root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-sys.path.insert(0, root)
-from pipeline.provenance import committed  # noqa: E402
 
 scratch = tempfile.mkdtemp(prefix="audit-replay-")
 results, kept = os.path.join(scratch, "results", "smoke"), os.path.join(scratch, "kept")
@@ -30,7 +31,6 @@ for name in os.listdir(run):
     if name.startswith("checkpoint") or name.startswith("snapshots"):
         os.remove(os.path.join(run, name))
 # Committed as a campaign commits it: the averages in single precision.
-from pipeline.provenance.single_precision import write_single_precision  # noqa: E402
 write_single_precision(os.path.join(run, "averages.h5"), os.path.join(run, "averages.single.h5"))
 os.replace(os.path.join(run, "averages.single.h5"), os.path.join(run, "averages.h5"))
 rows = sum(1 for line in open(os.path.join(run, "series.csv")) if line[:1].isdigit())
