@@ -185,13 +185,13 @@ audit: programs figure-deps
 	$(if $(wildcard $(EVENTS)),$(PY) -m pipeline.provenance.audit --log $(EVENTS) --build $(BUILD) --work $(WORK))
 
 # record-replays: the runs that committed audit reports (REPORTS=data/results/PRESET/audit-RUN.md ...)
-# replayed from t = 0 to a match, logged as replay:RUN in data/results/PRESET/commits.jsonl with the
+# replayed from t = 0 to a match, logged as replay:RUN in data/results/PRESET/RUN/events.jsonl with the
 # SHA-256 of the files they matched: a later make audit, which does not replay them, says so.
-## record-replays: log in commits.jsonl the runs that committed audit reports (REPORTS=...) replayed to a match
+## record-replays: log in each run's events.jsonl that a committed audit report (REPORTS=...) replayed it to a match
 record-replays:
 	$(if $(REPORTS),,$(error REPORTS=data/results/$(PRESET)/audit-RUN.md ... is needed: the committed audit reports to record))
 	$(STEP) --name record-replays:$(PRESET) --no-replay "records what committed reports found; its time is the record's" \
-	  $(foreach r,$(REPORTS),--in $(r)) --out data/results/$(PRESET)/commits.jsonl -- \
+	  $(foreach r,$(REPORTS),--in $(r)) --out-dir data/results/$(PRESET) --keep-on-failure -- \
 	  $(PY) -m pipeline.provenance.committed record-replays data/results/$(PRESET) $(REPORTS)
 
 # verify: only the files on disk against the event log's SHA-256 (fast).

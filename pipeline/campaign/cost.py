@@ -24,6 +24,7 @@ import sys
 import tomllib
 
 from pipeline import ROOT
+from pipeline.campaign.preset import last_time
 from pipeline.campaign.stop_rule import REST_KINETIC_ENERGY, rest_interval
 from pipeline.results import read_summary, read_table, records
 
@@ -177,7 +178,6 @@ def predictions(preset, references, rule=None):
 def model_hours_left(preset, runs):
     """{run: run-hours left by the model} for `runs` of a campaign (a Preset), what each has simulated
     already (its series) taken off; {} when there is no committed campaign to go by."""
-    from pipeline.campaign.preset import last_time
     references = references_of(REFERENCE) if os.path.isdir(REFERENCE) else []
     if not references:
         return {}

@@ -296,17 +296,17 @@ def replay(binaries, run_dir, scratch, threads, analysis, kept=None):
 
 
 def earlier_replay(results, run):
-    """(matched, detail) of the committed record of an earlier replay of `run` (commits.jsonl's replay:RUN,
+    """(matched, detail) of the committed record of an earlier replay of `run` (replay:RUN in its events.jsonl,
     committed.py record-replays): matched when it matched the files committed now."""
-    event = next((e for e in committed.read_events(os.path.join(results, committed.COMMITS))
-                  if e["step"] == f"replay:{run}"), None)
+    event = next((e for e in logged(os.path.join(results, run), f"replay:{run}")), None)
     if not event:
         return False, ""
-    r = event["replay"]
-    changed = [p for p, digest in event["inputs"].items()
-               if not os.path.exists(os.path.join(results, p)) or committed.sha256(os.path.join(results, p)) != digest]
-    changed += [p for p in committed.run_files(results, run) if p not in event["inputs"]]
-    said = f"replayed before to a match ({r['report']}: code {r['code']}, engine {r['engine']}, {event['start'][:10]})"
+    r, now = event["replay"], committed.run_files(results, run)
+    report = os.path.join(results, r["report"])
+    changed = sorted({p for p in {*event["outputs"], *now} if event["outputs"].get(p) != now.get(p)})
+    changed += [] if os.path.exists(report) and committed.sha256(report) in event["inputs"].values() else [r["report"]]
+    said = (f"replayed before to a match ({r['report']}: code {event['build']['code_commit']}, engine {r['engine']}, "
+            f"{event['start'][:10]})")
     return (not changed), said + (f", but {', '.join(changed[:3])} changed since" if changed else
                                   ", on the files committed now")
 

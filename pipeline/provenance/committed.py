@@ -21,9 +21,9 @@ commit made (campaign.py calls record_event). `adopt` logs the commit-made files
 committed by a campaign.py that logged none (before commits.jsonl): a run's averages.h5 is made again
 from its full-precision source where RUNS_DIR/RUN/averages.h5 is still there and must give the same
 bytes; where the source is gone, the event says it was adopted as committed, not made again.
-`record-replays` logs, as an event replay:RUN of commits.jsonl, each run that a committed audit report
+`record-replays` logs, as an event replay:RUN of the run's own events.jsonl, each run that a committed audit report
 (make audit REPLAY=RUN, AUDIT_REPORT=data/results/PRESET/audit-RUN.md) replayed from t = 0 to a match:
-its inputs are the report and the run's committed files by their SHA-256, so that a later audit, which
+its input is the report and its outputs the run's committed files by their SHA-256, so that a later audit, which
 does not replay the run, can say that a replay matched these very files (docs/reproducibility.md).
 """
 import argparse
@@ -117,12 +117,12 @@ def now():
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="milliseconds")
 
 
-def record_event(results, step, outputs, inputs=None, note=None, fields=None):
+def record_event(results, step, outputs, inputs=None, note=None):
     """Logs in RESULTS/commits.jsonl the event of a commit step, in place of that step's earlier one: its
-    outputs by their path below `results` with their SHA-256, its inputs' (path: SHA-256), and `fields`."""
+    outputs by their path below `results` with their SHA-256, and its inputs' (path: SHA-256)."""
     log = os.path.join(results, COMMITS)
     event = {"step": step, "start": now(), "status": "ok", "inputs": inputs or {},
-             "outputs": {os.path.relpath(p, results): sha256(p) for p in outputs}, **(fields or {})}
+             "outputs": {os.path.relpath(p, results): sha256(p) for p in outputs}}
     if note:
         event["note"] = note
     events = [e for e in read_events(log) if e["step"] != step] + [event]
@@ -195,11 +195,19 @@ def record_replays(results, reports):
             sys.exit(f"error: {report} names {', '.join(missing)}, which {results} does not hold")
         found += [(where, sha256(report), code, machine, row) for row in rows]
     for where, digest, code, machine, (run, commits, engine, detail) in found:
-        record_event(results, f"replay:{run}", [], inputs={where: digest, **run_files(results, run)},
-                     fields={"replay": {"report": where, "code": code, "engine": engine, "machine": machine,
-                                        "logged_commits": commits, "result": "match", "detail": detail}},
-                     note=f"replayed from t = 0 by make audit (code {code}, engine {engine}): match")
-        print(f"replay:{run}: match by {where} (code {code}, engine {engine}) recorded")
+        # In the run's own log, where its provenance is read: a clean build made these very bytes again.
+        log = os.path.join(results, run, "events.jsonl")
+        event = {"step": f"replay:{run}", "start": now(), "status": "ok",
+                 "build": {"code_commit": code, "code_dirty": "false"},
+                 "inputs": {f"../{where}": digest}, "outputs": run_files(results, run),
+                 "replay": {"report": where, "engine": engine, "machine": machine, "logged_commits": commits,
+                            "result": "match", "detail": detail},
+                 "note": f"replayed from t = 0 by make audit (code {code}, engine {engine}): match"}
+        events = [e for e in read_events(log) if e["step"] != event["step"]] + [event]
+        with open(log + ".tmp", "w") as f:
+            f.writelines(json.dumps(e) + "\n" for e in events)
+        os.replace(log + ".tmp", log)
+        print(f"replay:{run}: match by {where} (code {code}, engine {engine}) recorded in {run}/events.jsonl")
 
 
 def main():
