@@ -84,7 +84,7 @@ c.axhline(0.02, color="tab:blue", ls="--", lw=0.8)
 c.axhline(0, color="k", lw=0.6)
 c.set_xlabel("θ  (°)")
 c.set_ylabel("roll amplitude ● ($\\sqrt{gD}$), layering ■")
-c.set_title("(c) regime measures (all realisations)", fontsize=8)
+c.set_title("(c) regime measures, every run", fontsize=8)
 
 for angle, rs in sorted(real.items()):
     pts = [(s["mean_inertial_number"][0], s["effective_friction"][0]) for _, s in rs if flows(s)]
@@ -129,10 +129,11 @@ e.axvspan(pub["periodic_y"]["theta_min_low"], pub["periodic_y"]["theta_min_high"
           label="paper, periodic y, small cell")
 e.axvline(pub["theta_min"]["value"], color="tab:red", ls="--", lw=0.8, label="paper, side walls")
 e.set_yticks(range(len(sweeps)), [label for label, _ in sweeps], fontsize=6)
-e.set_xlabel("θ_min  (°): ● bracketed (between the largest stopped and the smallest flowing angle), ▶ above")
+e.set_xlabel("θ_min  (°): ● bracketed (between the largest stopped and the smallest flowing angle), "
+             "\n▶ above the largest stopped, ◀ below the smallest flowing")
 e.xaxis.label.set_size(7)
 e.set_title("(e) θ_min against the setup", fontsize=8)
-e.legend(fontsize=6, loc="center left")
+e.legend(fontsize=6, loc="lower right")
 
 a.plot([], [], "o", color="tab:blue", label="paper campaign (seed 1)")
 a.plot([], [], "o", color="tab:cyan", label="seeds 2–4")
