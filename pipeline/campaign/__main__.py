@@ -21,6 +21,9 @@ A run that finishes is analysed by the next `run`, `status` or `commit` (on this
 `commit` copies, for each finished run, its analysis tables (one over 2 MiB gzipped, as NAME.csv.gz), averages.h5 (its grids in single precision:
 pipeline/provenance/single_precision.py; left out, with averages.txt saying why, when even that is over 2 MiB), series.csv and event-log lines to data/results/PRESET/NAME/, and for each unfinished one its checkpoint, series and averages to
 data/campaign/PRESET/NAME/ (removed once the run is finished): `git add data/` and commit.
+`run --rerun NAME,...` simulates committed runs again from t = 0 (their directory in WORK made afresh and
+marked, WORK/runs/PRESET/NAME/rerun.txt): `commit` then replaces each committed run whole, with only the
+events since its rerun started (the old run stays in git), and carries the mark with its progress.
 `status` prints each run's state, simulated time and the hours left at its measured speed (a running
 run's at its speed now; with Slurm, the job's state in the queue too).
 
@@ -34,7 +37,7 @@ import sys
 from pipeline import ROOT
 from pipeline.campaign.commit import cmd_commit
 from pipeline.campaign.local import run_here
-from pipeline.campaign.preset import Preset, restore, selected_runs
+from pipeline.campaign.preset import Preset, restore, selected_runs, start_reruns
 from pipeline.campaign.segment import cmd_segment
 from pipeline.campaign.slurm import run_on_slurm
 from pipeline.campaign.status import cmd_status
@@ -43,6 +46,8 @@ from pipeline.campaign.status import cmd_status
 def cmd_run(args):
     preset = Preset(args)
     os.makedirs(preset.sim_dir, exist_ok=True)
+    for run in start_reruns(preset, args.rerun):
+        print(f"{run}: committed, simulated again from t = 0 (--rerun)", flush=True)
     for run in selected_runs(preset, args.groups):
         if not preset.done(run) and restore(preset, run):
             print(f"{run}: resumed from {os.path.relpath(os.path.join(preset.committed_progress, run), ROOT)}", flush=True)
@@ -78,6 +83,8 @@ def main():
             p.add_argument("--account", help="Slurm: account to charge")
             p.add_argument("--wait", action="store_true", help="Slurm: stay until the preset's jobs have all left the queue")
             p.add_argument("--groups", help="comma-separated groups: run only theirs (default: every run)")
+            p.add_argument("--rerun", help="comma-separated committed runs to simulate again from t = 0 (one made "
+                           "from a dirty tree): `commit` then replaces each whole, its old events dropped")
             p.add_argument("--order", choices=("longest", "preset"), default="longest",
                            help="on this machine: longest first by the cost model (make campaign-estimate), or preset order")
             p.add_argument("--segment-time", type=float, help="end each segment (resumably) after this much "

@@ -11,7 +11,7 @@ import subprocess
 import sys
 
 from pipeline import ROOT
-from pipeline.campaign.preset import Preset, last_time
+from pipeline.campaign.preset import RERUN_MARK, Preset, last_time
 from pipeline.campaign.segment import analyse_finished
 from pipeline.provenance import committed
 
@@ -84,7 +84,8 @@ def cmd_commit(args):
         if finished:
             target = os.path.join(preset.committed_results, run)
             mine = run_events(events, run, [os.path.join(target, "events.jsonl"),
-                                            os.path.join(preset.committed_progress, run, "events.jsonl")])
+                                            os.path.join(preset.committed_progress, run, "events.jsonl")],
+                              since=preset.rerun_since(run))
             with staged(target) as partial:
                 copy_files(results, partial, sorted(os.listdir(results)))
                 copy_files(run_dir, partial, ["series.csv", "config.toml", "finished.txt"])
@@ -103,9 +104,9 @@ def cmd_commit(args):
             print(f"{run}: results in {os.path.relpath(target, ROOT)}")
         elif os.path.exists(os.path.join(run_dir, "checkpoint.h5")) and not preset.done(run):
             progress = os.path.join(preset.committed_progress, run)
-            mine = run_events(events, run, [os.path.join(progress, "events.jsonl")])
+            mine = run_events(events, run, [os.path.join(progress, "events.jsonl")], since=preset.rerun_since(run))
             with staged(progress) as partial:
-                copy_files(run_dir, partial, ["checkpoint.h5", "series.csv", "averages.h5", "config.toml"])
+                copy_files(run_dir, partial, ["checkpoint.h5", "series.csv", "averages.h5", "config.toml", RERUN_MARK])
                 write_events(mine, os.path.join(partial, "events.jsonl"))
             print(f"{run}: progress (t = {last_time(os.path.join(run_dir, 'series.csv')):g}) in "
                   f"{os.path.relpath(os.path.join(preset.committed_progress, run), ROOT)}")
@@ -113,12 +114,15 @@ def cmd_commit(args):
     commit_final(preset)
 
 
-def run_events(events, run, committed):
+def run_events(events, run, committed, since=None):
     """The run's events: those committed before (in the files `committed`: segments run on other
-    machines) and this machine's log's, each once, in the order they started."""
+    machines) and this machine's log's, each once, in the order they started; of a rerun (`since`: when
+    it started), only those from then on."""
     seen, kept = set(), []
     for e in [json.loads(l) for path in committed if os.path.exists(path) for l in open(path)] + events:
         key = (e["step"], e.get("start"))
+        if since is not None and (not e.get("start") or datetime.datetime.fromisoformat(e["start"]) < since):
+            continue
         if e["step"] in (f"simulate:{run}", f"analyse:{run}") and key not in seen:
             seen.add(key), kept.append(e)
     return sorted(kept, key=lambda e: e.get("start") or "")

@@ -1,6 +1,7 @@
 """A preset's runs and what is on disk of each: its directories, its series' last time, whether it
 is at rest, its averaging state, its committed progress."""
 import csv
+import datetime
 import os
 import shutil
 import sys
@@ -37,7 +38,21 @@ class Preset:
 
     def done(self, run):
         return os.path.exists(os.path.join(self.sim_dir, f"{run}.done")) or \
-            os.path.exists(os.path.join(self.committed_results, run, "summary.csv"))
+            (os.path.exists(os.path.join(self.committed_results, run, "summary.csv")) and self.rerun_since(run) is None)
+
+    def rerun_since(self, run):
+        """When the run's rerun started (a datetime), or None when the run is not being run again: the
+        mark in its directory, or in its committed progress (a rerun continued on another machine)."""
+        for place in (self.run_dir(run), os.path.join(self.committed_progress, run)):
+            path = os.path.join(place, RERUN_MARK)
+            if os.path.exists(path):
+                with open(path) as f:
+                    return datetime.datetime.fromisoformat(f.readline().strip())
+        return None
+
+
+# In a run's directory: the run is a committed one simulated again from t = 0 since the time it holds.
+RERUN_MARK = "rerun.txt"
 
 
 def selected_runs(preset, groups):
@@ -51,6 +66,36 @@ def selected_runs(preset, groups):
     if unknown:
         sys.exit(f"error: the {preset.name} preset has no group {', '.join(unknown)}; its groups are: {', '.join(preset.groups)}")
     return [r for r in preset.runs if any(r in preset.group_runs[g] for g in wanted)]
+
+
+def start_reruns(preset, names):
+    """The committed runs `names` (comma-separated) simulated again from t = 0 (a run made from a dirty
+    tree, say): each one's directory in the build made afresh and marked with the time its rerun started,
+    so that its commit replaces the committed run whole, with the events from then on only. A rerun
+    already started (marked) goes on; one already done is not started again."""
+    wanted = [n for n in (names or "").split(",") if n]
+    unknown = [n for n in wanted if n not in preset.runs]
+    if unknown:
+        sys.exit(f"error: the {preset.name} preset has no run {', '.join(unknown)} (--rerun takes committed runs of it)")
+    absent = [n for n in wanted if not os.path.exists(os.path.join(preset.committed_results, n, "summary.csv"))]
+    if absent:
+        sys.exit(f"error: --rerun {', '.join(absent)}: not committed in {preset.committed_results}; a run not "
+                 "committed yet is simulated by the campaign without --rerun")
+    started = []
+    for run in wanted:
+        if preset.rerun_since(run) is not None:
+            continue
+        shutil.rmtree(preset.run_dir(run), ignore_errors=True)
+        shutil.rmtree(os.path.join(preset.results, run), ignore_errors=True)
+        if os.path.exists(os.path.join(preset.sim_dir, f"{run}.done")):
+            os.remove(os.path.join(preset.sim_dir, f"{run}.done"))
+        os.makedirs(preset.run_dir(run))
+        with open(os.path.join(preset.run_dir(run), RERUN_MARK), "w") as f:
+            f.write(datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="milliseconds") + "\n"
+                    "this committed run is simulated again from t = 0; its commit replaces the committed one, "
+                    "with the events from the time above on\n")
+        started.append(run)
+    return started
 
 
 def toml_value(path, section, key, default=None):

@@ -106,4 +106,39 @@ for g in main periodic_y; do
 done
 test ! -e "$work/part/results/smoke/fits-bumpy" || { echo "fits-bumpy committed without its run"; exit 1; }
 test -z "$(ls "$work/fresh/runs/smoke" 2>/dev/null)" || { echo "the fits simulated again"; exit 1; }
-echo "campaign commit: $progress runs stopped part-way and resumed from committed progress to the same bytes; results, single-precision averages, fits (each group's once its runs are in), $figures figures and the check committed"
+# A committed run simulated again from t = 0 (--rerun), in the work folder whose log holds its first
+# segments, stopped part-way and committed as progress, then finished from there in a fresh work folder
+# without --rerun (the mark goes with the progress): committed in place of the old run whole, with the
+# rerun's events only, the same bytes.
+rerun=$(echo "$runs" | tail -1)
+campaign run --work "$work/second" --data "$work/data" --hours 1 --segment-time 1.5 --rerun "$rerun" > "$work/rerun.log"
+grep -q "^$rerun: committed, simulated again from t = 0" "$work/rerun.log" && grep -q "start $rerun at t = 0" "$work/rerun.log" ||
+  { echo "--rerun did not simulate $rerun again from t = 0"; cat "$work/rerun.log"; exit 1; }
+campaign commit --work "$work/second" --data "$work/data" > "$work/rerun-commit.log"
+test -s "$work/data/campaign/smoke/$rerun/rerun.txt" || { echo "the rerun's progress does not carry its mark"; exit 1; }
+campaign run --work "$work/fourth" --data "$work/data" --hours 1 > "$work/rerun-end.log"
+grep -q "^$rerun: resumed from" "$work/rerun-end.log" || { echo "the rerun was not resumed elsewhere"; cat "$work/rerun-end.log"; exit 1; }
+campaign commit --work "$work/fourth" --data "$work/data" > "$work/rerun-commit2.log"
+/usr/bin/python3 - "$work/data/results/smoke/$rerun/events.jsonl" "$work/fourth/runs/smoke/$rerun/rerun.txt" <<'PY'
+import datetime, json, sys
+since = datetime.datetime.fromisoformat(open(sys.argv[2]).readline().strip())
+events = [json.loads(l) for l in open(sys.argv[1])]
+steps = [e["step"].split(":")[0] for e in events]
+assert steps.count("simulate") == 2 and "analyse" in steps, f"the rerun's commit holds {steps}"
+assert all(datetime.datetime.fromisoformat(e["start"]) >= since for e in events), "an event of the old run was kept"
+PY
+cmp "$work/straight/runs/smoke/$rerun/checkpoint.h5" "$work/fourth/runs/smoke/$rerun/checkpoint.h5" ||
+  { echo "the rerun of $rerun differs from its first run"; exit 1; }
+diff <(grep -v '^#' "$work/straight/runs/smoke/$rerun/series.csv") <(grep -v '^#' "$work/data/results/smoke/$rerun/series.csv") ||
+  { echo "the committed rerun's series rows differ from the first run's"; exit 1; }
+test -z "$(ls "$work/data/campaign/smoke" 2>/dev/null)" || { echo "the finished rerun's progress was not removed"; exit 1; }
+/usr/bin/python3 -m pipeline.provenance.committed verify "$work/data/results/smoke" ||
+  { echo "the rerun's committed files are not the ones its log names"; exit 1; }
+# Once done, a rerun is not started over; a name that is not a committed run of the preset is refused.
+campaign run --work "$work/fourth" --data "$work/data" --hours 1 --rerun "$rerun" > "$work/rerun-again.log"
+! grep -q "start $rerun" "$work/rerun-again.log" || { echo "the rerun started over"; exit 1; }
+if campaign run --work "$work/second" --data "$work/data" --hours 1 --rerun nonesuch > /dev/null 2> "$work/rerun-bad.log"; then
+  echo "--rerun of a run the preset does not have was accepted"; exit 1
+fi
+grep -q "has no run nonesuch" "$work/rerun-bad.log" || { echo "--rerun nonesuch: no clear error"; cat "$work/rerun-bad.log"; exit 1; }
+echo "campaign commit: $progress runs stopped part-way and resumed from committed progress to the same bytes; results, single-precision averages, fits (each group's once its runs are in), $figures figures and the check committed; a committed run run again (--rerun) and committed in its place with its own events"
