@@ -106,5 +106,7 @@ def cmd_status(args):
     runs, particle_steps, seconds, core_seconds = cost.committed_cost(preset)
     if runs:
         print(f"the {runs} committed runs cost {particle_steps:.3g} particle-steps in {seconds / 3600:.1f} run-hours, "
-              f"{core_seconds / 3600:.1f} core-hours ({particle_steps / seconds:.3g} particle-steps/s a run; "
-              f"data/results/{preset.name}/*/cost.csv)")
+              f"{core_seconds / 3600:.1f} core-hours ("
+              # cost.csv gives whole seconds: a campaign of short runs (the smoke preset's) can sum to none.
+              + (f"{particle_steps / seconds:.3g} particle-steps/s a run" if seconds else "under a second each")
+              + f"; data/results/{preset.name}/*/cost.csv)")

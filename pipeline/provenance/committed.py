@@ -120,12 +120,16 @@ def now():
 def record_event(results, step, outputs, inputs=None, note=None):
     """Logs in RESULTS/commits.jsonl the event of a commit step, in place of that step's earlier one: its
     outputs by their path below `results` with their SHA-256, and its inputs' (path: SHA-256)."""
-    log = os.path.join(results, COMMITS)
     event = {"step": step, "start": now(), "status": "ok", "inputs": inputs or {},
              "outputs": {os.path.relpath(p, results): sha256(p) for p in outputs}}
     if note:
         event["note"] = note
-    events = [e for e in read_events(log) if e["step"] != step] + [event]
+    replace_event(os.path.join(results, COMMITS), event)
+
+
+def replace_event(log, event):
+    """Writes `event` into the event log `log` in place of the earlier event of its step (whole or not at all)."""
+    events = [e for e in read_events(log) if e["step"] != event["step"]] + [event]
     with open(log + ".tmp", "w") as f:
         f.writelines(json.dumps(e) + "\n" for e in events)
     os.replace(log + ".tmp", log)
@@ -196,17 +200,13 @@ def record_replays(results, reports):
         found += [(where, sha256(report), code, machine, row) for row in rows]
     for where, digest, code, machine, (run, commits, engine, detail) in found:
         # In the run's own log, where its provenance is read: a clean build made these very bytes again.
-        log = os.path.join(results, run, "events.jsonl")
         event = {"step": f"replay:{run}", "start": now(), "status": "ok",
                  "build": {"code_commit": code, "code_dirty": "false"},
                  "inputs": {f"../{where}": digest}, "outputs": run_files(results, run),
                  "replay": {"report": where, "engine": engine, "machine": machine, "logged_commits": commits,
                             "result": "match", "detail": detail},
                  "note": f"replayed from t = 0 by make audit (code {code}, engine {engine}): match"}
-        events = [e for e in read_events(log) if e["step"] != event["step"]] + [event]
-        with open(log + ".tmp", "w") as f:
-            f.writelines(json.dumps(e) + "\n" for e in events)
-        os.replace(log + ".tmp", log)
+        replace_event(os.path.join(results, run, "events.jsonl"), event)
         print(f"replay:{run}: match by {where} (code {code}, engine {engine}) recorded in {run}/events.jsonl")
 
 
