@@ -1,6 +1,7 @@
 add_library(flatchute_analysis STATIC
   io/table.cpp
   io/run_data.cpp
+  io/window_file.cpp
   profiles/window.cpp
   profiles/flow_profiles.cpp
   profiles/regime.cpp

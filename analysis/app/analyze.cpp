@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -11,6 +12,7 @@
 #include "io/provenance.hpp"
 #include "io/run_data.hpp"
 #include "io/snapshot.hpp"
+#include "io/window_file.hpp"
 
 namespace flatchute::analysis {
 namespace {
@@ -28,18 +30,45 @@ struct WindowBlocks {
   std::string description;
   AveragesFile averages;  //!< when they come from averages.h5
   bool from_averages = false;
+  bool from_window_file = false;  //!< the sums of a window.h5 (the run's snapshots are not kept)
+  std::optional<WindowFile> made;  //!< what window.h5 says of sums made from snapshots (their blocks aside)
   std::vector<std::string> warnings;  //!< what the window lacks
 };
 
+std::string options_text(const AnalyzeOptions& opt) {
+  return window_file_options(opt.window, opt.from, opt.with_last, opt.blocks, opt.profiles.cell, opt.profiles.height,
+                             opt.profiles.z_basal);
+}
+
+WindowSums empty_sums(const Config& c, const AnalyzeOptions& opt) {
+  return WindowSums(GridYZ(c.width, opt.profiles.height, opt.profiles.cell, !c.side_walls), c.length, opt.profiles.z_basal);
+}
+
+//! A run committed without its snapshots, from the window.h5 its analysis wrote: the same sums, so
+//! the same tables, when asked with the same options.
+WindowBlocks blocks_from_window_file(const RunData& run, const std::string& path, const AnalyzeOptions& opt) {
+  WindowFile file = read_window_file(path, options_text(opt), empty_sums(run.config, opt));
+  WindowBlocks w;
+  w.window = energy_window(run, file.start, file.end, opt.blocks);
+  w.window.snapshots.assign(file.snapshots, 0);  // only their count is read from here on
+  w.blocks = std::move(file.blocks);
+  w.description = std::move(file.description);
+  w.warnings = std::move(file.warnings);
+  w.from_window_file = true;
+  return w;
+}
+
+
 WindowBlocks blocks_from_snapshots(const RunData& run, const AnalyzeOptions& opt) {
   const Config& c = run.config;
+  const std::string kept = (std::filesystem::path(run.dir) / "window.h5").string();
+  if (run.snapshots.empty() && std::filesystem::exists(kept)) return blocks_from_window_file(run, kept, opt);
   WindowBlocks w;
   w.window = choose_window(run, opt.window, opt.from, opt.blocks, opt.with_last);
-  const GridYZ grid(c.width, opt.profiles.height, opt.profiles.cell, !c.side_walls);
   // One pass over the snapshots: each goes into its block; the window is the blocks merged.
   const auto& snaps = w.window.snapshots;
   const int n_blocks = std::max(1, std::min<int>(opt.blocks, static_cast<int>(snaps.size())));
-  w.blocks.assign(n_blocks, WindowSums(grid, c.length, opt.profiles.z_basal));
+  w.blocks.assign(n_blocks, empty_sums(c, opt));
   for (std::size_t q = 0; q < snaps.size(); ++q) {
     const Snapshot s = read_snapshot(run.snapshots[snaps[q]]);
     if (s.grain_count() == 0) throw std::runtime_error(fmt::format("{}: no grains", run.snapshots[snaps[q]]));
@@ -57,6 +86,7 @@ WindowBlocks blocks_from_snapshots(const RunData& run, const AnalyzeOptions& opt
   if (static_cast<long>(snaps.size()) < expected)
     w.warnings.push_back(fmt::format("{} of the {} snapshots the window [{}, {}] should hold are missing", expected -
                                      static_cast<long>(snaps.size()), expected, w.window.start, w.window.end));
+  w.made = WindowFile{w.window.start, w.window.end, snaps.size(), w.description, w.warnings, options_text(opt), {}};
   return w;
 }
 
@@ -245,6 +275,8 @@ RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& opt) {
   }
   const FlowProfiles p = derive_profiles(total, c, opt.profiles);
   RunAnalysis a;
+  if (w.made) a.window_sums = std::move(w.made), a.window_sums->blocks = w.blocks;
+  a.config = c;
   a.provenance = provenance_comment("flatchute-analysis", c) +
                  fmt::format("# analysis: {}, cell {} D, z0 {} D\n", w.description, grid.dy, opt.profiles.z0);
   add_profile_tables(a, p, run);
@@ -263,6 +295,10 @@ void write_run_analysis(const std::string& out_dir, const RunAnalysis& a) {
   write_table((d / "wall_z.csv").string(), a.wall_z, a.provenance);
   write_table((d / "energy.csv").string(), a.energy, a.provenance);
   write_summary((d / "summary.csv").string(), a.summary, a.provenance);
+  if (a.window_sums)
+    write_window_file((d / "window.h5").string(), a.config, *a.window_sums);
+  else
+    std::filesystem::remove(d / "window.h5");
 }
 
 }  // namespace flatchute::analysis

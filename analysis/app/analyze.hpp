@@ -1,7 +1,9 @@
 #pragma once
+#include <optional>
 #include <string>
 
 #include "io/table.hpp"
+#include "io/window_file.hpp"
 #include "profiles/flow_profiles.hpp"
 #include "profiles/regime.hpp"
 
@@ -25,10 +27,14 @@ struct RunAnalysis {
   Table profile_z, profile_y, map_yz, wall_z, energy;
   Summary summary;
   std::string provenance;
+  Config config;
+  //! The window's sums when they came from snapshots (written as window.h5), none from averages.h5.
+  std::optional<WindowFile> window_sums;
 };
 
 RunAnalysis analyse_run(const std::string& run_dir, const AnalyzeOptions& options);
-//! Writes profile_z.csv, profile_y.csv, map_yz.csv, wall_z.csv, energy.csv and summary.csv into `out_dir`.
+//! Writes profile_z.csv, profile_y.csv, map_yz.csv, wall_z.csv, energy.csv and summary.csv into `out_dir`,
+//! and window.h5 when the sums came from snapshots (no older window.h5 is left there otherwise).
 void write_run_analysis(const std::string& out_dir, const RunAnalysis& a);
 
 }  // namespace flatchute::analysis

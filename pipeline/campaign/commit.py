@@ -18,7 +18,7 @@ from pipeline.provenance import committed
 
 # No committed file is larger than this: a table over it goes in as NAME.gz (gzip without a timestamp:
 # the same bytes on a rerun), which paper_figures/common.py reads as it reads NAME (an H̃ = 20 run's (y, z)
-# map is 3.4 MB); averages over it even in single precision stay out (commit_averages).
+# map is 3.4 MB); averages over it even in single precision stay out (commit_grids).
 LARGEST_COMMITTED_FILE = 2 * 1024 * 1024
 
 
@@ -53,12 +53,19 @@ def copy_files(source, target, names):
             shutil.copy2(path, os.path.join(target, name))
 
 
-def commit_averages(source, target):
-    """TARGET/averages.h5, the run's averages with their grids in single precision; when that is still
+# The grids a run's tables are computed from: its online averages, and a stopped run's window.h5 (the
+# sums of its pile's snapshots, which are not committed: flatchute-analyze reads it in their place).
+GRID_FILES = ("averages.h5", "window.h5")
+
+
+def commit_grids(source, target):
+    """TARGET/NAME (NAME: averages.h5 or window.h5), its grids in single precision; when that is still
     over LARGEST_COMMITTED_FILE (its grids' mantissas are noise, which no lossless filter shrinks: an
-    H̃ = 20 run's five blocks are 3.2 MB), TARGET/averages.txt in its place, saying why and how to get it."""
+    H̃ = 20 run's five blocks are 3.2 MB), TARGET/NAME.txt (averages.txt) in its place, saying why and how
+    to get it."""
     from pipeline.provenance.single_precision import write_single_precision  # h5py: only here (make campaign-commit installs it)
-    copy, note = os.path.join(target, "averages.h5"), os.path.join(target, "averages.txt")
+    name = os.path.basename(source)
+    copy, note = os.path.join(target, name), os.path.join(target, name.replace(".h5", ".txt"))
     write_single_precision(source, copy)
     size = os.path.getsize(copy)
     if size <= LARGEST_COMMITTED_FILE:
@@ -67,7 +74,7 @@ def commit_averages(source, target):
         return
     os.remove(copy)
     with open(note, "w") as f:
-        f.write(f"averages.h5 is not committed: its single-precision copy is {size} bytes, over the "
+        f.write(f"{name} is not committed: its single-precision copy is {size} bytes, over the "
                 f"{LARGEST_COMMITTED_FILE} bytes a committed file may have. The tables beside this file were computed "
                 "from the run's full-precision averages; rerunning the run (make campaign, same config and seed) "
                 "writes them again, the same bytes.\n")
@@ -87,19 +94,21 @@ def cmd_commit(args):
                                             os.path.join(preset.committed_progress, run, "events.jsonl")],
                               since=preset.rerun_since(run))
             with staged(target) as partial:
-                copy_files(results, partial, sorted(os.listdir(results)))
+                copy_files(results, partial, sorted(set(os.listdir(results)) - set(GRID_FILES)))
                 copy_files(run_dir, partial, ["series.csv", "config.toml", "finished.txt"])
-                if os.path.exists(os.path.join(run_dir, "averages.h5")):
-                    commit_averages(os.path.join(run_dir, "averages.h5"), partial)
+                sources = [p for p in (os.path.join(run_dir, "averages.h5"), os.path.join(results, "window.h5"))
+                           if os.path.exists(p)]
+                for source in sources:
+                    commit_grids(source, partial)
                 write_events(mine, os.path.join(partial, "events.jsonl"))
                 write_cost(run_dir, mine, os.path.join(partial, "cost.csv"))
-            made = [os.path.join(target, f) for f in ("averages.h5", "averages.txt", "cost.csv")
+            made = [os.path.join(target, f) for f in (*GRID_FILES, "averages.txt", "window.txt", "cost.csv")
                     if os.path.exists(os.path.join(target, f))]
-            source = os.path.join(run_dir, "averages.h5")
             committed.record_event(preset.committed_results, f"commit:{run}", made,
-                                   inputs={source: committed.sha256(source)} if os.path.exists(source) else {},
-                                   note="python3 -m pipeline.campaign commit: averages.h5 with its grids in single precision "
-                                        "(single_precision.py), cost.csv from the last checkpoint and the events")
+                                   inputs={source: committed.sha256(source) for source in sources},
+                                   note="python3 -m pipeline.campaign commit: averages.h5 (and a stopped run's window.h5) "
+                                        "with its grids in single precision (single_precision.py), cost.csv from the last "
+                                        "checkpoint and the events")
             shutil.rmtree(os.path.join(preset.committed_progress, run), ignore_errors=True)
             print(f"{run}: results in {os.path.relpath(target, ROOT)}")
         elif os.path.exists(os.path.join(run_dir, "checkpoint.h5")) and not preset.done(run):

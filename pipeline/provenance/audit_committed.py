@@ -8,7 +8,8 @@
    naming its SHA-256 (pipeline/provenance/committed.py); one that is not is named.
 2. Re-derive, with the current code, from the committed files alone:
    - each run's analysis tables from its committed averages and series (flatchute-analyze with the
-     options its analyse event logged): the averages are committed in single precision, so the tables
+     options its analyse event logged; a stopped run's from the window.h5 its analysis wrote of its
+     pile's snapshots, which are not committed): these are committed in single precision, so the tables
      agree with the committed ones to single precision (relative 1e-5), not bit for bit;
    - each group's fits from the committed summaries (flatchute-fit with the preset's options): the
      same bytes but for the provenance lines (the code's commit);
@@ -141,7 +142,9 @@ def rederive_run(binaries, run_dir, scratch, source=None):
                           capture_output=True, text=True)
     if done.returncode != 0:
         return "not re-derived", done.stderr.strip().splitlines()[-1] if done.stderr.strip() else f"exit {done.returncode}"
-    tables = sorted({os.path.basename(p) for p in events[-1]["outputs"]})
+    # Its tables: the window.h5 beside them (a stopped run's sums, committed in single precision) is
+    # what the re-derivation reads in place of the snapshots, not one of its results.
+    tables = sorted({os.path.basename(p) for p in events[-1]["outputs"] if p.endswith(".csv")})
     pairs = [(os.path.join(out, f), os.path.join(run_dir, f)) for f in tables]
     if source and all(tables_agree(a, b, True) for a, b in pairs):
         return "match", f"{len(tables)} tables the same rows"

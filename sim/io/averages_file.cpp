@@ -27,7 +27,7 @@ void read_moments(const h5::File& f, const std::string& group, MomentSums& m) {
   for (int a = 0; a < 5; ++a) {
     *arrays[a] = f.read_doubles(group + "/" + moment_names[a], static_cast<std::size_t>(m.grid.ny));
     if (arrays[a]->size() != m.grid.size())
-      throw h5::Error(fmt::format("{}: '{}/{}' has {} cells, the grid of its config {}", f.path(), group,
+      throw h5::Error(fmt::format("{}: '{}/{}' has {} cells, the grid it is read into {}", f.path(), group,
                                   moment_names[a], arrays[a]->size(), m.grid.size()));
   }
 }
@@ -52,7 +52,10 @@ void write_window_sums(h5::File& f, const std::string& group, const WindowSums& 
 }
 
 WindowSums read_window_sums(const h5::File& f, const std::string& group, const Config& c) {
-  WindowSums s(grid_of(c), c.length, c.averaging.basal_height);
+  return read_window_sums(f, group, WindowSums(grid_of(c), c.length, c.averaging.basal_height));
+}
+
+WindowSums read_window_sums(const h5::File& f, const std::string& group, WindowSums s) {
   read_moments(f, group + "/all", s.all);
   read_moments(f, group + "/basal", s.basal);
   s.wall_steps = f.attribute_int(group, "wall_steps");  // a float in format version 1

@@ -32,6 +32,9 @@ AveragesFile read_averages(const std::string& path);
 //! A WindowSums in group `group` of an HDF5 file (averages.h5 blocks and checkpoints' open block).
 void write_window_sums(h5::File& f, const std::string& group, const WindowSums& s);
 WindowSums read_window_sums(const h5::File& f, const std::string& group, const Config& c);
+//! Into `empty`, whose grid the caller chose (an analysis window's, not the config's averaging grid):
+//! throws h5::Error when the file's grids have another size.
+WindowSums read_window_sums(const h5::File& f, const std::string& group, WindowSums empty);
 
 //! The averaging state in a checkpoint (group /averaging), and back.
 void write_averaging_state(h5::File& f, const TimeAverages& averages);

@@ -3,7 +3,7 @@
 committed gzipped (copy_files): the same bytes on a second commit, the plain copy of an earlier commit
 removed, and read back by paper_figures/common.py read_table as the table itself; a small table is
 copied as it is. Averages whose single-precision copy is over it are left out with a note saying why
-(commit_averages); small ones are committed, and an earlier note removed. Run by CTest."""
+(commit_grids, which names the copy as its source: averages.h5 or window.h5); small ones are committed, and an earlier note removed. Run by CTest."""
 import filecmp
 import os
 import tempfile
@@ -11,7 +11,7 @@ import tempfile
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 import h5py  # noqa: E402
 import numpy as np  # noqa: E402
-from pipeline.campaign.commit import LARGEST_COMMITTED_FILE, commit_averages, copy_files  # noqa: E402
+from pipeline.campaign.commit import LARGEST_COMMITTED_FILE, commit_grids, copy_files  # noqa: E402
 from paper_figures.common import read_table  # noqa: E402
 
 with tempfile.TemporaryDirectory() as scratch:
@@ -47,14 +47,15 @@ with tempfile.TemporaryDirectory() as scratch:
     # Averages: grids of noise (as a run's mantissas are), 1.2 million values (4.8 MB in single precision),
     # and 2,000 (small).
     for name, values in (("large", 1200 * 1000), ("small", 2000)):
-        with h5py.File(os.path.join(scratch, f"{name}.h5"), "w") as f:
+        os.makedirs(os.path.join(scratch, name))
+        with h5py.File(os.path.join(scratch, name, "averages.h5"), "w") as f:
             f.attrs["format"] = "flatchute-averages"
             f["blocks/000/all/volume"] = np.random.default_rng(1).random((values // 1000, 1000))
-    commit_averages(os.path.join(scratch, "large.h5"), first)
+    commit_grids(os.path.join(scratch, "large", "averages.h5"), first)
     assert not os.path.exists(os.path.join(first, "averages.h5"))
     note = open(os.path.join(first, "averages.txt")).read()
     assert "not committed" in note and str(LARGEST_COMMITTED_FILE) in note, note
-    commit_averages(os.path.join(scratch, "small.h5"), first)
+    commit_grids(os.path.join(scratch, "small", "averages.h5"), first)
     assert not os.path.exists(os.path.join(first, "averages.txt")), "the note outlived the averages it was about"
     with h5py.File(os.path.join(first, "averages.h5")) as f:
         assert f["blocks/000/all/volume"].dtype == np.float32 and f.attrs["format"] == "flatchute-averages"

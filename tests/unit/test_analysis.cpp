@@ -432,3 +432,31 @@ TEST_CASE("a flow that stops, before its window or inside it, is a stopped run a
     std::filesystem::remove_all(dir);
   }
 }
+
+TEST_CASE("a stopped run committed without its snapshots is analysed again from its window.h5 to the same tables", "[analysis][averaging]") {
+  const auto dir = test::scratch_dir("stopped_window");
+  run_simulation(test::config_with(test::settling_pile({"averaging.height=20", "averaging.start=1.0"})),
+                 (dir / "run").string(), {.progress = false});
+  write_run_analysis((dir / "tables").string(), analyse_run((dir / "run").string(), options()));
+  REQUIRE(std::filesystem::exists(dir / "tables" / "window.h5"));
+  // What a campaign commits of it: the run's config, series and averages, the tables and window.h5.
+  std::filesystem::create_directories(dir / "committed");
+  for (const char* name : {"config.toml", "series.csv", "averages.h5"})
+    std::filesystem::copy_file(dir / "run" / name, dir / "committed" / name);
+  std::filesystem::copy_file(dir / "tables" / "window.h5", dir / "committed" / "window.h5");
+  std::filesystem::create_directories(dir / "again");  // holding an earlier analysis's window.h5
+  std::filesystem::copy_file(dir / "tables" / "window.h5", dir / "again" / "window.h5");
+  write_run_analysis((dir / "again").string(), analyse_run((dir / "committed").string(), options()));
+  for (const char* table : {"profile_z.csv", "profile_y.csv", "map_yz.csv", "wall_z.csv", "energy.csv", "summary.csv"}) {
+    INFO(table);
+    CHECK(test::file_bytes(dir / "again" / table) == test::file_bytes(dir / "tables" / table));
+  }
+  // Its sums are read, not made: no window.h5 of its own (and none left from an earlier analysis).
+  CHECK_FALSE(std::filesystem::exists(dir / "again" / "window.h5"));
+  // Other options would need other sums: refused, naming both.
+  AnalyzeOptions finer = options();
+  finer.profiles.cell = 0.5;
+  CHECK_THROWS_WITH(analyse_run((dir / "committed").string(), finer),
+                    Contains("cell 0.25") && Contains("cell 0.5") && Contains("analyse the run's snapshots"));
+  std::filesystem::remove_all(dir);
+}
