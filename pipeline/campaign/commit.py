@@ -93,6 +93,10 @@ def cmd_commit(args):
             mine = run_events(events, run, [os.path.join(target, "events.jsonl"),
                                             os.path.join(preset.committed_progress, run, "events.jsonl")],
                               since=preset.rerun_since(run))
+            if event_keys(mine) == event_keys(committed.read_events(os.path.join(target, "events.jsonl"))):
+                # Nothing this work folder did that the committed run lacks: left as committed (it may
+                # have been analysed again since, elsewhere: a commit from here would undo that).
+                continue
             with staged(target) as partial:
                 copy_files(results, partial, sorted(set(os.listdir(results)) - set(GRID_FILES)))
                 copy_files(run_dir, partial, ["series.csv", "config.toml", "finished.txt"])
@@ -135,6 +139,10 @@ def run_events(events, run, committed, since=None):
         if e["step"] in (f"simulate:{run}", f"analyse:{run}") and key not in seen:
             seen.add(key), kept.append(e)
     return sorted(kept, key=lambda e: e.get("start") or "")
+
+
+def event_keys(events):
+    return [(e["step"], e.get("start")) for e in events]
 
 
 def write_events(events, path):
