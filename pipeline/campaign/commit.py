@@ -93,9 +93,10 @@ def cmd_commit(args):
             mine = run_events(events, run, [os.path.join(target, "events.jsonl"),
                                             os.path.join(preset.committed_progress, run, "events.jsonl")],
                               since=preset.rerun_since(run))
-            if event_keys(mine) == event_keys(committed.read_events(os.path.join(target, "events.jsonl"))):
+            if event_keys(mine) == event_keys(run_events([], run, [os.path.join(target, "events.jsonl")])):
                 # Nothing this work folder did that the committed run lacks: left as committed (it may
-                # have been analysed again since, elsewhere: a commit from here would undo that).
+                # have been analysed again since, elsewhere, or replayed: a commit from here would undo
+                # the one and drop the other's record).
                 continue
             with staged(target) as partial:
                 copy_files(results, partial, sorted(set(os.listdir(results)) - set(GRID_FILES)))
