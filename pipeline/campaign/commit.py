@@ -187,10 +187,11 @@ def make_committed(preset):
 
 
 def commit_fits(preset):
-    """Each group's fits once every run of the group is done (data/results/PRESET/fits-GROUP/): the
-    check's fitted rows need only their group, not the whole campaign."""
+    """Each group's fits once every run of the group is committed (data/results/PRESET/fits-GROUP/), from
+    the committed results (a run being simulated again by its old ones until its rerun is committed):
+    the check's fitted rows need only their group, not the whole campaign."""
     for group in preset.groups:
-        if not all(preset.done(r) for r in preset.group_runs[group]):
+        if not all(preset.committed(r) for r in preset.group_runs[group]):
             continue
         fits = os.path.join(preset.results, f"fits-{group}")
         if subprocess.run(make_committed(preset) + [os.path.join(fits, "fits.csv")], cwd=ROOT).returncode != 0:
@@ -207,10 +208,11 @@ def commit_fits(preset):
 
 
 def commit_final(preset):
-    """Once every run is done: the figures (PNG, data/results/PRESET/figures/) and the published-number
+    """Once every run is committed: the figures (PNG, data/results/PRESET/figures/) and the published-number
     check (data/results/PRESET/check-published.md), drawn from the committed results as `make figures`
-    and `make check-published` draw them on any machine."""
-    if not all(preset.done(r) for r in preset.runs):
+    and `make check-published` draw them on any machine (so that they always agree with them, reruns in
+    flight or not)."""
+    if not all(preset.committed(r) for r in preset.runs):
         return
     drawn = make_committed(preset)
     if subprocess.run(drawn + ["figures"], cwd=ROOT).returncode != 0:

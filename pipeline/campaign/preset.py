@@ -38,7 +38,12 @@ class Preset:
 
     def done(self, run):
         return os.path.exists(os.path.join(self.sim_dir, f"{run}.done")) or \
-            (os.path.exists(os.path.join(self.committed_results, run, "summary.csv")) and self.rerun_since(run) is None)
+            (self.committed(run) and self.rerun_since(run) is None)
+
+    def committed(self, run):
+        """Whether the run has committed results (a committed run being simulated again keeps its old
+        ones until the rerun is committed in their place)."""
+        return os.path.exists(os.path.join(self.committed_results, run, "summary.csv"))
 
     def rerun_since(self, run):
         """When the run's rerun started (a datetime), or None when the run is not being run again: the
