@@ -2,8 +2,10 @@
 """make audit on a committed campaign (pipeline/provenance/audit_committed.py, issue 40), on the paper preset's
 committed results without replays: every file traced, each run's tables made again from its committed
 averages to single precision, the fits, check-published.md and the figures the same; then on a copy whose fits table
-and one summary value were edited: the trace names both, the re-derived fits and tables differ, exit 1.
+and one summary value were edited: the trace names both, the re-derived fits and tables differ, exit 1; on a
+copy whose run's analysis is marked as made from a dirty tree: settled by its tables made again.
 Run by CTest: audit_committed_check.py BUILD_DIR."""
+import json
 import os
 import shutil
 import subprocess
@@ -20,13 +22,25 @@ text = open(report).read()
 assert ok.returncode == 0 and "MISMATCH" not in text, ok.stdout[-3000:] + ok.stderr[-2000:]
 for row in ("| a21/ tables | match | to single precision |", "| fits-main | match |", "| check-published.md | match |",
             "| figures/ | match | 26 PNGs the same bytes |",
-            "every committed file a reader takes is one a logged event names",
-            # The runs made from a dirty tree: an analysis settled by its tables made again, a simulation by a
-            # committed record of its replay (make record-replays) on the files committed now.
-            "| a14 | analyse | yes | its tables made again here |",
-            "| a18 | simulate | yes | replayed before to a match (audit-a18.md: code c4c4e7f",
-            "| holdup20_a21 | analyse | no |"):
+            "every committed file a reader takes is one a logged event names"):
     assert row in text, (row, text)
+# The runs made from a dirty tree (as many as are left: reruns from a clean build take them off): a simulation
+# settled by a committed record of its replay (make record-replays) on the files committed now.
+dirty = [r for r in text.split("## 4.")[1].splitlines() if r.startswith("| ") and not r.startswith("| run")]
+for row in dirty:
+    if "replayed before to a match" in row and "changed since" not in row:
+        assert "| yes |" in row, row
+# An analysis from a dirty tree settled by its tables made again: a21's analyse event marked dirty, in a copy.
+marked = os.path.join(tempfile.mkdtemp(), "paper")
+shutil.copytree(os.path.join(root, "data", "results", "paper"), marked)
+log = os.path.join(marked, "a21", "events.jsonl")
+lines = [json.loads(line) for line in open(log)]
+for e in lines:
+    if e["step"].startswith("analyse:"):
+        e["build"]["code_dirty"] = "true"
+open(log, "w").write("".join(json.dumps(e) + "\n" for e in lines))
+done = subprocess.run(audit + ["--results", marked, "--no-figures"], capture_output=True, text=True, cwd=root)
+assert "| a21 | analyse | yes | its tables made again here |" in done.stdout, done.stdout[-3000:] + done.stderr[-2000:]
 copy = os.path.join(tempfile.mkdtemp(), "paper")
 shutil.copytree(os.path.join(root, "data", "results", "paper"), copy)
 with open(os.path.join(copy, "fits-main", "fits.csv"), "a") as f:
