@@ -30,7 +30,6 @@ struct WindowBlocks {
   std::string description;
   AveragesFile averages;  //!< when they come from averages.h5
   bool from_averages = false;
-  bool from_window_file = false;  //!< the sums of a window.h5 (the run's snapshots are not kept)
   std::optional<WindowFile> made;  //!< what window.h5 says of sums made from snapshots (their blocks aside)
   std::vector<std::string> warnings;  //!< what the window lacks
 };
@@ -54,10 +53,8 @@ WindowBlocks blocks_from_window_file(const RunData& run, const std::string& path
   w.blocks = std::move(file.blocks);
   w.description = std::move(file.description);
   w.warnings = std::move(file.warnings);
-  w.from_window_file = true;
   return w;
 }
-
 
 WindowBlocks blocks_from_snapshots(const RunData& run, const AnalyzeOptions& opt) {
   const Config& c = run.config;
