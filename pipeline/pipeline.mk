@@ -96,7 +96,7 @@ $(WORK)/results/$(PRESET)/%/summary.csv: $(SIM_DIR)/%.done | $(ANALYZE)
 	  --out $@ --out-dir $(WORK)/results/$(PRESET)/$* -- \
 	  $(ANALYZE) $(SIM_DIR)/$* --out $(WORK)/results/$(PRESET)/$* --window $(PRESET_WINDOW)
 
-# fit: one set of fits per group of runs (main = the paper's sweep).
+# fit: one set of fits per group of runs that is a sweep in θ (main = the paper's sweep; PRESET_FITTED).
 summaries = $(foreach r,$(PRESET_GROUP_$(1)),$(RES_DIR)/$(r)/summary.csv)
 define fit_group
 $(WORK)/results/$(PRESET)/fits-$(1)/fits.csv: $(call summaries,$(1)) | $(FIT) $(COMMITTED_VERIFIED)
@@ -104,9 +104,9 @@ $(WORK)/results/$(PRESET)/fits-$(1)/fits.csv: $(call summaries,$(1)) | $(FIT) $(
 	  --out-dir $(WORK)/results/$(PRESET)/fits-$(1) -- \
 	  $(FIT) $(foreach r,$(PRESET_GROUP_$(1)),$(RES_DIR)/$(r)) $(PRESET_FIT_$(1)) --out $(WORK)/results/$(PRESET)/fits-$(1)
 endef
-$(foreach g,$(PRESET_GROUPS),$(eval $(call fit_group,$(g))))
+$(foreach g,$(PRESET_FITTED),$(eval $(call fit_group,$(g))))
 
-FITS := $(foreach g,$(PRESET_GROUPS),$(RES_DIR)/fits-$(g)/fits.csv)
+FITS := $(foreach g,$(PRESET_FITTED),$(RES_DIR)/fits-$(g)/fits.csv)
 MAIN_SUMMARIES := $(call summaries,main)
 
 # plot: one target per figure of the paper, PNG and PDF (paper_figures/NAME.py).

@@ -189,8 +189,9 @@ def make_committed(preset):
 def commit_fits(preset):
     """Each group's fits once every run of the group is committed (data/results/PRESET/fits-GROUP/), from
     the committed results (a run being simulated again by its old ones until its rerun is committed):
-    the check's fitted rows need only their group, not the whole campaign."""
-    for group in preset.groups:
+    the check's fitted rows need only their group, not the whole campaign. A group that is not a sweep in
+    θ (`fitted = false` in the preset) has none."""
+    for group in preset.fitted_groups:
         if not all(preset.committed(r) for r in preset.group_runs[group]):
             continue
         fits = os.path.join(preset.results, f"fits-{group}")

@@ -26,6 +26,7 @@ class Preset:
         self.runs = [r["name"] for r in rows]
         self.groups = sorted({r["group"] for r in rows})
         self.group_runs = {g: [r["name"] for r in rows if r["group"] == g] for g in self.groups}
+        self.fitted_groups = fitted_groups(os.path.join(self.runs_dir, "runs.mk"))
         self.sim_dir = os.path.join(self.work, "runs", name)
         self.results = os.path.join(self.work, "results", name)
         self.committed_results = os.path.join(args.data, "results", name)
@@ -54,6 +55,15 @@ class Preset:
                 with open(path) as f:
                     return datetime.datetime.fromisoformat(f.readline().strip())
         return None
+
+
+def fitted_groups(runs_mk):
+    """The groups that are sweeps in θ, which get fits (runs.mk's PRESET_FITTED: pipeline/make_runs.py)."""
+    with open(runs_mk) as f:
+        for line in f:
+            if line.startswith("PRESET_FITTED :="):
+                return line.split(":=", 1)[1].split()
+    sys.exit(f"error: {runs_mk} has no PRESET_FITTED line: `make runs` writes it again")
 
 
 # In a run's directory: the run is a committed one simulated again from t = 0 since the time it holds.

@@ -535,7 +535,9 @@ def write_markdown(path, table, results, explanations, edited=(), verdicts=None)
                     "committed) measured on the row, each stand-in checked by this table's own definition in place "
                     "of the paper campaign's run, and its verdict: **branch** (a realisation reaches the paper's value: "
                     "k of n), **moved** (a named setup variant does), **robust** (neither), **holds** / **varies** "
-                    "(the row passes; every stand-in too / not), pending (`pipeline/report/sensitivity_verdicts.py`, "
+                    "(the row passes; every stand-in too / not), pending; on a claim the paper preset cannot test, "
+                    "**holds** / **fails** (every run that tests it is / some run is not in a state a realisation "
+                    "of the drop reaches at its angle) (`pipeline/report/sensitivity_verdicts.py`, "
                     "`docs/sensitivity.md`).\n\n")
         f.write("| quantity | paper | ours (± error) | tolerance | status | why (measured) |"
                 + (" sensitivity (measured) |\n|---|---|---|---|---|---|---|\n" if verdicts else "\n|---|---|---|---|---|---|\n"))
@@ -581,7 +583,7 @@ def main():
         with np.errstate(all="ignore"):
             verdicts = Verdicts(check, flowing, pub, Results(args.results, args.manifest), Results(results, manifest),
                                 questions)
-            verdicts.measure()
+            verdicts.measure(), verdicts.measure_claims()
     if args.markdown:
         write_markdown(args.markdown, table, args.results, args.explanations, edited, verdicts)
         print(f"written: {args.markdown}")

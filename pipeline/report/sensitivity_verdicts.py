@@ -11,6 +11,9 @@ the values of the realisations (their mean ± spread when numbers), of each vari
 - **robust**: neither does: the spread of the realisations and the variants stay off the paper's value;
 - **holds**: the paper's row passes and every stand-in too; **varies**: it passes, some stand-in fails;
 - **pending**: no stand-in is committed yet (the runs to come are named).
+A claim the paper preset cannot test (the rows "KEY: not tested by the preset", questions.toml
+[claim.KEY]) is tested here: **holds** when every run of its groups is in a state that a realisation
+of the drop reaches at its angle, **fails** when some run is not (named, with the state it is in).
 A sweep's θ_min is the onset (pipeline/report/onset.py) of the group's own runs (with the paper's, when the
 group extends its sweep), judged against the paper's range as the table judges θ_min.
 """
@@ -48,6 +51,12 @@ def replaced(paper, group, runs, whole=False):
     return kept + [(name, group, angle, summary) for name, angle, summary in runs]
 
 
+def state(s):
+    """A run's state in a few words: its regime label and, flowing, μ̂_W ± its error."""
+    label, (mu, error) = s["regime"][2], s["wall_friction"][:2]
+    return label if label == "stopped" else f"{label}, μ̂_W {mu:.3f} ± {error:.3f}"
+
+
 def first_number(text):
     m = NUMBER.search(text or "")
     return float(m.group()) if m else None
@@ -62,7 +71,7 @@ class Verdicts:
             q = tomllib.load(f)
         self.check, self.flowing = check, flowing
         self.pub, self.paper, self.sens = pub, paper, sensitivity
-        self.groups, self.sweeps = q["group"], q["sweep"]
+        self.groups, self.sweeps, self.claims = q["group"], q["sweep"], q.get("claim", {})
         self.home = {r[0]: paper for r in paper.runs} | {r[0]: sensitivity for r in sensitivity.runs} | {None: paper}
         self.cache = {}
         self.seen = {}  # quantity -> [(label, kind, ours, status)]
@@ -122,6 +131,41 @@ class Verdicts:
                 span = f"{min(a for a, _ in swept):g}–{max(a for a, _ in swept):g}°"
                 self.note(quantity, spec["label"], spec["kind"], f"θ_min {o.text()} (runs at {span})", status)
 
+    def measure_claims(self):
+        """Each claim of questions.toml [claim.KEY] against its groups' committed runs."""
+        for key, spec in self.claims.items():
+            quantity = f"{key.replace('_', ' ')}: not tested by the preset"
+            runs = [(n, a, s) for n, g, a, s in self.sens.runs if g in spec["groups"]]
+            self.pending[quantity] = [n for n, _, s in runs if s is None]
+            for name, angle, summary in ((n, a, s) for n, a, s in runs if s is not None):
+                refs = self.realisations(angle, spec["against"])
+                like = [label for label, r in refs if self.same_state(summary, r)]
+                status = "pass" if like else "FAIL"
+                seen = f"{state(summary)}: as {', '.join(like)}" if like else \
+                    f"{state(summary)}, unlike {'; '.join(f'{label} ({state(r)})' for label, r in refs) or 'no realisation'}"
+                self.note(quantity, f"{name} ({angle:g}°)", "claim", seen, status)
+
+    def realisations(self, angle, against):
+        """[(label, summary)]: the paper campaign's run at `angle` (seed 1), and with "realisations" the
+        seeds groups' runs there too."""
+        at = lambda a: round(a) == round(angle)
+        refs = [("seed 1", s) for _, _, a, s in self.paper.group("main") if at(a)]
+        if against == "realisations":
+            refs += [(spec["label"], s) for g, spec in self.groups.items() if spec["kind"] == "realisation" and
+                     spec["stands_for"] == "main" for _, _, a, s in self.sens.group(g) if at(a)]
+        return refs
+
+    def same_state(self, s, r):
+        """Whether run s is in the state of run r: the same regime label and, flowing, μ̂_W within the
+        precision of Table II plus two standard errors of the difference."""
+        if s["regime"][2] != r["regime"][2]:
+            return False
+        if not self.flowing(s):
+            return True
+        w = self.pub["wall_friction"]
+        (a, ea), (b, eb) = s["wall_friction"][:2], r["wall_friction"][:2]
+        return abs(a - b) <= w["rounding"] + w["sigmas"] * math.hypot(ea, eb)
+
     def theta_min_range(self, sweep):
         if sweep == "periodic_y":
             p = self.pub["periodic_y"]
@@ -138,6 +182,12 @@ class Verdicts:
         if not seen:
             return f"pending{to_come}"
         passes = lambda status: status.split()[0] == "pass"
+        tested = [x for x in seen if x[1] == "claim"]
+        if tested:
+            failing = [x for x in tested if not passes(x[3])]
+            word = f"**fails** ({len(failing)} of {len(tested)} runs in a state no realisation reaches)" if failing \
+                else f"**holds** ({len(tested)} of {len(tested)} runs as a realisation)"
+            return f"{word}: " + "; ".join(f"{x[0]} {x[2]}" for x in tested) + to_come
         real = [x for x in seen if x[1] == "realisation"]
         if real:
             real = [("seed 1", "realisation", paper_ours, paper_status)] + real

@@ -2,7 +2,8 @@
 """Every value of a preset is data, never code (issue 41). make_runs.py refuses, by name and before
 writing anything, a run or group name that is not 1–64 letters, digits, '-' or '_' starting with a letter
 or digit, a map choice that is not one of the preset's runs, an analysis window that is not a positive
-number, a [set] key that is not a dotted key, and a preset name that is not a plain file name; a string
+number, a [set] key that is not a dotted key, a [fits.GROUP] key or `fitted` value it does not know (`fitted =
+false`: the group gets no fits), and a preset name that is not a plain file name; a string
 value holding quotes, newlines or Make and shell syntax is written as that string (the run file reads
 back to it). Then `make runs`, `make -n figures` and `make -n simulations` on a copy of the project whose
 preset holds each payload run nothing and write nothing outside the copy. Run by CTest."""
@@ -63,6 +64,21 @@ for bad in ("../../x", "a;b", "-rf"):
     r = subprocess.run([sys.executable, script, "--root", root, "--", bad], capture_output=True, text=True)
     assert r.returncode != 0 and "is not allowed" in r.stderr, (bad, r.stderr)
 
+# [fits.GROUP]: `fitted = false` takes a group that is not a sweep in θ out of the fits (runs.mk's
+# PRESET_FITTED, which make's fit rules and the campaign's commit read); anything but a boolean, or an
+# unknown key, is refused by name.
+def fitted_line():
+    with open(os.path.join(root, "data", "runs", "p", "runs.mk")) as f:
+        return next(line for line in f if line.startswith("PRESET_FITTED :="))
+write_preset(group="scan")
+assert make_runs().returncode == 0 and fitted_line().split() == ["PRESET_FITTED", ":=", "scan"]
+write_preset(group="scan", extra="[fits.scan]\nfitted = false\nconvective_from = 18.0")
+assert make_runs().returncode == 0 and fitted_line().split() == ["PRESET_FITTED", ":="]
+for bad in ('fitted = 0', 'fitted = "no"', 'sweep = false'):
+    write_preset(group="scan", extra=f"[fits.scan]\n{bad}")
+    r = make_runs()
+    assert r.returncode != 0 and "[fits.scan]" in r.stderr and bad.split()[0] in r.stderr, (bad, r.stderr)
+
 # A string value is data: each payload goes into the run file as itself.
 for value in PAYLOADS:
     write_preset(set_line=f'"initial.file" = {toml_text(value)}')
@@ -101,5 +117,5 @@ for written in ("x", "evil", "evil.toml"):
     assert written not in set(os.listdir(os.path.dirname(copy))) - outside_before, written
     assert not os.path.exists(os.path.join(copy, written)), written
 assert not os.path.exists(os.path.join(root, "x")) and not os.path.exists("x")
-print(f"preset fields: {checked} payloads refused in names, groups, map choices and keys, 4 bad windows and 3 bad "
-      f"preset names refused; {len(PAYLOADS)} payloads kept as string values; make ran none of them")
+print(f"preset fields: {checked} payloads refused in names, groups, map choices and keys, 4 bad windows, 3 bad fits "
+      f"tables and 3 bad preset names refused; {len(PAYLOADS)} payloads kept as string values; make ran none of them")

@@ -4,7 +4,11 @@
    moved (only a variant does), robust (neither), holds / varies (the row passes; every stand-in too /
    not), pending (nothing committed yet), the realisations' mean and spread;
 2. on the committed campaigns, a stand-in is checked in place of the paper's run: the 17° row lists
-   seed 2's own μ̂_W (its committed summary), and a periodic cell's θ_min is the onset of its own sweep.
+   seed 2's own μ̂_W (its committed summary), and a periodic cell's θ_min is the onset of its own sweep;
+3. a claim the paper preset cannot test: a run agrees with a realisation when its regime label is the
+   same and, flowing, μ̂_W lies within Table II's ±0.005 plus two standard errors of the difference; the
+   claim holds when every run agrees with one, fails (naming the runs) when some run does not; on the
+   committed campaigns every committed run of the claim's groups is judged.
 Run by CTest: sensitivity_verdicts_check.py SOURCE_DIR."""
 import os
 import sys
@@ -48,3 +52,24 @@ cells = [x for x in v.seen["θ_min, periodic y (°): the paper's small periodic 
 committed = sorted(round(a) for n, g, a, s in sens.runs if g == "cell10" and s is not None)
 assert cells and cells[0][2].endswith(f"(runs at {committed[0]}–{committed[-1]}°)"), (cells, committed)
 print(f"stand-ins checked in place of the paper's runs: seed 2 at 17° {listed['seed 2']}, the 10 D cell {cells[0][2]}")
+
+v = Verdicts.__new__(Verdicts)
+v.flowing, v.pub, v.seen, v.pending = flowing, pub, {}, {}
+run = lambda label, mu, error: {"regime": (0.0, 0.0, label), "wall_friction": (mu, error, "")}
+layered = "unidirectional-layered"
+assert v.same_state(run(layered, 0.290, 0.003), run(layered, 0.276, 0.004))  # 0.014 within 0.005 + 2 × 0.005
+assert not v.same_state(run(layered, 0.292, 0.003), run(layered, 0.276, 0.004))  # 0.016 beyond it
+assert not v.same_state(run("convective", 0.276, 0.003), run(layered, 0.276, 0.004))  # the label differs
+assert v.same_state(run("stopped", float("nan"), 0.0), run("stopped", float("nan"), 0.0))
+v.seen["c1"] = [("r1 (16°)", "claim", "layered: as seed 1", "pass"), ("r2 (17°)", "claim", "layered, unlike seed 1", "FAIL")]
+v.seen["c2"] = [("r1 (16°)", "claim", "layered: as seed 1", "pass")]
+v.pending["c2"] = ["r3"]
+assert v.verdict("c1", "", "untested").startswith("**fails** (1 of 2 runs in a state no realisation reaches): r1 (16°)")
+assert v.verdict("c2", "", "untested") == "**holds** (1 of 1 runs as a realisation): r1 (16°) layered: as seed 1 (1 run to come: r3)"
+v = Verdicts(check, flowing, pub, paper, sens, os.path.join(root, "data", "sensitivity-questions.toml"))
+v.measure_claims()
+for key, spec in v.claims.items():
+    judged = {label.split()[0] for label, kind, ours, status in v.seen.get(f"{key.replace('_', ' ')}: not tested by the preset", [])}
+    runs = {n for n, g, a, s in sens.runs if g in spec["groups"] and s is not None}
+    assert judged == runs, (key, judged, runs)
+print("claims the paper preset cannot test: agreement with a realisation as stated; every committed run judged")
