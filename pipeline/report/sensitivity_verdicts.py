@@ -51,6 +51,10 @@ def replaced(paper, group, runs, whole=False):
     return kept + [(name, group, angle, summary) for name, angle, summary in runs]
 
 
+# A claim's verdict, by its test: (what the runs that fail it are, what those that pass are).
+CLAIM_WORDS = {None: ("in a state no realisation reaches", "as a realisation"), "ordered": ("not ordered", "ordered")}
+
+
 def state(s):
     """A run's state in a few words: its regime label and, flowing, μ̂_W ± its error."""
     label, (mu, error) = s["regime"][2], s["wall_friction"][:2]
@@ -76,6 +80,7 @@ class Verdicts:
         self.cache = {}
         self.seen = {}  # quantity -> [(label, kind, ours, status)]
         self.pending = {}  # quantity -> [run names to come]
+        self.claim_words = {}  # quantity -> CLAIM_WORDS of its test
 
     def rows_of(self, runs):
         """check() with `runs` in place of the paper's: {quantity: (ours, status)}."""
@@ -137,7 +142,11 @@ class Verdicts:
             quantity = f"{key.replace('_', ' ')}: not tested by the preset"
             runs = [(n, a, s) for n, g, a, s in self.sens.runs if g in spec["groups"]]
             self.pending[quantity] = [n for n, _, s in runs if s is None]
+            self.claim_words[quantity] = CLAIM_WORDS[spec.get("test")]
             for name, angle, summary in ((n, a, s) for n, a, s in runs if s is not None):
+                if spec.get("test") == "ordered":
+                    self.note(quantity, f"{name} ({angle:g}°)", "claim", *self.ordered(summary, angle, spec))
+                    continue
                 refs = self.realisations(angle, spec["against"])
                 like = [label for label, r in refs if self.same_state(summary, r)]
                 status = "pass" if like else "FAIL"
@@ -154,6 +163,21 @@ class Verdicts:
             refs += [(spec["label"], s) for g, spec in self.groups.items() if spec["kind"] == "realisation" and
                      spec["stands_for"] == "main" for _, _, a, s in self.sens.group(g) if at(a)]
         return refs
+
+    def ordered(self, s, angle, spec):
+        """(what was measured, status) of the test that a run's packing is ordered (crystallised blocks):
+        its bulk packing fraction ν̄ above random close packing (`close_packing`: no disordered packing of
+        nearly equal spheres is denser), or the layering of its bulk ν(z) `layering_factor` times the
+        largest of the realisations at its angle (crystal planes through the bulk, not only at the base)."""
+        refs = self.realisations(angle, "realisations")
+        nu, layers = s["bulk_packing_fraction"][0], s["layering"][0]
+        most = max(r["layering"][0] for _, r in refs) if refs else math.nan
+        ordered = nu > spec["close_packing"] or layers >= spec["layering_factor"] * most
+        seen = (f"ν̄ {nu:.3f}, layering {layers:.3f} (the {len(refs)} realisations: ν̄ "
+                f"{min(r['bulk_packing_fraction'][0] for _, r in refs):.3f}–{max(r['bulk_packing_fraction'][0] for _, r in refs):.3f}, "
+                f"layering up to {most:.3f}): {'ordered' if ordered else 'not ordered'}") if refs else \
+            f"ν̄ {nu:.3f}, layering {layers:.3f}: {'ordered' if ordered else 'not ordered'} (no realisation at {angle:g}°)"
+        return seen, "pass" if ordered else "FAIL"
 
     def same_state(self, s, r):
         """Whether run s is in the state of run r: the same regime label and, flowing, μ̂_W within the
@@ -185,8 +209,9 @@ class Verdicts:
         tested = [x for x in seen if x[1] == "claim"]
         if tested:
             failing = [x for x in tested if not passes(x[3])]
-            word = f"**fails** ({len(failing)} of {len(tested)} runs in a state no realisation reaches)" if failing \
-                else f"**holds** ({len(tested)} of {len(tested)} runs as a realisation)"
+            failed, passed = self.claim_words.get(quantity, CLAIM_WORDS[None])
+            word = f"**fails** ({len(failing)} of {len(tested)} runs {failed})" if failing else \
+                f"**holds** ({len(tested)} of {len(tested)} runs {passed})"
             return f"{word}: " + "; ".join(f"{x[0]} {x[2]}" for x in tested) + to_come
         real = [x for x in seen if x[1] == "realisation"]
         if real:

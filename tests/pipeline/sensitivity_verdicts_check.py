@@ -8,7 +8,8 @@
 3. a claim the paper preset cannot test: a run agrees with a realisation when its regime label is the
    same and, flowing, μ̂_W lies within Table II's ±0.005 plus two standard errors of the difference; the
    claim holds when every run agrees with one, fails (naming the runs) when some run does not; on the
-   committed campaigns every committed run of the claim's groups is judged.
+   committed campaigns every committed run of the claim's groups is judged; a run's packing is ordered
+   when its ν̄ exceeds close packing or its bulk layering is twice the realisations' largest.
 Run by CTest: sensitivity_verdicts_check.py SOURCE_DIR."""
 import os
 import sys
@@ -54,7 +55,7 @@ assert cells and cells[0][2].endswith(f"(runs at {committed[0]}–{committed[-1]
 print(f"stand-ins checked in place of the paper's runs: seed 2 at 17° {listed['seed 2']}, the 10 D cell {cells[0][2]}")
 
 v = Verdicts.__new__(Verdicts)
-v.flowing, v.pub, v.seen, v.pending = flowing, pub, {}, {}
+v.flowing, v.pub, v.seen, v.pending, v.claim_words = flowing, pub, {}, {}, {}
 run = lambda label, mu, error: {"regime": (0.0, 0.0, label), "wall_friction": (mu, error, "")}
 layered = "unidirectional-layered"
 assert v.same_state(run(layered, 0.290, 0.003), run(layered, 0.276, 0.004))  # 0.014 within 0.005 + 2 × 0.005
@@ -66,6 +67,14 @@ v.seen["c2"] = [("r1 (16°)", "claim", "layered: as seed 1", "pass")]
 v.pending["c2"] = ["r3"]
 assert v.verdict("c1", "", "untested").startswith("**fails** (1 of 2 runs in a state no realisation reaches): r1 (16°)")
 assert v.verdict("c2", "", "untested") == "**holds** (1 of 1 runs as a realisation): r1 (16°) layered: as seed 1 (1 run to come: r3)"
+# The ordered test: ν̄ above close packing, or the bulk's layering twice the realisations' largest.
+packing = lambda nu, layering: {"bulk_packing_fraction": (nu, 0.001, ""), "layering": (layering, 0.001, "")}
+v.realisations = lambda angle, against: [("seed 1", packing(0.60, 0.10)), ("seed 2", packing(0.61, 0.12))]
+spec = {"close_packing": 0.64, "layering_factor": 2.0}
+assert v.ordered(packing(0.645, 0.10), 16, spec)[1] == "pass"  # denser than random close packing
+assert v.ordered(packing(0.62, 0.24), 16, spec)[1] == "pass"  # layered through the bulk: 2 × 0.12
+seen, status = v.ordered(packing(0.62, 0.23), 16, spec)
+assert status == "FAIL" and seen.endswith("layering up to 0.120): not ordered"), seen
 v = Verdicts(check, flowing, pub, paper, sens, os.path.join(root, "data", "sensitivity-questions.toml"))
 v.measure_claims()
 for key, spec in v.claims.items():
