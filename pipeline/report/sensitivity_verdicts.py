@@ -13,7 +13,8 @@ the values of the realisations (their mean ± spread when numbers), of each vari
 - **pending**: no stand-in is committed yet (the runs to come are named).
 A claim the paper preset cannot test (the rows "KEY: not tested by the preset", questions.toml
 [claim.KEY]) is tested here: **holds** when every run of its groups is in a state that a realisation
-of the drop reaches at its angle, **fails** when some run is not (named, with the state it is in).
+of the drop reaches at its angle, **fails** when some run is not (named, with the state it is in); the
+claim that ±0.7 % polydispersity crystallises the flow holds when some run's packing is ordered.
 A sweep's θ_min is the onset (pipeline/report/onset.py) of the group's own runs (with the paper's, when the
 group extends its sweep), judged against the paper's range as the table judges θ_min.
 """
@@ -51,8 +52,10 @@ def replaced(paper, group, runs, whole=False):
     return kept + [(name, group, angle, summary) for name, angle, summary in runs]
 
 
-# A claim's verdict, by its test: (what the runs that fail it are, what those that pass are).
-CLAIM_WORDS = {None: ("in a state no realisation reaches", "as a realisation"), "ordered": ("not ordered", "ordered")}
+# A claim's verdict, by its test: (what the runs that fail it are, what those that pass are, whether it
+# holds when every run passes or when one does). A state the setup cannot change holds for every run; the
+# claim that ±0.7 % polydispersity crystallises the flow (why the paper takes 10 %) holds when some run is.
+CLAIM_WORDS = {None: ("in a state no realisation reaches", "as a realisation", all), "ordered": ("not ordered", "ordered", any)}
 
 
 def state(s):
@@ -209,9 +212,9 @@ class Verdicts:
         tested = [x for x in seen if x[1] == "claim"]
         if tested:
             failing = [x for x in tested if not passes(x[3])]
-            failed, passed = self.claim_words.get(quantity, CLAIM_WORDS[None])
-            word = f"**fails** ({len(failing)} of {len(tested)} runs {failed})" if failing else \
-                f"**holds** ({len(tested)} of {len(tested)} runs {passed})"
+            failed, passed, holds = self.claim_words.get(quantity, CLAIM_WORDS[None])
+            held = holds(passes(x[3]) for x in tested)
+            word = f"**{'holds' if held else 'fails'}** ({len(tested) - len(failing)} of {len(tested)} runs {passed})"
             return f"{word}: " + "; ".join(f"{x[0]} {x[2]}" for x in tested) + to_come
         real = [x for x in seen if x[1] == "realisation"]
         if real:

@@ -7,7 +7,8 @@
    seed 2's own μ̂_W (its committed summary), and a periodic cell's θ_min is the onset of its own sweep;
 3. a claim the paper preset cannot test: a run agrees with a realisation when its regime label is the
    same and, flowing, μ̂_W lies within Table II's ±0.005 plus two standard errors of the difference; the
-   claim holds when every run agrees with one, fails (naming the runs) when some run does not; on the
+   claim holds when every run agrees with one, fails (naming the runs) when some run does not (the
+   crystallisation claim holds when some run is ordered); on the
    committed campaigns every committed run of the claim's groups is judged; a run's packing is ordered
    when its ν̄ exceeds close packing or its bulk layering is twice the realisations' largest.
 Run by CTest: sensitivity_verdicts_check.py SOURCE_DIR."""
@@ -18,7 +19,7 @@ import tomllib
 root = os.path.abspath(sys.argv[1])
 from pipeline.report.check_published import check, flowing  # noqa: E402
 from pipeline.results import Results, read_summary  # noqa: E402
-from pipeline.report.sensitivity_verdicts import Verdicts  # noqa: E402
+from pipeline.report.sensitivity_verdicts import CLAIM_WORDS, Verdicts  # noqa: E402
 
 v = Verdicts.__new__(Verdicts)
 v.seen, v.pending = {}, {}
@@ -65,8 +66,10 @@ assert v.same_state(run("stopped", float("nan"), 0.0), run("stopped", float("nan
 v.seen["c1"] = [("r1 (16°)", "claim", "layered: as seed 1", "pass"), ("r2 (17°)", "claim", "layered, unlike seed 1", "FAIL")]
 v.seen["c2"] = [("r1 (16°)", "claim", "layered: as seed 1", "pass")]
 v.pending["c2"] = ["r3"]
-assert v.verdict("c1", "", "untested").startswith("**fails** (1 of 2 runs in a state no realisation reaches): r1 (16°)")
+assert v.verdict("c1", "", "untested").startswith("**fails** (1 of 2 runs as a realisation): r1 (16°)")
 assert v.verdict("c2", "", "untested") == "**holds** (1 of 1 runs as a realisation): r1 (16°) layered: as seed 1 (1 run to come: r3)"
+v.claim_words["c1"] = CLAIM_WORDS["ordered"]  # crystallised blocks: some run suffices
+assert v.verdict("c1", "", "untested").startswith("**holds** (1 of 2 runs ordered)")
 # The ordered test: ν̄ above close packing, or the bulk's layering twice the realisations' largest.
 packing = lambda nu, layering: {"bulk_packing_fraction": (nu, 0.001, ""), "layering": (layering, 0.001, "")}
 v.realisations = lambda angle, against: [("seed 1", packing(0.60, 0.10)), ("seed 2", packing(0.61, 0.12))]
