@@ -52,10 +52,10 @@ def replaced(paper, group, runs, whole=False):
     return kept + [(name, group, angle, summary) for name, angle, summary in runs]
 
 
-# A claim's verdict, by its test: (what the runs that fail it are, what those that pass are, whether it
-# holds when every run passes or when one does). A state the setup cannot change holds for every run; the
-# claim that ±0.7 % polydispersity crystallises the flow (why the paper takes 10 %) holds when some run is.
-CLAIM_WORDS = {None: ("in a state no realisation reaches", "as a realisation", all), "ordered": ("not ordered", "ordered", any)}
+# A claim's verdict, by its test: (what the runs that pass it are, whether it holds when every run passes
+# or when one does). A state the setup cannot change holds for every run; the claim that ±0.7 %
+# polydispersity crystallises the flow (why the paper takes 10 %) holds when some run is ordered.
+CLAIM_WORDS = {None: ("as a realisation", all), "ordered": ("ordered", any)}
 
 
 def state(s):
@@ -211,10 +211,10 @@ class Verdicts:
         passes = lambda status: status.split()[0] == "pass"
         tested = [x for x in seen if x[1] == "claim"]
         if tested:
-            failing = [x for x in tested if not passes(x[3])]
-            failed, passed, holds = self.claim_words.get(quantity, CLAIM_WORDS[None])
+            passed, holds = self.claim_words.get(quantity, CLAIM_WORDS[None])
+            count = sum(passes(x[3]) for x in tested)
             held = holds(passes(x[3]) for x in tested)
-            word = f"**{'holds' if held else 'fails'}** ({len(tested) - len(failing)} of {len(tested)} runs {passed})"
+            word = f"**{'holds' if held else 'fails'}** ({count} of {len(tested)} runs {passed})"
             return f"{word}: " + "; ".join(f"{x[0]} {x[2]}" for x in tested) + to_come
         real = [x for x in seen if x[1] == "realisation"]
         if real:
