@@ -6,8 +6,9 @@ data/presets/PRESET.toml  ->  data/runs/PRESET/NAME.toml (one per run), manifest
 A preset has a [base] table of config overrides shared by all runs and [[run]] entries, each with a
 name, a group ("main" is the paper's sweep; others are comparison sets, fitted separately) and its own
 overrides. A [fits.GROUP] table sets the group's fits: `convective_from` (degree), and `fitted = false`
-for a group that is not a sweep in θ (a scan in H̃ at one angle): it gets no fits. Keys are the dotted keys of docs/config.md. Files are rewritten only when their content
-changes, so Make does not rerun a simulation whose description did not change.
+for a group that is not a sweep in θ (a scan in H̃ at one angle): it gets no fits. Keys are the dotted
+keys of docs/config.md. Files are rewritten only when their content changes, so Make does not rerun a
+simulation whose description did not change.
 """
 import argparse
 import os

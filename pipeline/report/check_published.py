@@ -583,7 +583,8 @@ def main():
         with np.errstate(all="ignore"):
             verdicts = Verdicts(check, flowing, pub, Results(args.results, args.manifest), Results(results, manifest),
                                 questions)
-            verdicts.measure(), verdicts.measure_claims()
+            verdicts.measure()
+            verdicts.measure_claims()
     if args.markdown:
         write_markdown(args.markdown, table, args.results, args.explanations, edited, verdicts)
         print(f"written: {args.markdown}")
