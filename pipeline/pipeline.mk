@@ -239,7 +239,8 @@ compare-lammps: programs
 # groups' runs (a second campaign beside one whose runs in flight stay on the build they started with);
 # the runs start longest first by make campaign-estimate's model (ORDER=preset: in the preset's order).
 # RERUN=a,b: those committed runs simulated again from t = 0 (made from a dirty tree, say); campaign-commit
-# then replaces each whole, with only its new events.
+# then replaces each whole, with only its new events. SILENT=s: seconds without output or CPU after which
+# a simulation is called hung, killed and resumed (default 600; docs/reliability.md).
 HOURS ?= 1
 SCHEDULER ?= local
 SLURM_TIME ?= 04:00:00
@@ -247,7 +248,8 @@ SLURM_GRACE ?= 300
 CAMPAIGN = $(PY) -m pipeline.campaign $(1) --preset $(PRESET) --build $(BUILD) --work $(WORK) --scheduler $(SCHEDULER)
 CAMPAIGN_RUN := $(if $(filter slurm,$(SCHEDULER)),--time $(SLURM_TIME) --grace $(SLURM_GRACE) \
   $(if $(SLURM_PARTITION),--partition $(SLURM_PARTITION)) $(if $(SLURM_ACCOUNT),--account $(SLURM_ACCOUNT)) $(SLURM_WAIT),--hours $(HOURS)) \
-  $(if $(GROUPS),--groups $(GROUPS)) $(if $(ORDER),--order $(ORDER)) $(if $(RERUN),--rerun $(RERUN))
+  $(if $(GROUPS),--groups $(GROUPS)) $(if $(ORDER),--order $(ORDER)) $(if $(RERUN),--rerun $(RERUN)) \
+  $(if $(SILENT),--silent $(SILENT))
 ## campaign: a long preset in resumable chunks: HOURS=h, GROUPS=a,b, ORDER=preset, RERUN=a,b, SCHEDULER=slurm
 campaign: programs runs
 	@$(PY) -c "import h5py" 2>/dev/null || pipeline/install-deps.sh --figures

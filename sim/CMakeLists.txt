@@ -4,6 +4,7 @@ add_library(flatchute_sim STATIC
   neighbor/verlet_list.cpp
   neighbor/spatial_sort.cpp
   contact/pair_forces.cpp
+  schedule/doorbell.cpp
   schedule/slab_schedule.cpp
   walls/flat_walls.cpp
   walls/wall_force_profile.cpp

@@ -17,6 +17,8 @@ of steps, writes a checkpoint and exits, and the next segment resumes it to the 
 - with Slurm, one batch job per run (`sbatch`, one CPU, `--time`), signalled `--grace` seconds before
   its wall-time (`--signal=B:TERM@grace`); a job whose run is not finished submits the next one.
   `run --wait` stays until the queue holds none of the preset's jobs.
+A simulation that writes nothing and uses no CPU for `--silent` seconds (hung: docs/reliability.md) is
+killed by its segment's watchdog and resumed from its last checkpoint, at most three times a run here.
 A run that finishes is analysed by the next `run`, `status` or `commit` (on this machine: at once).
 `commit` copies, for each finished run, its analysis tables (one over 2 MiB gzipped, as NAME.csv.gz), averages.h5 (its grids in single precision:
 pipeline/provenance/single_precision.py; left out, with averages.txt saying why, when even that is over 2 MiB), series.csv and event-log lines to data/results/PRESET/NAME/, and for each unfinished one its checkpoint, series and averages to
@@ -28,7 +30,7 @@ events since its rerun started (the old run stays in git), and carries the mark 
 run's at its speed now; with Slurm, the job's state in the queue too).
 
 The modules beside this one: preset (a preset's runs and their state on disk), segment (one run's
-segment), local (the schedule on this machine), slurm, status, commit, cost (the cost model).
+segment), watchdog (a hung simulation), local (the schedule on this machine), slurm, status, commit, cost (the cost model).
 """
 import argparse
 import os
@@ -41,6 +43,7 @@ from pipeline.campaign.preset import Preset, restore, selected_runs, start_rerun
 from pipeline.campaign.segment import cmd_segment
 from pipeline.campaign.slurm import run_on_slurm
 from pipeline.campaign.status import cmd_status
+from pipeline.campaign.watchdog import SILENT
 
 
 def cmd_run(args):
@@ -74,6 +77,9 @@ def main():
         p.add_argument("--jobs", type=int, default=2, help="simulations at once on this machine, one thread each (the last ones share the free slots as threads)")
         p.add_argument("--scheduler", choices=("local", "slurm"), default="local")
         p.set_defaults(func=func)
+        if name in ("run", "segment"):
+            p.add_argument("--silent", type=float, default=SILENT, help="seconds a simulation may go without "
+                           "output or CPU before the watchdog calls it hung, kills it and resumes it (default: %(default)g)")
         if name == "run":
             p.add_argument("--hours", type=float, help="on this machine: stop (resumably) after this many hours")
             p.add_argument("--progress-every", type=float, default=300, help="seconds between progress lines")

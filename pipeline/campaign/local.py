@@ -9,7 +9,7 @@ import time
 from pipeline import ROOT
 from pipeline.campaign import cost
 from pipeline.campaign.preset import last_progress, last_time, selected_runs
-from pipeline.campaign.segment import analyse, failed, segment_command
+from pipeline.campaign.segment import HUNG, analyse, failed, segment_command
 
 
 STOP = False  # set by SIGTERM/SIGINT to the local campaign
@@ -70,6 +70,19 @@ def regrow(args, running, threads, regrowing):
                   flush=True)
 
 
+def resumes_now(run, rc, regrowing, hangs):
+    """Whether a segment that ended with `rc` goes back to the front of the queue: one stopped to resume
+    on more threads, or one the watchdog killed, up to MOST_HANGS times a run (one that hangs again and
+    again is failed, not resumed until the deadline)."""
+    if rc == HUNG:
+        hangs[run] = hangs.get(run, 0) + 1
+        return hangs[run] <= MOST_HANGS
+    return run in regrowing and rc == 75
+
+
+MOST_HANGS = 3
+
+
 def run_here(args, preset):
     if args.hours is None:
         sys.exit("error: --hours is required on this machine (make campaign HOURS=h)")
@@ -80,7 +93,7 @@ def run_here(args, preset):
     pending = [r for r in selected if not preset.done(r)]
     if args.order == "longest":
         pending = longest_first(preset, pending)
-    running, threads, regrowing, failures, ends = {}, {}, set(), [], {}
+    running, threads, regrowing, failures, ends, hangs = {}, {}, set(), [], {}, {}
     progress_due = time.time() + args.progress_every
     print(f"campaign {preset.name}: {len(pending)} of {len(selected)} runs to do, {args.jobs} at a time, "
           f"until {time.strftime('%H:%M', time.localtime(deadline))}", flush=True)
@@ -101,9 +114,9 @@ def run_here(args, preset):
                 del running[run]
                 if p.returncode == 0:
                     analyse(preset, run)
-                elif run in regrowing and p.returncode == 75 and time.time() < deadline:
+                elif resumes_now(run, p.returncode, regrowing, hangs) and time.time() < deadline:
                     pending.insert(0, run)
-                elif failed(p.returncode):
+                elif failed(p.returncode) or hangs.get(run, 0) > MOST_HANGS:
                     failures.append(run)
                 regrowing.discard(run)
         if not pending and time.time() < deadline:

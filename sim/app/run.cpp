@@ -23,6 +23,7 @@
 #include "io/series.hpp"
 #include "io/snapshot.hpp"
 #include "io/xdmf.hpp"
+#include "schedule/doorbell.hpp"
 #include "walls/wall_force_profile.hpp"
 
 namespace fs = std::filesystem;
@@ -398,6 +399,8 @@ class RunLoop {
                "  threads' work in the stages the shares split, of the stepping time: {} (the rest: waits, list builds, "
                "reorderings)\n",
                listed(busy));
+    fmt::print(stderr, "  waits woken by their {} ms slice, not by the thread they waited for (docs/reliability.md): {}\n",
+               Doorbell::slice_ns / 1'000'000, sim_->unrung_wakeups());
   }
 
   const Config& c_;

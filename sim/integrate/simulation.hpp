@@ -93,6 +93,8 @@ class Simulation {
   const StageTimes& stage_times() const { return times_; }
   //! How the threads share the work now (for --profile), and shares to start from (tests).
   const WorkShares& work_shares() const { return threads_.shares(); }
+  //! Waits of the team that slept on, unrung, after what they waited for came (Doorbell::unrung_wakeups).
+  std::uint64_t unrung_wakeups() const { return threads_.barrier().unrung_wakeups() + pairs_.slabs().unrung_wakeups(); }
   void set_work_shares(const std::vector<double>& shares) {
     threads_.shares().set(shares);
     follow_slabs();

@@ -78,6 +78,8 @@ class SlabSchedule {
   void for_each_slab(const Team& team, WorkTimer& work, Visit&& visit, Complete&& complete) const;
   //! Closes an evaluation (by one thread, while the others wait after it).
   void end_evaluation() { ++evaluation_; }
+  //! Waits for a next band's slab that slept on, unrung, after it was done (Doorbell::unrung_wakeups).
+  std::uint64_t unrung_wakeups() const { return bell_.unrung_wakeups(); }
 
  private:
   int slabs_ = 1;
@@ -91,6 +93,7 @@ class SlabSchedule {
     std::atomic<std::uint64_t> evaluation{0};
   };
   mutable std::vector<EvenSlabDone> even_done_;  //!< raised by the threads of a const evaluation
+  mutable Doorbell bell_;  //!< where a thread sleeps until the next band's first even slab is done
   std::uint64_t evaluation_ = 1;  //!< the current evaluation (from 1)
 };
 
@@ -106,7 +109,7 @@ void SlabSchedule::for_each_slab(const Team& team, WorkTimer& work, Visit&& visi
       if (colour == 1 && up >= 0 && (up < evens.begin || up >= evens.end)) {
         // The next band's first even slab, another thread's: its terms on the grains both touch first.
         work.pause();
-        team.wait_until(even_done_[static_cast<std::size_t>(up / 2)].evaluation, evaluation_);
+        team.wait_until(even_done_[static_cast<std::size_t>(up / 2)].evaluation, evaluation_, bell_);
         work.resume();
       }
       visit(s, up);
@@ -115,7 +118,7 @@ void SlabSchedule::for_each_slab(const Team& team, WorkTimer& work, Visit&& visi
         complete();
         std::atomic<std::uint64_t>& done = even_done_[static_cast<std::size_t>(s / 2)].evaluation;
         done.store(evaluation_, std::memory_order_release);
-        done.notify_all();  // a system call only when a thread sleeps
+        bell_.ring();  // a system call only when a thread sleeps
       }
     }
     complete();

@@ -8,24 +8,10 @@
 
 #include "core/grains.hpp"
 #include "core/index_range.hpp"
+#include "schedule/doorbell.hpp"
 #include "schedule/work_shares.hpp"
 
 namespace flatchute {
-
-//! Returns once `done(value)` holds for the value of `word`, another thread's to change: it spins
-//! `spins` pauses, then sleeps until that thread's notify_all (std::atomic::wait). What the other
-//! thread wrote before its release store of the value is then visible.
-template <class Word, class Done>
-void spin_then_sleep(const std::atomic<Word>& word, int spins, Done done) {
-  for (int spin = 0; spin < spins; ++spin) {
-    if (done(word.load(std::memory_order_acquire))) return;
-#if defined(__x86_64__)
-    __builtin_ia32_pause();
-#endif
-  }
-  for (Word seen = word.load(std::memory_order_acquire); !done(seen); seen = word.load(std::memory_order_acquire))
-    word.wait(seen, std::memory_order_acquire);
-}
 
 //! \brief A barrier for the threads of one parallel region that waits by spinning, then by yielding.
 //!
@@ -44,6 +30,7 @@ class SpinBarrier {
     spins_ = threads > omp_get_num_procs() ? spins_when_crowded : spins_before_sleeping;
   }
   int threads() const { return threads_; }
+  std::uint64_t unrung_wakeups() const { return bell_.unrung_wakeups(); }
   //! How many pauses a waiting thread spins before it sleeps.
   int spins() const { return spins_; }
   //! Returns once all the threads have called it; what each wrote before is then visible to all.
@@ -59,10 +46,10 @@ class SpinBarrier {
       last_arrived();
       arrived_.store(0, std::memory_order_relaxed);
       generation_.store(generation + 1, std::memory_order_release);
-      generation_.notify_all();  // a system call only when a thread sleeps (libstdc++ counts them)
+      bell_.ring();  // a system call only when a thread sleeps
       return;
     }
-    spin_then_sleep(generation_, spins_, [generation](unsigned now) { return now != generation; });
+    bell_.wait(spins_, [this, generation] { return generation_.load(std::memory_order_acquire) != generation; });
   }
 
  private:
@@ -72,6 +59,7 @@ class SpinBarrier {
   // Each on its own cache line: arriving threads write one, waiting ones read the other.
   alignas(64) std::atomic<int> arrived_{0};
   alignas(64) std::atomic<unsigned> generation_{0};
+  Doorbell bell_;
 };
 
 //! \brief The threads of one OpenMP parallel region, seen from one of them: the schedule of a step.
@@ -115,10 +103,10 @@ struct Team {
     }
   }
   //! Waits until another thread of the team has stored `value` (or more) in `stamp` (with release order,
-  //! and then notify_all: a system call only when a thread sleeps), spinning as the team's barrier
-  //! does; what that thread wrote before is then visible to this one.
-  void wait_until(const std::atomic<std::uint64_t>& stamp, std::uint64_t value) const {
-    spin_then_sleep(stamp, barrier ? barrier->spins() : 0, [value](std::uint64_t now) { return now >= value; });
+  //! then rung `bell`), spinning as the team's barrier does; what that thread wrote before is then
+  //! visible to this one.
+  void wait_until(const std::atomic<std::uint64_t>& stamp, std::uint64_t value, Doorbell& bell) const {
+    bell.wait(barrier ? barrier->spins() : 0, [&stamp, value] { return stamp.load(std::memory_order_acquire) >= value; });
   }
   //! Has one thread of the team run `work()` while the others wait; returns on every thread once it is done.
   template <class Work>
@@ -159,6 +147,7 @@ class Threads {
   Team team() { return Team{omp_get_thread_num(), omp_get_num_threads(), &shares_, &barrier_}; }
   WorkShares& shares() { return shares_; }
   const WorkShares& shares() const { return shares_; }
+  const SpinBarrier& barrier() const { return barrier_; }
 
  private:
   WorkShares shares_;  //!< the threads' shares of the work, following their speeds (the bytes do not depend on them)

@@ -1,12 +1,15 @@
 // Same config + same seed => same bytes, whatever the thread count; a resumed run => the same bytes.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -513,4 +516,98 @@ TEST_CASE("a run stopped on request at any kind of step and resumed on 2 threads
     }
     CHECK(test::tree_bytes(stopped) == expected);
   }
+}
+
+namespace {
+//! Fails the test (abort, with the step reached) when `steps` has not moved for `patience` seconds:
+//! a stalled team of threads would otherwise hang the test suite.
+class StallWatch {
+ public:
+  StallWatch(const std::atomic<std::int64_t>& steps, double patience)
+      : watcher_([this, &steps, patience] {
+          std::int64_t seen = -1;
+          auto last_move = std::chrono::steady_clock::now();
+          while (!done_.load()) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            if (const std::int64_t now = steps.load(); now != seen) {
+              seen = now, last_move = std::chrono::steady_clock::now();
+            } else if (std::chrono::steady_clock::now() - last_move > std::chrono::duration<double>(patience)) {
+              fmt::print(stderr, "the threads stalled: no step for {} s after step {}\n", patience, now);
+              std::abort();
+            }
+          }
+        }) {}
+  ~StallWatch() { done_ = true, watcher_.join(); }
+
+ private:
+  std::atomic<bool> done_{false};
+  std::thread watcher_;
+};
+
+//! A length in [1, longest] from `state` (a 64-bit LCG: the same lengths on every machine).
+int next_length(std::uint64_t& state, int longest) {
+  state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+  return 1 + static_cast<int>((state >> 33) % static_cast<std::uint64_t>(longest));
+}
+}  // namespace
+
+TEST_CASE("thousands of regions of random lengths on 2 and 3 threads end, with the bytes of one thread", "[determinism][stress]") {
+  // A region's start and end, and each wait inside, are where a lost wake-up would stall the team;
+  // 3 threads on a 2-core machine sleep at most waits. Reorderings every 700 steps.
+  std::vector<std::string> o = landed;
+  o.insert(o.end(), {"geometry.width=24", "integration.sort_every=700"});
+  const Config c = channel(o);
+  constexpr std::int64_t steps = 20000;
+  Grains one_thread;
+  {
+    test::ThreadCount t(1);
+    Simulation sim(c, initial_grains(c));
+    sim.advance(steps);
+    one_thread = sim.grains();
+  }
+  for (const int threads : {2, 3}) {
+    INFO(threads << " threads");
+    test::ThreadCount t(threads);
+    Simulation sim(c, initial_grains(c));
+    std::atomic<std::int64_t> done{0};
+    std::uint64_t lengths = 2026 + threads;
+    long regions = 0;
+    {
+      const StallWatch watch(done, 60);
+      while (sim.step_index() < steps) {
+        sim.advance(std::min<std::int64_t>(next_length(lengths, 40), steps - sim.step_index()));
+        done = sim.step_index(), ++regions;
+      }
+    }
+    CHECK(regions > 900);
+    check_same_grains(sim.grains(), one_thread);
+  }
+}
+
+TEST_CASE("a run stopped on request twenty times and resumed on 2 or 3 threads gives the bytes of one that never stopped",
+          "[determinism][stress]") {
+  const Config c = averaged();
+  const auto straight = test::scratch_dir("stops_straight");
+  {
+    test::ThreadCount t(1);
+    run_simulation(c, straight.string(), {.progress = false});
+  }
+  const auto stopped = test::scratch_dir("stops_many");
+  std::uint64_t lengths = 7;
+  std::int64_t at = 0;
+  int resumes = 0;
+  std::atomic<std::int64_t> progress{0};
+  const StallWatch watch(progress, 120);
+  for (; resumes < 20 && !std::filesystem::exists(stopped / "finished.txt"); ++resumes) {
+    test::ThreadCount t(2 + resumes % 2);
+    at += next_length(lengths, 1200);
+    run_simulation(c, stopped.string(), {.resume = resumes > 0, .progress = false, .stop_requested_at_step = at});
+    progress = at;
+  }
+  CHECK(resumes == 20);
+  {
+    test::ThreadCount t(2);
+    run_simulation(c, stopped.string(), {.resume = true, .progress = false});
+  }
+  CHECK(test::tree_bytes(stopped) == test::tree_bytes(straight));
 }

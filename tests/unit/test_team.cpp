@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <vector>
 
 #include <omp.h>
@@ -84,4 +85,47 @@ TEST_CASE("the work shares move half-way to the threads' speeds once a window is
   // Every second of work counted, the slow step included (for --profile).
   CHECK(shares.busy()[0] == Approx(WorkShares::window * 1e-3));
   CHECK(shares.busy()[1] == Approx(WorkShares::window * (0.8 * 2e-3 + 0.1 * 9e-3 + 0.1 * 1e-3)));
+}
+
+TEST_CASE("a doorbell wakes its sleepers when rung, and a wait whose ring never comes still ends", "[team]") {
+  omp_set_dynamic(0);
+  SECTION("rung: every wait of many rounds ends, nearly all by the ring, none by a lost one") {
+    // Two threads take turns: each waits, asleep at once (no spin), for the other's move.
+    constexpr int rounds = 3000;
+    Doorbell bell;
+    std::atomic<int> turn{0};
+#pragma omp parallel num_threads(2)
+    {
+      const int me = omp_get_thread_num();
+      for (int r = me; r < 2 * rounds; r += 2) {
+        bell.wait(0, [&] { return turn.load(std::memory_order_acquire) == r; });
+        turn.store(r + 1, std::memory_order_release);
+        bell.ring();
+      }
+    }
+    CHECK(turn.load() == 2 * rounds);
+    // A sleep ended by its slice with the turn come and no ring: the ringer lost its core between its
+    // store and its ring (under the other tests' load), or the ring was lost.
+    INFO("sleeps ended by their slice, unrung: " << bell.unrung_wakeups());
+    CHECK(bell.unrung_wakeups() < rounds / 100);
+  }
+  SECTION("never rung: the sleeper finds the change at the end of a slice") {
+    Doorbell bell;
+    std::atomic<bool> changed{false};
+    const double started = omp_get_wtime();
+    double ended = 0;
+#pragma omp parallel num_threads(2)
+    {
+      if (omp_get_thread_num() == 0) {
+        bell.wait(0, [&] { return changed.load(std::memory_order_acquire); });
+        ended = omp_get_wtime();
+      } else {
+        while (omp_get_wtime() < started + 0.05) {
+        }
+        changed.store(true, std::memory_order_release);  // and no ring: a lost wake-up
+      }
+    }
+    CHECK(bell.unrung_wakeups() == 1);
+    CHECK(ended - started < 0.05 + 10 * Doorbell::slice_ns * 1e-9);
+  }
 }

@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""A campaign's watchdog (pipeline/campaign/watchdog.py): a simulation that hangs, writing nothing and
+using no CPU (as a team of threads asleep in a wait that missed its wake-up did, docs/reliability.md),
+is killed once silent for --silent seconds and resumed from its checkpoint, and the run finishes; one
+that hangs every time is failed after three resumes, not retried until the deadline; one stopped with
+SIGSTOP (paused for `make bench`) is left alone. On the smoke preset's periodic_y group (one run), with a
+flatchute-sim that hangs at its first start(s) and is the real one after. Run by CTest: argument the
+build directory."""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+build = os.path.abspath(sys.argv[1])
+root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+from pipeline.campaign.watchdog import Watchdog, child_of  # noqa: E402
+
+
+def hanging_build(hangs):
+    """A build whose flatchute-sim hangs (sleeps, after a line of output) at its first `hangs` starts and
+    then runs the real one; the other programs are the real ones."""
+    fake = tempfile.mkdtemp()
+    os.makedirs(os.path.join(fake, "bin"))
+    for name in ("flatchute-analyze", "flatchute-fit", "flatchute-export"):
+        os.symlink(os.path.join(build, "bin", name), os.path.join(fake, "bin", name))
+    counter = os.path.join(fake, "starts")
+    with open(os.path.join(fake, "bin", "flatchute-sim"), "w") as f:
+        f.write(f"""#!/bin/sh
+[ "$1" = --version ] && exec {build}/bin/flatchute-sim "$@"
+echo x >> {counter}
+if [ $(wc -l < {counter}) -le {hangs} ]; then echo 'a start that hangs'; exec sleep 600; fi
+exec {build}/bin/flatchute-sim "$@"
+""")
+    os.chmod(os.path.join(fake, "bin", "flatchute-sim"), 0o755)
+    return fake, counter
+
+
+def run_campaign(binaries, work):
+    return subprocess.run([sys.executable, "-m", "pipeline.campaign", "run", "--preset", "smoke", "--build", binaries,
+                           "--work", work, "--data", work, "--jobs", "1", "--hours", "0.2", "--groups", "periodic_y",
+                           "--silent", "3"], cwd=root, capture_output=True, text=True, timeout=900)
+
+
+# Hangs at its first two starts: killed twice, then the run finishes.
+fake, starts = hanging_build(2)
+work = tempfile.mkdtemp()
+done = run_campaign(fake, work)
+out = done.stdout + done.stderr
+assert done.returncode == 0, (done.returncode, out)
+assert out.count("[watchdog] pbc_a6: hung") == 2, out
+assert os.path.isfile(os.path.join(work, "runs", "smoke", "pbc_a6", "finished.txt")), out
+assert os.path.isfile(os.path.join(work, "results", "smoke", "pbc_a6", "summary.csv")), out
+assert len(open(starts).read().split()) == 3, open(starts).read()
+
+# Hangs at every start: failed after its fourth start (three resumes), the campaign exits 1.
+fake, starts = hanging_build(99)
+always = run_campaign(fake, tempfile.mkdtemp())
+assert always.returncode == 1, (always.returncode, always.stdout, always.stderr)
+assert "segment(s) failed: pbc_a6" in always.stderr, always.stderr
+assert len(open(starts).read().split()) == 4, open(starts).read()
+
+# Paused (SIGSTOP) for longer than --silent: not called hung; silent and idle once resumed: killed.
+parent = subprocess.Popen([sys.executable, "-c", "import subprocess; subprocess.run(['sleep', '600'])"])
+for _ in range(100):
+    sim = child_of(parent.pid)  # the sleep stands for step.py's simulation
+    if sim:
+        break
+    time.sleep(0.05)
+watch = Watchdog(parent.pid, [], silent=1)
+os.kill(sim, signal.SIGSTOP)
+for _ in range(6):
+    assert not watch.check(), "a stopped simulation was called hung"
+    time.sleep(0.5)
+os.kill(sim, signal.SIGCONT)
+for _ in range(12):
+    if watch.check():
+        break
+    time.sleep(0.5)
+assert watch.killed, "a silent, idle simulation was not called hung"
+parent.wait()
+print("watchdog: 2 hangs resumed and finished; an always-hanging run failed after 3 resumes; a paused one left alone")
