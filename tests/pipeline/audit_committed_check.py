@@ -3,7 +3,8 @@
 committed results without replays: every file traced, each run's tables made again from its committed
 averages to single precision, the fits, check-published.md and the figures the same; then on a copy whose fits table
 and one summary value were edited: the trace names both, the re-derived fits and tables differ, exit 1; on a
-copy whose run's analysis is marked as made from a dirty tree: settled by its tables made again.
+copy whose run's analysis is marked as made from a dirty tree: settled by its tables made again, and whose
+run's simulation is marked so with a recorded replay: settled by it until one of its files changes.
 Run by CTest: audit_committed_check.py BUILD_DIR."""
 import json
 import os
@@ -30,19 +31,37 @@ dirty = [r for r in text.split("## 4.")[1].splitlines() if r.startswith("| ") an
 for row in dirty:
     if "replayed before to a match" in row and "changed since" not in row:
         assert "| yes |" in row, row
-# An analysis from a dirty tree settled by its tables made again: a21's analyse event marked dirty, in a copy.
-marked = os.path.join(tempfile.mkdtemp(), "paper")
-shutil.copytree(os.path.join(root, "data", "results", "paper"), marked)
-log = os.path.join(marked, "a21", "events.jsonl")
-lines = [json.loads(line) for line in open(log)]
-for e in lines:
-    if e["step"].startswith("analyse:"):
-        e["build"]["code_dirty"] = "true"
-open(log, "w").write("".join(json.dumps(e) + "\n" for e in lines))
-done = subprocess.run(audit + ["--results", marked, "--no-figures"], capture_output=True, text=True, cwd=root)
-assert "| a21 | analyse | yes | its tables made again here |" in done.stdout, done.stdout[-3000:] + done.stderr[-2000:]
-copy = os.path.join(tempfile.mkdtemp(), "paper")
-shutil.copytree(os.path.join(root, "data", "results", "paper"), copy)
+
+
+def mark_dirty(results, run, step):
+    """`run`'s STEP events (simulate, analyse) marked as made from a dirty tree, in a copy of the results."""
+    log = os.path.join(results, run, "events.jsonl")
+    lines = [json.loads(line) for line in open(log)]
+    for e in lines:
+        if e["step"].startswith(step + ":"):
+            e["build"]["code_dirty"] = "true"
+    open(log, "w").write("".join(json.dumps(e) + "\n" for e in lines))
+
+
+def marked_copy():
+    """A copy of the paper results where a21's analysis is marked dirty, and a18's simulation too, with the
+    committed record of a replay that matched it (make record-replays, from its committed audit-a18.md): the
+    paper campaign's dirty-tree runs are run again from clean builds, so the audit's ways of settling one are
+    tested on copies."""
+    copy = os.path.join(tempfile.mkdtemp(), "paper")
+    shutil.copytree(os.path.join(root, "data", "results", "paper"), copy)
+    mark_dirty(copy, "a21", "analyse")
+    mark_dirty(copy, "a18", "simulate")
+    subprocess.run([sys.executable, "-m", "pipeline.provenance.committed", "record-replays", copy,
+                    os.path.join(copy, "audit-a18.md")], check=True, capture_output=True, cwd=root)
+    return copy
+
+
+# An analysis from a dirty tree settled by its tables made again, a simulation by its recorded replay.
+done = subprocess.run(audit + ["--results", marked_copy(), "--no-figures"], capture_output=True, text=True, cwd=root)
+for line in ("| a21 | analyse | yes | its tables made again here |", "| a18 | simulate | yes | replayed before to a match"):
+    assert line in done.stdout, (line, done.stdout[-3000:] + done.stderr[-2000:])
+copy = marked_copy()
 with open(os.path.join(copy, "fits-main", "fits.csv"), "a") as f:
     f.write("an_added_row,1,0,,\n")
 summary = os.path.join(copy, "a21", "summary.csv")
