@@ -112,7 +112,7 @@ set_tests_properties(campaign_exit_status PROPERTIES TIMEOUT 300)
 # A hung simulation (no output, no CPU): killed by the segment's watchdog and resumed; one that always
 # hangs failed after three resumes; a paused one (SIGSTOP) left alone.
 add_test(NAME campaign_watchdog_resumes_a_hung_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/campaign_watchdog_check.py ${CMAKE_BINARY_DIR})
-set_tests_properties(campaign_watchdog_resumes_a_hung_run PROPERTIES TIMEOUT 600)
+set_tests_properties(campaign_watchdog_resumes_a_hung_run PROPERTIES TIMEOUT 300)
 # campaign-commit killed half-way: the committed directory as it was.
 add_test(NAME campaign_commit_whole_or_nothing COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/commit_staging_check.py)
 # Edited committed results: named and refused by their readers, read on purpose with --accept-edited.

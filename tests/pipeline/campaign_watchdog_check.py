@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """A campaign's watchdog (pipeline/campaign/watchdog.py): a simulation that hangs, writing nothing and
 using no CPU (as a team of threads asleep in a wait that missed its wake-up did, docs/reliability.md),
-is killed once silent for --silent seconds and resumed from its checkpoint, and the run finishes; one
-that hangs every time is failed after three resumes, not retried until the deadline; one stopped with
-SIGSTOP (paused for `make bench`) is left alone. On the smoke preset's periodic_y group (one run), with a
+is killed once silent for --silent seconds, its segment exits 76, and the next one resumes the run to
+its end; in a campaign, one that hangs every time is resumed three times, then failed, not retried until
+the deadline; one stopped with SIGSTOP (paused for `make bench`) is left alone. On the smoke preset's periodic_y group (one run), with a
 flatchute-sim that hangs at its first start(s) and is the real one after. Run by CTest: argument the
 build directory."""
 import os
@@ -43,16 +43,21 @@ def run_campaign(binaries, work):
                            "--silent", "3"], cwd=root, capture_output=True, text=True, timeout=900)
 
 
-# Hangs at its first two starts: killed twice, then the run finishes.
-fake, starts = hanging_build(2)
+# A segment whose simulation hangs: killed, exit 76 (HUNG); the next segment resumes it, and it finishes.
+# (Segments, not a campaign: a campaign analyses the finished run, which makes `programs` in its build.)
+fake, starts = hanging_build(1)
 work = tempfile.mkdtemp()
-done = run_campaign(fake, work)
-out = done.stdout + done.stderr
-assert done.returncode == 0, (done.returncode, out)
-assert out.count("[watchdog] pbc_a6: hung") == 2, out
-assert os.path.isfile(os.path.join(work, "runs", "smoke", "pbc_a6", "finished.txt")), out
-assert os.path.isfile(os.path.join(work, "results", "smoke", "pbc_a6", "summary.csv")), out
-assert len(open(starts).read().split()) == 3, open(starts).read()
+segment = [sys.executable, "-m", "pipeline.campaign", "segment", "--preset", "smoke", "--run", "pbc_a6", "--build",
+           fake, "--work", work, "--data", work, "--silent", "3"]
+hung = subprocess.run(segment, cwd=root, capture_output=True, text=True, timeout=300)
+assert hung.returncode == 76, (hung.returncode, hung.stdout, hung.stderr)
+assert "[watchdog] pbc_a6: hung (no output and" in hung.stdout and "hung, killed by the watchdog, to be resumed" in hung.stdout, hung.stdout
+log = open(os.path.join(work, "runs", "smoke", "pbc_a6.log")).read()
+assert "[watchdog] pbc_a6: hung" in log, log
+resumed = subprocess.run(segment, cwd=root, capture_output=True, text=True, timeout=600)
+assert resumed.returncode == 0, (resumed.returncode, resumed.stdout, resumed.stderr)
+assert os.path.isfile(os.path.join(work, "runs", "smoke", "pbc_a6", "finished.txt")), resumed.stdout
+assert len(open(starts).read().split()) == 2, open(starts).read()
 
 # Hangs at every start: failed after its fourth start (three resumes), the campaign exits 1.
 fake, starts = hanging_build(99)
@@ -80,4 +85,4 @@ for _ in range(12):
     time.sleep(0.5)
 assert watch.killed, "a silent, idle simulation was not called hung"
 parent.wait()
-print("watchdog: 2 hangs resumed and finished; an always-hanging run failed after 3 resumes; a paused one left alone")
+print("watchdog: a hung segment killed (exit 76) and resumed to the end; an always-hanging run failed after 3 resumes; a paused one left alone")
