@@ -71,7 +71,9 @@ def segment(preset, run, length=None, threads=1, until=None, silent=SILENT):
                     print(note, flush=True)
                     break
             time.sleep(0.05 if end is not None else 0.5)
-        rc = HUNG if watch.killed and p.wait() != 0 else p.wait()
+        rc = p.wait()
+        if watch.killed and rc != 0:
+            rc = HUNG
         signal.pthread_sigmask(signal.SIG_BLOCK, stops)  # held from here on, as in step.py: nothing left to stop
     t1 = last_time(series)
     log_speed(preset, run, t0, t1, time.time() - started)
