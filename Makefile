@@ -19,9 +19,9 @@ $(BUILD)/CMakeCache.txt:
 build: $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
-## programs: only the programs (flatchute-sim, -analyze, -fit, -export): what figures, campaigns and audits run
+## programs: only the programs (flatchute-sim, -analyze, -fit, -bond-order, -export): what figures, campaigns and audits run
 programs: $(BUILD)/CMakeCache.txt
-	cmake --build $(BUILD) -j $(JOBS) --target flatchute-sim flatchute-analyze flatchute-fit flatchute-export
+	cmake --build $(BUILD) -j $(JOBS) --target flatchute-sim flatchute-analyze flatchute-fit flatchute-bond-order flatchute-export
 
 ## deps: install the Debian packages the build needs
 deps:

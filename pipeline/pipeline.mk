@@ -155,17 +155,27 @@ EXPLANATIONS := data/results/$(PRESET)/explanations.toml
 # The paper's table also gains what the sensitivity campaign measured on each row (its committed runs,
 # data/sensitivity-questions.toml; pipeline/report/sensitivity_verdicts.py).
 SENSITIVITY := $(if $(filter paper,$(PRESET)),$(wildcard data/results/sensitivity/*/summary.csv))
+LOCAL_ORDER := data/results/local-order.csv
 ## check-published: every claim of the paper against ours (data/results/PRESET/check-published.md, docs/check.md)
 # Through the event log like every step: its exit status 1 (a row failed) is its verdict, not a failure.
 check-published: $(if $(CAMPAIGN_PART),figure-deps,figures)
 	$(STEP) --name check-published:$(PRESET) --ok-status 1 --in data/published.toml \
 	  $(foreach s,$(wildcard $(CHECK_DIR)/*/summary.csv) $(SENSITIVITY),--in $(s)) \
-	  $(if $(SENSITIVITY),--in data/sensitivity-questions.toml) --out $(CHECK_DIR)/check-published.md -- \
+	  $(if $(SENSITIVITY),--in data/sensitivity-questions.toml $(if $(wildcard $(LOCAL_ORDER)),--in $(LOCAL_ORDER))) --out $(CHECK_DIR)/check-published.md -- \
 	  $(PY) -m pipeline.report.check_published --results $(CHECK_DIR) --manifest $(RUNS_DIR)/manifest.csv \
 	  --published data/published.toml --markdown $(CHECK_DIR)/check-published.md $(EDITED_FLAG) \
 	  $(if $(wildcard $(EXPLANATIONS)),--explanations $(EXPLANATIONS)) \
 	  $(if $(SENSITIVITY),--sensitivity data/results/sensitivity data/runs/sensitivity/manifest.csv \
 	  data/sensitivity-questions.toml)
+
+# local-order: the local order (flatchute-bond-order) of the last snapshots of committed runs simulated on
+# this machine, RUNS="WORK/runs/PRESET/RUN ..." (each snapshot checked against the run's logged SHA-256),
+# into one table that the check's crystallisation claim reads (docs/analysis.md, "Local order").
+## local-order: crystal-like fractions of committed runs' snapshots (RUNS=run directories; docs/analysis.md)
+local-order: programs
+	@test -n "$(RUNS)" || { echo 'make local-order: RUNS="WORK/runs/PRESET/RUN ..." (run directories with snapshots)' >&2; exit 2; }
+	$(STEP) --name local-order --out $(LOCAL_ORDER) -- \
+	  $(PY) -m pipeline.report.local_order --build $(BUILD) --out $(LOCAL_ORDER) $(RUNS)
 
 # audit: a committed campaign (data/results/PRESET) on any clone: its trace, every derived file made
 # again, and REPLAY=NAME,... (default: the cheapest runs, about 10 minutes; none) simulated again from
@@ -200,7 +210,7 @@ verify:
 	$(if $(wildcard data/results/$(PRESET)),$(PY) -m pipeline.provenance.committed verify data/results/$(PRESET))
 	$(if $(wildcard $(EVENTS)),$(PY) -m pipeline.provenance.audit --log $(EVENTS) --build $(BUILD) --work $(WORK) --verify-only)
 
-.PHONY: runs simulations figures figure-deps figures-so-far sensitivity-figures check-published audit record-replays verify
+.PHONY: runs simulations figures figure-deps figures-so-far sensitivity-figures check-published local-order audit record-replays verify
 
 # bench: flatchute against LAMMPS on the paper's channel (docs/performance.md). BASELINE=DIR: a build
 # of other code (its bin/flatchute-sim) timed beside ours in every round, for a change's before and after.

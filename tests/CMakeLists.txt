@@ -12,6 +12,7 @@ add_executable(flatchute_tests
   unit/test_determinism.cpp
   unit/test_team.cpp
   unit/test_analysis.cpp
+  unit/test_bond_order.cpp
   unit/test_fits.cpp
   unit/test_bench_tools.cpp
   unit/test_lammps_variant.cpp
@@ -102,6 +103,8 @@ add_test(NAME sensitivity_spread_figure COMMAND /usr/bin/python3 ${CMAKE_SOURCE_
   --sensitivity ${CMAKE_SOURCE_DIR}/data/results/sensitivity --sensitivity-manifest ${CMAKE_SOURCE_DIR}/data/runs/sensitivity/manifest.csv
   --questions ${CMAKE_SOURCE_DIR}/data/sensitivity-questions.toml --out ${CMAKE_BINARY_DIR}/test-scratch/spread)
 add_test(NAME sensitivity_verdicts COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/sensitivity_verdicts_check.py ${CMAKE_SOURCE_DIR})
+# make local-order: snapshots checked against their run's logged hashes, then flatchute-bond-order.
+add_test(NAME local_order_table COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/local_order_check.py ${CMAKE_BINARY_DIR})
 # A preset's run, group and preset names: a plain name or refused before anything is written.
 add_test(NAME preset_names_refused COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/preset_names_check.py)
 # make help: every .PHONY target with its one line.

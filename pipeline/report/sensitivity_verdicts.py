@@ -19,11 +19,13 @@ A sweep's θ_min is the onset (pipeline/report/onset.py) of the group's own runs
 group extends its sweep), judged against the paper's range as the table judges θ_min.
 """
 import math
+import os
 import re
 import tomllib
 
+from pipeline import ROOT
 from pipeline.report.onset import onset
-from pipeline.results import Results
+from pipeline.results import Results, records
 
 NUMBER = re.compile(r"[-+]?\d+(?:\.\d*)?(?:e[-+]?\d+)?")
 
@@ -148,7 +150,7 @@ class Verdicts:
             self.claim_words[quantity] = CLAIM_WORDS[spec.get("test")]
             for name, angle, summary in ((n, a, s) for n, a, s in runs if s is not None):
                 if spec.get("test") == "ordered":
-                    self.note(quantity, f"{name} ({angle:g}°)", "claim", *self.ordered(summary, angle, spec))
+                    self.note(quantity, f"{name} ({angle:g}°)", "claim", *self.ordered(name, summary, angle, spec))
                     continue
                 refs = self.realisations(angle, spec["against"])
                 like = [label for label, r in refs if self.same_state(summary, r)]
@@ -160,27 +162,54 @@ class Verdicts:
     def realisations(self, angle, against):
         """[(label, summary)]: the paper campaign's run at `angle` (seed 1), and with "realisations" the
         seeds groups' runs there too."""
+        return [(label, s) for label, _, s in self.realisation_runs(angle, against)]
+
+    def realisation_runs(self, angle, against):
+        """[(label, run name, summary)] of realisations(angle, against)."""
         at = lambda a: round(a) == round(angle)
-        refs = [("seed 1", s) for _, _, a, s in self.paper.group("main") if at(a)]
+        refs = [("seed 1", n, s) for n, _, a, s in self.paper.group("main") if at(a)]
         if against == "realisations":
-            refs += [(spec["label"], s) for g, spec in self.groups.items() if spec["kind"] == "realisation" and
-                     spec["stands_for"] == "main" for _, _, a, s in self.sens.group(g) if at(a)]
+            refs += [(spec["label"], n, s) for g, spec in self.groups.items() if spec["kind"] == "realisation" and
+                     spec["stands_for"] == "main" for n, _, a, s in self.sens.group(g) if at(a)]
         return refs
 
-    def ordered(self, s, angle, spec):
-        """(what was measured, status) of the test that a run's packing is ordered (crystallised blocks):
-        its bulk packing fraction ν̄ above random close packing (`close_packing`: no disordered packing of
-        nearly equal spheres is denser), or the layering of its bulk ν(z) `layering_factor` times the
-        largest of the realisations at its angle (crystal planes through the bulk, not only at the base)."""
-        refs = self.realisations(angle, "realisations")
+    def ordered(self, name, s, angle, spec):
+        """(what was measured, status) of the test that a run's packing is ordered (crystallised blocks).
+        With the local order of its snapshots and of a realisation's at its angle (`local_order`, made by
+        `make local-order`): its interior crystal-like fraction at least `crystal_excess` above the
+        realisations'. Without: its bulk packing fraction ν̄ above random close packing (`close_packing`: no
+        disordered packing of nearly equal spheres is denser), or the layering of its bulk ν(z)
+        `layering_factor` times the largest of the realisations at its angle (crystal planes through the
+        bulk, not only at the base)."""
+        runs = self.realisation_runs(angle, "realisations")
+        refs, order = [(label, r) for label, _, r in runs], self.local_order(spec)
+        known = [(label, order[r]) for label, r, _ in runs if r in order]
+        if name in order and known:
+            most = max(known, key=lambda x: x[1])
+            ordered = order[name] >= most[1] + spec["crystal_excess"]
+            return (f"interior crystal-like fraction {order[name]:.3f} ({most[0]}: {most[1]:.3f}; "
+                    f"{spec['local_order']}): {'ordered' if ordered else 'not ordered'}"), "pass" if ordered else "FAIL"
         nu, layers = s["bulk_packing_fraction"][0], s["layering"][0]
         most = max(r["layering"][0] for _, r in refs) if refs else math.nan
         ordered = nu > spec["close_packing"] or layers >= spec["layering_factor"] * most
+        local = f"; interior crystal-like fraction {order[name]:.3f}, none of a realisation at {angle:g}°" \
+            if name in order else ""
         seen = (f"ν̄ {nu:.3f}, layering {layers:.3f} (the {len(refs)} realisations: ν̄ "
                 f"{min(r['bulk_packing_fraction'][0] for _, r in refs):.3f}–{max(r['bulk_packing_fraction'][0] for _, r in refs):.3f}, "
-                f"layering up to {most:.3f}): {'ordered' if ordered else 'not ordered'}") if refs else \
-            f"ν̄ {nu:.3f}, layering {layers:.3f}: {'ordered' if ordered else 'not ordered'} (no realisation at {angle:g}°)"
+                f"layering up to {most:.3f}){local}: {'ordered' if ordered else 'not ordered'}") if refs else \
+            f"ν̄ {nu:.3f}, layering {layers:.3f}{local}: {'ordered' if ordered else 'not ordered'} (no realisation at {angle:g}°)"
         return seen, "pass" if ordered else "FAIL"
+
+    def local_order(self, spec):
+        """run name -> mean interior crystal-like fraction of its snapshots in the table `local_order`
+        (a path from the project's root; none when the spec names none or the table is absent)."""
+        path = os.path.join(ROOT, spec["local_order"]) if "local_order" in spec else None
+        if not path or not os.path.exists(path):
+            return {}
+        fractions = {}
+        for r in records(path):
+            fractions.setdefault(r["run"], []).append(float(r["interior_crystal_fraction"]))
+        return {run: sum(v) / len(v) for run, v in fractions.items()}
 
     def same_state(self, s, r):
         """Whether run s is in the state of run r: the same regime label and, flowing, μ̂_W within the

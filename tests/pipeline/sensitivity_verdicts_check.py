@@ -10,7 +10,9 @@
    claim holds when every run agrees with one, fails (naming the runs) when some run does not (the
    crystallisation claim holds when some run is ordered); on the
    committed campaigns every committed run of the claim's groups is judged; a run's packing is ordered
-   when its ν̄ exceeds close packing or its bulk layering is twice the realisations' largest.
+   when its interior crystal-like fraction (the local-order table) is 0.1 above the realisations' at its
+   angle, or without those when its ν̄ exceeds close packing or its bulk layering is twice the
+   realisations' largest.
 Run by CTest: sensitivity_verdicts_check.py SOURCE_DIR."""
 import os
 import sys
@@ -70,14 +72,30 @@ assert v.verdict("c1", "", "untested").startswith("**fails** (1 of 2 runs as a r
 assert v.verdict("c2", "", "untested") == "**holds** (1 of 1 runs as a realisation): r1 (16°) layered: as seed 1 (1 run to come: r3)"
 v.claim_words["c1"] = CLAIM_WORDS["ordered"]  # crystallised blocks: some run suffices
 assert v.verdict("c1", "", "untested").startswith("**holds** (1 of 2 runs ordered)")
-# The ordered test: ν̄ above close packing, or the bulk's layering twice the realisations' largest.
+# The ordered test without a local-order table: ν̄ above close packing, or the bulk's layering twice the
+# realisations' largest.
 packing = lambda nu, layering: {"bulk_packing_fraction": (nu, 0.001, ""), "layering": (layering, 0.001, "")}
-v.realisations = lambda angle, against: [("seed 1", packing(0.60, 0.10)), ("seed 2", packing(0.61, 0.12))]
+v.realisation_runs = lambda angle, against: [("seed 1", "a16", packing(0.60, 0.10)), ("seed 2", "seed2_a16", packing(0.61, 0.12))]
 spec = {"close_packing": 0.64, "layering_factor": 2.0}
-assert v.ordered(packing(0.645, 0.10), 16, spec)[1] == "pass"  # denser than random close packing
-assert v.ordered(packing(0.62, 0.24), 16, spec)[1] == "pass"  # layered through the bulk: 2 × 0.12
-seen, status = v.ordered(packing(0.62, 0.23), 16, spec)
+assert v.ordered("r", packing(0.645, 0.10), 16, spec)[1] == "pass"  # denser than random close packing
+assert v.ordered("r", packing(0.62, 0.24), 16, spec)[1] == "pass"  # layered through the bulk: 2 × 0.12
+seen, status = v.ordered("r", packing(0.62, 0.23), 16, spec)
 assert status == "FAIL" and seen.endswith("layering up to 0.120): not ordered"), seen
+# With one: the run's interior crystal-like fraction (mean over its snapshots) against the realisations'
+# that the table has, whatever ν̄ and layering say; a run the table has without a realisation falls back.
+import tempfile  # noqa: E402
+with tempfile.TemporaryDirectory() as scratch:
+    table = os.path.join(scratch, "local-order.csv")
+    with open(table, "w") as f:
+        f.write("# units: -,-,1\nrun,snapshot,interior_crystal_fraction\n"
+                "a16,s1,0.55\na16,s2,0.61\nr,s1,0.70\nr,s2,0.69\nlow,s1,0.67\nalone,s1,0.9\n")
+    spec |= {"local_order": table, "crystal_excess": 0.1}  # an absolute path: os.path.join keeps it
+    seen, status = v.ordered("r", packing(0.60, 0.10), 16, spec)
+    assert status == "pass" and seen.startswith("interior crystal-like fraction 0.695 (seed 1: 0.580;"), seen
+    assert v.ordered("low", packing(0.645, 0.30), 16, spec)[1] == "FAIL"  # 0.67 < 0.58 + 0.1: ν̄ not read
+    v.realisation_runs = lambda angle, against: [("seed 1", "a21", packing(0.47, 0.01))]
+    seen, status = v.ordered("alone", packing(0.46, 0.015), 21, spec)
+    assert status == "FAIL" and "interior crystal-like fraction 0.900, none of a realisation at 21°" in seen, seen
 v = Verdicts(check, flowing, pub, paper, sens, os.path.join(root, "data", "sensitivity-questions.toml"))
 v.measure_claims()
 for key, spec in v.claims.items():
