@@ -1,12 +1,12 @@
 #!/usr/bin/python3
-"""make local-order RUNS="DIR ...": the local order (flatchute-bond-order) of runs' last snapshots, one table.
+"""make local-order RUNS="DIR ...": the local order (flatchute-bond-order) of runs' snapshots, one table.
 
 Snapshots are not committed; each one read here must be one the committed run logged: its SHA-256
 among the outputs of the run's `simulate` events in data/results/PRESET/RUN/events.jsonl (a run
 simulated again by `make campaign RERUN=RUN` from its committed config and seed gives the same bytes).
 The table names every snapshot by that hash, so whoever replays the run can check each row.
 
-    local_order.py --build build --out data/results/local-order.csv [--last 4] RUN_DIR...
+    local_order.py --build build --out data/results/local-order.csv [--last N] RUN_DIR...
 """
 import argparse
 import csv
@@ -38,8 +38,9 @@ def committed_run(run_dir, results):
 
 
 def chosen_snapshots(run_dir, last):
-    """The run's last `last` snapshots in time order, and its pile (a stopped run's final state) when it has one."""
-    snapshots = sorted(glob.glob(os.path.join(run_dir, "snapshots", "snap_*.h5")))[-last:]
+    """The run's snapshots in time order (its last `last` only, when not 0), and its pile (a stopped run's
+    final state) when it has one."""
+    snapshots = sorted(glob.glob(os.path.join(run_dir, "snapshots", "snap_*.h5")))[-last if last else 0:]
     pile = os.path.join(run_dir, "pile.h5")
     return snapshots + ([pile] if os.path.exists(pile) else [])
 
@@ -77,11 +78,11 @@ def main():
     p.add_argument("--out", required=True, help="CSV table to write")
     p.add_argument("--results", default=os.path.join(ROOT, "data", "results"),
                    help="where the committed runs are, PRESET/RUN (default data/results)")
-    p.add_argument("--last", type=int, default=4, help="snapshots a run, its last (default 4), besides its pile")
+    p.add_argument("--last", type=int, default=0, help="snapshots a run, its last LAST (default 0: all), besides its pile")
     p.add_argument("--criteria", default="", help="options passed to flatchute-bond-order (e.g. '--cutoff 1.3')")
     args = p.parse_args()
-    if args.last < 1:
-        sys.exit("error: --last must be at least 1")
+    if args.last < 0:
+        sys.exit("error: --last must be 0 (every snapshot) or more")
     binary = os.path.join(args.build, "bin", "flatchute-bond-order")
     if not os.access(binary, os.X_OK):
         sys.exit(f"error: {binary} not found: make programs BUILD={args.build}")

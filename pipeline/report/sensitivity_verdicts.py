@@ -176,8 +176,8 @@ class Verdicts:
     def ordered(self, name, s, angle, spec):
         """(what was measured, status) of the test that a run's packing is ordered (crystallised blocks).
         With the local order of its snapshots and of a realisation's at its angle (`local_order`, made by
-        `make local-order`): its interior crystal-like fraction at least `crystal_excess` above the
-        realisations'. Without: its bulk packing fraction ν̄ above random close packing (`close_packing`: no
+        `make local-order`): its interior crystal-like fraction over its last `order_window` time units at
+        least `crystal_excess` above the realisations'. Without: its bulk packing fraction ν̄ above random close packing (`close_packing`: no
         disordered packing of nearly equal spheres is denser), or the layering of its bulk ν(z)
         `layering_factor` times the largest of the realisations at its angle (crystal planes through the
         bulk, not only at the base)."""
@@ -201,15 +201,17 @@ class Verdicts:
         return seen, "pass" if ordered else "FAIL"
 
     def local_order(self, spec):
-        """run name -> mean interior crystal-like fraction of its snapshots in the table `local_order`
-        (a path from the project's root; none when the spec names none or the table is absent)."""
+        """run name -> mean interior crystal-like fraction of its snapshots of the last `order_window` time
+        units in the table `local_order` (a path from the project's root; none when the spec names none or
+        the table is absent)."""
         path = os.path.join(ROOT, spec["local_order"]) if "local_order" in spec else None
         if not path or not os.path.exists(path):
             return {}
-        fractions = {}
+        rows = {}
         for r in records(path):
-            fractions.setdefault(r["run"], []).append(float(r["interior_crystal_fraction"]))
-        return {run: sum(v) / len(v) for run, v in fractions.items()}
+            rows.setdefault(r["run"], []).append((float(r["time"]), float(r["interior_crystal_fraction"])))
+        late = {run: [f for t, f in v if t >= max(t for t, _ in v) - spec["order_window"]] for run, v in rows.items()}
+        return {run: sum(v) / len(v) for run, v in late.items()}
 
     def same_state(self, s, r):
         """Whether run s is in the state of run r: the same regime label and, flowing, μ̂_W within the

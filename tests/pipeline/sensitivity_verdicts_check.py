@@ -87,9 +87,11 @@ import tempfile  # noqa: E402
 with tempfile.TemporaryDirectory() as scratch:
     table = os.path.join(scratch, "local-order.csv")
     with open(table, "w") as f:
-        f.write("# units: -,-,1\nrun,snapshot,interior_crystal_fraction\n"
-                "a16,s1,0.55\na16,s2,0.61\nr,s1,0.70\nr,s2,0.69\nlow,s1,0.67\nalone,s1,0.9\n")
-    spec |= {"local_order": table, "crystal_excess": 0.1}  # an absolute path: os.path.join keeps it
+        f.write("run,snapshot,time,interior_crystal_fraction\n# units: -,-,sqrt(D/g),1\n"
+                "a16,s0,100,0.1\na16,s1,400,0.55\na16,s2,600,0.61\nr,s1,0,0.70\nr,s2,50,0.69\nlow,s1,0,0.67\n"
+                "alone,s1,0,0.9\n")
+    # An absolute path (os.path.join keeps it); a16's row at t = 100 is older than its last 200 time units.
+    spec |= {"local_order": table, "crystal_excess": 0.1, "order_window": 200.0}
     seen, status = v.ordered("r", packing(0.60, 0.10), 16, spec)
     assert status == "pass" and seen.startswith("interior crystal-like fraction 0.695 (seed 1: 0.580;"), seen
     assert v.ordered("low", packing(0.645, 0.30), 16, spec)[1] == "FAIL"  # 0.67 < 0.58 + 0.1: ν̄ not read
