@@ -35,6 +35,6 @@ a.set(xlabel="t (sqrt(D/g))", ylabel="interior crystal-like fraction", ylim=(-0.
 b.set(xlabel="t (sqrt(D/g))", ylabel="mean q6")
 a.set_title("(a) grains with ≥ 7 solid-like bonds (d6 > 0.7)", fontsize=9)
 b.set_title("(b) Steinhardt q6 (fcc 0.575, hcp 0.485)", fontsize=9)
-b.legend(fontsize=6.5, loc="lower right", ncol=2)
+b.legend(fontsize=6.5, loc="upper right", ncol=2)
 fig.tight_layout()
 save(fig, args.out)

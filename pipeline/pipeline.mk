@@ -138,8 +138,9 @@ figures-so-far: programs figure-deps $(COMMITTED_VERIFIED)
 	  --out-dir data/results/$(PRESET)/figures -- \
 	  $(PY) -m pipeline.report.figures_so_far --preset $(PRESET) --build $(BUILD) --work $(WORK)
 
-## sensitivity-figures: the sensitivity campaign beside the paper's (seed spread, variants, θ_min by setup)
+## sensitivity-figures: the sensitivity campaign beside the paper's (seed spread, variants, θ_min by setup; local order)
 SPREAD_FIGURE := data/results/sensitivity/figures/spread
+LOCAL_ORDER_FIGURE := data/results/sensitivity/figures/local_order
 sensitivity-figures: figure-deps
 	@mkdir -p $(dir $(SPREAD_FIGURE))
 	$(STEP) --name sensitivity-figures --in data/sensitivity-questions.toml \
@@ -148,6 +149,10 @@ sensitivity-figures: figure-deps
 	  $(PY) paper_figures/sensitivity_spread.py --results data/results/paper --manifest data/runs/paper/manifest.csv \
 	  --sensitivity data/results/sensitivity --sensitivity-manifest data/runs/sensitivity/manifest.csv \
 	  --questions data/sensitivity-questions.toml --out $(SPREAD_FIGURE)
+	$(if $(wildcard $(LOCAL_ORDER)),$(STEP) --name local-order-figure --in $(LOCAL_ORDER) \
+	  --out $(LOCAL_ORDER_FIGURE).png --out $(LOCAL_ORDER_FIGURE).pdf -- \
+	  $(PY) paper_figures/local_order.py --table $(LOCAL_ORDER) \
+	  --manifest data/runs/paper/manifest.csv data/runs/sensitivity/manifest.csv --out $(LOCAL_ORDER_FIGURE))
 
 # check-published: the table on the screen and in RES_DIR/check-published.md, each FAIL explained by
 # data/results/PRESET/explanations.toml when it has a line for it.

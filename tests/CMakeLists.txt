@@ -103,6 +103,10 @@ add_test(NAME sensitivity_spread_figure COMMAND /usr/bin/python3 ${CMAKE_SOURCE_
   --sensitivity ${CMAKE_SOURCE_DIR}/data/results/sensitivity --sensitivity-manifest ${CMAKE_SOURCE_DIR}/data/runs/sensitivity/manifest.csv
   --questions ${CMAKE_SOURCE_DIR}/data/sensitivity-questions.toml --out ${CMAKE_BINARY_DIR}/test-scratch/spread)
 add_test(NAME sensitivity_verdicts COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/sensitivity_verdicts_check.py ${CMAKE_SOURCE_DIR})
+# The committed local-order table drawn (every run in it found in a manifest).
+add_test(NAME local_order_figure COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/paper_figures/local_order.py
+  --table ${CMAKE_SOURCE_DIR}/data/results/local-order.csv --manifest ${CMAKE_SOURCE_DIR}/data/runs/paper/manifest.csv
+  ${CMAKE_SOURCE_DIR}/data/runs/sensitivity/manifest.csv --out ${CMAKE_BINARY_DIR}/test-scratch/local_order)
 # make local-order: snapshots checked against their run's logged hashes, then flatchute-bond-order.
 add_test(NAME local_order_table COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/local_order_check.py ${CMAKE_BINARY_DIR})
 # A preset's run, group and preset names: a plain name or refused before anything is written.
