@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 #include "core/config.hpp"
@@ -29,6 +30,7 @@ OrderRow order_of(const Snapshot& s, const Config& c, const BondOrderCriteria& c
   diameter.insert(diameter.end(), s.base_grain_diameter.begin(), s.base_grain_diameter.end());
   const BondOrder b = bond_order(position, diameter, Channel::from(c), criteria);
   const std::size_t n = s.grain_count();
+  if (n == 0) throw std::runtime_error("the snapshot holds no grains");
   // The free surface: the height below which 99 % of the grain centres lie (a saltating grain does not move it).
   std::vector<double> z(n);
   for (std::size_t i = 0; i < n; ++i) z[i] = s.position[3 * i + 2];

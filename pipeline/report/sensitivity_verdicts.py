@@ -177,10 +177,10 @@ class Verdicts:
         """(what was measured, status) of the test that a run's packing is ordered (crystallised blocks).
         With the local order of its snapshots and of a realisation's at its angle (`local_order`, made by
         `make local-order`): its interior crystal-like fraction over its last `order_window` time units at
-        least `crystal_excess` above the realisations'. Without: its bulk packing fraction ν̄ above random close packing (`close_packing`: no
-        disordered packing of nearly equal spheres is denser), or the layering of its bulk ν(z)
-        `layering_factor` times the largest of the realisations at its angle (crystal planes through the
-        bulk, not only at the base)."""
+        least `crystal_excess` above the realisations'. Without: its bulk packing fraction ν̄ above random
+        close packing (`close_packing`: no disordered packing of nearly equal spheres is denser), or the
+        layering of its bulk ν(z) `layering_factor` times the largest of the realisations at its angle
+        (crystal planes through the bulk, not only at the base)."""
         runs = self.realisation_runs(angle, "realisations")
         refs, order = [(label, r) for label, _, r in runs], self.local_order(spec)
         known = [(label, order[r]) for label, r, _ in runs if r in order]
