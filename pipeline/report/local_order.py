@@ -4,7 +4,9 @@
 Snapshots are not committed; each one read here must be one the committed run logged: its SHA-256
 among the outputs of the run's `simulate` events in data/results/PRESET/RUN/events.jsonl (a run
 simulated again by `make campaign RERUN=RUN` from its committed config and seed gives the same bytes).
-The table names every snapshot by that hash, so whoever replays the run can check each row.
+The table names every snapshot by that hash, so whoever replays the run can check each row, and the
+commit of the flatchute-bond-order that measured it. An existing table keeps the rows of the runs not
+given this time: a run is measured once, while its work folder holds its snapshots.
 
     local_order.py --build build --out data/results/local-order.csv [--last N] RUN_DIR...
 """
@@ -22,7 +24,7 @@ from pipeline.results import records
 
 COLUMNS = [("preset", "-"), ("run", "-"), ("snapshot", "-"), ("sha256", "-"), ("time", "sqrt(D/g)"), ("grains", "1"),
            ("neighbours", "1"), ("q6", "1"), ("crystal_fraction", "1"), ("interior_grains", "1"),
-           ("interior_crystal_fraction", "1")]
+           ("interior_crystal_fraction", "1"), ("code_commit", "-")]
 
 
 def committed_run(run_dir, results):
@@ -45,7 +47,7 @@ def chosen_snapshots(run_dir, last):
     return snapshots + ([pile] if os.path.exists(pile) else [])
 
 
-def order_rows(binary, run_dir, results, last, criteria):
+def order_rows(binary, commit, run_dir, results, last, criteria):
     preset, name, committed = committed_run(run_dir, results)
     logged = logged_hashes([e for e in read_events(os.path.join(committed, "events.jsonl"))
                             if e.get("step", "").startswith("simulate:")], os.path.basename)
@@ -61,14 +63,32 @@ def order_rows(binary, run_dir, results, last, criteria):
         out = os.path.join(scratch, "order.csv")
         subprocess.run([binary, *files, "--out", out, *criteria], check=True, stdout=subprocess.DEVNULL)
         table = records(out)
-    return [{"preset": preset, "run": name, "snapshot": os.path.relpath(f, run_dir), "sha256": d, **r}
-            for f, d, r in zip(files, digests, table)]
+    return [{"preset": preset, "run": name, "snapshot": os.path.relpath(f, run_dir), "sha256": d, **r,
+             "code_commit": commit} for f, d, r in zip(files, digests, table)]
 
 
 def tool_commit(binary):
-    """The code_commit and code_dirty lines of flatchute-bond-order's --version, as one."""
-    version = subprocess.run([binary, "--version"], capture_output=True, text=True, check=True).stdout
-    return "; ".join(line for line in version.splitlines() if line.startswith(("code_commit", "code_dirty")))
+    """flatchute-bond-order's commit, short, with "-dirty" when it was built from a dirty tree."""
+    version = dict(line.split(": ", 1) for line in subprocess.run([binary, "--version"], capture_output=True, text=True,
+                                                                  check=True).stdout.splitlines() if ": " in line)
+    return version.get("code_commit", "unknown")[:12] + ("-dirty" if version.get("code_dirty") == "true" else "")
+
+
+def criteria_line(criteria):
+    return ("# criteria: flatchute-bond-order's defaults" + (f" with {criteria}" if criteria else "")
+            + " (docs/analysis.md, \"Local order\"); each snapshot by its SHA-256, as its run's events.jsonl logs it\n")
+
+
+def kept_rows(path, measured, criteria):
+    """The rows of an existing table at `path` whose runs are not among `measured` ((preset, run) pairs);
+    none when it was made with other criteria."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        if criteria_line(criteria) not in f.read():
+            print(f"{path}: made with other criteria: its rows are not kept", file=sys.stderr)
+            return []
+    return [r for r in records(path) if (r["preset"], r["run"]) not in measured]
 
 
 def main():
@@ -89,20 +109,22 @@ def main():
     for r in args.runs:
         if not os.path.isfile(os.path.join(r, "config.toml")):
             sys.exit(f"error: {r}: not a run directory (no config.toml)")
-    rows = [row for r in args.runs for row in order_rows(binary, r, args.results, args.last, args.criteria.split())]
+    commit = tool_commit(binary)
+    new = [row for r in args.runs for row in order_rows(binary, commit, r, args.results, args.last, args.criteria.split())]
+    rows = sorted(kept_rows(args.out, {(r["preset"], r["run"]) for r in new}, args.criteria) + new,
+                  key=lambda r: (r["preset"], r["run"], float(r["time"])))
     tmp = args.out + ".tmp"
     with open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=[c for c, _ in COLUMNS], extrasaction="ignore")
         w.writeheader()
         f.write("# format: flatchute-local-order v1 (the local order of committed runs' snapshots)\n"
-                f"# {tool_commit(binary)}\n"
-                f"# made by: python3 -m pipeline.report.local_order {' '.join(sys.argv[1:])}\n"
-                "# criteria: flatchute-bond-order's defaults" + (f" with {args.criteria}" if args.criteria else "")
-                + " (docs/analysis.md, \"Local order\"); each snapshot by its SHA-256, as its run's events.jsonl logs it\n"
+                f"# last made by: python3 -m pipeline.report.local_order {' '.join(sys.argv[1:])}\n"
+                + criteria_line(args.criteria) +
                 "# units:" + "".join(f" {c} [{u}];" for c, u in COLUMNS) + "\n")
         w.writerows(rows)
     os.replace(tmp, args.out)
-    print(f"{args.out}: {len(rows)} snapshots of {len(args.runs)} runs")
+    print(f"{args.out}: {len(new)} snapshots of {len(args.runs)} runs measured, {len(rows) - len(new)} rows of "
+          f"other runs kept")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """make local-order (pipeline/report/local_order.py): a run's last snapshots through flatchute-bond-order,
-one row each with its SHA-256 and the tool's numbers; a snapshot whose hash the committed run did not log
-is refused, naming the file, and nothing is written. Run by CTest: local_order_check.py BUILD_DIR."""
+one row each with its SHA-256 and the tool's numbers; a second run measured later joins the table, the
+first run's rows kept; a snapshot whose hash the committed run did not log is refused, naming the file,
+and nothing is written. Run by CTest: local_order_check.py BUILD_DIR."""
 import csv
 import hashlib
 import json
@@ -37,9 +38,19 @@ subprocess.run([os.path.join(build, "bin", "flatchute-bond-order"), *snapshots[-
                stdout=subprocess.DEVNULL)
 for mine, tool in zip(rows, records(direct)):
     assert all(mine[k] == tool[k] for k in tool), (mine, tool)
-assert all(r["preset"] == "test" and r["run"] == "r1" for r in rows)
+assert all(r["preset"] == "test" and r["run"] == "r1" and r["code_commit"] for r in rows)
 print(f"{len(rows)} snapshots, each with its logged SHA-256 and flatchute-bond-order's row "
       f"(crystal-like fraction {rows[-1]['crystal_fraction']})")
+
+# A second committed run (a copy: the same snapshots, logged for it too), measured on its own later.
+second = os.path.join(work, "runs", "test", "r2")
+shutil.copytree(run, second)
+shutil.copytree(committed, os.path.join(work, "results", "test", "r2"))
+subprocess.run(cmd[:-1] + ["--last", "0", second], check=True)
+both = records(out)
+assert [r["snapshot"] for r in both if r["run"] == "r1"] == [r["snapshot"] for r in rows], both
+assert len([r for r in both if r["run"] == "r2"]) == len(snapshots), both
+print(f"a run measured later joins the table: {len(both)} rows, the first run's kept")
 
 os.remove(out)
 with open(snapshots[-1], "ab") as f:
