@@ -273,13 +273,14 @@ campaign: programs runs
 campaign-status:
 	@$(call CAMPAIGN,status)
 # campaign-estimate: each run's particle-steps and hours and the makespan on CORES cores, predicted from
-# the paper campaign's measured runs (pipeline/campaign/cost.py; CHECK=1 also predicts each of those
-# from the others, against its cost.csv; MEASURED=1 each committed run of PRESET against its own).
+# the committed campaigns' measured runs (pipeline/campaign/cost.py; REFERENCE="DIR ..." other ones than the
+# paper and sensitivity campaigns; CHECK=1 also predicts each of those from the others, against its
+# cost.csv; MEASURED=1 each committed run of PRESET from the others, against its own).
 CORES ?= 2
-## campaign-estimate: each run's cost and the makespan on CORES cores, from the paper campaign's measured runs
+## campaign-estimate: each run's cost and the makespan on CORES cores, from the committed campaigns' measured runs
 campaign-estimate: runs
 	@$(PY) -m pipeline.campaign.cost --preset $(PRESET) --cores $(CORES) $(if $(CHECK),--check) \
-	  $(if $(MEASURED),--measured data/results/$(PRESET))
+	  $(if $(MEASURED),--measured data/results/$(PRESET)) $(if $(REFERENCE),--reference $(REFERENCE))
 ## campaign-commit: copy a campaign's finished runs and progress into data/ to be committed
 # Logged, not replayed: what it copies are the runs, whose own events.jsonl `make audit` traces and replays.
 campaign-commit:

@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """make campaign-estimate PRESET=NAME [CORES=2]: each run's cost and the campaign's makespan, predicted
-from a committed campaign's measured runs (docs/performance.md, "The cost model").
+from the committed campaigns' measured runs (docs/performance.md, "What a campaign costs").
 
-Each run of the preset is matched to its analog among the reference campaign's committed runs (the
-same side walls, base, holdup, friction and polydispersity if there is one, then the nearest angle):
+Each run of the preset is matched to its analog among the reference campaigns' committed runs (the paper
+and sensitivity campaigns: the same side walls, base, cell, holdup, friction, polydispersity and start if
+there is one, then the nearest angle):
 - its simulated time is the analog's (capped by the run's own run.duration, or its fixed averaging
   start + window); an analog that stopped is replayed under the current stop rule on its committed
   series (at rest over the rest interval: sim/average/steady_state.hpp);
@@ -14,7 +15,8 @@ same side walls, base, holdup, friction and polydispersity if there is one, then
 The makespan is that of the campaign's schedule on CORES cores (one run a core; once none waits, a freed
 core goes to the run with the most left, as a second thread: SECOND_THREAD faster), longest first beside the
 preset-order schedule. `--check` predicts every reference run from the others (leave one out) under
-the rule the reference was made with, against its cost.csv.
+the rule the reference was made with, against its cost.csv; `--measured` each committed run of the preset
+from the references but itself.
 """
 import argparse
 import copy
@@ -29,12 +31,16 @@ from pipeline.campaign.stop_rule import REST_KINETIC_ENERGY, rest_interval
 from pipeline.results import read_summary, read_table, records
 
 REFERENCE = os.path.join(ROOT, "data", "results", "paper")
+#: The committed campaigns the model learns from: the paper campaign, and what the sensitivity campaign
+#: measured (its seeds, starts, cells and bases: runs the paper campaign has no analog of).
+REFERENCES = (REFERENCE, os.path.join(ROOT, "data", "results", "sensitivity"))
 # initial.kind = "settled": the drop settles on a level channel first, at rest after ≈ 35 time units
 # (a 6 × 8 D channel: 35.5; docs/model.md), taken as 40 at the run's speed.
 SETTLING = 40.0
 FORMER_REST = (1e-3, None)  # the rule the paper campaign ran with: 10⁻³ mgD over the steady-state interval
-MATCHED = (("geometry", "side_walls"), ("geometry", "base"), ("grains", "mass_holdup"),
-           ("contact.grain_grain", "friction"), ("contact.grain_wall", "friction"), ("grains", "polydispersity"))
+MATCHED = (("geometry", "side_walls"), ("geometry", "base"), ("geometry", "length"), ("geometry", "width"),
+           ("grains", "mass_holdup"), ("contact.grain_grain", "friction"), ("contact.grain_wall", "friction"),
+           ("grains", "polydispersity"), ("initial", "kind"))
 
 
 def table_of(config, dotted):
@@ -124,8 +130,9 @@ def predict(config, references, rule):
     if isinstance(start, (int, float)) and not isinstance(start, bool):
         t = start + get(config, "averaging", "window", 500.0)
     t = min(t, get(config, "run", "duration"))
-    if get(config, "initial", "kind", "drop") == "settled":
-        t += SETTLING  # the settle on a level channel comes first
+    settled = lambda c: get(c, "initial", "kind", "drop") == "settled"
+    if settled(config) and not settled(ref.config):
+        t += SETTLING  # the settle on a level channel comes first (a settled analog's cost has its own)
     steps = round(t / get(config, "integration", "dt", 1e-4))
     particle_steps = n * steps
     return n, t, particle_steps, particle_steps / ref.cost["particle_steps_per_second"] / 3600, ref.name
@@ -162,23 +169,29 @@ def makespan(hours, cores):
     return schedule(sorted(hours, reverse=True)), schedule(hours)
 
 
-def references_of(directory):
-    return [Reference(os.path.join(directory, d)) for d in sorted(os.listdir(directory))
-            if os.path.exists(os.path.join(directory, d, "cost.csv"))]
+def references_of(*directories):
+    """The committed runs with a cost.csv of each of `directories` (those that exist), in order."""
+    return [Reference(os.path.join(directory, d)) for directory in directories if os.path.isdir(directory)
+            for d in sorted(os.listdir(directory)) if os.path.exists(os.path.join(directory, d, "cost.csv"))]
 
 
-def predictions(preset, references, rule=None):
-    """(run, grains, simulated time, particle-steps, run-hours, analog) of every run of the preset."""
+def predictions(preset, references, rule=None, itself=None):
+    """(run, grains, simulated time, particle-steps, run-hours, analog) of every run of the preset; with
+    `itself` (a committed campaign's results of the preset), each run predicted from the references but its
+    own committed run there."""
     runs_dir = os.path.join(ROOT, "data", "runs", preset)
     names = [r["name"] for r in records(os.path.join(runs_dir, "manifest.csv"))]
     base = references[0].config
-    return [(name, *predict(resolved(os.path.join(runs_dir, f"{name}.toml"), base), references, rule)) for name in names]
+    own = (lambda name: os.path.join(os.path.abspath(itself), name)) if itself else (lambda name: None)
+    return [(name, *predict(resolved(os.path.join(runs_dir, f"{name}.toml"), base),
+                            [r for r in references if os.path.abspath(r.directory) != own(name)], rule))
+            for name in names]
 
 
 def model_hours_left(preset, runs):
     """{run: run-hours left by the model} for `runs` of a campaign (a Preset), what each has simulated
     already (its series) taken off; {} when there is no committed campaign to go by."""
-    references = references_of(REFERENCE) if os.path.isdir(REFERENCE) else []
+    references = references_of(*REFERENCES)
     if not references:
         return {}
     predicted = {r[0]: (r[4], r[2]) for r in predictions(preset.name, references)}
@@ -234,7 +247,7 @@ def against_measured(preset, references, measured_dir):
     by_name = {r.name: r for r in references}
     totals = {"all": [0.0, 0.0, 0], "same": [0.0, 0.0, 0]}
     left_out = []
-    for name, _, _, _, hours, ref in predictions(preset, references):
+    for name, _, _, _, hours, ref in predictions(preset, references, itself=measured_dir):
         path = os.path.join(measured_dir, name, "cost.csv")
         if not os.path.exists(path):
             continue
@@ -273,17 +286,18 @@ def committed_cost(preset):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--preset", help="the preset to estimate (data/runs/PRESET/)")
-    ap.add_argument("--reference", default=REFERENCE,
-                    help="a committed campaign's results (each run's config.toml, cost.csv, summary.csv, series.csv)")
+    ap.add_argument("--reference", nargs="+", default=list(REFERENCES),
+                    help="committed campaigns' results (each run's config.toml, cost.csv, summary.csv, series.csv); "
+                         "default: the paper and sensitivity campaigns")
     ap.add_argument("--cores", type=int, default=2, help="cores for the makespan (one run per core)")
     ap.add_argument("--former-stop-rule", action="store_true", help="the stop rule the paper campaign ran with")
     ap.add_argument("--check", action="store_true", help="predict each reference run from the others")
     ap.add_argument("--measured", help="a committed campaign of --preset (data/results/PRESET): each of its runs' "
                     "prediction against its cost.csv")
     args = ap.parse_args()
-    references = references_of(args.reference)
+    references = references_of(*args.reference)
     if not references:
-        sys.exit(f"error: {args.reference} holds no committed run with a cost.csv")
+        sys.exit(f"error: {' '.join(args.reference)}: no committed run with a cost.csv")
     if args.check:
         check(references)
     if args.preset:

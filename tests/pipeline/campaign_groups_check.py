@@ -25,7 +25,7 @@ except SystemExit as e:
     assert "no group nope" in str(e) and "bumpy" in str(e), e
 # Longest first by the cost model: no run is predicted longer than the one before it.
 order = longest_first(preset, preset.runs)
-hours = {r[0]: r[4] for r in cost.predictions("smoke", cost.references_of(cost.REFERENCE))}
+hours = {r[0]: r[4] for r in cost.predictions("smoke", cost.references_of(*cost.REFERENCES))}
 assert sorted(order) == sorted(preset.runs)
 assert all(hours[a] >= hours[b] for a, b in zip(order, order[1:])), [(r, hours[r]) for r in order]
 print(f"GROUPS: {bumpy} of the bumpy group, {both} of two, an unknown group refused; longest first: {order}")
