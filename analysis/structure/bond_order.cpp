@@ -55,9 +55,7 @@ Bonds find_bonds(const std::vector<double>& p, const std::vector<double>& d, con
         for (int x : axis_cells(cx[i], nx, true))
           for (std::uint32_t j : cell[(static_cast<std::size_t>(z) * ny + y) * nx + x]) {
             if (j == i) continue;
-            const double dx = Channel::nearest(p[3 * j] - p[3 * i], box.length);
-            const double dy_raw = p[3 * j + 1] - p[3 * i + 1];
-            const double dy = box.periodic_y ? Channel::nearest(dy_raw, box.width) : dy_raw;
+            const double dx = box.dx(p[3 * j] - p[3 * i]), dy = box.dy(p[3 * j + 1] - p[3 * i + 1]);
             const double dz = p[3 * j + 2] - p[3 * i + 2];
             const double r = std::sqrt(dx * dx + dy * dy + dz * dz), bond = 0.5 * cutoff * (d[i] + d[j]);
             if (r >= bond || r == 0) continue;

@@ -79,7 +79,7 @@ TEST_CASE("Grains placed at random are not crystal-like, and their neighbours ar
   for (std::size_t i = 0; i < d.size(); ++i) {
     int brute = 0;
     for (std::size_t j = 0; j < d.size(); ++j) {
-      const double dx = Channel::nearest(p[3 * j] - p[3 * i], box.length), dy = p[3 * j + 1] - p[3 * i + 1],
+      const double dx = box.dx(p[3 * j] - p[3 * i]), dy = box.dy(p[3 * j + 1] - p[3 * i + 1]),
                    dz = p[3 * j + 2] - p[3 * i + 2];
       brute += j != i && std::sqrt(dx * dx + dy * dy + dz * dz) < 0.5 * criteria.cutoff * (d[i] + d[j]);
     }
