@@ -62,7 +62,15 @@ SIM_PROGRESS ?= --progress-every 30
 SIM := $(BUILD)/bin/flatchute-sim
 ANALYZE := $(BUILD)/bin/flatchute-analyze
 FIT := $(BUILD)/bin/flatchute-fit
+# A campaign's programs stay the build it started with until its runs finish (docs/reproducibility.md):
+# what it runs through Make (a finished run's analysis, campaign-commit's fits) passes PROGRAMS=pinned,
+# which takes the binaries as they are instead of rebuilding them from a tree that may have changed since.
+ifeq ($(PROGRAMS),pinned)
+$(SIM) $(ANALYZE) $(FIT):
+	@echo "error: $@ is missing, and PROGRAMS=pinned takes the build as it is: make programs BUILD=$(BUILD) first" >&2; exit 1
+else
 $(SIM) $(ANALYZE) $(FIT): programs
+endif
 
 # Run descriptions, regenerated when the preset changes (files are rewritten only if they differ, so that
 # a run whose description is the same is not redone; runs.mk is touched, so that it is newer than the preset).

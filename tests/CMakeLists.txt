@@ -95,6 +95,8 @@ add_test(NAME campaign_schedule COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tes
 set_tests_properties(campaign_schedule PROPERTIES TIMEOUT 120)
 # make figures with part of a preset's results committed (stops, points to the campaign) and with all.
 add_test(NAME make_figures_from_committed_results COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/make_messages.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+# A campaign's programs are the build as it is (PROGRAMS=pinned), never rebuilt mid-campaign.
+add_test(NAME pinned_programs COMMAND ${CMAKE_SOURCE_DIR}/tests/pipeline/pinned_programs.sh ${CMAKE_SOURCE_DIR})
 # θ_min of a sweep, or the bound a one-sided sweep gives, against the paper's range.
 add_test(NAME theta_min_bounds COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pipeline/onset_check.py)
 # The sensitivity campaign's verdicts on the paper's rows, and its stand-ins checked in place of the paper's runs.

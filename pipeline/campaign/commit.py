@@ -183,7 +183,7 @@ def make_committed(preset):
     """make, drawing from the committed results (data/results/PRESET) as on any machine: nothing is
     simulated or analysed again."""
     return ["make", "--no-print-directory", f"PRESET={preset.name}", f"BUILD={preset.build}", f"WORK={preset.work}",
-            f"RES_DIR={preset.committed_results}", "COMMITTED=1"]
+            f"RES_DIR={preset.committed_results}", "COMMITTED=1", "PROGRAMS=pinned"]
 
 
 def commit_fits(preset):

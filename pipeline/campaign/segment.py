@@ -30,7 +30,7 @@ def log_speed(preset, run, t0, t1, seconds):
 
 def analyse(preset, run):
     subprocess.run(["make", "--no-print-directory", f"PRESET={preset.name}", f"BUILD={preset.build}",
-                    f"WORK={preset.work}", os.path.join(preset.results, run, "summary.csv")], cwd=ROOT, check=False)
+                    f"WORK={preset.work}", "PROGRAMS=pinned", os.path.join(preset.results, run, "summary.csv")], cwd=ROOT, check=False)
 
 
 def analyse_finished(preset):

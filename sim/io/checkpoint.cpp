@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "core/version.hpp"
 #include "integrate/simulation.hpp"
 #include "io/averages_file.hpp"
 #include "io/contact_histories.hpp"
@@ -160,6 +161,19 @@ void refuse_other_config(const std::string& stored_toml, const Config& config, c
                                 "config (only run.duration and run.stop_when_averaged may change). The requested config has:{}", path, list));
 }
 
+//! A run goes on with the engine it started with: another engine version takes other steps, and the run
+//! would be two engines' halves (docs/reproducibility.md). Checkpoints written before the version was
+//! recorded are of version 1.
+void refuse_other_engine(const h5::File& f, const std::string& path) {
+  const std::int64_t written = f.has_attribute("/", "engine_version") ? f.attribute_int("/", "engine_version") : 1;
+  if (written == engine_version) return;
+  const std::string code = f.has_attribute("/", "code_commit") ? f.attribute_string("/", "code_commit") : "not recorded";
+  throw ConfigError(fmt::format("{}: written by engine version {} (code {}), and this build is engine version {}, whose "
+                                "steps differ: the run cannot go on bit for bit. Resume it with a build of the commit its series.csv "
+                                "names (engine version {}), or rerun it without --resume",
+                                path, written, code, engine_version, written));
+}
+
 }  // namespace
 
 void write_checkpoint(const std::string& path, const Simulation& sim, std::int64_t series_bytes,
@@ -180,6 +194,7 @@ Restart read_checkpoint(const std::string& path, const Config& config, Schedule 
   auto f = h5::File::open(path);
   if (!f.has_attribute("/", "format") || f.attribute_string("/", "format") != "flatchute-checkpoint")
     throw h5::Error(fmt::format("{}: not a flatchute checkpoint", path));
+  refuse_other_engine(f, path);
   Restart r;
   r.config_toml = f.attribute_string("/", "config");
   refuse_other_config(r.config_toml, config, path);

@@ -14,8 +14,10 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <hdf5.h>
 
 #include "app/run.hpp"
+#include "core/version.hpp"
 #include "helpers.hpp"
 #include "integrate/simulation.hpp"
 #include "average/steady_state.hpp"
@@ -332,6 +334,18 @@ TEST_CASE("a run resumed from a checkpoint gives the bytes of one that never sto
   }
 }
 
+namespace {
+//! Rewrites a file's root attribute engine_version, as an older or newer build would have written it.
+void set_engine_version(const std::filesystem::path& path, std::int64_t version) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  REQUIRE(file >= 0);
+  const hid_t attr = H5Aopen(file, "engine_version", H5P_DEFAULT);
+  REQUIRE(attr >= 0);
+  CHECK(H5Awrite(attr, H5T_NATIVE_INT64, &version) >= 0);
+  H5Aclose(attr), H5Fclose(file);
+}
+}  // namespace
+
 TEST_CASE("a finished run can be extended with --resume and a longer duration", "[determinism]") {
   Config c = channel({});
   const auto straight = test::scratch_dir("long"), extended = test::scratch_dir("extended");
@@ -365,6 +379,14 @@ TEST_CASE("a finished run can be extended with --resume and a longer duration", 
   other.angle_deg = 22;
   CHECK_THROWS_WITH(run_simulation(other, extended.string(), {.resume = true, .progress = false}),
                     Catch::Matchers::Contains("another configuration"));
+  // So is a resume by another engine version (the checkpoint's attribute rewritten), and the run is left as it was.
+  set_engine_version(extended / "checkpoint.h5", engine_version + 1);
+  const auto before = test::tree_bytes(extended);
+  CHECK_THROWS_WITH(run_simulation(c, extended.string(), {.resume = true, .progress = false}),
+                    Catch::Matchers::Contains(fmt::format("written by engine version {} (code {}), and this build is "
+                                                          "engine version {}", engine_version + 1, code_commit(),
+                                                          engine_version)));
+  CHECK(test::tree_bytes(extended) == before);
 }
 
 TEST_CASE("a run that stopped can go on past its stop with --resume, the steps before it unchanged", "[determinism]") {
