@@ -380,9 +380,9 @@ def inverse_rows(table, pub, points, by_angle):
             table.add(f"⟨I⟩ at {a}° from the paper's {name} law at its μ", paper, (i, ie), f"the interval ± 2σ ({inv['figure']})",
                       ok, steady=c.steady(s))
     q = pub["mu_i_18"]
-    k = [j for j, a in enumerate(np.round(points["angle_deg"])) if a == q["angle"]]
-    if k:
-        i, mu = points["inertial_number"][k[0]], points["effective_friction"][k[0]]
+    s = by_angle.get(q["angle"])  # the run's own ⟨I⟩ and μ (the fit's point of that angle): a stand-in's when substituted
+    if s is not None:
+        i, mu = s["mean_inertial_number"][0], s["effective_friction"][0]
         near = {n: c.i_of_mu(mu, m[n]["mu_s"], m[n]["mu_2"], m[n]["I_0"]) for n in ("convective", "unidirectional")}
         gap = {n: abs(i - v) if math.isfinite(v) else math.inf for n, v in near.items()}
         table.add(f"⟨I⟩ at {q['angle']}° on the convective law", "nearer the convective law",

@@ -100,7 +100,8 @@ class Verdicts:
             runs = [(n, a, s) for n, g, a, s in self.sens.runs if g == group and s is not None]
             waiting = [n for n, g, a, s in self.sens.runs if g == group and s is None]
             target = spec["stands_for"]
-            angle_rows = (lambda a: [f"regime at {a}°", f"μ̂_W at {a}°", f"kinetic energy at {a}° (mgD)"]) \
+            angle_rows = (lambda a: [f"regime at {a}°", f"μ̂_W at {a}°", f"kinetic energy at {a}° (mgD)",
+                                     f"⟨I⟩ at {a}° on the convective law"]) \
                 if target == "main" else (lambda a: [r for r in self.sweeps[target].get("rows", []) if f" at {a}°" in r])
             for name, angle, summary in runs:
                 got = self.rows_of(replaced(self.paper, target, [(name, angle, summary)]))

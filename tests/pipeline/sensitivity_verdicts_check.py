@@ -4,7 +4,7 @@
    moved (only a variant does), robust (neither), holds / varies (the row passes; every stand-in too /
    not), pending (nothing committed yet), the realisations' mean and spread;
 2. on the committed campaigns, a stand-in is checked in place of the paper's run: the 17° row lists
-   seed 2's own μ̂_W (its committed summary), and a periodic cell's θ_min is the onset of its own sweep;
+   seed 2's own μ̂_W (its committed summary), the 18° ⟨I⟩ row seed 2's own ⟨I⟩, and a periodic cell's θ_min is the onset of its own sweep;
 3. a claim the paper preset cannot test: a run agrees with a realisation when its regime label is the
    same and, flowing, μ̂_W lies within Table II's ±0.005 plus two standard errors of the difference; the
    claim holds when every run agrees with one, fails (naming the runs) when some run does not (the
@@ -52,6 +52,10 @@ listed = dict((label, ours) for label, kind, ours, status in v.seen["μ̂_W at 1
 assert listed["seed 2"].startswith(f"{seed2[0]:.4g}"), (listed, seed2)
 paper17 = read_summary(os.path.join(paper.dir, "a17", "summary.csv"))["wall_friction"]
 assert f"{paper17[0]:.4g}" not in listed["seed 2"], "seed 2's row shows the paper run's value"
+# The ⟨I⟩ row of 18° reads the stand-in's own ⟨I⟩ (not the main fit's point of seed 1).
+inertial = read_summary(os.path.join(sens.dir, "seed2_a18", "summary.csv"))["mean_inertial_number"]
+listed18 = dict((label, ours) for label, kind, ours, status in v.seen["⟨I⟩ at 18° on the convective law"])
+assert listed18["seed 2"].startswith(f"⟨I⟩ {inertial[0]:.3f}"), (listed18, inertial)
 cells = [x for x in v.seen["θ_min, periodic y (°): the paper's small periodic cell"] if x[0] == "periodic cell L = W = 10 D"]
 committed = sorted(round(a) for n, g, a, s in sens.runs if g == "cell10" and s is not None)
 assert cells and cells[0][2].endswith(f"(runs at {committed[0]}–{committed[-1]}°)"), (cells, committed)
