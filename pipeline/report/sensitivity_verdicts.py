@@ -23,6 +23,8 @@ import os
 import re
 import tomllib
 
+import numpy as np
+
 from pipeline import ROOT
 from pipeline.report.onset import onset
 from pipeline.results import Results, records
@@ -30,12 +32,18 @@ from pipeline.results import Results, records
 NUMBER = re.compile(r"[-+]?\d+(?:\.\d*)?(?:e[-+]?\d+)?")
 
 
+# The fit tables with a row per run (flatchute-fit: each run's Bagnold fit, its point of μ(⟨I⟩)): a
+# stand-in's rows are its own, from its group's fits; the sweep-wide fits (the laws) stay the paper's.
+PER_RUN_FITS = ("bagnold", "mu_i_points")
+
+
 class Substituted(Results):
     """The paper's results with some runs replaced: `runs` as Results.runs; a run's tables are read from
-    the directory of the results it came from (one cache for every substitution)."""
+    the directory of the results it came from (one cache for every substitution), its per-run fit rows
+    from its own group's fits (`own_group`: run name -> its group in its own campaign)."""
 
-    def __init__(self, paper, runs, home, cache):
-        self.dir, self.runs, self._home, self._tables = paper.dir, runs, home, cache
+    def __init__(self, paper, runs, home, cache, own_group):
+        self.dir, self.runs, self._home, self._tables, self._own = paper.dir, runs, home, cache, own_group
 
     def table(self, run, name):
         return Results.table(self._home[run], run, name)
@@ -44,7 +52,24 @@ class Substituted(Results):
         return self._home[None].fits(group)
 
     def fit_table(self, group, name):
-        return self._home[None].fit_table(group, name)
+        paper = self._home[None]
+        table = paper.fit_table(group, name)
+        if table is None or name not in PER_RUN_FITS:
+            return table
+        for run, g, angle, _ in self.runs:
+            if g == group and self._home[run] is not paper:
+                table = with_rows_of(table, self._home[run].fit_table(self._own[run], name), angle)
+        return table
+
+
+def with_rows_of(table, other, angle):
+    """`table` (column -> array, a row per run by angle_deg) with its rows at `angle` replaced by `other`'s
+    there (none when `other` has none: the stand-in's fit left it out, e.g. a pile at rest)."""
+    keep = np.round(table["angle_deg"]) != round(angle)
+    take = np.round(other["angle_deg"]) == round(angle) if other is not None else np.zeros(0, bool)
+    rows = {k: np.concatenate([v[keep], other[k][take] if other is not None else v[:0]]) for k, v in table.items()}
+    order = np.argsort(rows["angle_deg"], kind="stable")
+    return {k: v[order] for k, v in rows.items()}
 
 
 def replaced(paper, group, runs, whole=False):
@@ -82,6 +107,7 @@ class Verdicts:
         self.pub, self.paper, self.sens = pub, paper, sensitivity
         self.groups, self.sweeps, self.claims = q["group"], q["sweep"], q.get("claim", {})
         self.home = {r[0]: paper for r in paper.runs} | {r[0]: sensitivity for r in sensitivity.runs} | {None: paper}
+        self.own_group = {r[0]: r[1] for r in paper.runs + sensitivity.runs}
         self.cache = {}
         self.seen = {}  # quantity -> [(label, kind, ours, status)]
         self.pending = {}  # quantity -> [run names to come]
@@ -89,7 +115,7 @@ class Verdicts:
 
     def rows_of(self, runs):
         """check() with `runs` in place of the paper's: {quantity: (ours, status)}."""
-        table = self.check(self.pub, Substituted(self.paper, runs, self.home, self.cache))
+        table = self.check(self.pub, Substituted(self.paper, runs, self.home, self.cache, self.own_group))
         return {r[0]: (r[2], r[4]) for r in table.rows}
 
     def note(self, quantity, label, kind, ours, status):
@@ -101,7 +127,9 @@ class Verdicts:
             waiting = [n for n, g, a, s in self.sens.runs if g == group and s is None]
             target = spec["stands_for"]
             angle_rows = (lambda a: [f"regime at {a}°", f"μ̂_W at {a}°", f"kinetic energy at {a}° (mgD)",
-                                     f"⟨I⟩ at {a}° on the convective law"]) \
+                                     f"⟨I⟩ at {a}° on the convective law", f"A/A_pred at {a}°",
+                                     f"V_s fitted against measured at {a}°"] +
+                          [f"⟨I⟩ at {a}° from the paper's {law} law at its μ" for law in ("unidirectional", "convective")]) \
                 if target == "main" else (lambda a: [r for r in self.sweeps[target].get("rows", []) if f" at {a}°" in r])
             for name, angle, summary in runs:
                 got = self.rows_of(replaced(self.paper, target, [(name, angle, summary)]))

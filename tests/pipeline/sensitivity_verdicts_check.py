@@ -4,7 +4,8 @@
    moved (only a variant does), robust (neither), holds / varies (the row passes; every stand-in too /
    not), pending (nothing committed yet), the realisations' mean and spread;
 2. on the committed campaigns, a stand-in is checked in place of the paper's run: the 17° row lists
-   seed 2's own μ̂_W (its committed summary), the 18° ⟨I⟩ row seed 2's own ⟨I⟩, and a periodic cell's θ_min is the onset of its own sweep;
+   seed 2's own μ̂_W (its committed summary), the 18° ⟨I⟩ row seed 2's own ⟨I⟩, the 17° A/A_pred row its
+   own Bagnold fit (its group's fits: a stand-in's per-run fit rows replace the paper run's), and a periodic cell's θ_min is the onset of its own sweep;
 3. a claim the paper preset cannot test: a run agrees with a realisation when its regime label is the
    same and, flowing, μ̂_W lies within Table II's ±0.005 plus two standard errors of the difference; the
    claim holds when every run agrees with one, fails (naming the runs) when some run does not (the
@@ -40,6 +41,17 @@ assert v.verdict("e", "x", "FAIL") == "pending (1 run to come: seed2_a18)"
 assert v.verdict("f", "x", "FAIL") == ""
 print("verdicts: branch, moved, robust, holds, varies, pending as stated")
 
+# A stand-in's per-run fit rows replace the paper's at its angle; none when its fit has none there.
+import numpy as np  # noqa: E402
+from pipeline.report.sensitivity_verdicts import with_rows_of  # noqa: E402
+paper_fit = {"angle_deg": np.array([14.0, 16.0, 17.0]), "A": np.array([1.0, 2.0, 3.0])}
+own_fit = {"angle_deg": np.array([16.0, 18.0]), "A": np.array([20.0, 40.0])}
+got = with_rows_of(paper_fit, own_fit, 16)
+assert list(got["angle_deg"]) == [14, 16, 17] and list(got["A"]) == [1, 20, 3], got
+got = with_rows_of(paper_fit, {"angle_deg": np.array([18.0]), "A": np.array([40.0])}, 16.2)
+assert list(got["angle_deg"]) == [14, 17] and list(got["A"]) == [1, 3], got
+assert list(with_rows_of(paper_fit, None, 17)["A"]) == [1, 2]
+
 with open(os.path.join(root, "data", "published.toml"), "rb") as f:
     pub = tomllib.load(f)
 paper = Results(os.path.join(root, "data", "results", "paper"), os.path.join(root, "data", "runs", "paper", "manifest.csv"))
@@ -56,6 +68,14 @@ assert f"{paper17[0]:.4g}" not in listed["seed 2"], "seed 2's row shows the pape
 inertial = read_summary(os.path.join(sens.dir, "seed2_a18", "summary.csv"))["mean_inertial_number"]
 listed18 = dict((label, ours) for label, kind, ours, status in v.seen["⟨I⟩ at 18° on the convective law"])
 assert listed18["seed 2"].startswith(f"⟨I⟩ {inertial[0]:.3f}"), (listed18, inertial)
+# A per-run fit row (the run's Bagnold fit) is the stand-in's own, from its group's fits.
+from pipeline.results import read_table  # noqa: E402
+bag = read_table(os.path.join(sens.dir, "fits-seed2", "bagnold.csv"))
+ratio = bag["A_ratio"][[round(a) for a in bag["angle_deg"]].index(17)]
+listed_a = dict((label, ours) for label, kind, ours, status in v.seen["A/A_pred at 17°"])
+assert listed_a["seed 2"].startswith(f"{ratio:.4g}"), (listed_a, ratio)
+main17 = read_table(os.path.join(paper.dir, "fits-main", "bagnold.csv"))["A_ratio"]
+assert not any(listed_a["seed 2"].startswith(f"{x:.4g}") for x in main17), "seed 2's row shows a paper run's fit"
 cells = [x for x in v.seen["θ_min, periodic y (°): the paper's small periodic cell"] if x[0] == "periodic cell L = W = 10 D"]
 committed = sorted(round(a) for n, g, a, s in sens.runs if g == "cell10" and s is not None)
 assert cells and cells[0][2].endswith(f"(runs at {committed[0]}–{committed[-1]}°)"), (cells, committed)
