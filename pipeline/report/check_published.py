@@ -66,9 +66,10 @@ def measured(fn, *args):
 
 
 def each(table, quantity, paper, tolerance, runs, measure, passes, shown):
-    """One row for a claim about several runs: ours lists every run's value; it passes when every run
-    does, and is missing when no run can be measured. `measure(name, angle, summary)` → value or None."""
-    values = [(a, s, measured(measure, n, a, s)) for n, _, a, s in runs]
+    """One row for a claim about several flows: ours lists every flowing run's value (a pile at rest is no
+    flow the claim is about); it passes when every run does, and is missing when no run can be measured.
+    `measure(name, angle, summary)` → value or None."""
+    values = [(a, s, measured(measure, n, a, s)) for n, _, a, s in runs if flowing(s)]
     values = [(a, s, v) for a, s, v in values if v is not None]
     if not values:
         table.add(quantity, paper, None, tolerance, None)
@@ -412,7 +413,7 @@ def transition_rows(table, pub, res, by_angle):
         r2 = measured(c.r_squared, points["inertial_number"][ks], points["packing_fraction"][ks]) if len(ks) > 2 else None
         table.add(f"ν̄(⟨I⟩) {name}: decreasing, linear", f"slope < 0, R² ≥ {nl['r2']}",
                   None if r2 is None else f"slope {slope:.3g}, R² {r2:.3f}", nl["figure"],
-                  None if r2 is None else slope < 0 and r2 >= nl["r2"])
+                  None if r2 is None or not math.isfinite(slope) else slope < 0 and r2 >= nl["r2"])
     dev = pub["deviator"]["maximum"]
     devs = [s["deviator_relative_difference"][0] for s in by_angle.values() if flowing(s)]
     table.add("max |γ̇| vs deviator (tests ∂_z of the width-averaged v_z)", f"< {dev}", max(devs) if devs else None,

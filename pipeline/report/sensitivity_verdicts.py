@@ -40,7 +40,8 @@ PER_RUN_FITS = ("bagnold", "mu_i_points")
 class Substituted(Results):
     """The paper's results with some runs replaced: `runs` as Results.runs; a run's tables are read from
     the directory of the results it came from (one cache for every substitution), its per-run fit rows
-    from its own group's fits (`own_group`: run name -> its group in its own campaign)."""
+    from its own group's fits (`own_group`: run name -> its group in its own campaign); a run without a
+    summary has none."""
 
     def __init__(self, paper, runs, home, cache, own_group):
         self.dir, self.runs, self._home, self._tables, self._own = paper.dir, runs, home, cache, own_group
@@ -49,16 +50,20 @@ class Substituted(Results):
         return Results.table(self._home[run], run, name)
 
     def fits(self, group):
-        return self._home[None].fits(group)
+        """A sweep's fitted laws: the paper's, unless a stand-in is among its runs (then none: the laws were
+        fitted to the paper's runs, and are not fitted again here)."""
+        paper = self._home[None]
+        return {} if any(g == group and self._home[run] is not paper for run, g, _, _ in self.runs) else paper.fits(group)
 
     def fit_table(self, group, name):
         paper = self._home[None]
         table = paper.fit_table(group, name)
         if table is None or name not in PER_RUN_FITS:
             return table
-        for run, g, angle, _ in self.runs:
-            if g == group and self._home[run] is not paper:
-                table = with_rows_of(table, self._home[run].fit_table(self._own[run], name), angle)
+        for run, g, angle, summary in self.runs:
+            if g == group and (summary is None or self._home[run] is not paper):  # taken away, or a stand-in
+                own = None if summary is None else self._home[run].fit_table(self._own[run], name)
+                table = with_rows_of(table, own, angle)
         return table
 
 
@@ -91,9 +96,10 @@ def state(s):
     return label if label == "stopped" else f"{label}, μ̂_W {mu:.3f} ± {error:.3f}"
 
 
-def first_number(text):
+def row_value(text):
+    """The number a row reads (its first), or None: none in it, or one per angle ("14°: …; 15°: …")."""
     m = NUMBER.search(text or "")
-    return float(m.group()) if m else None
+    return float(m.group()) if m and "°:" not in text else None
 
 
 class Verdicts:
@@ -143,6 +149,22 @@ class Verdicts:
                     self.pending.setdefault(quantity, []).append(name)
             if target != "main":
                 self.measure_sweep(group, spec, runs, waiting)
+            elif runs:
+                self.measure_across_angles(spec, runs, angle_rows)
+
+    def measure_across_angles(self, spec, runs, angle_rows):
+        """The rows of the side-wall sweep that read several angles (monotonic trends, ranges, the
+        transition), with all of a group's runs in place of the paper's at their angles: noted for the rows
+        that read those angles (they change when the paper's runs there are taken away), not the per-angle
+        rows (read run by run above) nor those of the sweep's fitted laws (not refitted: untested here)."""
+        angles = {round(a) for _, a, _ in runs}
+        single = {q for a in angles for q in angle_rows(a)}
+        base = self.rows_of(self.paper.runs)
+        without = self.rows_of([(n, g, a, None if g == "main" and round(a) in angles else s) for n, g, a, s in self.paper.runs])
+        got = self.rows_of(replaced(self.paper, "main", runs))
+        for quantity, (ours, status) in got.items():
+            if quantity not in single and without.get(quantity) != base.get(quantity) and status.split()[0] not in ("missing", "untested"):
+                self.note(quantity, spec["label"], spec["kind"], ours, status)
 
     def measure_sweep(self, group, spec, runs, waiting):
         sweep = self.sweeps[spec["stands_for"]]
@@ -282,7 +304,7 @@ class Verdicts:
         variants = [x for x in seen if x[1] == "variant"]
         parts = []
         if real:
-            values = [v for v in (first_number(x[2]) for x in real) if v is not None]
+            values = [v for v in (row_value(x[2]) for x in real) if v is not None]
             spread = ""
             if len(values) == len(real) and len(values) >= 2:
                 mean = sum(values) / len(values)

@@ -105,11 +105,13 @@ table.add("q", 1, 1.0, "", True, steady=False)
 table.add("q2", 1, 2.0, "", False, steady=False)
 assert [r[4] for r in table.rows] == ["pass (not steady)", "FAIL (not steady)"]
 assert table.count("pass") == 1 and table.count("FAIL") == 1
-steady_s = dict(SUMMARY)
-runs = [("a19", "main", 19.0, steady_s), ("a20", "main", 20.0, dict(SUMMARY, steady=(0, 0, "")))]
+flows = dict(SUMMARY, regime=(0, 0, "convective"))
+runs = [("a19", "main", 19.0, flows), ("a20", "main", 20.0, dict(flows, steady=(0, 0, ""))),
+        ("a21", "main", 21.0, dict(flows, regime=(0, 0, "stopped")))]  # a pile at rest: no flow the claim is about
 table = cp.Table()
 cp.each(table, "claim", "> 0", "", runs, lambda n, a, s: a - 19.5, lambda v: v > 0, lambda v: f"{v:+.1f}")
 assert table.rows[0][4] == "FAIL (not steady)" and "fails at 19°" in table.rows[0][2], table.rows[0]
+assert "21°" not in table.rows[0][2], table.rows[0]
 
 # The roll claim checks the sense: a pair of the opposite sense fails, the paper's passes.
 _, passes, _ = cp.CLAIM_TESTS["rolls"]

@@ -5,7 +5,8 @@
    not), pending (nothing committed yet), the realisations' mean and spread;
 2. on the committed campaigns, a stand-in is checked in place of the paper's run: the 17° row lists
    seed 2's own μ̂_W (its committed summary), the 18° ⟨I⟩ row seed 2's own ⟨I⟩, the 17° A/A_pred row its
-   own Bagnold fit (its group's fits: a stand-in's per-run fit rows replace the paper run's), and a periodic cell's θ_min is the onset of its own sweep;
+   own Bagnold fit (its group's fits: a stand-in's per-run fit rows replace the paper run's), a row that
+   reads several angles is read with the whole group in place (not the sweep's fitted laws), and a periodic cell's θ_min is the onset of its own sweep;
 3. a claim the paper preset cannot test: a run agrees with a realisation when its regime label is the
    same and, flowing, μ̂_W lies within Table II's ±0.005 plus two standard errors of the difference; the
    claim holds when every run agrees with one, fails (naming the runs) when some run does not (the
@@ -39,6 +40,8 @@ assert v.verdict("d", "layered", "pass").startswith("**holds**")
 assert v.verdict("a", "0.30", "pass").startswith("**varies**")
 assert v.verdict("e", "x", "FAIL") == "pending (1 run to come: seed2_a18)"
 assert v.verdict("f", "x", "FAIL") == ""
+v.seen["g"] = [("seed 2", "realisation", "14°: +0.92 D; 15°: +0.88 D", "pass")]  # a value per angle: no mean
+assert "mean" not in v.verdict("g", "14°: +0.97 D; 15°: +0.88 D", "pass")
 print("verdicts: branch, moved, robust, holds, varies, pending as stated")
 
 # A stand-in's per-run fit rows replace the paper's at its angle; none when its fit has none there.
@@ -76,6 +79,13 @@ listed_a = dict((label, ours) for label, kind, ours, status in v.seen["A/A_pred 
 assert listed_a["seed 2"].startswith(f"{ratio:.4g}"), (listed_a, ratio)
 main17 = read_table(os.path.join(paper.dir, "fits-main", "bagnold.csv"))["A_ratio"]
 assert not any(listed_a["seed 2"].startswith(f"{x:.4g}") for x in main17), "seed 2's row shows a paper run's fit"
+# The rows that read several angles, with a whole group in place of the paper's runs: seed 4's slow 16°
+# makes μ̂_W fall from 14° to 16°; the laws fitted over the sweep are not refitted, so not read; a row
+# that does not read the group's angles (21–23° only) is not read either.
+across = dict((label, (ours, status)) for label, kind, ours, status in v.seen["μ̂_W never decreases with θ"])
+assert across["seed 4"][0].startswith("least step -") and across["seed 4"][1].startswith("FAIL"), across
+assert "seed 2" not in dict((x[0], x) for x in v.seen.get("μ(I) convective mu_s", [])), v.seen.get("μ(I) convective mu_s")
+assert "seed 2" not in dict((x[0], x) for x in v.seen.get("not yet steady after 3 m (21–23°)", []))
 cells = [x for x in v.seen["θ_min, periodic y (°): the paper's small periodic cell"] if x[0] == "periodic cell L = W = 10 D"]
 committed = sorted(round(a) for n, g, a, s in sens.runs if g == "cell10" and s is not None)
 assert cells and cells[0][2].endswith(f"(runs at {committed[0]}–{committed[-1]}°)"), (cells, committed)
