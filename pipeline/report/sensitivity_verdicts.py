@@ -33,7 +33,7 @@ NUMBER = re.compile(r"[-+]?\d+(?:\.\d*)?(?:e[-+]?\d+)?")
 
 
 # The fit tables with a row per run (flatchute-fit: each run's Bagnold fit, its point of μ(⟨I⟩)): a
-# stand-in's rows are its own, from its group's fits; the sweep-wide fits (the laws) stay the paper's.
+# stand-in's rows are its own, from its group's fits. The laws fitted over a sweep are not fitted again.
 PER_RUN_FITS = ("bagnold", "mu_i_points")
 
 
@@ -115,6 +115,7 @@ class Verdicts:
         self.home = {r[0]: paper for r in paper.runs} | {r[0]: sensitivity for r in sensitivity.runs} | {None: paper}
         self.own_group = {r[0]: r[1] for r in paper.runs + sensitivity.runs}
         self.cache = {}
+        self.paper_rows = None  # the paper campaign's own rows (rows_of its runs), once needed
         self.seen = {}  # quantity -> [(label, kind, ours, status)]
         self.pending = {}  # quantity -> [run names to come]
         self.claim_words = {}  # quantity -> CLAIM_WORDS of its test
@@ -159,7 +160,9 @@ class Verdicts:
         rows (read run by run above) nor those of the sweep's fitted laws (not refitted: untested here)."""
         angles = {round(a) for _, a, _ in runs}
         single = {q for a in angles for q in angle_rows(a)}
-        base = self.rows_of(self.paper.runs)
+        if self.paper_rows is None:
+            self.paper_rows = self.rows_of(self.paper.runs)
+        base = self.paper_rows
         without = self.rows_of([(n, g, a, None if g == "main" and round(a) in angles else s) for n, g, a, s in self.paper.runs])
         got = self.rows_of(replaced(self.paper, "main", runs))
         for quantity, (ours, status) in got.items():

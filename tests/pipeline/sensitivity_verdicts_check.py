@@ -6,7 +6,8 @@
 2. on the committed campaigns, a stand-in is checked in place of the paper's run: the 17° row lists
    seed 2's own μ̂_W (its committed summary), the 18° ⟨I⟩ row seed 2's own ⟨I⟩, the 17° A/A_pred row its
    own Bagnold fit (its group's fits: a stand-in's per-run fit rows replace the paper run's), a row that
-   reads several angles is read with the whole group in place (not the sweep's fitted laws), and a periodic cell's θ_min is the onset of its own sweep;
+   reads several angles is read with the whole group in place (not the sweep's fitted laws), and a
+   periodic cell's θ_min is the onset of its own sweep;
 3. a claim the paper preset cannot test: a run agrees with a realisation when its regime label is the
    same and, flowing, μ̂_W lies within Table II's ±0.005 plus two standard errors of the difference; the
    claim holds when every run agrees with one, fails (naming the runs) when some run does not (the
