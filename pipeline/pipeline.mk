@@ -147,8 +147,9 @@ figures-so-far: programs figure-deps $(COMMITTED_VERIFIED)
 	  $(PY) -m pipeline.report.figures_so_far --preset $(PRESET) --build $(BUILD) --work $(WORK)
 
 ## sensitivity-figures: the sensitivity campaign beside the paper's (seed spread, variants, θ_min by setup; local order)
-SPREAD_FIGURE := data/results/sensitivity/figures/spread
-LOCAL_ORDER_FIGURE := data/results/sensitivity/figures/local_order
+SENSITIVITY_FIGURES ?= data/results/sensitivity/figures
+SPREAD_FIGURE := $(SENSITIVITY_FIGURES)/spread
+LOCAL_ORDER_FIGURE := $(SENSITIVITY_FIGURES)/local_order
 sensitivity-figures: figure-deps
 	@mkdir -p $(dir $(SPREAD_FIGURE))
 	$(STEP) --name sensitivity-figures --in data/sensitivity-questions.toml \

@@ -35,6 +35,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import time
 
 from pipeline import ROOT
 from pipeline.provenance import committed
@@ -135,6 +136,10 @@ def rederive_run(binaries, run_dir, scratch, source=None):
     events = logged(run_dir, "analyse:")
     if not events:
         return "not re-derived", "no analyse event in its log"
+    left_out = os.path.join(run_dir, "averages.txt")  # commit.py's note on averages too large to commit
+    if source is None and os.path.exists(left_out) and not os.path.exists(os.path.join(run_dir, "window.h5")):
+        with open(left_out) as f:
+            return "not re-derived", f"{f.read().split('. ')[0]}; only a replay checks its tables"
     command = events[-1]["command"]
     options = command[command.index("--window"):command.index("--window") + 2] if "--window" in command else []
     out = os.path.join(scratch, "analysis", os.path.basename(run_dir))
@@ -205,13 +210,21 @@ def rederive_check(preset, results, scratch):
     return ("check-published.md", "match" if same else "MISMATCH", "the same bytes" if same else "its rows differ")
 
 
+# A preset whose committed figures another Make target draws, and the variable that sends them elsewhere.
+FIGURE_TARGETS = {"sensitivity": ("sensitivity-figures", "SENSITIVITY_FIGURES")}
+
+
 def rederive_figures(preset, results, build, scratch):
-    """The committed figures drawn again by make figures from the committed results: the same bytes."""
+    """The committed figures drawn again by make figures (or the preset's own target) from the committed
+    results, into scratch: the same bytes."""
     committed_figures = os.path.join(results, "figures")
     if not os.path.isdir(committed_figures):
         return ("figures/", "not re-derived", "none committed")
+    target, where = FIGURE_TARGETS.get(preset, ("figures", None))
     drawn = subprocess.run(["make", "--no-print-directory", f"PRESET={preset}", f"BUILD={build}", f"WORK={scratch}",
-                            f"RES_DIR={results}", "COMMITTED=1", "figures"], cwd=ROOT, capture_output=True, text=True)
+                            f"RES_DIR={results}", "COMMITTED=1", target]
+                           + ([f"{where}={os.path.join(scratch, 'figures', preset)}"] if where else []),
+                           cwd=ROOT, capture_output=True, text=True)
     if drawn.returncode != 0:
         return ("figures/", "not re-derived", (drawn.stderr.strip().splitlines() or ["?"])[-1][:200])
     pngs = sorted(f for f in os.listdir(committed_figures) if f.endswith(".png"))
@@ -234,6 +247,11 @@ def engine_binaries(build, commit):
         subprocess.run(["cmake", "--build", os.path.join(tree, "build"), "-j", str(os.cpu_count() or 2), "--target",
                         "flatchute-sim"], check=True, capture_output=True)
     return os.path.join(tree, "build", "bin")
+
+
+def progress(text):
+    """A line on the audit's progress (stderr: the report itself goes to stdout), flushed at once."""
+    print(f"[audit] {text}", file=sys.stderr, flush=True)
 
 
 def cheapest(results, runs, seconds=600):
@@ -363,8 +381,12 @@ def replay_runs(args, results, runs, binaries, scratch):
         else:
             # Kept replays by engine: one is resumed only by the engine that made it.
             kept = args.keep and os.path.join(os.path.abspath(args.keep), commit[:12] if commit else f"engine-version-{today}")
+            progress(f"replaying {run} ({chosen.index(run) + 1} of {len(chosen)}) from t = 0 with engine {engine} "
+                     f"on {args.threads} thread(s)")
+            start = time.time()
             verdict, detail = replay(engine_binaries(args.build, commit), os.path.join(results, run), scratch, args.threads,
                                      binaries, kept)
+            progress(f"{run}: {verdict} in {time.time() - start:.0f} s")
             if any("(dirty)" in c for c in commits):
                 detail += "; made from a dirty tree: replayed with a clean build of its engine version"
         replayed[run] = verdict
@@ -410,9 +432,12 @@ def main():
                                                                        for p, why in bad] + [""]
     lines += ["## 2. Re-derived from the committed files", "", "| file | result | detail |", "|---|---|---|"]
     verdicts, rederived = ["MISMATCH"] * len(bad), {}
+    progress(f"traced: {len(bad)} file(s) unexplained; re-deriving the tables of {len(runs)} runs")
     for run in runs:
         verdict, detail = rederived[run] = rederive_run(binaries, os.path.join(results, run), scratch)
         verdicts.append(verdict), lines.append(f"| {run}/ tables | {verdict} | {detail} |")
+    progress(f"tables: {sum(v == 'match' for v in verdicts[len(bad):])} of {len(runs)} match; re-deriving the fits, "
+             "check-published.md" + ("" if args.no_figures else " and the figures"))
     for name, verdict, detail in rederive_fits(binaries, args.preset, results, scratch) + \
             [rederive_check(args.preset, results, scratch)] + \
             ([] if args.no_figures else [rederive_figures(args.preset, results, args.build, scratch)]):

@@ -92,3 +92,23 @@ for name, versions in (("old", [None, None]), ("two", ["1", "2"]), ("new", ["2"]
 assert [a.run_engine_version(os.path.join(runs, n)) for n in ("old", "two", "new")] == [1, None, 2]
 assert a.engine_commit(1) is not None and a.engine_commit(99) is None
 print("a run is replayed with an engine of its own version: logged (1 before it was), several versions refused")
+
+# The sensitivity campaign's figures, drawn by their own target (make sensitivity-figures) into the
+# audit's scratch: the same bytes as committed, and a changed PNG named; its run whose averages were too
+# large to commit is "not re-derived", with the reason its averages.txt gives.
+sensitivity = os.path.join(root, "data", "results", "sensitivity")
+scratch = tempfile.mkdtemp()
+name, verdict, detail = a.rederive_figures("sensitivity", sensitivity, build, scratch)
+assert verdict == "match" and detail.endswith("PNGs the same bytes"), (verdict, detail)
+edited = os.path.join(tempfile.mkdtemp(), "sensitivity")
+shutil.copytree(os.path.join(sensitivity, "figures"), os.path.join(edited, "figures"))
+with open(os.path.join(edited, "figures", "spread.png"), "ab") as f:
+    f.write(b"\0")
+name, verdict, detail = a.rederive_figures("sensitivity", edited, build, tempfile.mkdtemp())
+assert verdict == "MISMATCH" and "spread.png" in detail, (verdict, detail)
+large = [d for d in os.listdir(sensitivity) if os.path.exists(os.path.join(sensitivity, d, "averages.txt"))]
+for run in large:
+    verdict, detail = a.rederive_run(os.path.join(build, "bin"), os.path.join(sensitivity, run), scratch)
+    assert verdict == "not re-derived" and "averages.h5 is not committed" in detail, (run, verdict, detail)
+print(f"the sensitivity figures made again by their own target (a changed PNG named); {len(large)} run(s) with averages "
+      "too large to commit reported with the reason")
