@@ -381,8 +381,8 @@ def replay_runs(args, results, runs, binaries, scratch):
         else:
             # Kept replays by engine: one is resumed only by the engine that made it.
             kept = args.keep and os.path.join(os.path.abspath(args.keep), commit[:12] if commit else f"engine-version-{today}")
-            progress(f"replaying {run} ({chosen.index(run) + 1} of {len(chosen)}) from t = 0 with engine {engine} "
-                     f"on {args.threads} thread(s)")
+            progress(f"replaying {run} ({[r for r in runs if r in chosen].index(run) + 1} of {len(chosen)}) "
+                     f"from t = 0 with engine {engine} on {args.threads} thread(s)")
             start = time.time()
             verdict, detail = replay(engine_binaries(args.build, commit), os.path.join(results, run), scratch, args.threads,
                                      binaries, kept)
