@@ -86,6 +86,10 @@ assert not any(listed_a["seed 2"].startswith(f"{x:.4g}") for x in main17), "seed
 across = dict((label, (ours, status)) for label, kind, ours, status in v.seen["μ̂_W never decreases with θ"])
 assert across["seed 4"][0].startswith("least step -") and across["seed 4"][1].startswith("FAIL"), across
 assert "seed 2" not in dict((x[0], x) for x in v.seen.get("μ(I) convective mu_s", [])), v.seen.get("μ(I) convective mu_s")
+# ν̄(⟨I⟩)'s row reads both the points (which a seed changes) and the sweep's fitted slope (not refitted):
+# not read, rather than a seed's points beside seed 1's slope.
+nu_row = "ν̄(⟨I⟩) unidirectional: decreasing, linear"
+assert "seed 2" not in dict((x[0], x) for x in v.seen.get(nu_row, [])), v.seen.get(nu_row)
 assert "seed 2" not in dict((x[0], x) for x in v.seen.get("not yet steady after 3 m (21–23°)", []))
 cells = [x for x in v.seen["θ_min, periodic y (°): the paper's small periodic cell"] if x[0] == "periodic cell L = W = 10 D"]
 committed = sorted(round(a) for n, g, a, s in sens.runs if g == "cell10" and s is not None)
