@@ -351,8 +351,9 @@ def dirty_tree_runs(results, runs, rederived, replayed):
                      f"{by or 'not yet: a replay from t = 0 that matches (make audit REPLAY=' + run + ')'} |")
     dirty = len(lines) - 5
     if not dirty:
-        return [], []
-    return lines, [f"**Made from a dirty tree: {dirty} runs, {dirty - len(unsettled)} settled"
+        return lines[:3] + ["No committed run's log names a step made from a dirty tree."], \
+            ["**Made from a dirty tree: no run.**"]
+    return lines, [f"**Made from a dirty tree: {dirty} run{'s' if dirty > 1 else ''}, {dirty - len(unsettled)} settled"
                    + (f"; not settled: {', '.join(unsettled)}" if unsettled else "") + ".**"]
 
 

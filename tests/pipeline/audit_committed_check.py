@@ -27,7 +27,10 @@ for row in ("| a21/ tables | match | to single precision |", "| fits-main | matc
     assert row in text, (row, text)
 # The runs made from a dirty tree (as many as are left: reruns from a clean build take them off): a simulation
 # settled by a committed record of its replay (make record-replays) on the files committed now.
+assert "## 4. Runs made from a dirty tree" in text, text[-2000:]
 dirty = [r for r in text.split("## 4.")[1].splitlines() if r.startswith("| ") and not r.startswith("| run")]
+assert dirty or ("No committed run's log names a step made from a dirty tree." in text
+                 and "**Made from a dirty tree: no run.**" in text), text[-2000:]
 for row in dirty:
     if "replayed before to a match" in row and "changed since" not in row:
         assert "| yes |" in row, row

@@ -81,7 +81,7 @@ later = audit("--replay", "none")
 out, _ = later.communicate()
 assert "| not replayed | replayed before to a match (audit-long.md: code " in out, out[-3000:]
 assert "on the files committed now" in out and "| long | simulate | yes | replayed before" in out, out[-3000:]
-assert "**Made from a dirty tree: 1 runs, 1 settled.**" in out, out[-1000:]
+assert "**Made from a dirty tree: 1 run, 1 settled.**" in out, out[-1000:]
 
 # A committed file changed since: the record no longer settles the run.
 with open(os.path.join(run, "series.csv"), "a") as f:
