@@ -3,7 +3,8 @@
 using no CPU (as a team of threads asleep in a wait that missed its wake-up did, docs/reliability.md),
 is killed once silent for --silent seconds, its segment exits 76, and the next one resumes the run to
 its end; in a campaign, one that hangs every time is resumed three times, then failed, not retried until
-the deadline; one stopped with SIGSTOP (paused for `make bench`) is left alone. On the smoke preset's periodic_y group (one run), with a
+the deadline; one stopped with SIGSTOP (paused for `make bench`), or computing without output, is left
+alone; one that spun a while before it fell asleep is killed after one silence, not two. On the smoke preset's periodic_y group (one run), with a
 flatchute-sim that hangs at its first start(s) and is the real one after. Run by CTest: argument the
 build directory."""
 import os
@@ -85,4 +86,40 @@ for _ in range(12):
     time.sleep(0.5)
 assert watch.killed, "a silent, idle simulation was not called hung"
 parent.wait()
-print("watchdog: a hung segment killed (exit 76) and resumed to the end; an always-hanging run failed after 3 resumes; a paused one left alone")
+
+
+def watched_child(program, silent, recent):
+    """A Watchdog on a parent whose one child runs the Python `program` (it stands for the simulation)."""
+    parent = subprocess.Popen([sys.executable, "-c", f"import subprocess, sys; subprocess.run([sys.executable, '-c', {program!r}])"])
+    for _ in range(200):
+        if child_of(parent.pid):
+            break
+        time.sleep(0.05)
+    return parent, Watchdog(parent.pid, [], silent=silent, recent=recent)
+
+
+def seconds_to_kill(watch, limit):
+    started = time.time()
+    while time.time() - started < limit:
+        if watch.check():
+            return time.time() - started
+        time.sleep(0.25)
+    return None
+
+
+# Computing without output (a long stretch between two outputs): not called hung.
+busy = "import time\nt = time.time()\nwhile time.time() - t < 5: pass"
+parent, watch = watched_child(busy, silent=1, recent=1)
+assert seconds_to_kill(watch, 4) is None, "a computing simulation was called hung"
+parent.wait()
+# Spinning for 2.5 s, then asleep (as threads that spin before they sleep in a missed wait): killed once
+# silent for 3 s and idle over the last 1 s, not after a second silence (the whole silence's CPU, 2.5 s
+# in 3, would have called it computing until t = 6).
+spin_then_sleep = "import time\nt = time.time()\nwhile time.time() - t < 2.5: pass\ntime.sleep(600)"
+parent, watch = watched_child(spin_then_sleep, silent=3, recent=1)
+killed_after = seconds_to_kill(watch, 10)
+assert killed_after is not None and killed_after < 5, (killed_after, watch.killed)
+assert "in the last 1 s of 3 s silent" in watch.killed or "in the last 1 s of 4 s silent" in watch.killed, watch.killed
+parent.wait()
+print("watchdog: a hung segment killed (exit 76) and resumed to the end; an always-hanging run failed after 3 resumes; "
+      "a paused one and a computing one left alone; one that spun before it slept killed after one silence")
