@@ -192,7 +192,7 @@ local-order: programs
 	  $(PY) -m pipeline.report.local_order --build $(BUILD) --out $(LOCAL_ORDER) $(RUNS)
 
 # audit: a committed campaign (data/results/PRESET) on any clone: its trace, every derived file made
-# again, and REPLAY=NAME,... (default: the cheapest runs, about 10 minutes; none) simulated again from
+# again, and REPLAY=NAME,... (default: the cheapest runs, 10 minutes of one core by their cost.csv; none) simulated again from
 # t = 0 (AUDIT_THREADS threads each, default every core), ENGINE=COMMIT with that commit's engine; the
 # report in WORK/audit-PRESET.md (AUDIT_REPORT=FILE elsewhere, e.g. data/results/PRESET/audit.md to commit). Then, when this machine has an event log of
 # the preset, its steps replayed with a fresh build. AUDIT_KEEP=DIR keeps the replays there: one stopped

@@ -18,8 +18,8 @@
    its averages (in single precision, as committed) compared with the committed ones. The engine: one of
    the run's own engine version (sim/core/version.hpp; its simulate events log it, version 1 before they
    did): today's build when that is today's version, else the newest commit of that version, built in a
-   git worktree (--engine COMMIT: that commit for every run). "cheapest": the runs whose committed
-   cost.csv says they fit in about 10 minutes together on this machine. A run whose log names a dirty
+   git worktree (--engine COMMIT: that commit for every run). "cheapest": the cheapest runs whose
+   committed cost.csv times sum to 10 minutes of one core. A run whose log names a dirty
    tree or several commits is replayed all the same (with the engine of its version), and the report
    says so.
 The report (Markdown: per run and per derived file, match / MISMATCH / not replayed, with the machine,
@@ -255,14 +255,17 @@ def progress(text):
 
 
 def cheapest(results, runs, seconds=600):
-    """The runs whose committed particle-steps fit in `seconds` at 5e7 particle-steps/s (this engine on
-    one core of a flowing state, less for a dense one: a low estimate keeps the sum in time)."""
+    """The cheapest runs whose measured times (cost.csv: core-seconds, or the seconds of one thread where
+    it has none) sum to at most `seconds`. Measured on the run's own state, mostly on cores shared with a
+    second run, and counted as one core's: a replay on this machine's cores takes less. (A speed assumed
+    for every run is wrong by its state: a pile at rest runs at 2·10⁷ particle-steps/s a core, a flow
+    at 5–7·10⁷.)"""
     cost = []
     for run in runs:
         path = os.path.join(results, run, "cost.csv")
         if os.path.exists(path):
             row = records(path)[0]
-            cost.append((int(row["particle_steps"]) / 5e7, run))
+            cost.append((float(row.get("core_seconds") or row["wall_seconds"]), run))
     chosen, total = [], 0.0
     for t, run in sorted(cost):
         if total + t > seconds:

@@ -36,6 +36,19 @@ for row in dirty:
         assert "| yes |" in row, row
 
 
+# The default replay: the cheapest runs by their measured cost.csv times, as many as sum to 10 minutes
+# of one core (a pile at rest is counted at its own, dense speed, not a flow's).
+sys.path.insert(0, root)
+from pipeline.provenance.audit_committed import cheapest, records  # noqa: E402
+paper = os.path.join(root, "data", "results", "paper")
+measured = sorted((float(records(os.path.join(paper, r, "cost.csv"))[0].get("core_seconds") or
+                         records(os.path.join(paper, r, "cost.csv"))[0]["wall_seconds"]), r)
+                  for r in os.listdir(paper) if os.path.exists(os.path.join(paper, r, "cost.csv")))
+chosen = cheapest(paper, [r for _, r in measured])
+assert chosen == [r for _, r in measured[:len(chosen)]] and chosen, (chosen, measured[:4])
+assert sum(t for t, _ in measured[:len(chosen)]) <= 600 < sum(t for t, _ in measured[:len(chosen) + 1]), measured[:4]
+
+
 def mark_dirty(results, run, step):
     """`run`'s STEP events (simulate, analyse) marked as made from a dirty tree, in a copy of the results."""
     log = os.path.join(results, run, "events.jsonl")
