@@ -13,6 +13,8 @@ import subprocess
 import sys
 import tempfile
 
+from pipeline.provenance.audit_committed import cheapest, records
+
 build = os.path.abspath(sys.argv[1])
 root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 audit = [sys.executable, "-m", "pipeline.provenance.audit_committed", "--preset", "paper", "--build", build,
@@ -38,8 +40,6 @@ for row in dirty:
 
 # The default replay: the cheapest runs by their measured cost.csv times, as many as sum to 10 minutes
 # of one core (a pile at rest is counted at its own, dense speed, not a flow's).
-sys.path.insert(0, root)
-from pipeline.provenance.audit_committed import cheapest, records  # noqa: E402
 paper = os.path.join(root, "data", "results", "paper")
 measured = sorted((float(records(os.path.join(paper, r, "cost.csv"))[0].get("core_seconds") or
                          records(os.path.join(paper, r, "cost.csv"))[0]["wall_seconds"]), r)
