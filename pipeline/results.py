@@ -2,6 +2,7 @@
 manifest.csv): one reader for every program of the pipeline and the figures."""
 import csv
 import gzip
+import math
 import os
 
 
@@ -20,6 +21,20 @@ def records(path):
     """Its rows as {column: string}."""
     header, *data = rows(path)
     return [dict(zip(header, r)) for r in data]
+
+
+def thread_seconds(cost_row):
+    """A run's measured time on one thread, from its cost.csv row: the CPU seconds its threads used, or
+    in a file without them its core-seconds (each segment's wall seconds times its threads: a pause, or a
+    core shared with a third run, counted in), or its wall seconds in a file written before those (one
+    thread). A core's second buys the same work on one thread beside another run as a run's second
+    thread (two H̃ = 20 runs side by side did 1.75 times one alone's work, one of them on both cores 1.77
+    times: docs/performance.md)."""
+    for column in ("cpu_seconds", "core_seconds", "wall_seconds"):
+        value = float(cost_row.get(column) or "nan")
+        if math.isfinite(value):
+            return value
+    raise ValueError("a cost.csv row with no wall_seconds")
 
 
 def read_summary(path):

@@ -4,6 +4,7 @@ import contextlib
 import datetime
 import gzip
 import json
+import math
 import os
 import re
 import shutil
@@ -161,22 +162,27 @@ def segment_threads(event):
 
 def write_cost(run_dir, events, path):
     """What the run cost: its grains, steps and particle-steps, and the wall-clock seconds of its
-    simulation segments (from the event log, whichever machines they ran on), and those times their
-    threads."""
+    simulation segments (from the event log, whichever machines they ran on), those times their
+    threads, and the CPU seconds the segments used (nan when a segment was logged before step.py
+    recorded them)."""
     import h5py
     with h5py.File(os.path.join(run_dir, "checkpoint.h5"), "r") as f:  # the last one: the run's end
         grains, steps = int(f.attrs["mobile_count"]), int(f.attrs["step"])
     with open(os.path.join(run_dir, "finished.txt")) as f:
         time_end = float(re.search(r"t = ([0-9.e+-]+)", f.read()).group(1))
+    simulated = [e for e in events if e["step"].startswith("simulate:") and e.get("end")]
     segments = [((datetime.datetime.fromisoformat(e["end"]) - datetime.datetime.fromisoformat(e["start"])).total_seconds(),
-                 segment_threads(e)) for e in events if e["step"].startswith("simulate:") and e.get("end")]
+                 segment_threads(e)) for e in simulated]
     seconds, core_seconds = sum(s for s, _ in segments), sum(s * n for s, n in segments)
+    cpu_seconds = sum(e.get("cpu_seconds", math.nan) for e in simulated)
     with open(path, "w") as f:
-        f.write("grains,steps,simulated_time,particle_steps,wall_seconds,particle_steps_per_second,core_seconds\n"
+        f.write("grains,steps,simulated_time,particle_steps,wall_seconds,particle_steps_per_second,core_seconds,"
+                "cpu_seconds\n"
                 "# units: simulated_time sqrt(D/g); wall_seconds of the simulation segments (on cores shared with "
-                "other work), core_seconds the same times their threads\n")
+                "other work), core_seconds the same times their threads, cpu_seconds what their threads used "
+                "(user + system: a pause costs none)\n")
         f.write(f"{grains},{steps},{time_end:g},{grains * steps},{seconds:.0f},{grains * steps / max(seconds, 1e-9):.4g},"
-                f"{core_seconds:.0f}\n")
+                f"{core_seconds:.0f},{cpu_seconds:.0f}\n")
 
 
 def make_committed(preset):

@@ -8,15 +8,17 @@ there is one, then the nearest angle):
 - its simulated time is the analog's (capped by the run's own run.duration, or its fixed averaging
   start + window); an analog that stopped is replayed under the current stop rule on its committed
   series (at rest over the rest interval: sim/average/steady_state.hpp);
-- its speed is the analog's measured particle-steps per second (cost.csv: one thread of a core shared
-  with a second run), so a dense run goes at a dense run's speed, a flowing one at a flowing one's;
+- its speed is the analog's measured particle-steps per core-second (cost.csv: one thread of a core
+  shared with a second run; a run that had a second thread for a while counted on both its cores, which
+  buy the same work either way), so a dense run goes at a dense run's speed, a flowing one at a flowing
+  one's;
 - its grains: H̃ L W / (π/6 (1 + p²)), the count the drop makes to within a grain;
 - a settled start adds its settling (SETTLING) at the same speed.
 The makespan is that of the campaign's schedule on CORES cores (one run a core; once none waits, a freed
 core goes to the run with the most left, as a second thread: SECOND_THREAD faster), longest first beside the
-preset-order schedule. `--check` predicts every reference run from the others (leave one out) under
-the rule the reference was made with, against its cost.csv; `--measured` each committed run of the preset
-from the references but itself.
+preset-order schedule. `--check` predicts every reference run from the others (leave one out), against
+its cost.csv; `--measured` each committed run of the preset from the references but itself. Hours are a
+thread's (pipeline.results.thread_seconds), predicted and measured.
 """
 import argparse
 import copy
@@ -28,7 +30,7 @@ import tomllib
 from pipeline import ROOT
 from pipeline.campaign.preset import last_time
 from pipeline.campaign.stop_rule import REST_KINETIC_ENERGY, rest_interval
-from pipeline.results import read_summary, read_table, records
+from pipeline.results import read_summary, read_table, records, thread_seconds
 
 REFERENCE = os.path.join(ROOT, "data", "results", "paper")
 #: The committed campaigns the model learns from: the paper campaign, and what the sensitivity campaign
@@ -37,7 +39,6 @@ REFERENCES = (REFERENCE, os.path.join(ROOT, "data", "results", "sensitivity"))
 # initial.kind = "settled": the drop settles on a level channel first, at rest after ≈ 35 time units
 # (a 6 × 8 D channel: 35.5; docs/model.md), taken as 40 at the run's speed.
 SETTLING = 40.0
-FORMER_REST = (1e-3, None)  # the rule the paper campaign ran with: 10⁻³ mgD over the steady-state interval
 MATCHED = (("geometry", "side_walls"), ("geometry", "base"), ("geometry", "length"), ("geometry", "width"),
            ("grains", "mass_holdup"), ("contact.grain_grain", "friction"), ("contact.grain_wall", "friction"),
            ("grains", "polydispersity"), ("initial", "kind"))
@@ -69,23 +70,28 @@ class Reference:
         self.directory = directory
 
     @property
+    def speed(self):
+        """Particle-steps per second of one thread (pipeline.results.thread_seconds): its speed beside
+        another run."""
+        return self.cost["particle_steps"] / thread_seconds(self.cost)
+
+    @property
     def stopped(self):
         return self.summary["regime"][2] == "stopped"
 
-    def stop_time(self, rule):
-        """When the run stops under `rule` (None: the current one), from its committed series."""
+    def stop_time(self):
+        """When the run stops under the current stop rule, from its committed series."""
         steady = get(self.config, "averaging", "steady_interval", 200.0)
         series = read_table(os.path.join(self.directory, "series.csv"))
         t, ke, x = series["time"], series["kinetic_energy"], series["mean_distance_x"]
-        threshold, interval = (REST_KINETIC_ENERGY, rest_interval(steady)) if rule is None else (rule[0], steady)
+        interval = rest_interval(steady)
         since = None
         for k in range(len(t)):
-            if ke[k] >= threshold:
+            if ke[k] >= REST_KINETIC_ENERGY:
                 since = None
                 continue
             since = k if since is None else since
-            drift_ok = rule is not None or x[k] - x[since] < 0.01
-            if t[k] - t[since] >= interval - 1e-9 and drift_ok:
+            if t[k] - t[since] >= interval - 1e-9 and x[k] - x[since] < 0.01:
                 return float(t[k])
         return float(t[-1])
 
@@ -121,11 +127,11 @@ def analog(config, references):
     return min(references, key=distance)
 
 
-def predict(config, references, rule):
+def predict(config, references):
     """(grains, simulated time, particle-steps, hours, analog's name) of one run."""
     ref = analog(config, references)
     n = grains(config)
-    t = ref.stop_time(rule) if ref.stopped else ref.cost["simulated_time"]
+    t = ref.stop_time() if ref.stopped else ref.cost["simulated_time"]
     start = get(config, "averaging", "start", "steady")
     if isinstance(start, (int, float)) and not isinstance(start, bool):
         t = start + get(config, "averaging", "window", 500.0)
@@ -135,7 +141,7 @@ def predict(config, references, rule):
         t += SETTLING  # the settle on a level channel comes first (a settled analog's cost has its own)
     steps = round(t / get(config, "integration", "dt", 1e-4))
     particle_steps = n * steps
-    return n, t, particle_steps, particle_steps / ref.cost["particle_steps_per_second"] / 3600, ref.name
+    return n, t, particle_steps, particle_steps / ref.speed / 3600, ref.name
 
 
 # What a second thread gives a run (make bench, docs/performance.md: 1.83 flowing, 1.91 dense): a run a
@@ -175,7 +181,7 @@ def references_of(*directories):
             for d in sorted(os.listdir(directory)) if os.path.exists(os.path.join(directory, d, "cost.csv"))]
 
 
-def predictions(preset, references, rule=None, itself=None):
+def predictions(preset, references, itself=None):
     """(run, grains, simulated time, particle-steps, run-hours, analog) of every run of the preset; with
     `itself` (a committed campaign's results of the preset), each run predicted from the references but its
     own committed run there."""
@@ -184,7 +190,7 @@ def predictions(preset, references, rule=None, itself=None):
     base = references[0].config
     own = (lambda name: os.path.join(os.path.abspath(itself), name)) if itself else (lambda name: None)
     return [(name, *predict(resolved(os.path.join(runs_dir, f"{name}.toml"), base),
-                            [r for r in references if os.path.abspath(r.directory) != own(name)], rule))
+                            [r for r in references if os.path.abspath(r.directory) != own(name)]))
             for name in names]
 
 
@@ -204,8 +210,8 @@ def model_hours_left(preset, runs):
     return left
 
 
-def estimate(preset, references, cores, rule):
-    rows = predictions(preset, references, rule)
+def estimate(preset, references, cores):
+    rows = predictions(preset, references)
     print("| run | grains | t_end (sqrt(D/g)) | particle-steps | run-hours | analog |\n|---|---|---|---|---|---|")
     for name, n, t, ps, h, ref in rows:
         print(f"| {name} | {n} | {t:g} | {ps:.3g} | {h:.2f} | {ref} |")
@@ -216,13 +222,13 @@ def estimate(preset, references, cores, rule):
 
 
 def check(references):
-    """Leave one out, under the rule the references ran with, against their cost.csv."""
+    """Leave one out, against their cost.csv (one thread's hours)."""
     print("| run | measured h | predicted h | analog |\n|---|---|---|---|")
     measured = predicted = 0.0
     for r in references:
         others = [o for o in references if o is not r]
-        _, _, _, h, ref = predict(r.config, others, FORMER_REST)
-        m = r.cost["wall_seconds"] / 3600
+        _, _, _, h, ref = predict(r.config, others)
+        m = thread_seconds(r.cost) / 3600
         measured, predicted = measured + m, predicted + h
         print(f"| {r.name} | {m:.2f} | {h:.2f} | {ref} |")
     print(f"\nall {len(references)}: measured {measured:.1f} run-hours, predicted {predicted:.1f} "
@@ -239,48 +245,41 @@ def same_branch(run_summary, analog):
 
 
 def against_measured(preset, references, measured_dir):
-    """The preset's predictions against what its own committed runs measured (cost.csv, one thread:
-    a run that had a second thread for a while is left out, its wall time not one thread's), all of
-    them and those that ended in their analog's regime and branch (what the model can know)."""
+    """The preset's predictions against what its own committed runs measured (cost.csv, in one
+    thread's hours), all of them and those that ended in their analog's regime and branch (what the model
+    can know)."""
     print("| run | measured h | predicted h | predicted / measured | analog | analog's regime and branch |\n"
           "|---|---|---|---|---|---|")
     by_name = {r.name: r for r in references}
     totals = {"all": [0.0, 0.0, 0], "same": [0.0, 0.0, 0]}
-    left_out = []
     for name, _, _, _, hours, ref in predictions(preset, references, itself=measured_dir):
         path = os.path.join(measured_dir, name, "cost.csv")
         if not os.path.exists(path):
             continue
-        row = records(path)[0]
-        wall = float(row["wall_seconds"])
-        if float(row.get("core_seconds") or wall) > wall * 1.01:
-            left_out.append(name)
-            continue
+        measured = thread_seconds(records(path)[0]) / 3600
         same = same_branch(read_summary(os.path.join(measured_dir, name, "summary.csv")), by_name[ref])
         for key in ("all", "same") if same else ("all",):
-            totals[key] = [totals[key][0] + wall / 3600, totals[key][1] + hours, totals[key][2] + 1]
-        print(f"| {name} | {wall / 3600:.2f} | {hours:.2f} | {hours / max(wall / 3600, 1e-9):.2f} | {ref} | "
+            totals[key] = [totals[key][0] + measured, totals[key][1] + hours, totals[key][2] + 1]
+        print(f"| {name} | {measured:.2f} | {hours:.2f} | {hours / max(measured, 1e-9):.2f} | {ref} | "
               f"{'yes' if same else 'no'} |")
     for key, what in (("all", "the committed runs"), ("same", "those in their analog's regime and branch")):
         measured, predicted, n = totals[key]
         print(f"{'' if key == 'same' else chr(10)}{preset}: {what} ({n}) measured {measured:.1f} run-hours, predicted "
               f"{predicted:.1f} ({100 * (predicted / max(measured, 1e-9) - 1):+.0f} %)")
-    if left_out:
-        print(f"left out (a second thread for a while): {', '.join(left_out)}")
 
 
 def committed_cost(preset):
-    """(runs, particle-steps, wall seconds, core seconds) over the committed runs' cost.csv (a file
-    written before core_seconds was: one thread)."""
-    runs, particle_steps, seconds, core_seconds = 0, 0, 0.0, 0.0
+    """(runs, particle-steps, wall seconds, one thread's seconds: pipeline.results.thread_seconds) over
+    the committed runs' cost.csv."""
+    runs, particle_steps, seconds, threads = 0, 0, 0.0, 0.0
     for run in preset.runs:
         path = os.path.join(preset.committed_results, run, "cost.csv")
         if os.path.exists(path):
             row = records(path)[0]
             runs, particle_steps = runs + 1, particle_steps + int(row["particle_steps"])
             seconds += float(row["wall_seconds"])
-            core_seconds += float(row.get("core_seconds") or row["wall_seconds"])
-    return runs, particle_steps, seconds, core_seconds
+            threads += thread_seconds(row)
+    return runs, particle_steps, seconds, threads
 
 
 def main():
@@ -290,7 +289,6 @@ def main():
                     help="committed campaigns' results (each run's config.toml, cost.csv, summary.csv, series.csv); "
                          "default: the paper and sensitivity campaigns")
     ap.add_argument("--cores", type=int, default=2, help="cores for the makespan (one run per core)")
-    ap.add_argument("--former-stop-rule", action="store_true", help="the stop rule the paper campaign ran with")
     ap.add_argument("--check", action="store_true", help="predict each reference run from the others")
     ap.add_argument("--measured", help="a committed campaign of --preset (data/results/PRESET): each of its runs' "
                     "prediction against its cost.csv")
@@ -301,7 +299,7 @@ def main():
     if args.check:
         check(references)
     if args.preset:
-        estimate(args.preset, references, args.cores, FORMER_REST if args.former_stop_rule else None)
+        estimate(args.preset, references, args.cores)
     if args.preset and args.measured:
         against_measured(args.preset, references, args.measured)
 

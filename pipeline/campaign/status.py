@@ -103,10 +103,10 @@ def cmd_status(args):
     print(f"\n{done} of {len(preset.runs)} runs done; about {total_hours:.1f} run-hours left at the measured speeds"
           + (f" ({modelled} runs not measured on this machine: the cost model's hours)" if modelled else "")
           + f", {total_hours / max(1, args.jobs):.1f} h with {args.jobs} at a time")
-    runs, particle_steps, seconds, core_seconds = cost.committed_cost(preset)
+    runs, particle_steps, seconds, thread_seconds = cost.committed_cost(preset)
     if runs:
         print(f"the {runs} committed runs cost {particle_steps:.3g} particle-steps in {seconds / 3600:.1f} run-hours, "
-              f"{core_seconds / 3600:.1f} core-hours ("
+              f"{thread_seconds / 3600:.1f} hours of one thread ("
               # cost.csv gives whole seconds: a campaign of short runs (the smoke preset's) can sum to none.
               + (f"{particle_steps / seconds:.3g} particle-steps/s a run" if seconds else "under a second each")
               + f"; data/results/{preset.name}/*/cost.csv)")

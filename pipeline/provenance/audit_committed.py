@@ -39,7 +39,7 @@ import time
 
 from pipeline import ROOT
 from pipeline.provenance import committed
-from pipeline.results import records, rows
+from pipeline.results import records, rows, thread_seconds
 
 PY = "/usr/bin/python3"
 # The averages are committed in single precision (relative rounding 6e-8); the granular temperature
@@ -255,8 +255,8 @@ def progress(text):
 
 
 def cheapest(results, runs, seconds=600):
-    """The cheapest runs whose measured times (cost.csv: core-seconds, or the seconds of one thread where
-    it has none) sum to at most `seconds`. Measured on the run's own state, mostly on cores shared with a
+    """The cheapest runs whose measured times (cost.csv: one thread's seconds, pipeline.results.thread_seconds)
+    sum to at most `seconds`. Measured on the run's own state, mostly on cores shared with a
     second run, and counted as one core's: a replay on this machine's cores takes less. (A speed assumed
     for every run is wrong by its state: a pile at rest runs at 2·10⁷ particle-steps/s a core, a flow
     at 5–7·10⁷.)"""
@@ -264,8 +264,7 @@ def cheapest(results, runs, seconds=600):
     for run in runs:
         path = os.path.join(results, run, "cost.csv")
         if os.path.exists(path):
-            row = records(path)[0]
-            cost.append((float(row.get("core_seconds") or row["wall_seconds"]), run))
+            cost.append((thread_seconds(records(path)[0]), run))
     chosen, total = [], 0.0
     for t, run in sorted(cost):
         if total + t > seconds:

@@ -6,7 +6,9 @@
 
 The event records: id, step name, the exact command (argv), the resolved config and seed (--config),
 the code version (git commit + dirty flag), build flags, compiler and library versions, the SHA-256 of
-every input and output file, start and end time (UTC) and the exit status. A failed step is logged as
+every input and output file, start and end time (UTC), the CPU seconds the command used (user and
+system, its threads and children together: a pause or a core lent to other work costs none) and the
+exit status. A failed step is logged as
 failed and the outputs it wrote are removed (one it left as it was, such as a committed table a check
 failed before rewriting, stays; --keep-on-failure keeps a simulation's checkpoint for --resume).
 A SIGTERM or SIGINT is passed on to the command (a simulation checkpoints and exits 0); a command
@@ -95,7 +97,7 @@ def parse_args():
 
 
 def run(command, holds_stops):
-    """The command's exit status. A stop asked of this step is the command's to carry out (a simulation
+    """The command's exit status and the CPU seconds it used. A stop asked of this step is the command's to carry out (a simulation
     checkpoints first). One asked while this script or a simulation is still starting is held (blocked)
     until the simulation has its own handlers in place (flatchute-sim unblocks the signals then); other
     commands run unblocked."""
@@ -104,12 +106,13 @@ def run(command, holds_stops):
     for sig in STOPS:
         signal.signal(sig, lambda number, frame: child.send_signal(number))
     signal.pthread_sigmask(signal.SIG_UNBLOCK, STOPS)
-    status = child.wait()
+    _, wait_status, usage = os.wait4(child.pid, 0)
+    child.returncode = os.waitstatus_to_exitcode(wait_status)
     # Nothing is left to stop: a stop asked from here on (a campaign's deadline, a core handed over)
     # is held to the end, where it would otherwise kill this script as Python restores the default
     # handlers on exit, after the step was logged and before its exit status told the caller.
     signal.pthread_sigmask(signal.SIG_BLOCK, STOPS)
-    return status
+    return child.returncode, usage.ru_utime + usage.ru_stime
 
 
 # flatchute-sim's exit status when the run directory is another flatchute-sim's: nothing was done.
@@ -171,8 +174,9 @@ def main():
     if args.done_file and os.path.exists(args.done_file):
         os.remove(args.done_file)
     before = stamps(args.outputs + prefixed_outputs(args.out_prefixes), [] if args.keep_on_failure else args.out_dirs)
-    status = run(command, holds_stops=bool(args.done_file))
+    status, cpu_seconds = run(command, holds_stops=bool(args.done_file))
     event["end"] = now()
+    event["cpu_seconds"] = round(cpu_seconds, 3)
     event["status"], error = outcome(args, status)
     event["exit_status"] = 1 if error else status
     if error:

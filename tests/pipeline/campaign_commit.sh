@@ -47,8 +47,9 @@ for run in $runs; do
   # Its cost: both segments' wall time (run on two "machines"), and grains × steps.
   # (At least the two segments; a segment stopped to resume on the core another run freed is two.)
   test "$(grep -c '"step": "simulate:' "$committed/events.jsonl")" -ge 2 || { echo "$run: not both segments in its events"; exit 1; }
-  # (One or two threads a segment, as the cores came free: core-seconds between 1 and 2 times the seconds.)
-  awk -F, 'NR == 3 && !($4 > 0 && $5 >= 0 && $4 == $1 * $2 && $7 >= $5 && $7 <= 2 * $5) { exit 1 }' "$committed/cost.csv" ||
+  # (One or two threads a segment, as the cores came free: core-seconds between 1 and 2 times the seconds;
+  # the CPU seconds the segments used logged for each, at most their core-seconds, a second for rounding.)
+  awk -F, 'NR == 3 && !($4 > 0 && $5 >= 0 && $4 == $1 * $2 && $7 >= $5 && $7 <= 2 * $5 && $8 ~ /^[0-9]+$/ && $8 <= $7 + 1) { exit 1 }' "$committed/cost.csv" ||
     { echo "$run: cost.csv is wrong"; cat "$committed/cost.csv"; exit 1; }
 done
 # The committed averages: single precision, readable by the analysis to the same labels.

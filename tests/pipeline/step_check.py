@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """pipeline/provenance/step.py's four outcomes, each as its event and what it leaves on disk: ok (outputs hashed,
-marker written), failed (what it wrote removed, what it left untouched kept, the output directory kept
+marker written, the CPU seconds logged), failed (what it wrote removed, what it left untouched kept, the output directory kept
 with --keep-on-failure), --no-replay logged, a
 declared output missing (failed, exit 1), a verdict (--ok-status: logged ok, outputs kept, its exit status
 passed on) and interrupted (exit 0 without the done file: exit 75,
@@ -52,6 +52,12 @@ def main():
                                                  f"{'went' if stays else 'stays'}")
         if os.path.exists(out):
             os.remove(out)
+        # The CPU seconds the command used, not its wall time: a second of sleep costs none, a second of
+        # arithmetic (in a child of the command: counted too) about one.
+        _, asleep = step(work, "sleep 1")
+        _, busy = step(work, "/usr/bin/python3 -c 'import time; t = time.process_time()\nwhile time.process_time() - t < 1: pass'")
+        expect(asleep["cpu_seconds"] < 0.3 and busy["cpu_seconds"] > 0.9,
+               f"cpu_seconds logged {asleep['cpu_seconds']} for a second's sleep, {busy['cpu_seconds']} for a second's work")
         status, event = step(work, "echo x > out.txt", "--out", out, "--no-replay", "a measurement")
         expect(event.get("not_replayed") == "a measurement", f"--no-replay not logged: {event.get('not_replayed')}")
         status, event = step(work, "echo x > out.txt; exit 1", "--out", out, "--ok-status", "1", "--touch", marker)
