@@ -8,10 +8,10 @@ there is one, then the nearest angle):
 - its simulated time is the analog's (capped by the run's own run.duration, or its fixed averaging
   start + window); an analog that stopped is replayed under the current stop rule on its committed
   series (at rest over the rest interval: sim/average/steady_state.hpp);
-- its speed is the analog's measured particle-steps per core-second (cost.csv: one thread of a core
-  shared with a second run; a run that had a second thread for a while counted on both its cores, which
-  buy the same work either way), so a dense run goes at a dense run's speed, a flowing one at a flowing
-  one's;
+- its speed is the analog's measured particle-steps per second of one thread (cost.csv's CPU seconds,
+  or its core-seconds: pipeline.results.thread_seconds; mostly one thread of a core shared with a second
+  run, and a second thread buys the same work), so a dense run goes at a dense run's speed, a flowing
+  one at a flowing one's;
 - its grains: H̃ L W / (π/6 (1 + p²)), the count the drop makes to within a grain;
 - a settled start adds its settling (SETTLING) at the same speed.
 The makespan is that of the campaign's schedule on CORES cores (one run a core; once none waits, a freed
