@@ -13,7 +13,8 @@ import subprocess
 import sys
 import tempfile
 
-from pipeline.provenance.audit_committed import cheapest, records
+from pipeline.provenance.audit_committed import cheapest
+from pipeline.results import records, thread_seconds
 
 build = os.path.abspath(sys.argv[1])
 root = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
@@ -41,8 +42,7 @@ for row in dirty:
 # The default replay: the cheapest runs by their measured cost.csv times, as many as sum to 10 minutes
 # of one core (a pile at rest is counted at its own, dense speed, not a flow's).
 paper = os.path.join(root, "data", "results", "paper")
-measured = sorted((float(records(os.path.join(paper, r, "cost.csv"))[0].get("core_seconds") or
-                         records(os.path.join(paper, r, "cost.csv"))[0]["wall_seconds"]), r)
+measured = sorted((thread_seconds(records(os.path.join(paper, r, "cost.csv"))[0]), r)
                   for r in os.listdir(paper) if os.path.exists(os.path.join(paper, r, "cost.csv")))
 chosen = cheapest(paper, [r for _, r in measured])
 assert chosen == [r for _, r in measured[:len(chosen)]] and chosen, (chosen, measured[:4])

@@ -12,6 +12,7 @@ import time
 
 from pipeline import ROOT
 from pipeline.campaign import cost, local
+from pipeline.results import thread_seconds
 
 # A run's stand-in: it works until its seconds are spent (over all its segments, kept in a file) or until
 # SIGTERM (started with it blocked, as every segment is), and exits as a simulation does: 0 finished,
@@ -103,15 +104,15 @@ def main():
     rest = dict(flowing, regime=(0.0, 0.0, "stopped"))
     expect(not cost.same_branch(slow, analog) and not cost.same_branch(rest, analog), "another branch taken as the same")
     # A run's hours are one thread's: an analog that ran on two threads (holdup20_a17, its cost.csv's
-    # core_seconds twice its wall_seconds) is taken at its speed per core-second, so the run predicted from it
-    # alone takes its core-hours (the makespan gives it a second thread), not its wall hours; a one-thread
+    # core_seconds twice its wall_seconds) is taken at its speed per second of one thread, so the run predicted
+    # from it alone takes its core-hours (the makespan gives it a second thread), not its wall hours; a one-thread
     # analog (a16) its wall hours (to within the grains the model counts: H̃ L W over a grain's volume).
     for name in ("holdup20_a17", "a16"):
         ref = cost.Reference(os.path.join(ROOT, "data", "results", "paper", name))
         hours = cost.predict(ref.config, [ref])[3]
-        core_hours = float(ref.cost.get("core_seconds") or ref.cost["wall_seconds"]) / 3600
-        expect(abs(hours - core_hours) < 0.01 * core_hours, f"{name}: {hours:.3f} h predicted from itself, "
-               f"{core_hours:.3f} core-hours measured ({ref.cost['wall_seconds'] / 3600:.3f} h of wall time)")
+        thread_hours = thread_seconds(ref.cost) / 3600
+        expect(abs(hours - thread_hours) < 0.01 * thread_hours, f"{name}: {hours:.3f} h predicted from itself, "
+               f"{thread_hours:.3f} hours of one thread measured ({ref.cost['wall_seconds'] / 3600:.3f} h of wall time)")
     print("campaign schedule: a freed slot goes to the run still going (2 threads), the deadline stops all; the cost "
           "model's makespan schedules the same way, on run-hours of one thread; a run in another regime or branch "
           "than its analog's is told apart")
